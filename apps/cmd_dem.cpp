@@ -13,11 +13,19 @@
 // stress-strain points between 10 % and 50 % of the peak load on the rising branch (stress =
 // load / (width * thickness), strain = platen travel / height); for the lattice it should be
 // Kn/t (DESIGN.md), printed as expected_modulus_Pa.
+//
+// Checkpoints (issue 8, docs/reliability.md): --checkpoint-every N and/or --checkpoint-seconds S
+// write --out DIR/checkpoint-<step>.bin (the last two are kept); --resume DIR continues the newest
+// complete one (the same command line plus --resume), and its outputs are the same bytes as an
+// uninterrupted run's (run.json's wall_s and run-info times aside). SIGINT or SIGTERM during a
+// checkpointed run stops it after one final checkpoint.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +36,7 @@
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lattice.h"
 #include "mixlab/dem/materials.h"
 #include "mixlab/dem/output.h"
@@ -47,7 +56,83 @@ struct UcsOptions {
   std::size_t record_every = 200;
   bool json = false;
   std::string out;
+  std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
+  double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
+  std::string resume;                // folder whose newest checkpoint to continue
 };
+
+// Set by the SIGINT/SIGTERM handler of a checkpointed run and read between steps; the only
+// state a signal handler may touch (a lock-free sig_atomic_t). Owned here, not by the engine.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal_number) {
+  stop_signal = signal_number;
+}
+
+// Routes SIGINT and SIGTERM to on_stop_signal while it lives, then restores the old handlers.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// The options that shape the run beyond the model (which the checkpoint's model hash covers): a
+// resumed run must have the same ones, else it would not continue the same run.
+std::string run_context(const UcsOptions& o) {
+  return fmt::format(
+      "dem ucs: specimen={} velocity_mm_s={} damping={} max_strain_percent={} thickness_mm={} "
+      "record_every={}",
+      o.specimen, o.velocity_mm_s, o.damping, o.max_strain_percent, o.thickness_mm,
+      o.record_every);
+}
+
+// Restores the newest checkpoint of `dir` that is accepted into sim. A refused newer one (say a
+// disk error corrupted it) is reported in one note on stderr and the one before it is used, so
+// finished work is not lost; when every one is refused, the newest's refusal is the one error.
+// std::invalid_argument when there is none or the run options differ.
+dem::CheckpointData resume_from(const std::string& dir, dem::Simulation& sim,
+                                const std::string& context) {
+  const auto files = dem::list_checkpoints(dir);
+  if (files.empty())
+    throw std::invalid_argument(
+        fmt::format("--resume {}: no checkpoint-*.bin files in this folder", dir));
+  std::optional<dem::CheckpointError> newest_refusal;
+  for (const auto& file : files) {
+    dem::CheckpointData data;
+    try {
+      data = dem::restore_checkpoint(file, sim);
+    } catch (const dem::CheckpointError& e) {
+      if (!newest_refusal) newest_refusal = e;
+      continue;
+    }
+    if (data.context != context)
+      throw std::invalid_argument(fmt::format(
+          "--resume {}: {} was written by a run with other options ({}); this command has ({}); "
+          "resume with the same options",
+          dir, file.string(), data.context, context));
+    if (newest_refusal)
+      fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
+                 newest_refusal->what(), file.string());
+    return data;
+  }
+  throw *newest_refusal;
+}
 
 // "lattice:nx=20,ny=20,pixel_mm=1[,phase=matrix]" -> LatticeSpec (spacing in m).
 dem::LatticeSpec parse_lattice_spec(const std::string& text) {
@@ -132,6 +217,14 @@ void run_ucs(const UcsOptions& o) {
   if (o.thickness_mm < 0.0)
     throw std::invalid_argument(
         fmt::format("--thickness-mm is {}, but must be > 0", o.thickness_mm));
+  if (!(o.checkpoint_seconds >= 0.0) || !std::isfinite(o.checkpoint_seconds))
+    throw std::invalid_argument(fmt::format("--checkpoint-seconds is {}, but must be >= 0",
+                                            o.checkpoint_seconds));
+  const std::string out = o.out.empty() ? o.resume : o.out;
+  const bool checkpointing = o.checkpoint_every > 0 || o.checkpoint_seconds > 0.0;
+  if (checkpointing && out.empty())
+    throw std::invalid_argument(
+        "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
   dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
   const dem::Materials mat = dem::load_materials(o.materials);
   const double thickness_mm =
@@ -176,7 +269,40 @@ void run_ucs(const UcsOptions& o) {
   post_peak.name = "load below 50 % of peak";
   run.triggers.push_back(post_peak);
   dem::TimeSeries series;
+  const std::string context = run_context(o);
+  dem::RunProgress resumed;
+  if (!o.resume.empty()) {
+    dem::CheckpointData data = resume_from(o.resume, sim, context);
+    resumed = std::move(data.progress);
+    series = std::move(data.series);
+    run.resume = &resumed;
+  }
+  std::optional<StopSignals> signals;
+  std::filesystem::path last_checkpoint;
+  if (checkpointing || !o.resume.empty()) {
+    signals.emplace();
+    auto last_time = std::chrono::steady_clock::now();
+    run.on_progress = [&](const dem::RunProgress& progress) {
+      const auto now = std::chrono::steady_clock::now();
+      const bool interrupted = stop_signal != 0;
+      const bool due =
+          (o.checkpoint_every > 0 && sim.step_count() % o.checkpoint_every == 0) ||
+          (o.checkpoint_seconds > 0.0 &&
+           std::chrono::duration<double>(now - last_time).count() >= o.checkpoint_seconds);
+      if (due || interrupted) {
+        last_checkpoint = dem::save_checkpoint(out, sim, {progress, series, context});
+        last_time = now;
+      }
+      return interrupted;
+    };
+  }
   const dem::RunSummary summary = sim.run(run, &series);
+  if (summary.paused)
+    throw std::runtime_error(fmt::format(
+        "dem ucs: stopped by signal {} at step {} after writing {}; continue with the same "
+        "command and --resume {}",
+        static_cast<int>(stop_signal), sim.step_count(), last_checkpoint.string(), out));
+  signals.reset();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -219,8 +345,8 @@ void run_ucs(const UcsOptions& o) {
       {"failed", summary.stopped},
       {"bonds_broken", broken_total},
   };
-  if (!o.out.empty()) {
-    const std::filesystem::path dir(o.out);
+  if (!out.empty()) {
+    const std::filesystem::path dir(out);
     nlohmann::json config = {{"specimen", o.specimen},
                              {"materials", o.materials},
                              {"velocity_mm_s", o.velocity_mm_s},
@@ -262,7 +388,7 @@ void run_ucs(const UcsOptions& o) {
                              : "no failure within --max-strain-percent");
   fmt::print("  bonds broken {} of {}; {} steps in {:.3f} s\n", broken_total,
              broken_total + intact[static_cast<std::size_t>(type)], sim.step_count(), wall_s);
-  if (!o.out.empty()) fmt::print("results written to {}\n", o.out);
+  if (!out.empty()) fmt::print("results written to {}\n", out);
 }
 
 }  // namespace
@@ -290,6 +416,13 @@ void add_dem_commands(CLI::App& app) {
   ucs->add_flag("--json", o->json, "print one JSON document on stdout");
   ucs->add_option("--out", o->out,
                   "write run.json, timeseries.csv, final.vtp and the stress-strain figure here");
+  ucs->add_option("--checkpoint-every", o->checkpoint_every,
+                  "write --out DIR/checkpoint-<step>.bin every this many steps (keeps the last 2)");
+  ucs->add_option("--checkpoint-seconds", o->checkpoint_seconds,
+                  "also write a checkpoint after this many seconds of wall time since the last");
+  ucs->add_option("--resume", o->resume,
+                  "continue the run from the newest complete checkpoint in this folder (give the "
+                  "same options; --out defaults to it)");
   ucs->callback([o]() { run_ucs(*o); });
 }
 

@@ -1,5 +1,5 @@
 # Sources of the DEM engine (issue 4): model, contact laws, simulation loop, measurements, output,
-# the square-lattice specimen and the TOML materials format.
+# the square-lattice specimen, the TOML materials format and checkpoints (issue 8).
 set(MIXLAB_DEM_ENGINE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/types.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/model.cpp
@@ -8,4 +8,5 @@ set(MIXLAB_DEM_ENGINE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/materials.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/output.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/checkpoint.cpp
 )

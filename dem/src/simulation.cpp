@@ -14,11 +14,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <numeric>
 #include <utility>
 
+#include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
 #include "mixlab/dem/laws.h"
 #include "text.h"
@@ -801,6 +803,32 @@ void Simulation::State::advance(std::size_t count, bool measure_last) {
   }
 }
 
+namespace {
+
+// RunOptions::resume: the loop variables of Simulation::run from a saved RunProgress.
+void resume_run(const RunProgress& p, RunSummary& summary, std::vector<bool>& fired,
+                std::size_t& done) {
+  if (p.peak_load.size() != summary.peak_load.size() || p.fired.size() != fired.size())
+    throw DemInputError(detail::format(
+        "Simulation::run: options.resume has {} peak loads and {} fired flags, but the run has "
+        "{} triggers",
+        p.peak_load.size(), p.fired.size(), fired.size()));
+  summary.peak_load = p.peak_load;
+  for (std::size_t t = 0; t < fired.size(); ++t) fired[t] = p.fired[t] != 0;
+  done = p.done;
+}
+
+RunProgress progress_of(const RunSummary& summary, const std::vector<bool>& fired,
+                        std::size_t done) {
+  RunProgress p;
+  p.done = done;
+  p.peak_load = summary.peak_load;
+  for (bool f : fired) p.fired.push_back(f ? 1 : 0);
+  return p;
+}
+
+}  // namespace
+
 RunSummary Simulation::run(const RunOptions& options, TimeSeries* series) {
   if (options.record_every == 0)
     throw DemInputError("Simulation::run: record_every is 0, but must be >= 1");
@@ -821,6 +849,7 @@ RunSummary Simulation::run(const RunOptions& options, TimeSeries* series) {
     series->group_names = names.group_names;
   }
   std::size_t done = 0;
+  if (options.resume) resume_run(*options.resume, summary, fired, done);
   while (done < options.max_steps) {
     const std::size_t to_record = options.record_every - (state_->steps % options.record_every);
     // Step one at a time when triggers need checking, else to the next recorded step.
@@ -861,6 +890,10 @@ RunSummary Simulation::run(const RunOptions& options, TimeSeries* series) {
     }
     if (series && (record_now || stop)) series->rows.push_back(record());
     if (stop) break;
+    if (options.on_progress && options.on_progress(progress_of(summary, fired, done))) {
+      summary.paused = true;
+      break;
+    }
   }
   summary.steps = done;
   return summary;
@@ -1106,6 +1139,200 @@ std::size_t Simulation::candidate_count() const {
 }
 std::size_t Simulation::neighbour_builds() const {
   return state_->builds;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoint state (checkpoint.h). Everything a step reads that is not rebuilt from the Model by
+// setup() is written, in the internal order; what setup() derives from the Model (disk order,
+// masses, dt, skin) is written too and compared on restore, so a checkpoint of another model or
+// other options is refused instead of continuing with mixed state.
+
+namespace {
+
+void put_disks(ByteWriter& w, const std::vector<DiskState>& v) {
+  w.u64(v.size());
+  for (const DiskState& d : v)
+    for (double x : {d.x, d.y, d.vx, d.vy, d.w, d.r, d.inv_m, d.inv_i}) w.f64(x);
+}
+
+std::vector<DiskState> get_disks(ByteReader& r) {
+  std::vector<DiskState> v(r.count(8 * 8));
+  for (DiskState& d : v)
+    for (double* x : {&d.x, &d.y, &d.vx, &d.vy, &d.w, &d.r, &d.inv_m, &d.inv_i}) *x = r.f64();
+  return v;
+}
+
+void put_forces(ByteWriter& w, const std::vector<ContactForce>& v) {
+  w.u64(v.size());
+  for (const ContactForce& f : v) w.f64(f.fx), w.f64(f.fy), w.f64(f.fs);
+}
+
+std::vector<ContactForce> get_forces(ByteReader& r) {
+  std::vector<ContactForce> v(r.count(3 * 8));
+  for (ContactForce& f : v) f.fx = r.f64(), f.fy = r.f64(), f.fs = r.f64();
+  return v;
+}
+
+void put_vecs(ByteWriter& w, const std::vector<Vec2>& v) {
+  w.u64(v.size());
+  for (const Vec2& p : v) w.f64(p.x), w.f64(p.y);
+}
+
+std::vector<Vec2> get_vecs(ByteReader& r) {
+  std::vector<Vec2> v(r.count(2 * 8));
+  for (Vec2& p : v) p.x = r.f64(), p.y = r.f64();
+  return v;
+}
+
+void put_energies(ByteWriter& w, const Energies& e) {
+  for (double x : {e.kinetic, e.elastic, e.boundary_work, e.damping, e.friction, e.breakage,
+                   e.initial})
+    w.f64(x);
+}
+
+Energies get_energies(ByteReader& r) {
+  Energies e;
+  for (double* x : {&e.kinetic, &e.elastic, &e.boundary_work, &e.damping, &e.friction,
+                    &e.breakage, &e.initial})
+    *x = r.f64();
+  return e;
+}
+
+// True when the offsets are a CSR index of `total` entries over `rows` rows.
+bool valid_offsets(const std::vector<std::uint32_t>& off, std::size_t rows, std::size_t total) {
+  if (off.size() != rows + 1 || off.front() != 0 || off.back() != total) return false;
+  return std::is_sorted(off.begin(), off.end());
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> Simulation::save_state() const {
+  const State& s = *state_;
+  ByteWriter w;
+  // Options that setup() used (compared on restore) and the mutable damping coefficient.
+  w.f64(s.opt.time_step), w.f64(s.opt.safety), w.u8(s.opt.density_scaling ? 1 : 0);
+  w.f64(s.opt.skin), w.u64(s.opt.check_every), w.f64(s.opt.damping);
+  w.f64(s.dt), w.f64(s.skin);
+  // Disks.
+  w.u32s(s.to_model);
+  put_disks(w, s.ds);
+  for (const auto* v : {&s.theta, &s.m, &s.inertia, &s.xb, &s.yb, &s.damp_acc, &s.pfx, &s.pfy,
+                        &s.meas_ke, &s.meas_kh, &s.meas_dc})
+    w.f64s(*v);
+  // Ball-ball contacts and their CSR.
+  w.u32s(s.ci), w.u32s(s.cj), w.u8s(s.ctype), w.u8s(s.cflags);
+  for (const auto* v : {&s.cov, &s.cfs, &s.cnb, &s.csb, &s.cfric, &s.crel}) w.f64s(*v);
+  put_forces(w, s.cforce);
+  w.u32s(s.adj_off), w.u32s(s.adj);
+  // Wall contacts.
+  w.u32s(s.wdisk), w.u32s(s.wwall);
+  for (const auto* v : {&s.wov, &s.wfs, &s.wfric}) w.f64s(*v);
+  put_forces(w, s.wforce);
+  w.u32s(s.wall_off);
+  // Walls.
+  for (const auto* v :
+       {&s.wall_disp, &s.wall_vel, &s.wall_force, &s.wall_prev_move, &s.wall_disp_build})
+    put_vecs(w, *v);
+  // Counters and energy bookkeeping.
+  w.u64(s.steps), w.u64(s.builds), w.u8(s.rebuild_due ? 1 : 0);
+  for (double x : {s.boundary_acc, s.retired_friction, s.retired_breakage, s.initial_energy,
+                   s.energy_floor})
+    w.f64(x);
+  put_energies(w, s.last);
+  w.u64(s.last_measured);
+  for (std::size_t b : s.initial_bonds) w.u64(b);
+  return w.data();
+}
+
+void Simulation::restore_state(const std::vector<std::uint8_t>& bytes) {
+  const State& cur = *state_;
+  ByteReader r(bytes, "Simulation::restore_state");
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto check_option = [&](const char* name, double saved, double here) {
+    if (!same_bits(saved, here))
+      r.fail(detail::format("the saved run has options.{} = {}, this simulation {}", name, saved,
+                            here));
+  };
+  check_option("time_step", r.f64(), cur.opt.time_step);
+  check_option("safety", r.f64(), cur.opt.safety);
+  check_option("density_scaling", r.u8(), cur.opt.density_scaling ? 1.0 : 0.0);
+  check_option("skin", r.f64(), cur.opt.skin);
+  check_option("check_every", static_cast<double>(r.u64()),
+               static_cast<double>(cur.opt.check_every));
+  const double damping = r.f64();
+  if (!(damping >= 0.0 && damping < 1.0))
+    r.fail(detail::format("damping is {}, but must be in [0, 1)", damping));
+  check_option("time step (s)", r.f64(), cur.dt);
+  check_option("skin (m)", r.f64(), cur.skin);
+
+  auto next = std::make_unique<State>(cur);  // the state stays unchanged until all is read
+  State& s = *next;
+  s.opt.damping = damping;
+  const std::size_t n = s.n, nw = s.wall_disp.size();
+  auto sized = [&](std::size_t got, std::size_t want, const char* what) {
+    if (got != want) r.fail(detail::format("{} has {} entries, this simulation {}", what, got, want));
+  };
+  if (r.u32s() != s.to_model)
+    r.fail("the disk order differs: the state belongs to another model");
+  s.ds = get_disks(r);
+  sized(s.ds.size(), n, "disks");
+  for (auto* v : {&s.theta, &s.m, &s.inertia, &s.xb, &s.yb, &s.damp_acc, &s.pfx, &s.pfy,
+                  &s.meas_ke, &s.meas_kh, &s.meas_dc}) {
+    *v = r.f64s();
+    sized(v->size(), n, "a per-disk array");
+  }
+
+  s.ci = r.u32s(), s.cj = r.u32s(), s.ctype = r.u8s(), s.cflags = r.u8s();
+  const std::size_t nc = s.ci.size();
+  sized(s.cj.size(), nc, "contact j"), sized(s.ctype.size(), nc, "contact types");
+  sized(s.cflags.size(), nc, "contact flags");
+  for (auto* v : {&s.cov, &s.cfs, &s.cnb, &s.csb, &s.cfric, &s.crel}) {
+    *v = r.f64s();
+    sized(v->size(), nc, "a per-contact array");
+  }
+  s.cforce = get_forces(r);
+  sized(s.cforce.size(), nc, "contact forces");
+  for (std::size_t c = 0; c < nc; ++c)
+    if (!(s.ci[c] < s.cj[c] && s.cj[c] < n && s.ctype[c] < contact_type_count))
+      r.fail(detail::format("contact {} ({}, {}, type {}) is not a valid pair of this model", c,
+                            s.ci[c], s.cj[c], static_cast<int>(s.ctype[c])));
+  s.adj_off = r.u32s(), s.adj = r.u32s();
+  if (!valid_offsets(s.adj_off, n, s.adj.size()) || s.adj.size() != 2 * nc)
+    r.fail("the contact index per disk is inconsistent");
+  for (std::uint32_t code : s.adj)
+    if ((code >> 1) >= nc) r.fail("the contact index per disk points past the contacts");
+
+  s.wdisk = r.u32s(), s.wwall = r.u32s();
+  const std::size_t nwc = s.wdisk.size();
+  sized(s.wwall.size(), nwc, "wall contact walls");
+  for (auto* v : {&s.wov, &s.wfs, &s.wfric}) {
+    *v = r.f64s();
+    sized(v->size(), nwc, "a per-wall-contact array");
+  }
+  s.wforce = get_forces(r);
+  sized(s.wforce.size(), nwc, "wall contact forces");
+  for (std::size_t c = 0; c < nwc; ++c)
+    if (!(s.wdisk[c] < n && s.wwall[c] < nw))
+      r.fail(detail::format("wall contact {} (disk {}, wall {}) is not in this model", c,
+                            s.wdisk[c], s.wwall[c]));
+  s.wall_off = r.u32s();
+  if (!valid_offsets(s.wall_off, n, nwc)) r.fail("the wall contact index is inconsistent");
+
+  for (auto* v : {&s.wall_disp, &s.wall_vel, &s.wall_force, &s.wall_prev_move,
+                  &s.wall_disp_build}) {
+    *v = get_vecs(r);
+    sized(v->size(), nw, "a per-wall array");
+  }
+
+  s.steps = r.u64(), s.builds = r.u64(), s.rebuild_due = r.u8() != 0;
+  for (double* x : {&s.boundary_acc, &s.retired_friction, &s.retired_breakage,
+                    &s.initial_energy, &s.energy_floor})
+    *x = r.f64();
+  s.last = get_energies(r);
+  s.last_measured = r.u64();
+  for (std::size_t& b : s.initial_bonds) b = r.u64();
+  if (!r.at_end()) r.fail("unexpected bytes after the state");
+  state_ = std::move(next);
 }
 
 }  // namespace mixlab::dem

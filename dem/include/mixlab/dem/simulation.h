@@ -23,6 +23,7 @@
 // its own stable step equal to the requested time step, for quasi-static runs.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -48,12 +49,29 @@ struct SimulationOptions {
   std::size_t check_every = 100;
 };
 
+/// Where a run stands between two of its steps, so that a paused run (RunOptions::on_progress)
+/// can be continued, also by another process from a checkpoint (checkpoint.h).
+struct RunProgress {
+  std::size_t done = 0;             // steps this run has taken so far
+  std::vector<double> peak_load;    // per trigger, the largest load of its channel seen (N)
+  std::vector<std::uint8_t> fired;  // per trigger, 1 once it has fired
+};
+
 struct RunOptions {
   std::size_t max_steps = 0;
   std::size_t record_every = 100;  // a TimeSeries row every this many steps (and at the end)
   std::vector<Trigger> triggers;
   /// Called for every snapshot trigger that fires (and never for stop triggers).
   std::function<void(const Trigger&, const Snapshot&)> on_snapshot;
+  /// Called after each chunk of steps (every step when there are triggers, else at each recorded
+  /// step), after that step's row was appended to the series, with the run's progress. Returning
+  /// true pauses the run: run() returns with RunSummary::paused set. Not called after a stop
+  /// trigger fired. This is the point where a checkpoint holds everything needed to continue.
+  std::function<bool(const RunProgress&)> on_progress;
+  /// Continue a paused run from its progress instead of starting at zero: with the Simulation's
+  /// state restored to that point (restore_state) and the same other options, the run continues
+  /// with the same bits as if it had never paused. Its sizes must match `triggers`.
+  const RunProgress* resume = nullptr;
 };
 
 struct RunSummary {
@@ -61,6 +79,7 @@ struct RunSummary {
   bool stopped = false;           // a stop trigger fired
   std::string stopped_by;         // its name
   std::vector<double> peak_load;  // per trigger, the largest load of its channel seen
+  bool paused = false;            // on_progress asked to pause; continue with RunOptions::resume
 };
 
 class Simulation {
@@ -105,6 +124,22 @@ class Simulation {
   std::size_t contact_count() const;    // ball-ball pairs in contact or bonded
   std::size_t candidate_count() const;  // ball-ball pairs in the neighbour list
   std::size_t neighbour_builds() const;
+
+  // Checkpoint and resume (checkpoint.h puts these bytes in a file with a header and checksum).
+  /// The complete mutable state after the last step, in internal order: disks (positions,
+  /// velocities, spins, rotations, masses), every contact with its overlap, shear force, bond
+  /// state and dissipation, wall contacts, walls (displacement, velocity, force, servo velocity),
+  /// the neighbour list with its build reference positions and rebuild flag, the step count, the
+  /// energy bookkeeping and the damping coefficient (set_damping). There is no random engine in
+  /// a Simulation. Little-endian, doubles by bit pattern (ByteWriter).
+  std::vector<std::uint8_t> save_state() const;
+  /// Replaces the state by one from save_state(). This Simulation must have been constructed from
+  /// the same Model and the same options (threads and min_parallel_disks may differ: the results
+  /// are the same bits); stepping on then gives the same bits as the saved simulation would have.
+  /// Throws CheckpointError (a DemInputError) when the bytes are malformed or do not fit this
+  /// model and options (disk, contact or wall counts, time step, disk order); the state is
+  /// unchanged then.
+  void restore_state(const std::vector<std::uint8_t>& bytes);
 
  private:
   struct State;
