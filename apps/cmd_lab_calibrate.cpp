@@ -1,6 +1,489 @@
-// mixlab calibrate aggregate|matrix: see below.
+// mixlab calibrate aggregate|matrix: contact-bond micro-parameters from lab results, as the seed
+// did in chapter III (docs/calibration.md).
+//
+//   mixlab calibrate aggregate --lab-row hard_limestone --pixel-mm 1 --out out/cal-hl
+//     1. the aggregate ball stiffness, bonds unbreakable, until the UCS modulus of the full
+//        50 x 50 mm lattice matches table 3.2 (start kn = 2 E t: Kn = E t on a square lattice);
+//     2. the AA normal and shear bond strengths until the UCS (50 x 50 mm) and the Brazilian
+//        strength (50 mm disk) of the vacancy cores match table 3.2 within the tolerance.
+//     Writes OUT/aggregate-<row>.toml (only when every target was met), calibration.json, run.json.
+//   mixlab calibrate matrix --mixture Superpave-C --aggregate hard_limestone
+//                           --aggregate-preset data/materials/presets/aggregate-hard_limestone.toml
+//     the MM and AM bond strengths (one factor) until the IDT strength of a synthetic 100 mm
+//     specimen of the mixture matches table 3.3. Writes OUT/mixture-<aggregate>-<mixture>.toml.
+//
+// One line per iteration on stdout (stderr with --json). A target that is not met ends the
+// command with exit code 1, the best values achieved and the reason; no preset is written then.
 #include "cmd_lab_shared.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "appkit/atomic_file.h"
+#include "appkit/csv_column.h"
+#include "appkit/run_info.h"
+#include "mixlab/dem/lab/calibration.h"
+#include "mixlab/dem/lab/specimen_model.h"
+
 namespace mixlab::apps {
-void add_calibrate_command(CLI::App&) {}
+
+namespace lab = mixlab::dem::lab;
+using nlohmann::json;
+
+namespace {
+
+// The start of an aggregate calibration when no --materials is given: the seed's values where it
+// states them (section "DEM of aggregates": density 2560 kg/m^3, kn/ks = 1, wall friction 0.5, a
+// small ball friction), placeholders for what the calibration sets (stiffness, bond strengths).
+// The platens are 1e12 N/m, far stiffer than any calibrated ball (about 7e9 N/m for 71 GPa).
+constexpr const char* aggregate_start_toml = R"([aggregate]
+density_kg_per_m3 = 2560.0
+kn_N_per_m = 1.0e9
+ks_N_per_m = 1.0e9
+
+[wall]
+kn_N_per_m = 1.0e12
+ks_N_per_m = 1.0e12
+
+[contact.AA]
+friction_coefficient = 0.2
+bond_normal_N = 1000.0
+bond_shear_N = 1000.0
+
+[contact.wall]
+friction_coefficient = 0.5
+)";
+
+struct CalibrateArgs {
+  std::string lab_row;
+  std::string lab_table;
+  std::string materials;
+  double pixel_mm = 1.0;
+  double thickness_mm = 50.0;
+  double vacancy_fraction = 0.05;
+  std::uint64_t seed = 1;
+  double tolerance = 0.02;
+  std::size_t max_iterations = 12;
+  double ucs_velocity_mm_s = 30.5;        // seed figure 3.2a
+  double brazilian_velocity_mm_s = 51.0;  // seed figure 3.2b
+  std::size_t max_steps = 400000;
+  // matrix
+  std::string mixture;
+  std::string aggregate;
+  std::string aggregate_preset;
+  std::string gradation;
+  std::string idt_table;
+  double idt_velocity_mm_s = 50.0;
+  std::uint64_t specimen_seed = 7;
+  std::string out;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void check_common(const CalibrateArgs& a) {
+  if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
+    throw std::invalid_argument(fmt::format("--pixel-mm is {}, but must be > 0", a.pixel_mm));
+  if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
+    throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
+  if (!(a.tolerance > 0.0 && a.tolerance < 0.5))
+    throw std::invalid_argument(fmt::format("--tolerance is {}, but must be in (0, 0.5)", a.tolerance));
+  if (a.max_iterations < 1) throw std::invalid_argument("--max-iterations is 0, but must be >= 1");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"--ucs-velocity-mm-s", a.ucs_velocity_mm_s},
+                                {"--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s},
+                                {"--velocity-mm-s", a.idt_velocity_mm_s}})
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
+}
+
+// The raw line of `table` whose first cell is `key` (for the note of a row without values).
+std::string row_note(const std::string& table, const std::string& key) {
+  std::ifstream in(table);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + ",", 0) == 0) {
+      const auto comma = line.rfind(',');
+      return line.substr(comma + 1);
+    }
+  return {};
+}
+
+// One value of the lab table row `row` (first column `key_column`), kPa or MPa as stored.
+double lab_value(const std::string& table, const std::string& key_column, const std::string& row,
+                 const std::string& column, const std::string& option) {
+  CsvColumnOptions o;
+  o.group_column = key_column;
+  o.skip_missing = true;
+  const CsvColumn c = read_csv_column(table, column, o);
+  for (std::size_t k = 0; k < c.values.size(); ++k)
+    if (c.groups[k] == row) return c.values[k];
+  std::vector<std::string> rows = c.groups;
+  std::string listed;
+  for (const auto& g : rows) listed += (listed.empty() ? "" : ", ") + g;
+  const std::string note = row_note(table, row);
+  throw std::invalid_argument(fmt::format(
+      "{} {}: {} has no {} for '{}'{} (rows with values: {})", option, row, table, column, row,
+      note.empty() ? "" : " (the table's note: " + note + ")", listed));
+}
+
+json scale_step_json(const lab::ScaleStep& s) {
+  return {{"iteration", s.iteration}, {"parameter", s.parameter}, {"response", s.response},
+          {"relative_error", s.relative_error}};
+}
+
+json strength_step_json(const lab::StrengthStep& s) {
+  return {{"iteration", s.iteration},
+          {"bond_normal_N", s.bond_normal},
+          {"bond_shear_N", s.bond_shear},
+          {"ucs_Pa", s.response.compressive},
+          {"tensile_Pa", s.response.tensile},
+          {"ucs_failed", s.response.compressive_failed},
+          {"tensile_failed", s.response.tensile_failed},
+          {"ucs_relative_error", s.compressive_error},
+          {"tensile_relative_error", s.tensile_error}};
+}
+
+std::FILE* log_stream(const CalibrateArgs& a) { return a.json ? stderr : stdout; }
+
+std::string pct(double e) { return fmt::format("{:+.2f} %", 100.0 * e); }
+
+lab::LabOptions lab_options(const CalibrateArgs& a, double velocity_mm_s) {
+  lab::LabOptions o;
+  o.velocity = velocity_mm_s * 1e-3;
+  o.max_steps = a.max_steps;
+  o.stage_snapshots = false;
+  return o;
+}
+
+// The materials text with the calibration record appended to its [calibration] table as comments
+// (the materials reader accepts only pixel_mm and thickness_mm there; calibration.json has the
+// full record).
+std::string preset_text(const dem::Materials& m, const std::vector<std::string>& header,
+                        const std::vector<std::string>& record) {
+  std::string text = lab::materials_toml(m, header);
+  for (const auto& line : record) text += "# " + line + "\n";
+  return text;
+}
+
+void run_calibrate_aggregate(const CalibrateArgs& a) {
+  check_common(a);
+  if (a.lab_row.empty()) throw std::invalid_argument("calibrate aggregate needs --lab-row NAME");
+  if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
+    throw std::invalid_argument(fmt::format(
+        "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
+        "compression)",
+        a.vacancy_fraction));
+  const std::string table =
+      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
+                          : a.lab_table;
+  const std::string opt = "--lab-row";
+  lab::AggregateTargets targets;
+  targets.modulus = 1e6 * lab_value(table, "aggregate", a.lab_row, "modulus_MPa", opt);
+  targets.compressive = 1e3 * lab_value(table, "aggregate", a.lab_row, "compressive_strength_kPa", opt);
+  targets.tensile = 1e3 * lab_value(table, "aggregate", a.lab_row, "tensile_strength_kPa", opt);
+
+  const dem::Materials start = a.materials.empty()
+                                   ? dem::parse_materials(aggregate_start_toml, "built-in aggregate start")
+                                   : dem::load_materials(a.materials);
+  lab::AggregateCalibrationOptions o;
+  o.pixel_m = a.pixel_mm * 1e-3;
+  o.thickness_m = a.thickness_mm * 1e-3;
+  o.vacancy_fraction = a.vacancy_fraction;
+  o.seed = a.seed;
+  o.ucs = lab_options(a, a.ucs_velocity_mm_s);
+  o.brazilian = lab_options(a, a.brazilian_velocity_mm_s);
+  o.stiffness.max_iterations = std::max<std::size_t>(a.max_iterations, 2);
+  o.strengths.tolerance = a.tolerance;
+  o.strengths.max_iterations = a.max_iterations;
+  std::FILE* log = log_stream(a);
+  const double E = targets.modulus;
+  o.on_stiffness_step = [&](const lab::ScaleStep& s) {
+    if (!a.quiet)
+      fmt::print(log, "stiffness {:2}: kn = ks = {:.5e} N/m -> modulus {:.4g} GPa (target {:.4g}, {})\n",
+                 s.iteration, s.parameter, s.response * 1e-9, E * 1e-9, pct(s.relative_error));
+    std::fflush(log);
+  };
+  o.on_strength_step = [&](const lab::StrengthStep& s) {
+    if (!a.quiet) {
+      const auto& r = s.response;
+      fmt::print(log,
+                 "strength  {:2}: n_bond = {:.5g} N, s_bond = {:.5g} N (s/n {:.3f}) -> UCS {:.4g} MPa{} "
+                 "({}), tensile {:.4g} MPa{} ({})\n",
+                 s.iteration, s.bond_normal, s.bond_shear, s.bond_shear / s.bond_normal,
+                 r.compressive * 1e-6, r.compressive_failed ? "" : " [no failure]", pct(s.compressive_error),
+                 r.tensile * 1e-6, r.tensile_failed ? "" : " [no failure]", pct(s.tensile_error));
+    }
+    std::fflush(log);
+  };
+  if (!a.quiet)
+    fmt::print(log, "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
+               "(tolerance {} %), {} mm pixels, vacancy fraction {}\n",
+               a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
+               100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction);
+  const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
+
+  const std::filesystem::path out =
+      a.out.empty() ? default_out_dir("calibrate-aggregate") : std::filesystem::path(a.out);
+  const bool ok = c.status == lab::SearchStatus::converged;
+  const double err_e = c.modulus / targets.modulus - 1.0;
+  const double err_u = c.compressive / targets.compressive - 1.0;
+  const double err_t = c.tensile / targets.tensile - 1.0;
+  json stiff = json::array(), str = json::array();
+  for (const auto& s : c.stiffness.steps) stiff.push_back(scale_step_json(s));
+  for (const auto& s : c.strengths.steps) str.push_back(strength_step_json(s));
+  const std::string preset_name = "aggregate-" + a.lab_row + ".toml";
+  json summary{{"aggregate", a.lab_row},
+               {"status", lab::to_string(c.status)},
+               {"reason", c.reason},
+               {"targets", {{"modulus_Pa", targets.modulus}, {"ucs_Pa", targets.compressive},
+                            {"tensile_Pa", targets.tensile}, {"source", table}}},
+               {"achieved", {{"modulus_Pa", c.modulus}, {"ucs_Pa", c.compressive},
+                             {"tensile_Pa", c.tensile}}},
+               {"relative_error", {{"modulus", err_e}, {"ucs", err_u}, {"tensile", err_t}}},
+               {"parameters",
+                {{"kn_N_per_m", c.materials.phase[0].kn}, {"ks_N_per_m", c.materials.phase[0].ks},
+                 {"bond_normal_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_normal},
+                 {"bond_shear_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_shear}}},
+               {"stiffness_iterations", stiff},
+               {"strength_iterations", str},
+               {"specimens",
+                {{"modulus", "full square lattice 50 x 50 mm, bonds unbreakable"},
+                 {"strengths", fmt::format("square lattice with vacancy fraction {}, seed {} (ucs) and {} "
+                                           "(brazilian)", a.vacancy_fraction, a.seed, a.seed + 1)}}},
+               {"preset", ok ? json(preset_name) : json(nullptr)}};
+  json config{{"command", "calibrate aggregate"}, {"lab_row", a.lab_row}, {"lab_table", table},
+              {"materials", a.materials.empty() ? "built-in aggregate start" : a.materials},
+              {"pixel_mm", a.pixel_mm}, {"thickness_mm", a.thickness_mm},
+              {"vacancy_fraction", a.vacancy_fraction}, {"seed", a.seed}, {"tolerance", a.tolerance},
+              {"max_iterations", a.max_iterations}, {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
+              {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s}, {"max_steps", a.max_steps},
+              {"out", out.string()}};
+  if (ok) {
+    const std::vector<std::string> header{
+        fmt::format("Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
+                    "--vacancy-fraction {} --seed {}`",
+                    a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed),
+        "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the [calibration]",
+        "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
+        "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
+        "square lattices with the vacancy fraction above (a perfect lattice cannot fail in compression)."};
+    const std::vector<std::string> record{
+        fmt::format("vacancy_fraction = {}, seed = {}", a.vacancy_fraction, a.seed),
+        fmt::format("target_modulus_MPa = {:.6g}, achieved {:.6g} ({})", targets.modulus * 1e-6, c.modulus * 1e-6, pct(err_e)),
+        fmt::format("target_ucs_kPa = {:.6g}, achieved {:.6g} ({})", targets.compressive * 1e-3, c.compressive * 1e-3, pct(err_u)),
+        fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3, c.tensile * 1e-3, pct(err_t))};
+    write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
+  }
+  write_file_atomic(out / "calibration.json", to_json_text(summary));
+  json run = run_info(config);
+  run["summary"] = summary;
+  write_file_atomic(out / "run.json", to_json_text(run));
+  if (a.json) fmt::print("{}", to_json_text(summary));
+  const std::string line = fmt::format(
+      "modulus {:.4g} GPa ({}), UCS {:.4g} MPa ({}), tensile {:.4g} MPa ({})", c.modulus * 1e-9,
+      pct(err_e), c.compressive * 1e-6, pct(err_u), c.tensile * 1e-6, pct(err_t));
+  if (!ok)
+    throw std::runtime_error(fmt::format(
+        "calibrate aggregate {}: not calibrated ({}): {}; best achieved: {}; no preset written "
+        "(details in {})",
+        a.lab_row, lab::to_string(c.status), c.reason, line, (out / "calibration.json").string()));
+  if (!a.json) fmt::print("calibrated: {}\nwritten to {}\n", line, (out / preset_name).string());
+}
+
+void run_calibrate_matrix(const CalibrateArgs& a) {
+  check_common(a);
+  if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
+    throw std::invalid_argument("calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
+  const std::string table =
+      a.idt_table.empty() ? (data_dir() / "seed-tables" / "table_3_3_mixture_idt.csv").string()
+                          : a.idt_table;
+  // The table has two key columns: find the (aggregate, mixture) row.
+  CsvColumnOptions co;
+  co.group_column = "aggregate";
+  const CsvColumn strengths = read_csv_column(table, "idt_tensile_strength_kPa", co);
+  std::vector<std::string> mixtures;
+  {
+    // fast-cpp-csv-parser reads numbers only through read_csv_column: take the mixture column
+    // from the text, row by row in the same order.
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      mixtures.push_back(line.substr(c1 + 1, c2 - c1 - 1));
+    }
+  }
+  double target = 0.0;
+  std::string available;
+  for (std::size_t k = 0; k < strengths.values.size() && k < mixtures.size(); ++k) {
+    if (strengths.groups[k] == a.aggregate && mixtures[k] == a.mixture) target = strengths.values[k] * 1e3;
+    if (strengths.groups[k] == a.aggregate) available += (available.empty() ? "" : ", ") + mixtures[k];
+  }
+  if (!(target > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "--mixture {} --aggregate {}: {} has no such row (mixtures for {}: {})", a.mixture,
+        a.aggregate, table, a.aggregate, available.empty() ? "none" : available));
+  const std::string gradation =
+      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string() : a.gradation;
+  if (!std::filesystem::exists(gradation))
+    throw std::invalid_argument(fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
+  const std::string mixture_start =
+      a.materials.empty() ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
+                          : a.materials;
+  const std::string specimen_text = fmt::format("synthetic:gradation={},pixel_mm={},seed={}", gradation,
+                                                a.pixel_mm, a.specimen_seed);
+  LabSpecimen specimen = make_specimen(specimen_text, lab::LabTest::idt);
+  const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
+  const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
+  const dem::Materials aggregate = dem::load_materials(a.aggregate_preset);
+  if (!aggregate.pixel_mm)
+    throw std::invalid_argument(fmt::format(
+        "--aggregate-preset {}: has no [calibration] pixel_mm; give a calibrated aggregate "
+        "(mixlab calibrate aggregate)", a.aggregate_preset));
+  const dem::Materials start = lab::with_aggregate(mixture, aggregate);
+
+  lab::MatrixCalibrationOptions o;
+  o.thickness_m = t;
+  o.idt = lab_options(a, a.idt_velocity_mm_s);
+  o.search.tolerance = a.tolerance;
+  o.search.max_iterations = a.max_iterations;
+  std::FILE* log = log_stream(a);
+  const auto& mm0 = start.contacts[dem::ContactType::matrix_matrix];
+  o.on_step = [&](const lab::ScaleStep& s) {
+    if (!a.quiet)
+      fmt::print(log, "matrix {:2}: factor {:.5g} (MM n_bond {:.5g} N, s_bond {:.5g} N) -> IDT strength {:.4g} kPa "
+                 "(target {:.4g}, {})\n",
+                 s.iteration, s.parameter, mm0.bond_normal * s.parameter, mm0.bond_shear * s.parameter,
+                 s.response * 1e-3, target * 1e-3, pct(s.relative_error));
+    std::fflush(log);
+  };
+  if (!a.quiet)
+    fmt::print(log, "calibrate matrix {} {}: target IDT strength {:.4g} kPa (table 3.3), specimen {}, "
+               "{} disks; the matrix stiffness is not matched (table 3.3 gives no mixture stiffness)\n",
+               a.aggregate, a.mixture, target * 1e-3, specimen_text,
+               std::count_if(specimen.raster.phases().begin(), specimen.raster.phases().end(),
+                             [](auto p) { return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix; }));
+  const lab::MatrixCalibration c = lab::calibrate_matrix(specimen.raster, start, target, o);
+
+  const std::filesystem::path out =
+      a.out.empty() ? default_out_dir("calibrate-matrix") : std::filesystem::path(a.out);
+  const bool ok = c.status == lab::SearchStatus::converged;
+  const double err = c.strength / target - 1.0;
+  json steps = json::array();
+  for (const auto& s : c.search.steps) steps.push_back(scale_step_json(s));
+  const std::string preset_name = "mixture-" + a.aggregate + "-" + a.mixture + ".toml";
+  const auto& mm = c.materials.contacts[dem::ContactType::matrix_matrix];
+  const auto& am = c.materials.contacts[dem::ContactType::aggregate_matrix];
+  json summary{{"aggregate", a.aggregate}, {"mixture", a.mixture},
+               {"status", lab::to_string(c.status)}, {"reason", c.reason},
+               {"target", {{"idt_strength_Pa", target}, {"source", table}}},
+               {"achieved", {{"idt_strength_Pa", c.strength}, {"idt_stiffness_N_per_m", c.stiffness}}},
+               {"relative_error", err},
+               {"stiffness_note", "not matched: table 3.3 gives no mixture stiffness; matrix stiffness as in the start file"},
+               {"parameters", {{"factor", c.search.parameter},
+                               {"MM_bond_normal_N", mm.bond_normal}, {"MM_bond_shear_N", mm.bond_shear},
+                               {"AM_bond_normal_N", am.bond_normal}, {"AM_bond_shear_N", am.bond_shear}}},
+               {"iterations", steps},
+               {"specimen", specimen.description},
+               {"preset", ok ? json(preset_name) : json(nullptr)}};
+  json config{{"command", "calibrate matrix"}, {"mixture", a.mixture}, {"aggregate", a.aggregate},
+              {"aggregate_preset", a.aggregate_preset}, {"materials", mixture_start},
+              {"gradation", gradation}, {"specimen", specimen_text}, {"pixel_mm", a.pixel_mm},
+              {"thickness_mm", a.thickness_mm}, {"tolerance", a.tolerance},
+              {"velocity_mm_per_s", a.idt_velocity_mm_s}, {"max_steps", a.max_steps}, {"out", out.string()}};
+  if (ok) {
+    const std::vector<std::string> header{
+        fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture, a.aggregate,
+                    a.aggregate_preset),
+        fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate matrix --mixture {}",
+                    a.mixture),
+        fmt::format("--aggregate {} --pixel-mm {}` to the IDT strength of seed table 3.3 on {}.", a.aggregate,
+                    a.pixel_mm, specimen_text),
+        "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};
+    const std::vector<std::string> record{
+        fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3, c.strength * 1e-3, pct(err)),
+        fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)", c.stiffness)};
+    write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
+  }
+  write_file_atomic(out / "calibration.json", to_json_text(summary));
+  json run = run_info(config);
+  run["summary"] = summary;
+  write_file_atomic(out / "run.json", to_json_text(run));
+  if (a.json) fmt::print("{}", to_json_text(summary));
+  const std::string line = fmt::format("IDT strength {:.4g} kPa ({}), stiffness {:.4g} kN/mm",
+                                       c.strength * 1e-3, pct(err), c.stiffness * 1e-6);
+  if (!ok)
+    throw std::runtime_error(fmt::format(
+        "calibrate matrix {} {}: not calibrated ({}): {}; best achieved: {}; no preset written",
+        a.aggregate, a.mixture, lab::to_string(c.status), c.reason, line));
+  if (!a.json) fmt::print("calibrated: {}\nwritten to {}\n", line, (out / preset_name).string());
+}
+
+void add_common_options(CLI::App* c, CalibrateArgs& a) {
+  c->add_option("--pixel-mm", a.pixel_mm, "disk diameter of the specimens")->capture_default_str();
+  c->add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness")->capture_default_str();
+  c->add_option("--tolerance", a.tolerance, "relative tolerance on each target")->capture_default_str();
+  c->add_option("--max-iterations", a.max_iterations, "evaluations per search")->capture_default_str();
+  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")->capture_default_str();
+  c->add_option("--out", a.out, "output folder (default out/calibrate-<kind>-<timestamp>)");
+  c->add_flag("--json", a.json, "print the result as JSON on stdout (iterations go to stderr)");
+  c->add_flag("--quiet", a.quiet, "do not print the iterations");
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  CLI::App* cal = app.add_subcommand("calibrate", "calibrate micro-parameters to lab results (seed chapter III)");
+  cal->require_subcommand(1);
+
+  auto ag = std::make_shared<CalibrateArgs>();
+  CLI::App* c = cal->add_subcommand("aggregate", "aggregate stiffness and bond strengths from a table 3.2 row");
+  c->add_option("--lab-row", ag->lab_row, "aggregate row of the lab table (e.g. hard_limestone)")->required();
+  c->add_option("--lab-table", ag->lab_table, "lab table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--materials", ag->materials, "start materials (default: built in, seed values)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--vacancy-fraction", ag->vacancy_fraction, "vacant pixels of the strength cores")
+      ->capture_default_str();
+  c->add_option("--seed", ag->seed, "seed of the vacancies")->capture_default_str();
+  c->add_option("--ucs-velocity-mm-s", ag->ucs_velocity_mm_s, "platen velocity of the UCS runs")
+      ->capture_default_str();
+  c->add_option("--brazilian-velocity-mm-s", ag->brazilian_velocity_mm_s,
+                "platen velocity of the Brazilian runs")->capture_default_str();
+  add_common_options(c, *ag);
+  c->callback([ag] { run_calibrate_aggregate(*ag); });
+
+  auto mx = std::make_shared<CalibrateArgs>();
+  CLI::App* m = cal->add_subcommand("matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");
+  m->add_option("--mixture", mx->mixture, "mixture of table 3.3 (e.g. Superpave-C)")->required();
+  m->add_option("--aggregate", mx->aggregate, "aggregate of table 3.3 (e.g. hard_limestone)")->required();
+  m->add_option("--aggregate-preset", mx->aggregate_preset, "calibrated aggregate TOML")
+      ->required()->check(CLI::ExistingFile);
+  m->add_option("--gradation", mx->gradation, "gradation CSV (default data/gradations/<mixture>.csv)")
+      ->check(CLI::ExistingFile);
+  m->add_option("--materials", mx->materials,
+                "mixture start (matrix, interface, wall; default presets/mixture-hard_limestone.toml)")
+      ->check(CLI::ExistingFile);
+  m->add_option("--idt-table", mx->idt_table, "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
+      ->check(CLI::ExistingFile);
+  m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")->capture_default_str();
+  m->add_option("--velocity-mm-s", mx->idt_velocity_mm_s, "IDT strip velocity")->capture_default_str();
+  add_common_options(m, *mx);
+  m->callback([mx] { run_calibrate_matrix(*mx); });
+}
+
 }  // namespace mixlab::apps

@@ -4,4 +4,5 @@ set(MIXLAB_DEM_LAB_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/lab/specimen_model.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/lab/failure.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/lab/protocol.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/lab/calibration.cpp
 )

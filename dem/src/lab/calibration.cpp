@@ -1,0 +1,432 @@
+// Calibration searches and the DEM calibrations of aggregates and matrix (calibration.h).
+#include "mixlab/dem/lab/calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <utility>
+
+#include "mixlab/dem/lab/specimen_model.h"
+#include "mixlab/dem/specimen/geometry.h"
+#include "../text.h"
+
+namespace mixlab::dem::lab {
+
+namespace {
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+void check_positive(const char* function, const char* argument, double v) {
+  if (!positive(v))
+    throw CalibrationInputError(
+        detail::format("{}: {} is {}, but must be finite and > 0", function, argument, v));
+}
+
+void check_tolerance(const char* function, double tol) {
+  if (!(std::isfinite(tol) && tol > 0.0 && tol < 1.0))
+    throw CalibrationInputError(
+        detail::format("{}: options.tolerance is {}, but must be in (0, 1)", function, tol));
+}
+
+// The next point of a root search on g(x) from evaluated points (x, g): inside a sign change the
+// secant of the bracketing pair, replaced by bisection when it falls in the outer tenths of the
+// bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
+// sign change the secant through the two points nearest the root, or a unit-slope step from one
+// point, limited to a factor `max_step` in exp(x). Returns the point and whether a bracket exists.
+std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
+                                        double default_slope, double max_step_log) {
+  std::sort(points.begin(), points.end());
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const auto [a, ga] = points[k];
+    const auto [b, gb] = points[k + 1];
+    if ((ga < 0.0) != (gb < 0.0) && b > a) {
+      double x = a - ga * (b - a) / (gb - ga);
+      if (!(x > a + 0.1 * (b - a) && x < b - 0.1 * (b - a))) x = 0.5 * (a + b);
+      return {x, true};
+    }
+  }
+  // No sign change: all residuals have one sign. Use the two points with the smallest |g|.
+  std::sort(points.begin(), points.end(),
+            [](const auto& p, const auto& q) { return std::abs(p.second) < std::abs(q.second); });
+  const auto [x0, g0] = points.front();
+  double slope = default_slope;
+  if (points.size() >= 2 && points[1].first != x0) {
+    const double s = (points[1].second - g0) / (points[1].first - x0);
+    // A slope of the wrong sign or near zero is noise (the response is taken to grow with the
+    // parameter); keep the default then.
+    if (std::isfinite(s) && s * default_slope > 0.0 && std::abs(s) > 0.05 * std::abs(default_slope))
+      slope = s;
+  }
+  const double step = std::clamp(-g0 / slope, -max_step_log, max_step_log);
+  return {x0 + step, false};
+}
+
+}  // namespace
+
+std::string_view to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::converged: return "converged";
+    case SearchStatus::unreachable: return "unreachable";
+    case SearchStatus::no_failure: return "no_failure";
+    case SearchStatus::max_iterations: return "max_iterations";
+  }
+  return "unknown";
+}
+
+ScaleSearch search_scale(const std::function<Response(double)>& response, double target,
+                         double start, const ScaleSearchOptions& options,
+                         const std::function<void(const ScaleStep&)>& on_step) {
+  check_positive("search_scale", "target", target);
+  check_positive("search_scale", "start", start);
+  check_tolerance("search_scale", options.tolerance);
+  if (options.max_iterations < 1)
+    throw CalibrationInputError("search_scale: options.max_iterations is 0, but must be >= 1");
+  const double pmin = options.parameter_min > 0.0 ? options.parameter_min : 0.0;
+  const double pmax = options.parameter_max > 0.0 ? options.parameter_max
+                                                  : std::numeric_limits<double>::infinity();
+  if (!(pmin < pmax) || start < pmin || start > pmax)
+    throw CalibrationInputError(detail::format(
+        "search_scale: start {} must lie in [parameter_min {}, parameter_max {}]", start, pmin,
+        pmax));
+
+  ScaleSearch out;
+  std::vector<std::pair<double, double>> points;  // (log p, log y - log y*)
+  double p = start;
+  double best_abs = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k <= options.max_iterations; ++k) {
+    const Response r = response(p);
+    if (!r.valid || !positive(r.value)) {
+      out.status = SearchStatus::no_failure;
+      out.reason = detail::format(
+          "the test gave no usable response at parameter {} (it did not reach a peak)", p);
+      return out;
+    }
+    ScaleStep s{k, p, r.value, r.value / target - 1.0};
+    out.steps.push_back(s);
+    if (on_step) on_step(s);
+    if (std::abs(s.relative_error) < best_abs) {
+      best_abs = std::abs(s.relative_error);
+      out.parameter = p, out.response = r.value, out.relative_error = s.relative_error;
+    }
+    if (std::abs(s.relative_error) <= options.tolerance) {
+      out.status = SearchStatus::converged;
+      out.reason = detail::format("within {} of the target after {} evaluations",
+                                  options.tolerance, k);
+      return out;
+    }
+    points.emplace_back(std::log(p), std::log(r.value / target));
+    // Unit slope in log-log: y proportional to p (exact for a linear lattice modulus, close for a
+    // brittle strength); a factor of at most 10 per step.
+    auto [x, bracketed] = next_root_point(points, 1.0, std::log(10.0));
+    double next = std::exp(x);
+    if (!bracketed) {
+      const bool at_max = p >= pmax && next > pmax;
+      const bool at_min = p <= pmin && next < pmin;
+      if (at_max || at_min) {
+        out.status = SearchStatus::unreachable;
+        out.reason = detail::format(
+            "the response is {} at the parameter bound {} and the target is {}: out of reach", r.value,
+            p, target);
+        return out;
+      }
+    }
+    p = std::clamp(next, pmin, pmax);
+  }
+  out.status = SearchStatus::max_iterations;
+  out.reason = detail::format("not within {} after {} evaluations (best relative error {})",
+                              options.tolerance, options.max_iterations, out.relative_error);
+  return out;
+}
+
+StrengthSearch search_strengths(const std::function<StrengthResponse(double, double)>& response,
+                                const StrengthTargets& targets, double normal_start,
+                                const StrengthSearchOptions& options,
+                                const std::function<void(const StrengthStep&)>& on_step) {
+  check_positive("search_strengths", "targets.compressive", targets.compressive);
+  check_positive("search_strengths", "targets.tensile", targets.tensile);
+  check_positive("search_strengths", "normal_start", normal_start);
+  check_tolerance("search_strengths", options.tolerance);
+  if (options.max_iterations < 1)
+    throw CalibrationInputError("search_strengths: options.max_iterations is 0, but must be >= 1");
+  if (!(positive(options.ratio_min) && options.ratio_min <= options.ratio_start &&
+        options.ratio_start <= options.ratio_max && std::isfinite(options.ratio_max)))
+    throw CalibrationInputError(detail::format(
+        "search_strengths: shear/normal ratios must satisfy 0 < ratio_min {} <= ratio_start {} <= "
+        "ratio_max {}",
+        options.ratio_min, options.ratio_start, options.ratio_max));
+
+  StrengthSearch out;
+  const double target_ratio = targets.compressive / targets.tensile;
+  const double lmin = std::log(options.ratio_min), lmax = std::log(options.ratio_max);
+  std::vector<std::pair<double, double>> points;  // (log rho, log(R / R*))
+  double n = normal_start;
+  double lrho = std::log(options.ratio_start);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k <= options.max_iterations; ++k) {
+    const double rho = std::exp(lrho);
+    StrengthStep s;
+    s.iteration = k;
+    s.bond_normal = n;
+    s.bond_shear = rho * n;
+    s.response = response(s.bond_normal, s.bond_shear);
+    const StrengthResponse& r = s.response;
+    if (!r.compressive_failed || !r.tensile_failed || !positive(r.compressive) ||
+        !positive(r.tensile)) {
+      out.steps.push_back(s);
+      if (on_step) on_step(s);
+      out.status = SearchStatus::no_failure;
+      out.reason = detail::format(
+          "at bond strengths n = {} N, s = {} N the {} test did not reach a peak within its step "
+          "budget",
+          s.bond_normal, s.bond_shear, !r.compressive_failed ? "compression" : "tensile");
+      if (out.steps.size() == 1) out.best = s;
+      return out;
+    }
+    s.compressive_error = r.compressive / targets.compressive - 1.0;
+    s.tensile_error = r.tensile / targets.tensile - 1.0;
+    out.steps.push_back(s);
+    if (on_step) on_step(s);
+    const double worst = std::max(std::abs(s.compressive_error), std::abs(s.tensile_error));
+    if (worst < best) best = worst, out.best = s;
+    if (worst <= options.tolerance) {
+      out.status = SearchStatus::converged;
+      out.reason = detail::format("both strengths within {} after {} evaluations",
+                                  options.tolerance, k);
+      return out;
+    }
+    // Level: the geometric mean of the two corrections (peak loads scale with all the bond
+    // strengths together).
+    n *= std::sqrt(targets.compressive / r.compressive * targets.tensile / r.tensile);
+    const double g = std::log(r.compressive / r.tensile / target_ratio);
+    points.emplace_back(lrho, g);
+    // Ratio already right: after the level correction both errors are about |g|/2.
+    if (std::abs(g) <= options.tolerance) continue;
+    // UCS/tensile is taken to grow with s/n (shear strength carries compression), unless the
+    // evaluated points show otherwise; at most a factor 2 in rho per step before a bracket.
+    auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0));
+    if (!bracketed && ((x > lmax && lrho >= lmax - 1e-12) || (x < lmin && lrho <= lmin + 1e-12))) {
+      out.status = SearchStatus::unreachable;
+      double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+      for (const auto& st : out.steps) {
+        const double ratio = st.response.compressive / st.response.tensile;
+        rmin = std::min(rmin, ratio), rmax = std::max(rmax, ratio);
+      }
+      out.reason = detail::format(
+          "the target UCS/tensile ratio {} is out of reach: the ratios reached are {} to {} for "
+          "shear/normal bond strength ratios in [{}, {}]",
+          target_ratio, rmin, rmax, options.ratio_min, options.ratio_max);
+      return out;
+    }
+    lrho = std::clamp(x, lmin, lmax);
+  }
+  out.status = SearchStatus::max_iterations;
+  out.reason = detail::format("not within {} after {} evaluations (best worst-error {})",
+                              options.tolerance, options.max_iterations, best);
+  return out;
+}
+
+specimen::Raster rock_core_raster(LabTest test, double pixel_m, double vacancy_fraction,
+                                  std::uint64_t seed) {
+  if (test == LabTest::idt)
+    throw CalibrationInputError(
+        "rock_core_raster: test is idt, but rock cores are tested in ucs or brazilian");
+  if (!(vacancy_fraction >= 0.0 && vacancy_fraction <= 0.5))
+    throw CalibrationInputError(detail::format(
+        "rock_core_raster: vacancy_fraction is {}, but must be in [0, 0.5]", vacancy_fraction));
+  check_positive("rock_core_raster", "pixel_m", pixel_m);
+  const specimen::Geometry geometry =
+      test == LabTest::ucs ? specimen::Geometry::rect50 : specimen::Geometry::disk50;
+  const int n = specimen::geometry_box_pixels(geometry, pixel_m);
+  const std::vector<bool> mask = specimen::geometry_mask(geometry, n, n);
+  std::vector<specimen::Phase> phases(mask.size(), specimen::Phase::outside);
+  std::mt19937_64 engine(seed);
+  for (std::size_t k = 0; k < mask.size(); ++k) {
+    if (!mask[k]) continue;
+    // One engine output per inside pixel, top 53 bits as a uniform in [0, 1): the same bits on
+    // every platform (no std::*_distribution).
+    const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
+    phases[k] = u < vacancy_fraction ? specimen::Phase::air_void : specimen::Phase::aggregate;
+  }
+  // A disk with no 4-neighbour has no bond and carries nothing: leave it out.
+  const auto idx = [n](int c, int r) {
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(n) + static_cast<std::size_t>(c);
+  };
+  std::vector<specimen::Phase> kept = phases;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      if (phases[idx(c, r)] != specimen::Phase::aggregate) continue;
+      const bool any = (c > 0 && phases[idx(c - 1, r)] == specimen::Phase::aggregate) ||
+                       (c + 1 < n && phases[idx(c + 1, r)] == specimen::Phase::aggregate) ||
+                       (r > 0 && phases[idx(c, r - 1)] == specimen::Phase::aggregate) ||
+                       (r + 1 < n && phases[idx(c, r + 1)] == specimen::Phase::aggregate);
+      if (!any) kept[idx(c, r)] = specimen::Phase::air_void;
+    }
+  return specimen::Raster(n, n, pixel_m, std::move(kept));
+}
+
+Materials with_phase_stiffness(const Materials& materials, Phase phase, double kn, double ks) {
+  check_positive("with_phase_stiffness", "kn", kn);
+  check_positive("with_phase_stiffness", "ks", ks);
+  Materials out = materials;
+  PhaseMaterial& pm = out.phase[static_cast<std::size_t>(phase)];
+  pm.kn = kn, pm.ks = ks;
+  for (Phase a : {Phase::aggregate, Phase::matrix})
+    for (Phase b : {Phase::aggregate, Phase::matrix}) {
+      const PhaseMaterial& ma = out.phase[static_cast<std::size_t>(a)];
+      const PhaseMaterial& mb = out.phase[static_cast<std::size_t>(b)];
+      if (!ma.present || !mb.present || (a != phase && b != phase)) continue;
+      ContactParams& row = out.contacts[ball_ball_type(a, b)];
+      row.kn = series_stiffness(ma.kn, mb.kn);
+      row.ks = series_stiffness(ma.ks, mb.ks);
+    }
+  return out;
+}
+
+Materials with_aggregate(const Materials& mixture, const Materials& aggregate) {
+  if (!aggregate.phase[static_cast<std::size_t>(Phase::aggregate)].present)
+    throw CalibrationInputError(detail::format(
+        "with_aggregate: {} has no [aggregate] table", aggregate.source));
+  Materials agg = aggregate;
+  if (mixture.pixel_mm && mixture.thickness_mm && (agg.pixel_mm || agg.thickness_mm))
+    agg = at_resolution(aggregate, *mixture.pixel_mm * 1e-3, *mixture.thickness_mm * 1e-3);
+  Materials out = mixture;
+  const PhaseMaterial& pa = agg.phase[static_cast<std::size_t>(Phase::aggregate)];
+  out.phase[static_cast<std::size_t>(Phase::aggregate)] = pa;
+  const ContactParams& aa = agg.contacts[ContactType::aggregate_aggregate];
+  ContactParams& row = out.contacts[ContactType::aggregate_aggregate];
+  row = aa;
+  return with_phase_stiffness(out, Phase::aggregate, pa.kn, pa.ks);
+}
+
+namespace {
+
+LabResult run_test(const specimen::Raster& raster, const Materials& materials, LabTest test,
+                   double thickness_m, double strength_scale, LabOptions options,
+                   double stop_after_strain) {
+  SpecimenModelOptions mo;
+  mo.thickness_m = thickness_m;
+  mo.strength_scale = strength_scale;
+  Model model = specimen_model(raster, materials, mo);
+  add_loading_walls(model, test, materials, options.strip_width);
+  const double size = raster.height() * raster.pixel_size_m();
+  const double width = raster.width() * raster.pixel_size_m();
+  options.stage_snapshots = false;
+  if (stop_after_strain > 0.0) {
+    const double dt = options.time_step > 0.0 ? options.time_step
+                                              : median_critical_time_step(model, options.safety);
+    const double steps = std::ceil(stop_after_strain * size / (options.velocity * dt));
+    options.max_steps = static_cast<std::size_t>(std::max(steps, 10.0 * static_cast<double>(options.record_every)));
+  }
+  return run_lab_test(model, test, size, width, options);
+}
+
+}  // namespace
+
+AggregateCalibration calibrate_aggregate(const Materials& start, const AggregateTargets& targets,
+                                         const AggregateCalibrationOptions& options) {
+  check_positive("calibrate_aggregate", "targets.modulus", targets.modulus);
+  check_positive("calibrate_aggregate", "targets.compressive", targets.compressive);
+  check_positive("calibrate_aggregate", "targets.tensile", targets.tensile);
+  check_positive("calibrate_aggregate", "options.pixel_m", options.pixel_m);
+  check_positive("calibrate_aggregate", "options.thickness_m", options.thickness_m);
+  check_positive("calibrate_aggregate", "options.modulus_strain", options.modulus_strain);
+  check_positive("calibrate_aggregate", "options.unbreakable_scale", options.unbreakable_scale);
+  const PhaseMaterial& pa = start.phase[static_cast<std::size_t>(Phase::aggregate)];
+  if (!pa.present)
+    throw CalibrationInputError(
+        detail::format("calibrate_aggregate: {} has no [aggregate] table", start.source));
+  if (!start.has_wall)
+    throw CalibrationInputError(
+        detail::format("calibrate_aggregate: {} has no [wall] table", start.source));
+  const double shear_ratio = pa.ks / pa.kn;  // kept (the seed: kn/ks = 1)
+  const double d = options.pixel_m, t = options.thickness_m;
+
+  AggregateCalibration out;
+  Materials m = start;
+  m.pixel_mm = d * 1e3;
+  m.thickness_mm = t * 1e3;
+
+  // Stage 1: the modulus on the full lattice with unbreakable bonds, from kn = 2 E t.
+  const specimen::Raster lattice = rock_core_raster(LabTest::ucs, d, 0.0, options.seed);
+  const auto modulus_of = [&](double kn) {
+    const Materials trial = with_phase_stiffness(m, Phase::aggregate, kn, shear_ratio * kn);
+    const LabResult r = run_test(lattice, trial, LabTest::ucs, t, options.unbreakable_scale,
+                                 options.ucs, options.modulus_strain);
+    return Response{r.modulus, positive(r.modulus)};
+  };
+  out.stiffness = search_scale(modulus_of, targets.modulus, 2.0 * targets.modulus * t,
+                               options.stiffness, options.on_stiffness_step);
+  out.modulus = out.stiffness.response;
+  if (out.stiffness.parameter > 0.0)
+    m = with_phase_stiffness(m, Phase::aggregate, out.stiffness.parameter,
+                             shear_ratio * out.stiffness.parameter);
+  if (out.stiffness.status != SearchStatus::converged) {
+    out.status = out.stiffness.status;
+    out.reason = "stiffness: " + out.stiffness.reason;
+    out.materials = m;
+    return out;
+  }
+
+  // Stage 2: the AA bond strengths on the vacancy cores.
+  const specimen::Raster ucs_core =
+      rock_core_raster(LabTest::ucs, d, options.vacancy_fraction, options.seed);
+  const specimen::Raster disk_core =
+      rock_core_raster(LabTest::brazilian, d, options.vacancy_fraction, options.seed + 1);
+  const auto strengths_of = [&](double n, double s) {
+    Materials trial = m;
+    trial.contacts[ContactType::aggregate_aggregate].bond_normal = n;
+    trial.contacts[ContactType::aggregate_aggregate].bond_shear = s;
+    const LabResult u = run_test(ucs_core, trial, LabTest::ucs, t, 1.0, options.ucs, 0.0);
+    const LabResult b =
+        run_test(disk_core, trial, LabTest::brazilian, t, 1.0, options.brazilian, 0.0);
+    return StrengthResponse{u.strength, b.strength, u.outcome == Outcome::post_peak_drop,
+                            b.outcome == Outcome::post_peak_drop};
+  };
+  // The Brazilian centre bond carries about sigma_t d t (DESIGN.md "Known behaviour").
+  out.strengths = search_strengths(strengths_of, {targets.compressive, targets.tensile},
+                                   targets.tensile * d * t, options.strengths,
+                                   options.on_strength_step);
+  out.status = out.strengths.status;
+  out.reason = "strengths: " + out.strengths.reason;
+  out.compressive = out.strengths.best.response.compressive;
+  out.tensile = out.strengths.best.response.tensile;
+  if (out.strengths.best.bond_normal > 0.0) {
+    m.contacts[ContactType::aggregate_aggregate].bond_normal = out.strengths.best.bond_normal;
+    m.contacts[ContactType::aggregate_aggregate].bond_shear = out.strengths.best.bond_shear;
+  }
+  out.materials = m;
+  return out;
+}
+
+MatrixCalibration calibrate_matrix(const specimen::Raster& mixture, const Materials& start,
+                                   double target_strength, const MatrixCalibrationOptions& options) {
+  check_positive("calibrate_matrix", "target_strength", target_strength);
+  check_positive("calibrate_matrix", "options.thickness_m", options.thickness_m);
+  const auto scaled = [&](double factor) {
+    Materials m = start;
+    for (ContactType type : {ContactType::matrix_matrix, ContactType::aggregate_matrix}) {
+      m.contacts[type].bond_normal *= factor;
+      m.contacts[type].bond_shear *= factor;
+    }
+    return m;
+  };
+  MatrixCalibration out;
+  std::vector<std::pair<double, double>> stiffness_at;  // factor -> stiffness
+  const auto strength_of = [&](double factor) {
+    const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m, 1.0,
+                                 options.idt, 0.0);
+    stiffness_at.emplace_back(factor, r.stiffness);
+    return Response{r.strength, r.outcome == Outcome::post_peak_drop};
+  };
+  out.search = search_scale(strength_of, target_strength, 1.0, options.search, options.on_step);
+  out.status = out.search.status;
+  out.reason = out.search.reason;
+  out.strength = out.search.response;
+  for (const auto& [f, k] : stiffness_at)
+    if (f == out.search.parameter) out.stiffness = k;
+  out.materials = scaled(out.search.parameter > 0.0 ? out.search.parameter : 1.0);
+  return out;
+}
+
+}  // namespace mixlab::dem::lab
