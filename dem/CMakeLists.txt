@@ -18,7 +18,7 @@ target_include_directories(mixlab_dem SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # OpenCV's image codecs in a module loaded on first use (src/specimen/codec.h says why: linking
 # libopencv_imgcodecs costs every process ~0.15 s of start-up).
 add_library(mixlab_image_codec MODULE src/specimen/codec_module.cpp)
-target_link_libraries(mixlab_image_codec PRIVATE opencv_core opencv_imgcodecs mixlab_warnings)
+target_link_libraries(mixlab_image_codec PRIVATE opencv_core opencv_imgcodecs PNG::PNG mixlab_warnings)
 target_include_directories(mixlab_image_codec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(mixlab_dem mixlab_image_codec)
 target_compile_definitions(mixlab_dem PRIVATE

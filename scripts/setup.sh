@@ -8,7 +8,7 @@ MIXLAB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # One list, used by both commands. Runtime tools (gnuplot for figures) are here too.
 MIXLAB_PACKAGES=(
   cmake g++ make pkg-config
-  libboost-math-dev libgsl-dev libeigen3-dev libopencv-dev
+  libboost-math-dev libgsl-dev libeigen3-dev libopencv-dev libpng-dev
   catch2 libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libfccp-dev
   libsqlite3-dev gnuplot-nox libopenmpi-dev openmpi-bin
 )

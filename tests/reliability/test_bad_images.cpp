@@ -83,6 +83,31 @@ TEST_CASE("specimen refuses a PNG with a corrupted byte (CRC mismatch) with one 
   require_clean_refusal(r, dir.path() / "out", "CRC");
 }
 
+// Chunks and CRCs intact, the compressed pixel data not: the pre-check passes and the decoder
+// fails. libpng's default handler (which OpenCV installs) used to print "libpng error: ..." on
+// stderr before mixlab's own line; the codec module now decodes PNG with its own handlers.
+TEST_CASE("specimen refuses a PNG whose compressed data is corrupt with one error line",
+          "[cli][reliability]") {
+  ScratchDir dir;
+  const std::string ihdr = be32(64) + be32(64) + std::string("\x08\x00\x00\x00\x00", 5);
+  // A zlib header (78 9c) followed by a deflate block of the reserved type 11: invalid (RFC 1951).
+  const std::string idat = std::string("\x78\x9c\xff\xff\xff\xff\xff\xff", 8);
+  dir.write("bad.png", std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
+                           chunk("IDAT", idat) + chunk("IEND", ""));
+  const auto r = run_mixlab("specimen --image bad.png --pixel-mm 0.5 --out out", dir.path());
+  require_clean_refusal(r, dir.path() / "out", "cannot be decoded");
+  CHECK_THAT(r.err, !Catch::Matchers::Contains("libpng error"));
+}
+
+TEST_CASE("specimen refuses a PNG with less pixel data than its header declares with one line",
+          "[cli][reliability]") {
+  ScratchDir dir;
+  dir.write("short.png", png_claiming(64, 64));  // a valid but empty zlib stream in IDAT
+  const auto r = run_mixlab("specimen --image short.png --pixel-mm 0.5 --out out", dir.path());
+  require_clean_refusal(r, dir.path() / "out", "cannot be decoded");
+  CHECK_THAT(r.err, !Catch::Matchers::Contains("libpng error"));
+}
+
 TEST_CASE("specimen refuses a zero-byte image file", "[cli][reliability]") {
   ScratchDir dir;
   dir.write("empty.png", "");
