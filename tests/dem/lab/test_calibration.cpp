@@ -1,0 +1,254 @@
+// The calibration searches (calibration.h): first on closed-form responses, where the answer is
+// known exactly, then on small DEM cores (2 mm pixels: 625-disk UCS, 489-disk Brazilian), then the
+// CLI's exit codes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cli_runner.h"
+#include "mixlab/dem/lab/calibration.h"
+#include "mixlab/dem/lab/specimen_model.h"
+
+namespace lab = mixlab::dem::lab;
+namespace sp = mixlab::dem::specimen;
+using mixlab::dem::ContactType;
+using mixlab::dem::Phase;
+
+namespace {
+
+// Seed section "DEM of aggregates": density 2560 kg/m^3, kn = ks, wall friction 0.5; the same
+// start the CLI builds in (apps/cmd_lab_calibrate.cpp).
+const char* start_toml = R"([aggregate]
+density_kg_per_m3 = 2560.0
+kn_N_per_m = 1.0e9
+ks_N_per_m = 1.0e9
+[wall]
+kn_N_per_m = 1.0e12
+ks_N_per_m = 1.0e12
+[contact.AA]
+friction_coefficient = 0.2
+bond_normal_N = 1000.0
+bond_shear_N = 1000.0
+[contact.wall]
+friction_coefficient = 0.5
+)";
+
+// Hard limestone, seed table 3.2 (data/seed-tables/table_3_2_aggregate_lab.csv).
+const lab::AggregateTargets hard_limestone{71209e6, 71892e3, 9735e3};
+
+lab::AggregateCalibrationOptions cheap_options() {
+  lab::AggregateCalibrationOptions o;
+  o.pixel_m = 2e-3;
+  o.vacancy_fraction = 0.05;
+  o.ucs.velocity = 30.5e-3;
+  o.brazilian.velocity = 51e-3;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("search_scale on a proportional response converges at the second evaluation", "[dem]") {
+  // y = 3.7 p: the first secant assumes y proportional to p, so it lands on p = y*/3.7 exactly.
+  const auto r = lab::search_scale([](double p) { return lab::Response{3.7 * p, true}; }, 10.0, 1.0);
+  REQUIRE(r.status == lab::SearchStatus::converged);
+  CHECK(r.steps.size() == 2);
+  CHECK(r.parameter == Approx(10.0 / 3.7).epsilon(1e-12));  // rounding only
+}
+
+TEST_CASE("search_scale meets its tolerance on a curved monotone response", "[dem]") {
+  // y = p^0.4 + 0.3 p: no power law, so the unit-slope start is off and the secants must work.
+  const auto f = [](double p) { return lab::Response{std::pow(p, 0.4) + 0.3 * p, true}; };
+  lab::ScaleSearchOptions o;
+  o.tolerance = 1e-3;
+  const auto r = lab::search_scale(f, 50.0, 1.0, o);
+  REQUIRE(r.status == lab::SearchStatus::converged);
+  CHECK(std::abs(r.response / 50.0 - 1.0) <= 1e-3);
+  CHECK(r.steps.size() <= 8);
+}
+
+TEST_CASE("search_scale reports a target beyond a saturating response as unreachable", "[dem]") {
+  // y = 2 p / (1 + p) < 2 for every p: a target of 3 cannot be met within p <= 1e3.
+  lab::ScaleSearchOptions o;
+  o.parameter_max = 1e3;
+  o.max_iterations = 20;
+  const auto r = lab::search_scale([](double p) { return lab::Response{2.0 * p / (1.0 + p), true}; },
+                                   3.0, 1.0, o);
+  CHECK(r.status == lab::SearchStatus::unreachable);
+  CHECK(r.reason.find("out of reach") != std::string::npos);
+  CHECK(r.response < 2.0);  // the best achieved is reported, not the target
+}
+
+TEST_CASE("search_scale stops with no_failure when the test gives no response", "[dem]") {
+  const auto r = lab::search_scale([](double) { return lab::Response{0.0, false}; }, 1.0, 1.0);
+  CHECK(r.status == lab::SearchStatus::no_failure);
+}
+
+TEST_CASE("search_scale refuses a target that is not positive", "[dem]") {
+  const auto f = [](double p) { return lab::Response{p, true}; };
+  CHECK_THROWS_AS(lab::search_scale(f, 0.0, 1.0), lab::CalibrationInputError);
+  CHECK_THROWS_WITH(lab::search_scale(f, -2.0, 1.0), Catch::Contains("target is -2"));
+}
+
+TEST_CASE("search_strengths finds level and shear/normal ratio of a closed-form model", "[dem]") {
+  // UCS = 30 n rho^0.5, tensile = 4 n (units of stress per N of bond strength): both linear in
+  // the level n, the ratio 7.5 rho^0.5 grows with rho. Targets UCS 60, tensile 6 give
+  // rho = (10 / 7.5)^2 = 1.778 and n = 1.5 exactly.
+  const auto model = [](double n, double s) {
+    return lab::StrengthResponse{30.0 * n * std::sqrt(s / n), 4.0 * n, true, true};
+  };
+  lab::StrengthSearchOptions o;
+  o.tolerance = 0.005;
+  const auto r = lab::search_strengths(model, {60.0, 6.0}, 1.0, o);
+  REQUIRE(r.status == lab::SearchStatus::converged);
+  CHECK(std::abs(r.best.compressive_error) <= 0.005);
+  CHECK(std::abs(r.best.tensile_error) <= 0.005);
+  // Tolerance 0.5 % on each strength bounds n to ~0.5 % and rho to ~2 % (UCS ~ rho^0.5).
+  CHECK(r.best.bond_normal == Approx(1.5).epsilon(0.01));
+  CHECK(r.best.bond_shear / r.best.bond_normal == Approx(16.0 / 9.0).epsilon(0.03));
+}
+
+TEST_CASE("search_strengths reports a strength ratio outside its ratio range as unreachable", "[dem]") {
+  // Same model: rho <= 16 gives UCS/tensile <= 7.5 * 4 = 30; a ratio of 50 is out of reach.
+  const auto model = [](double n, double s) {
+    return lab::StrengthResponse{30.0 * n * std::sqrt(s / n), 4.0 * n, true, true};
+  };
+  const auto r = lab::search_strengths(model, {50.0, 1.0}, 1.0);
+  CHECK(r.status == lab::SearchStatus::unreachable);
+  CHECK(r.reason.find("out of reach") != std::string::npos);
+}
+
+TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for the same seed", "[dem]") {
+  const sp::Raster a = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
+  const sp::Raster b = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
+  CHECK(a.phases() == b.phases());
+  const sp::PhaseCounts c = sp::count_phases(a);
+  REQUIRE(c.inside() == 2500);
+  // Binomial(2500, 0.1): sd = 15 pixels; isolated disks add a few (p^4 = 1e-4 each). 5 sd.
+  CHECK(std::abs(static_cast<double>(c.air_void) - 250.0) < 75.0);
+  const sp::Raster perfect = lab::rock_core_raster(lab::LabTest::brazilian, 2e-3, 0.0, 3);
+  CHECK(sp::count_phases(perfect).air_void == 0);
+  CHECK_THROWS_AS(lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.7, 3), lab::CalibrationInputError);
+}
+
+TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and re-forms AM", "[dem]") {
+  mixlab::dem::Materials agg = mixlab::dem::parse_materials(start_toml, "agg");
+  agg.pixel_mm = 2.0, agg.thickness_mm = 50.0;
+  agg.contacts[ContactType::aggregate_aggregate].bond_normal = 400.0;
+  mixlab::dem::Materials mix = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/mixture-hard_limestone.toml");
+  REQUIRE(mix.pixel_mm);
+  REQUIRE(*mix.pixel_mm == 0.5);
+  const auto out = lab::with_aggregate(mix, agg);
+  // Strength x (d/d0)(t/t0) = 0.5/2 (specimen_model.h); stiffness x t/t0 = 1.
+  CHECK(out.contacts[ContactType::aggregate_aggregate].bond_normal == Approx(100.0).epsilon(1e-12));
+  CHECK(out.phase[0].kn == 1.0e9);
+  // AM series stiffness of 1e9 (aggregate) and 2e8 (matrix): 1e9*2e8/1.2e9.
+  CHECK(out.contacts[ContactType::aggregate_matrix].kn == Approx(1.0e9 * 2.0e8 / 1.2e9).epsilon(1e-12));
+}
+
+TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the modulus", "[dem]") {
+  // Square lattice of equal disks: E = Kn / t with Kn = kn / 2 (DESIGN.md analytic checks), so
+  // the first evaluation is at kn = 2 E t and must already be close: the platen contacts add a
+  // compliance of about one lattice contact in 25 (1 / 1e12 N/m walls is negligible), about 1-2 %.
+  auto o = cheap_options();
+  o.strengths.max_iterations = 1;  // the strength stage is not under test here
+  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto c = lab::calibrate_aggregate(start, hard_limestone, o);
+  REQUIRE(!c.stiffness.steps.empty());
+  CHECK(c.stiffness.steps.front().parameter == Approx(2.0 * 71209e6 * 0.05).epsilon(1e-12));
+  CHECK(std::abs(c.stiffness.steps.front().relative_error) < 0.02);
+  REQUIRE(c.stiffness.status == lab::SearchStatus::converged);
+  CHECK(std::abs(c.modulus / 71209e6 - 1.0) <= 0.005);
+}
+
+TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm", "[dem]") {
+  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto c = lab::calibrate_aggregate(start, hard_limestone, cheap_options());
+  INFO(c.reason);
+  REQUIRE(c.status == lab::SearchStatus::converged);
+  CHECK(std::abs(c.modulus / hard_limestone.modulus - 1.0) <= 0.02);
+  CHECK(std::abs(c.compressive / hard_limestone.compressive - 1.0) <= 0.02);
+  CHECK(std::abs(c.tensile / hard_limestone.tensile - 1.0) <= 0.02);
+  // The preset carries the resolution it belongs to.
+  REQUIRE(c.materials.pixel_mm);
+  CHECK(*c.materials.pixel_mm == 2.0);
+  // The returned materials carry the bond strengths of the point whose strengths are reported.
+  const auto& best = c.strengths.best;
+  CHECK(c.materials.contacts[ContactType::aggregate_aggregate].bond_normal == best.bond_normal);
+}
+
+TEST_CASE("An unreachable strength ratio on the DEM cores is refused with the best values", "[dem]") {
+  // UCS/tensile = 40: far above what the vacancy cores give for s/n in [1, 16] (about 5 to 9 at
+  // 2 mm, docs/calibration.md).
+  auto targets = hard_limestone;
+  targets.tensile = targets.compressive / 40.0;
+  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto c = lab::calibrate_aggregate(start, targets, cheap_options());
+  CHECK(c.status == lab::SearchStatus::unreachable);
+  CHECK(c.reason.find("out of reach") != std::string::npos);
+  CHECK(c.compressive > 0.0);
+}
+
+// ---- CLI ---------------------------------------------------------------------------------------
+
+namespace {
+mixlab::test::CliResult cli(const std::string& args) {
+  const mixlab::test::ScratchDir scratch;
+  return mixlab::test::run_mixlab(args + " --quiet --out out", scratch.path());
+}
+}  // namespace
+
+TEST_CASE("calibrate aggregate for gravel (no bulk-rock row) is exit 2 naming the table's note", "[cli]") {
+  const auto r = cli("calibrate aggregate --lab-row gravel");
+  CHECK(r.exit_code == 2);
+  CHECK(mixlab::test::line_count(r.err) == 1);
+  CHECK(r.err.find("bulk rock tests not feasible") != std::string::npos);
+}
+
+TEST_CASE("calibrate aggregate with an unknown row is exit 2 listing the rows", "[cli]") {
+  const auto r = cli("calibrate aggregate --lab-row basalt");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("hard_limestone") != std::string::npos);
+}
+
+TEST_CASE("calibrate aggregate with a zero vacancy fraction is exit 2", "[cli]") {
+  const auto r = cli("calibrate aggregate --lab-row granite --vacancy-fraction 0");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--vacancy-fraction") != std::string::npos);
+}
+
+TEST_CASE("calibrate matrix with a mixture the table lacks is exit 2 listing its mixtures", "[cli]") {
+  const std::string preset = std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/mixture-hard_limestone.toml";
+  const auto r = cli("calibrate matrix --mixture Type-D --aggregate hard_limestone --aggregate-preset " + preset);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("Superpave-C") != std::string::npos);
+}
+
+TEST_CASE("calibrate aggregate converges at 2 mm, exit 0, and writes a preset that loads", "[cli][slow]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "calibrate aggregate --lab-row hard_limestone --pixel-mm 2 --out out", scratch.path());
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.find("strength   1:") != std::string::npos);  // one line per iteration
+  const auto preset = scratch.path() / "out" / "aggregate-hard_limestone.toml";
+  const auto m = mixlab::dem::load_materials(preset);
+  CHECK(m.pixel_mm.value_or(0.0) == 2.0);
+}
+
+TEST_CASE("calibrate aggregate with an unreachable lab row is exit 1 and writes no preset", "[cli][slow]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto table = scratch.write(
+      "lab.csv",
+      "aggregate,compressive_strength_kPa,tensile_strength_kPa,modulus_MPa\nodd,80000,2000,70000\n");
+  const auto r = mixlab::test::run_mixlab(
+      "calibrate aggregate --lab-row odd --pixel-mm 2 --quiet --out out --lab-table " + table.string(),
+      scratch.path());
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("not calibrated (unreachable)") != std::string::npos);
+  CHECK(r.err.find("best achieved") != std::string::npos);
+  CHECK(!std::filesystem::exists(scratch.path() / "out" / "aggregate-odd.toml"));
+  CHECK(std::filesystem::exists(scratch.path() / "out" / "calibration.json"));
+}
