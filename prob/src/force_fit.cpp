@@ -86,14 +86,26 @@ Start linear_start(const DensityHistogram& hist) {
 
 // ---- NLS ------------------------------------------------------------------------------------
 
+// The parameter vector is (a, b, c, d), or (b, c, d) with a = 0 when a_fixed_at_zero (the
+// refit on the active bound a >= 0).
 struct NlsData {
   const DensityHistogram* hist;
+  bool a_fixed_at_zero = false;
 };
 
+void unpack(const gsl_vector* x, const NlsData& data, double& a, double& b, double& c, double& d) {
+  const std::size_t o = data.a_fixed_at_zero ? 0 : 1;
+  a = data.a_fixed_at_zero ? 0.0 : gsl_vector_get(x, 0);
+  b = gsl_vector_get(x, o);
+  c = gsl_vector_get(x, o + 1);
+  d = gsl_vector_get(x, o + 2);
+}
+
 int nls_f(const gsl_vector* x, void* params, gsl_vector* f) {
-  const auto& h = *static_cast<NlsData*>(params)->hist;
-  const double a = gsl_vector_get(x, 0), b = gsl_vector_get(x, 1), c = gsl_vector_get(x, 2),
-               d = gsl_vector_get(x, 3);
+  const auto& data = *static_cast<NlsData*>(params);
+  const auto& h = *data.hist;
+  double a, b, c, d;
+  unpack(x, data, a, b, c, d);
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
     // Outside f + a > 0 the model is undefined: a huge residual makes LM reject the step.
@@ -104,18 +116,69 @@ int nls_f(const gsl_vector* x, void* params, gsl_vector* f) {
 }
 
 int nls_df(const gsl_vector* x, void* params, gsl_matrix* J) {
-  const auto& h = *static_cast<NlsData*>(params)->hist;
-  const double a = gsl_vector_get(x, 0), b = gsl_vector_get(x, 1), c = gsl_vector_get(x, 2),
-               d = gsl_vector_get(x, 3);
+  const auto& data = *static_cast<NlsData*>(params);
+  const auto& h = *data.hist;
+  double a, b, c, d;
+  unpack(x, data, a, b, c, d);
+  const std::size_t o = data.a_fixed_at_zero ? 0 : 1;
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
     const double gi = g_raw(xi, a, b, c, d);
-    gsl_matrix_set(J, i, 0, gi * b / (xi + a));      // dg/da
-    gsl_matrix_set(J, i, 1, gi * std::log(xi + a));  // dg/db
-    gsl_matrix_set(J, i, 2, -gi * xi);               // dg/dc
-    gsl_matrix_set(J, i, 3, -gi);                    // dg/dd
+    if (!data.a_fixed_at_zero) gsl_matrix_set(J, i, 0, gi * b / (xi + a));  // dg/da
+    gsl_matrix_set(J, i, o, gi * std::log(xi + a));  // dg/db
+    gsl_matrix_set(J, i, o + 1, -gi * xi);           // dg/dc
+    gsl_matrix_set(J, i, o + 2, -gi);                // dg/dd
   }
   return GSL_SUCCESS;
+}
+
+struct LmOutcome {
+  int status = GSL_FAILURE;
+  int info = 0;
+  double x[4] = {kNaN, kNaN, kNaN, kNaN};  // a, b, c, d
+  double cov[4][4];                        // (J'J)^-1 in (a, b, c, d); NaN in a's row/column if fixed
+  int iterations = 0, nevalf = 0, nevaldf = 0;
+};
+
+// One Levenberg-Marquardt run from start (a, b, c, d); with a_fixed_at_zero, start[0] is ignored.
+LmOutcome run_lm(const DensityHistogram& hist, bool a_fixed_at_zero, const double start[4],
+                 const ForceFitOptions& options) {
+  NlsData data{&hist, a_fixed_at_zero};
+  // Index shift from (a, b, c, d) to the solver's vector: (b, c, d) when a is fixed.
+  const std::size_t shift = a_fixed_at_zero ? 1 : 0, p = 4 - shift;
+  gsl_multifit_nlinear_fdf fdf{};
+  fdf.f = &nls_f;
+  fdf.df = &nls_df;
+  fdf.fvv = nullptr;
+  fdf.n = hist.centre.size();
+  fdf.p = p;
+  fdf.params = &data;
+  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
+  params.trs = gsl_multifit_nlinear_trs_lm;
+  gsl_multifit_nlinear_workspace* w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, fdf.n, fdf.p);
+  if (!w) throw ComputationError("fit_force_pdf (nls): GSL could not allocate the LM workspace");
+  double x0[4];
+  for (std::size_t k = 0; k < p; ++k) x0[k] = start[k + shift];
+  gsl_vector_view xv = gsl_vector_view_array(x0, p);
+  gsl_multifit_nlinear_init(&xv.vector, &fdf, w);
+  LmOutcome out;
+  out.status = gsl_multifit_nlinear_driver(static_cast<std::size_t>(options.max_iterations),
+                                           options.relative_tolerance, 1e-14, 1e-14, nullptr,
+                                           nullptr, &out.info, w);
+  const gsl_vector* x = gsl_multifit_nlinear_position(w);
+  unpack(x, data, out.x[0], out.x[1], out.x[2], out.x[3]);
+  out.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
+  out.nevalf = static_cast<int>(fdf.nevalf);
+  out.nevaldf = static_cast<int>(fdf.nevaldf);
+  gsl_matrix* cov = gsl_matrix_alloc(p, p);
+  gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < 4; ++j)
+      out.cov[i][j] = i < shift || j < shift ? kNaN : gsl_matrix_get(cov, i - shift, j - shift);
+  gsl_matrix_free(cov);
+  gsl_multifit_nlinear_free(w);
+  return out;
 }
 
 double r_squared_of(const ForcePdf& g, const DensityHistogram& hist) {
@@ -127,12 +190,26 @@ double r_squared_of(const ForcePdf& g, const DensityHistogram& hist) {
   return 1.0 - histogram_sse(g, hist) / sst;
 }
 
+const char* lm_termination(int status, int info) {
+  if (status == GSL_SUCCESS)
+    return info == 1 ? "small step (relative step < xtol)"
+           : info == 2 ? "small gradient (gtol)"
+                       : "small cost change (ftol)";
+  // LM could not lower the cost any further from here: a minimum to machine precision.
+  if (status == GSL_ENOPROG) return "no further reduction possible (at machine precision)";
+  return nullptr;
+}
+
 ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options) {
   ForceFitResult out;
   out.method = ForceFitMethod::nls;
   out.n = f.size();
-  const std::size_t bins = options.bins > 0 ? options.bins : default_force_bins(f.size());
-  out.histogram = density_histogram(f, bins);
+  const double upper = options.fit_quantile < 1.0 ? force_quantile(f, options.fit_quantile)
+                                                  : *std::max_element(f.begin(), f.end());
+  const auto binned = static_cast<std::size_t>(
+      std::count_if(f.begin(), f.end(), [upper](double x) { return x <= upper; }));
+  const std::size_t bins = options.bins > 0 ? options.bins : default_force_bins(binned);
+  out.histogram = density_histogram(f, bins, upper);
   const DensityHistogram& hist = out.histogram;
   if (hist.centre.size() < 6)
     throw InputError("fit_force_pdf (nls): " + std::to_string(hist.centre.size()) +
@@ -144,60 +221,43 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
         "density gave b <= -1 or c <= 0 (the histogram does not look like g)");
 
   ensure_gsl_errors_are_status_codes();
-  NlsData data{&hist};
-  gsl_multifit_nlinear_fdf fdf{};
-  fdf.f = &nls_f;
-  fdf.df = &nls_df;
-  fdf.fvv = nullptr;
-  fdf.n = hist.centre.size();
-  fdf.p = 4;
-  fdf.params = &data;
-  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  params.trs = gsl_multifit_nlinear_trs_lm;
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, fdf.n, fdf.p);
-  if (!w) throw ComputationError("fit_force_pdf (nls): GSL could not allocate the LM workspace");
-  double x0[4] = {s.a, s.b, s.c, s.d};
-  gsl_vector_view xv = gsl_vector_view_array(x0, 4);
-  gsl_multifit_nlinear_init(&xv.vector, &fdf, w);
   out.summary.solver = "GSL multifit_nlinear trust region, Levenberg-Marquardt, analytic Jacobian";
   out.summary.start = "grid over a in [0.01, 31.6] (121 log-spaced), count-weighted linear LS of "
                       "log density for (b, c, d); best a = " + num(s.a);
+  if (options.fit_quantile < 1.0)
+    out.summary.start += "; histogram on [0, " + num(upper) + "] = [0, quantile " +
+                         num(options.fit_quantile) + "], " + std::to_string(binned) + " of " +
+                         std::to_string(f.size()) + " forces binned";
   out.summary.initial_cost = 0.5 * s.sse;
-  int info = 0;
-  const int status = gsl_multifit_nlinear_driver(
-      static_cast<std::size_t>(options.max_iterations), options.relative_tolerance, 1e-14, 1e-14,
-      nullptr, nullptr, &info, w);
-  const gsl_vector* x = gsl_multifit_nlinear_position(w);
-  const double a = gsl_vector_get(x, 0), b = gsl_vector_get(x, 1), c = gsl_vector_get(x, 2),
-               d = gsl_vector_get(x, 3);
-  out.summary.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
-  out.summary.function_evaluations = static_cast<int>(fdf.nevalf);
-  out.summary.jacobian_evaluations = static_cast<int>(fdf.nevaldf);
-  if (status == GSL_SUCCESS) {
-    out.summary.converged = true;
-    out.summary.termination = info == 1   ? "small step (relative step < xtol)"
-                              : info == 2 ? "small gradient (gtol)"
-                                          : "small cost change (ftol)";
-  } else if (status == GSL_ENOPROG) {
-    // LM could not lower the cost any further from here: a minimum to machine precision.
-    out.summary.converged = true;
-    out.summary.termination = "no further reduction possible (at machine precision)";
-  } else {
-    out.summary.termination = std::string("GSL: ") + gsl_strerror(status);
-  }
-  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
-  gsl_matrix* cov = gsl_matrix_alloc(4, 4);
-  gsl_multifit_nlinear_covar(J, 0.0, cov);
-  double cov_v[4][4];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) cov_v[i][j] = gsl_matrix_get(cov, i, j);
-  gsl_matrix_free(cov);
-  gsl_multifit_nlinear_free(w);
-  if (!out.summary.converged)
+  const double start[4] = {s.a, s.b, s.c, s.d};
+  LmOutcome lm = run_lm(hist, false, start, options);
+  out.summary.iterations = lm.iterations;
+  out.summary.function_evaluations = lm.nevalf;
+  out.summary.jacobian_evaluations = lm.nevaldf;
+  const char* why = lm_termination(lm.status, lm.info);
+  if (!why)
     throw ComputationError("fit_force_pdf (nls): Levenberg-Marquardt stopped without converging "
-                           "after " + std::to_string(out.summary.iterations) + " iterations: " +
-                           out.summary.termination);
+                           "after " + std::to_string(lm.iterations) + " iterations: GSL: " +
+                           gsl_strerror(lm.status));
+  out.summary.termination = why;
+  if (lm.x[0] < 0.0 && lm.x[1] > -1.0 && lm.x[2] > 0.0 && std::isfinite(lm.x[3])) {
+    // The unconstrained optimum is outside a >= 0. SSE is smooth in a, so the optimum under the
+    // constraint lies on the bound: refit (b, c, d) with a = 0, from the unconstrained values.
+    const double a_free = lm.x[0];
+    lm = run_lm(hist, true, lm.x, options);
+    out.summary.iterations += lm.iterations;
+    out.summary.function_evaluations += lm.nevalf;
+    out.summary.jacobian_evaluations += lm.nevaldf;
+    why = lm_termination(lm.status, lm.info);
+    if (!why)
+      throw ComputationError("fit_force_pdf (nls): the refit with a on its bound 0 stopped without "
+                             "converging: GSL: " + std::string(gsl_strerror(lm.status)));
+    out.summary.a_at_bound = true;
+    out.summary.termination = std::string(why) + "; a on its bound 0 (the unconstrained optimum "
+                              "had a = " + num(a_free) + "), b, c, d refitted with a = 0";
+  }
+  out.summary.converged = true;
+  const double a = lm.x[0], b = lm.x[1], c = lm.x[2], d = lm.x[3];
   if (!(a >= 0.0) || !(b > -1.0) || !(c > 0.0) || !std::isfinite(d))
     throw ComputationError("fit_force_pdf (nls): the least-squares optimum a = " + num(a) +
                            ", b = " + num(b) + ", c = " + num(c) + ", d = " + num(d) +
@@ -205,9 +265,10 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
   out.pdf = ForcePdf(a, b, c, d);
   out.sse = histogram_sse(out.pdf, hist);
   out.summary.final_cost = 0.5 * out.sse;
-  const double s2 = out.sse / static_cast<double>(hist.centre.size() - 4);
+  const std::size_t free_coefficients = out.summary.a_at_bound ? 3 : 4;
+  const double s2 = out.sse / static_cast<double>(hist.centre.size() - free_coefficients);
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) out.covariance[i][j] = s2 * cov_v[i][j];
+    for (int j = 0; j < 4; ++j) out.covariance[i][j] = s2 * lm.cov[i][j];
     out.std_errors[i] = std::sqrt(out.covariance[i][i]);
   }
   out.r_squared = r_squared_of(out.pdf, hist);
@@ -250,7 +311,8 @@ Eigen::Vector3d mean_nll_gradient(const MleData& m, double a, double b, double c
   const double n = static_cast<double>(m.f.size());
   const double log_upper = boost::math::lgamma(s) + log_gamma_q(s, ca);
   const double ratio = std::exp(b * std::log(ca) - ca - log_upper);  // (ca)^b e^-ca / Gamma(s,ca)
-  const double hs = 1e-5 * std::max(1.0, s);
+  // Central difference step, kept inside s > 0 when s is tiny (b near -1).
+  const double hs = std::min(1e-5 * std::max(1.0, s), 0.5 * s);
   const double dlogq_ds = (log_gamma_q(s + hs, ca) - log_gamma_q(s - hs, ca)) / (2.0 * hs);
   Eigen::Vector3d grad;
   grad(0) = -b * inv / n + (c - c * ratio);
@@ -314,6 +376,16 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   gsl_multimin_fminimizer_free(nm);
   out.summary.iterations = it;
   out.summary.function_evaluations = it;
+  // Nelder-Mead works in log(b + 1), so it can only approach b = -1; when it ends that close,
+  // the likelihood was still rising toward the boundary and no maximum with b > -1 exists
+  // (with a > 0, (f + a)^b e^(-c f) is integrable for any b: the data ask for b <= -1, a shape
+  // more skewed than the family of force_pdf.h allows). b + 1 < 1e-3 is far below any g that
+  // describes contact forces (the seed's Table 5.2 has b = 24 .. 89).
+  if (x(1) + 1.0 < 1e-3)
+    throw ComputationError("fit_force_pdf (mle): the likelihood rises toward the boundary b = -1 "
+                           "(Nelder-Mead reached a = " + num(x(0)) + ", b = " + num(x(1)) +
+                           ", c = " + num(x(2)) + "): no maximum with b > -1 exists; the forces "
+                           "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
 
   // Newton with backtracking: Nelder-Mead stalls in the long (a, b, c) valley of a gamma whose
   // shape and shift trade off; Newton on the curvature finishes it.
@@ -375,7 +447,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   {
     const double s1 = b + 1.0, ca = c * a;
     const double ratio = std::exp(b * std::log(ca) - ca - (boost::math::lgamma(s1) + log_gamma_q(s1, ca)));
-    const double hs = 1e-5 * std::max(1.0, s1);
+    const double hs = std::min(1e-5 * std::max(1.0, s1), 0.5 * s1);
     dz(0) = c - c * ratio;
     dz(1) = -std::log(c) + boost::math::digamma(s1) +
             (log_gamma_q(s1 + hs, ca) - log_gamma_q(s1 - hs, ca)) / (2.0 * hs);
@@ -440,13 +512,33 @@ std::size_t default_force_bins(std::size_t n) {
 }
 
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins) {
+  check_forces(f, "density_histogram", 1);
+  const double upper = *std::max_element(f.begin(), f.end());
+  if (!(upper > 0.0)) throw InputError("density_histogram: every force is 0");
+  return density_histogram(f, bins, upper);
+}
+
+double force_quantile(std::span<const double> f, double q) {
+  if (f.empty()) throw InputError("force_quantile: no forces");
+  if (!(q >= 0.0 && q <= 1.0))
+    throw InputError("force_quantile: q is " + num(q) + ", but must be in [0, 1]");
+  std::vector<double> v(f.begin(), f.end());
+  std::sort(v.begin(), v.end());
+  const double h = q * static_cast<double>(v.size() - 1);  // type 7: h = (n - 1) q, 0-based
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= v.size()) return v.back();
+  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
+}
+
+DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper) {
   if (bins < 2) throw InputError("density_histogram: bins is " + std::to_string(bins) +
                                  ", but must be >= 2");
   check_forces(f, "density_histogram", 1);
+  if (!std::isfinite(upper) || !(upper > 0.0))
+    throw InputError("density_histogram: upper is " + num(upper) + ", but must be finite and > 0");
   DensityHistogram h;
   h.n = f.size();
-  h.upper = *std::max_element(f.begin(), f.end());
-  if (!(h.upper > 0.0)) throw InputError("density_histogram: every force is 0");
+  h.upper = upper;
   // Edges as numpy.linspace(0, max, bins + 1): i * step, the last edge exactly max.
   const double step = h.upper / static_cast<double>(bins);
   std::vector<double> edges(bins + 1);
@@ -456,6 +548,7 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins) 
   h.count.assign(bins, 0.0);
   const double norm = static_cast<double>(bins) / h.upper;
   for (double x : f) {
+    if (x > h.upper) continue;  // beyond the range: counted in n only
     // numpy.histogram's index rule, including its correction against the edges.
     auto i = static_cast<std::size_t>(x * norm);
     if (i >= bins) i = bins - 1;
@@ -483,6 +576,9 @@ double histogram_sse(const ForcePdf& g, const DensityHistogram& histogram) {
 
 ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& options) {
   check_forces(f, "fit_force_pdf", 10);
+  if (!(options.fit_quantile > 0.0 && options.fit_quantile <= 1.0))
+    throw InputError("fit_force_pdf: fit_quantile is " + num(options.fit_quantile) +
+                     ", but must be in (0, 1]");
   const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
   bool constant = true;
   for (double x : f) constant = constant && x == mean;

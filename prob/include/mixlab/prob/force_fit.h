@@ -5,8 +5,8 @@
 // normalize_by_stage_mean()). Two estimators:
 //
 // NLS (the seed's method, SPSS nonlinear regression): least squares of g against the density
-// histogram (count / (n * width), equal-width bins on [0, max f], numpy.histogram's convention:
-// the last bin is closed). Levenberg-Marquardt (GSL multifit_nlinear, trust region "lm") with
+// histogram (count / (n * width), equal-width bins on [0, max f], or on [0, a high quantile]
+// with fit_quantile; numpy.histogram's convention: the last bin is closed). Levenberg-Marquardt (GSL multifit_nlinear, trust region "lm") with
 // the analytic Jacobian, started from a robust guess: for fixed a, log g = b log(f+a) - c f - d
 // is linear in (b, c, d), so each a of a log-spaced grid gets a count-weighted linear least
 // squares fit of log density on the non-empty bins, and the a whose (b, c, d) give the smallest
@@ -46,7 +46,7 @@ struct DensityHistogram {
   std::vector<double> count;    // values per bin
   std::vector<double> density;  // count / (n * width)
   double lower = 0.0;           // 0
-  double upper = 0.0;           // max f
+  double upper = 0.0;           // max f, or the given upper edge
   double width = 0.0;
   std::size_t n = 0;
 };
@@ -58,9 +58,24 @@ std::size_t default_force_bins(std::size_t n);
 /// input or a negative / non-finite value, or max f == 0.
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins);
 
+/// Equal-width histogram on [0, upper]: values above upper are not binned but still count in
+/// n, so density = count / (n * width) is the density of the whole sample on [0, upper] (the
+/// same as numpy.histogram(f[f <= upper], bins, range=(0, upper)) counts / (len(f) * width)).
+/// Throws InputError as above, and for upper <= 0 or non-finite.
+DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper);
+
+/// The q-quantile of f by linear interpolation between order statistics (Hyndman & Fan type 7,
+/// numpy.quantile's default). Throws InputError for an empty input or q outside [0, 1].
+double force_quantile(std::span<const double> f, double q);
+
 struct ForceFitOptions {
   ForceFitMethod method = ForceFitMethod::nls;
-  std::size_t bins = 0;               // NLS only; 0: default_force_bins(n)
+  std::size_t bins = 0;               // NLS only; 0: default_force_bins(forces binned)
+  // NLS only: the histogram spans [0, force_quantile(f, fit_quantile)] instead of [0, max f].
+  // With a heavy tail (DEM forces reach 10-15x their mean) equal-width bins up to max f put the
+  // body of the distribution into two or three bins and the regression is underdetermined; a
+  // high quantile keeps the bins on the body. 1 = [0, max f].
+  double fit_quantile = 1.0;
   double relative_tolerance = 1e-10;  // on the parameters (LM xtol; MLE Newton step)
   int max_iterations = 500;
 };
@@ -76,6 +91,7 @@ struct ForceFitSummary {
   int jacobian_evaluations = 0;
   double initial_cost = 0.0;  // NLS: SSE / 2 at the start; MLE: -log L / n at the start
   double final_cost = 0.0;
+  bool a_at_bound = false;    // NLS: the optimum lies on the bound a = 0 (see fit_force_pdf)
 };
 
 struct ForceFitResult {
@@ -92,8 +108,14 @@ struct ForceFitResult {
 };
 
 /// Fits g to normalised forces (values >= 0). Throws InputError for fewer than 10 values, a
-/// negative or non-finite value, or zero variance; ComputationError when the solver fails or
-/// ends outside b > -1, c > 0, a >= 0.
+/// negative or non-finite value, zero variance, or fit_quantile outside (0, 1];
+/// ComputationError when the solver fails or ends outside b > -1, c > 0.
+///
+/// The bound a >= 0 is enforced as a constraint: when the unconstrained least-squares optimum
+/// has a < 0, the constrained optimum lies on the bound, so (b, c, d) are refitted with a = 0
+/// (summary.a_at_bound; the standard error and covariance of a are then NaN, those of b, c, d
+/// are of the 3-coefficient fit). The MLE reports a ComputationError when the likelihood rises
+/// toward b = -1 (b + 1 < 1e-3 at the Nelder-Mead optimum): then no maximum with b > -1 exists.
 ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& options = {});
 
 /// NLS objective pieces, exposed for tests: SSE of g against a histogram.
