@@ -287,19 +287,31 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3, c.tensile * 1e-3, pct(err_t))};
     write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
   }
+  const std::string line = fmt::format(
+      "modulus {:.4g} GPa ({}), UCS {:.4g} MPa ({}), tensile {:.4g} MPa ({})", c.modulus * 1e-9,
+      pct(err_e), c.compressive * 1e-6, pct(err_u), c.tensile * 1e-6, pct(err_t));
+  if (!ok) {
+    // The best point, for inspection only: its name and first lines say it is not calibrated.
+    const std::string best_name = "aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml";
+    summary["best_point_file"] = best_name;
+    const std::vector<std::string> header{
+        fmt::format("NOT CALIBRATED: aggregate {} ({}): {}", a.lab_row, lab::to_string(c.status), c.reason),
+        "Best point of `mixlab calibrate aggregate`: " + line + ".",
+        fmt::format("Cores: {} mm pixels, vacancy fraction {}, seed {} (docs/calibration.md).", a.pixel_mm,
+                    a.vacancy_fraction, a.seed)};
+    write_file_atomic(out / best_name, preset_text(c.materials, header, {}));
+  }
   write_file_atomic(out / "calibration.json", to_json_text(summary));
   json run = run_info(config);
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
   if (a.json) fmt::print("{}", to_json_text(summary));
-  const std::string line = fmt::format(
-      "modulus {:.4g} GPa ({}), UCS {:.4g} MPa ({}), tensile {:.4g} MPa ({})", c.modulus * 1e-9,
-      pct(err_e), c.compressive * 1e-6, pct(err_u), c.tensile * 1e-6, pct(err_t));
   if (!ok)
     throw std::runtime_error(fmt::format(
         "calibrate aggregate {}: not calibrated ({}): {}; best achieved: {}; no preset written "
-        "(details in {})",
-        a.lab_row, lab::to_string(c.status), c.reason, line, (out / "calibration.json").string()));
+        "(details in {}, best point in {})",
+        a.lab_row, lab::to_string(c.status), c.reason, line, (out / "calibration.json").string(),
+        (out / ("aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml")).string()));
   if (!a.json) fmt::print("calibrated: {}\nwritten to {}\n", line, (out / preset_name).string());
 }
 

@@ -205,7 +205,12 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     // UCS/tensile is taken to grow with s/n (shear strength carries compression), unless the
     // evaluated points show otherwise; at most a factor 2 in rho per step before a bracket.
     auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0));
-    if (!bracketed && ((x > lmax && lrho >= lmax - 1e-12) || (x < lmin && lrho <= lmin + 1e-12))) {
+    // Unreachable: no sign change, the next step leaves the range, and the range's end on that
+    // side has been evaluated already (within 1 % in rho) without reaching the ratio.
+    bool end_evaluated = false;
+    for (const auto& [lr, gr] : points)
+      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+    if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
       double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
       for (const auto& st : out.steps) {
