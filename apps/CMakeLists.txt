@@ -23,6 +23,10 @@ target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt
 # through their public headers only.
 add_subdirectory(workflows)
 
+# analyses: internal forces, strength variability, aggregate blending, crack patterns (issue 6);
+# the CLI is cmd_analyses.cpp (forces, variability, blend, cracks; docs/analyses.md).
+add_subdirectory(analyses)
+
 add_executable(mixlab
   main.cpp
   # distribution fitting (stats)
@@ -42,6 +46,9 @@ add_executable(mixlab
   # workflows that combine the modules: verify, report, demo (apps/workflows)
   cmd_verify.cpp
   cmd_demo.cpp
+  # mixture analyses: forces, variability, blend, cracks (apps/analyses, sweeps via apps/sweep)
+  cmd_analyses.cpp
 )
 target_link_libraries(mixlab PRIVATE mixlab_appkit mixlab_workflows mixlab::stats mixlab::prob
                                      mixlab::dem CLI11::CLI11 mixlab_warnings)
+target_link_libraries(mixlab PRIVATE mixlab_analyses mixlab::sweep)

@@ -1,0 +1,226 @@
+// The analysis subcommands end to end through the built program (tests/cli/cli_runner.h): a small
+// blend sweep on a coarse specimen (2 mm pixels: ~2000 disks, a fraction of a second per IDT),
+// its resume and thread-count invariance, the same sweep under mpirun -np 2, crack percentages,
+// and bad input. The full 4 x 11 x 9 blend sweep at 1 mm is the [slow] case at the end.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli_runner.h"
+#include "mixlab/sweep/database.h"
+
+namespace fs = std::filesystem;
+using mixlab::test::run_mixlab;
+using mixlab::test::ScratchDir;
+using nlohmann::json;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string pfc_2mm() {
+  return "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() + ",pixel_mm=2,seed=3";
+}
+
+std::string small_blend(const fs::path& out, const std::string& extra) {
+  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2 --quiet --json --out '" +
+         out.string() + "' " + extra;
+}
+
+std::string mpirun() {
+  const std::string configured = MIXLAB_MPIEXEC_PATH;
+  return configured;
+}
+
+}  // namespace
+
+TEST_CASE("a small blend sweep runs once per distinct blend and resumes without rerunning", "[cli]") {
+  ScratchDir dir;
+  const auto r = run_mixlab(small_blend(dir.path() / "a", "--threads 2"), dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  // 0 % and 100 % have one possible blend each; 50 % has 2 repeats: 4 runs
+  CHECK(j["runs"] == 4);
+  const auto rows = j["mixtures"]["pfc"];
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[0]["reduction_pct"] == 0.0);
+  CHECK(rows[1]["n"] == 2);
+  // the soft aggregate is the hard one / 2.13: a blend with soft grains is not stronger
+  CHECK(rows[2]["mean_kPa"].get<double>() <= rows[0]["mean_kPa"].get<double>());
+  for (const char* f : {"blend_summary.csv", "blend_runs.csv", "strength_reduction_table_4_1.csv", "segregation.csv",
+                        "blend_strength.svg", "blend_strength.png", "run.json", "blend_pfc_50pct.svg", "sweep.db"})
+    CHECK(fs::exists(dir.path() / "a" / f));
+
+  const std::string first = read_text(dir.path() / "a" / "blend_summary.csv");
+  const auto again = run_mixlab(small_blend(dir.path() / "a", "--threads 2 --resume"), dir.path());
+  REQUIRE(again.exit_code == 0);
+  CHECK(json::parse(again.out)["earlier_runs"] == 4);  // nothing ran again
+  CHECK(read_text(dir.path() / "a" / "blend_summary.csv") == first);
+
+  // a fresh start on a used database is refused as bad input
+  const auto refused = run_mixlab(small_blend(dir.path() / "a", "--threads 2"), dir.path());
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err.find("--resume") != std::string::npos);
+}
+
+TEST_CASE("the blend sweep gives the same table on 1 and 2 threads", "[cli]") {
+  ScratchDir dir;
+  const auto one = run_mixlab(small_blend(dir.path() / "one", "--threads 1"), dir.path());
+  const auto two = run_mixlab(small_blend(dir.path() / "two", "--threads 2"), dir.path());
+  REQUIRE(one.exit_code == 0);
+  REQUIRE(two.exit_code == 0);
+  CHECK(read_text(dir.path() / "one" / "blend_runs.csv") == read_text(dir.path() / "two" / "blend_runs.csv"));
+  CHECK(mixlab::sweep::read_runs(dir.path() / "one" / "sweep.db") ==
+        mixlab::sweep::read_runs(dir.path() / "two" / "sweep.db"));
+}
+
+TEST_CASE("the blend sweep under mpirun -np 2 gives the thread pool's table", "[cli][mpi]") {
+  const std::string mpi = mpirun();
+  if (mpi.empty()) {
+    WARN("built without MPI or mpirun not found; skipped");
+    return;
+  }
+  ScratchDir dir;
+  const auto threads = run_mixlab(small_blend(dir.path() / "t", "--threads 2"), dir.path());
+  REQUIRE(threads.exit_code == 0);
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" + mpi +
+                          "' --allow-run-as-root --oversubscribe -np 2 '" + MIXLAB_EXE + "' " +
+                          small_blend(dir.path() / "m", "") + " > mpi.out 2> mpi.err";
+  const int rc = std::system(cmd.c_str());
+  INFO(read_text(dir.path() / "mpi.err"));
+  REQUIRE(rc == 0);
+  CHECK(mixlab::sweep::read_runs(dir.path() / "t" / "sweep.db") == mixlab::sweep::read_runs(dir.path() / "m" / "sweep.db"));
+  CHECK(read_text(dir.path() / "t" / "blend_summary.csv") == read_text(dir.path() / "m" / "blend_summary.csv"));
+}
+
+TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond count", "[cli]") {
+  ScratchDir dir;
+  const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + " --quiet --json --out '" + (dir.path() / "c").string() + "'",
+                            dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json m = json::parse(r.out)["mixtures"][0];
+  const json end = m["stages"]["end"];
+  REQUIRE(end["total"].get<int>() > 0);
+  CHECK(end["percent"]["AA"].get<double>() + end["percent"]["MM"].get<double>() + end["percent"]["AM"].get<double>() ==
+        Approx(100.0).epsilon(1e-12));
+  for (const char* t : {"AA", "MM", "AM"}) CHECK(end["broken"][t] == m["engine_broken_at_end"][t]);
+  CHECK(m["energy_to_peak_kJ_per_m3"].get<double>() > 0.0);
+  CHECK(m["ranks"]["strength"] == 1);  // the only mixture
+  CHECK(fs::exists(dir.path() / "c" / "cracks_pfc.svg"));
+  CHECK(fs::exists(dir.path() / "c" / "crack_rankings.csv"));
+}
+
+TEST_CASE("bad analysis options are refused with one line and exit code 2", "[cli]") {
+  ScratchDir dir;
+  struct Case {
+    std::string args, needle;
+  };
+  for (const Case& c : {Case{"blend --percents 0,120 --out x", "--percents"},
+                        Case{"blend --repeats 0 --out x", "--repeats"},
+                        Case{"forces --aggregate nocolon --out x", "--aggregate"},
+                        Case{"variability --distribution normal:mu=1 --out x", "--distribution"},
+                        Case{"cracks --mixture =x --out x", "--mixture"},
+                        Case{"cracks --pixel-mm -1 --out x", "--pixel-mm"}}) {
+    CAPTURE(c.args);
+    const auto r = run_mixlab(c.args, dir.path());
+    CHECK(r.exit_code == 2);
+    CHECK(mixlab::test::line_count(r.err) == 1);
+    CHECK(r.err.find(c.needle) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir.path() / "x" / "run.json"));
+  }
+}
+
+namespace {
+
+// The blending sweep: the four shipped gradations at 1 mm pixels, 11 soft percentages,
+// 9 repeats (0 % and 100 % run once: 4 x (9 x 9 + 2) = 332 distinct runs).
+std::vector<std::string> full_blend_args(const fs::path& out, const std::string& extra) {
+  std::vector<std::string> a{"blend", "--pixel-mm", "1", "--quiet", "--json", "--out", out.string()};
+  std::istringstream words(extra);
+  for (std::string w; words >> w;) a.push_back(w);
+  return a;
+}
+
+std::string joined(const std::vector<std::string>& args) {
+  std::string s;
+  for (const auto& a : args) s += " '" + a + "'";
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the full 4 x 11 x 9 blend sweep gives one table on threads, after a kill and resume, and under mpirun", "[cli][slow]") {
+  ScratchDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto full = run_mixlab(joined(full_blend_args(dir.path() / "full", "")), dir.path());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(full.err);
+  REQUIRE(full.exit_code == 0);
+  WARN("full blend sweep on the thread pool: " << seconds << " s");
+  const auto reference = mixlab::sweep::read_runs(dir.path() / "full" / "sweep.db");
+  CHECK(reference.size() == 332);
+
+  // Killed (SIGKILL) once about half the runs are committed, then resumed.
+  const fs::path killed = dir.path() / "killed";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    auto args = full_blend_args(killed, "");
+    std::vector<char*> argv{const_cast<char*>(MIXLAB_EXE)};
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1), ::dup2(devnull, 2);
+    ::execv(MIXLAB_EXE, argv.data());
+    ::_exit(127);
+  }
+  std::size_t committed = 0;
+  while (committed < reference.size() / 2) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (fs::exists(killed / "sweep.db")) {
+      try {
+        committed = mixlab::sweep::count_rows(killed / "sweep.db").runs;
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const auto before = mixlab::sweep::count_rows(killed / "sweep.db").runs;
+  CHECK(before < reference.size());
+  const auto resumed = run_mixlab(joined(full_blend_args(killed, "--resume")), dir.path());
+  REQUIRE(resumed.exit_code == 0);
+  CHECK(json::parse(resumed.out)["earlier_runs"].get<std::size_t>() == before);
+  CHECK(mixlab::sweep::read_runs(killed / "sweep.db") == reference);
+  CHECK(read_text(killed / "blend_summary.csv") == read_text(dir.path() / "full" / "blend_summary.csv"));
+
+  const std::string mpi = mpirun();
+  if (mpi.empty()) {
+    WARN("built without MPI or mpirun not found; the MPI part is skipped");
+    return;
+  }
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" + mpi + "' --allow-run-as-root --oversubscribe -np 2 '" +
+                          MIXLAB_EXE + "'" + joined(full_blend_args(dir.path() / "mpi", "")) + " > mpi.out 2> mpi.err";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(mixlab::sweep::read_runs(dir.path() / "mpi" / "sweep.db") == reference);
+  CHECK(read_text(dir.path() / "mpi" / "blend_summary.csv") == read_text(dir.path() / "full" / "blend_summary.csv"));
+}
