@@ -1,5 +1,6 @@
 # Tests of the DEM engine (issue 4). Analytic checks first (collision, lattice modulus, bond and
-# slip thresholds, Newton's third law, energy), then determinism (renumbering, threads), then I/O.
+# slip thresholds, Newton's third law, energy), then determinism (renumbering, threads), then I/O
+# and checkpoints (issue 8).
 mixlab_add_test(test_dem_engine
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/engine/helpers.cpp
@@ -9,4 +10,5 @@ mixlab_add_test(test_dem_engine
     ${CMAKE_CURRENT_LIST_DIR}/engine/test_determinism.cpp
     ${CMAKE_CURRENT_LIST_DIR}/engine/test_walls.cpp
     ${CMAKE_CURRENT_LIST_DIR}/engine/test_io.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/engine/test_checkpoint.cpp
   LIBS mixlab::dem OpenMP::OpenMP_CXX)
