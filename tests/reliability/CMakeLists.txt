@@ -14,3 +14,14 @@ target_include_directories(test_reliability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_include_directories(test_reliability SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_reliability PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>")
 add_dependencies(test_reliability mixlab)
+
+# Issue 8, checkpoint and resume: `mixlab dem ucs` killed (SIGKILL, SIGTERM) as a child process and
+# resumed, outputs compared byte for byte with an uninterrupted run; damaged checkpoints refused.
+mixlab_add_test(test_resume
+  SOURCES
+    ../cli/cli_runner.cpp
+    test_resume.cpp
+  LIBS mixlab::dem nlohmann_json::nlohmann_json)
+target_include_directories(test_resume PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)
+target_compile_definitions(test_resume PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>")
+add_dependencies(test_resume mixlab)
