@@ -1,7 +1,7 @@
 // mixlab demo: the main job on the embedded default (issue 7). Runs `mixlab verify` on the
-// embedded config (workflows::default_config_text(): a synthetic Superpave-C specimen at 1 mm
+// embedded config (workflows::default_config_text(): a synthetic Superpave-C specimen at 2 mm
 // pixels, the hard-limestone mixture preset, seed Table 5.5 hard limestone Superpave-C strengths)
-// and prints where the report is. Progress goes to stderr; a few minutes on two cores.
+// and prints where the report is. Progress goes to stderr; about 30 s on two cores.
 //
 //   mixlab demo [--out DIR] [--threads N] [--quiet]
 #include <memory>
@@ -51,8 +51,10 @@ void add_demo_command(CLI::App& app) {
     const std::string used = cmp.contains("as_given") ? "fitted g" : "empirical force distribution";
     const nlohmann::json& c = cmp.at(cmp.contains("as_given") ? "as_given" : "empirical");
     auto num = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a"; };
-    fmt::print("DEM vs analytic ({}): largest difference {} up to Fbar = {} N; the curves part at Fbar = {} N\n",
-               used, num(c["largest_agreement_difference"]), num(c["agreement_upto_fbar_N"]), num(c["parting_fbar_N"]));
+    fmt::print("DEM vs analytic ({}): at low force (Fbar <= {} N) DEM - P is at most {}; within {} up to Fbar = {} N; "
+               "the curves part at Fbar = {} N\n",
+               used, num(c["low_force_upto_fbar_N"]), num(c["low_force_largest_difference_signed"]),
+               num(c["largest_agreement_difference"]), num(c["agreement_upto_fbar_N"]), num(c["parting_fbar_N"]));
     fmt::print("report: {}\n", html.string());
   });
 }

@@ -76,6 +76,15 @@ TEST_CASE("the verification runs end to end and report.json has every section", 
   CHECK(doc["unbreakable_run"]["stages"].size() == 3);
   CHECK(doc["breakable_run"]["final_broken_fraction"].get<double>() > 0.0);
   CHECK(doc["comparison"].contains("empirical"));
+  // The seed's NLS fit of g converges on this DEM's forces: before the histogram was limited to
+  // the 0.99 quantile and a >= 0 treated as an active bound, it failed on exactly this specimen
+  // (demo seeds). Measured R^2 0.9985; the bound is the seed's lowest Table 5.2 R^2 (0.934).
+  const auto& nls = doc["force_fit"]["nls"];
+  REQUIRE_FALSE(nls.contains("failed"));
+  CHECK(nls["converged"].get<bool>());
+  CHECK(nls["r_squared"].get<double>() > 0.934);
+  CHECK(doc["comparison"].contains("as_given"));
+  CHECK(doc["comparison"]["as_given"].contains("low_force_largest_difference_signed"));
   for (const char* fig : {"force_displacement", "force_histogram", "strength", "probability"}) {
     CHECK(fs::exists(dir / "figures" / (std::string(fig) + ".svg")));
     CHECK(fs::exists(dir / "figures" / (std::string(fig) + ".png")));

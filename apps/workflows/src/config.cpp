@@ -209,6 +209,7 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
   else if (mf == "magnitude") c.analysis.max_force = dem::MaxForceDefinition::magnitude;
   else an.fail("max_force", fmt::format("is '{}', but must be \"tension_or_shear\" or \"magnitude\"", mf));
   c.analysis.force_bins = an.integer("force_bins", 0, 0);
+  c.analysis.force_fit_quantile = an.number("force_fit_quantile", 0.99, 0.0, true, 1.0);
   c.analysis.parting_tolerance = an.number("parting_tolerance", 0.05, 0.0, true, 1.0);
   c.analysis.breakage_levels = an.numbers("breakage_levels", c.analysis.breakage_levels);
   an.reject_unknown();

@@ -111,6 +111,7 @@ json config_json(const VerifyConfig& c) {
                        {"threads", c.loading.threads}}},
           {"analysis", {{"max_force", std::string(dem::to_string(c.analysis.max_force))},
                         {"force_bins", c.analysis.force_bins},
+                        {"force_fit_quantile", c.analysis.force_fit_quantile},
                         {"parting_tolerance", c.analysis.parting_tolerance},
                         {"breakage_levels", c.analysis.breakage_levels}}}};
 }
@@ -256,6 +257,7 @@ fs::path build_report(const fs::path& dir) {
                 line("P, empirical force distribution, h truncated", fb,
                      apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
     if (cmp.contains("as_given")) {
+      // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on top.
       f.series.push_back(line("P, g as fitted (as given), h truncated", fb,
                               apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
       f.series.push_back(line("P, g normalised, h truncated", fb,
@@ -280,13 +282,23 @@ fs::path build_report(const fs::path& dir) {
   b += "<h1>mixlab verify: DEM against the analytic fracture probability</h1>\n";
   const json& ca = cmp.at(primary);
   const json& ce = cmp.at("empirical");
+  const std::string source = primary == "as_given"
+                                 ? "the fitted g (" + ff.at("used_for_P").get<std::string>() + ", as given)"
+                                 : std::string("the empirical force distribution (no fit of g converged)");
+  const bool low_known = ca.contains("low_force_upto_fbar_N");
   b += "<p class=\"note\"><b>Summary.</b> " +
-       fmt::format("Comparison with P(Fbar) from {}: up to Fbar = {} N the DEM broken-AA fraction and P differ by "
-                   "at most {} (tolerance {}); {}. Largest difference over the run: {} at Fbar = {} N. "
-                   "With the empirical force distribution: within {} up to {} N, parting at {} N.",
-                   primary == "as_given" ? "the fitted g (as given)" : "the empirical force distribution (no fit of g converged)",
-                   n3(ca.at("agreement_upto_fbar_N")), pct(ca.at("largest_agreement_difference")),
-                   pct(ca.at("tolerance")),
+       fmt::format("DEM broken-AA fraction against P(Fbar) from {}. {}They stay within {} of each other up to "
+                   "Fbar = {} N (largest difference {}); {}. Largest DEM - P over the run: {} at Fbar = {} N, "
+                   "where the DEM breaks more bonds than independent breakage predicts (the seed's finding at "
+                   "high force). With the empirical force distribution instead of g: within {} up to {} N, "
+                   "parting at {} N.",
+                   source,
+                   low_known ? fmt::format("At low force (Fbar ≤ {} N) they differ by at most {} (DEM - P). ",
+                                           n3(ca.at("low_force_upto_fbar_N")),
+                                           pct(ca.at("low_force_largest_difference_signed")))
+                             : std::string(),
+                   pct(ca.at("tolerance")), n3(ca.at("agreement_upto_fbar_N")),
+                   pct(ca.at("largest_agreement_difference")),
                    ca.at("parting_fbar_N").is_number()
                        ? "the curves part at Fbar = " + n3(ca.at("parting_fbar_N")) + " N"
                        : std::string("they do not part over the recorded range"),
@@ -364,20 +376,37 @@ fs::path build_report(const fs::path& dir) {
   b += "<h2>Internal-force PDF g</h2>\n<div class=\"figures\">" + apps::inline_svg(fig / "force_histogram.svg") +
        "</div>\n";
   rows.clear();
+  std::string fit_notes;
   for (const char* m : {"nls", "mle"}) {
     const json& k = ff.at(m);
     if (k.contains("failed")) {
-      rows.push_back({m, "failed: " + k.at("failed").get<std::string>(), "", "", "", "", "", "", "no"});
+      rows.push_back({m, "no fit (below)", "", "", "", "", "", "", "no"});
+      fit_notes += "<li>" + std::string(m) + ": " + html_escape(k.at("failed").get<std::string>()) + ".</li>";
       continue;
     }
+    if (k.value("a_at_bound", false))
+      fit_notes += "<li>" + std::string(m) + ": converged, " + html_escape(k.at("termination").get<std::string>()) +
+                   ". The constrained optimum lies on the bound a = 0, so a has no standard error; those of "
+                   "b, c, d are of the 3-coefficient fit.</li>";
     const auto& se = k.at("std_errors");
-    auto cs = [&](const char* c, int i) { return n3(k.at(c)) + " ± " + n3(se[static_cast<std::size_t>(i)]); };
+    auto cs = [&](const char* c, int i) {
+      return se[static_cast<std::size_t>(i)].is_number() ? n3(k.at(c)) + " ± " + n3(se[static_cast<std::size_t>(i)])
+                                                         : n3(k.at(c)) + " (bound)";
+    };
     rows.push_back({m, cs("a", 0), cs("b", 1), cs("c", 2), cs("d", 3), n3(k.at("r_squared")), n3(k.at("area")),
                     n3(k.at("mean")), k.at("converged").get<bool>() ? "yes" : "no"});
   }
   b += html_table({"method", "a", "b", "c", "d", "R^2 (histogram)", "area", "mean", "converged"}, rows);
-  b += "<p>g(f) = (f + a)^b exp(-c f - d) (Marketos &amp; Bolton 2007, seed eq. 5.6), n = " +
-       std::to_string(ff.at("n").get<std::size_t>()) + " normalised forces; coefficient ± standard error.</p>\n";
+  b += "<p>g(f) = (f + a)^b exp(-c f - d) (Marketos &amp; Bolton 2007, seed eq. 5.1), a &ge; 0, b &gt; -1, "
+       "c &gt; 0; coefficient ± standard error. Convention (seed ch. V): the maximum contact force <code>" +
+       html_escape(ff.value("force_measure", inputs.at("analysis").at("max_force").get<std::string>())) +
+       "</code> of " + html_escape(ff.value("contacts", std::string("every initially bonded AA contact"))) +
+       ", n = " + std::to_string(ff.at("n").get<std::size_t>()) + ", " +
+       html_escape(ff.at("normalisation").get<std::string>()) + ". NLS (the seed's SPSS regression) fits g to " +
+       html_escape(ff.value("histogram_rule", std::string("the histogram"))) +
+       "; MLE fits the normalised forces themselves. R^2 of both on the NLS histogram; area and mean of g "
+       "over [0, inf) (the seed's Table 5.2 fits have area 0.05-0.21 and mean 0.69-0.86).</p>\n";
+  if (!fit_notes.empty()) b += "<ul>" + fit_notes + "</ul>\n";
 
   b += "<h2>Strength distribution h</h2>\n<div class=\"figures\">" + apps::inline_svg(fig / "strength.svg") +
        "</div>\n";
@@ -407,11 +436,15 @@ fs::path build_report(const fs::path& dir) {
   for (const char* conv : {"as_given", "normalized", "empirical"}) {
     if (!cmp.contains(conv)) continue;
     const json& c = cmp.at(conv);
-    rows.push_back({conv, pct(c.at("largest_agreement_difference")), n3(c.at("agreement_upto_fbar_N")),
+    rows.push_back({conv, c.contains("low_force_upto_fbar_N")
+                              ? pct(c.at("low_force_largest_difference_signed")) + " (Fbar ≤ " +
+                                    n3(c.at("low_force_upto_fbar_N")) + " N)"
+                              : std::string("n/a"),
+                    pct(c.at("largest_agreement_difference")), n3(c.at("agreement_upto_fbar_N")),
                     n3(c.at("parting_fbar_N")), pct(c.at("largest_difference_signed")),
                     n3(c.at("largest_difference_fbar_N"))});
   }
-  b += html_table({"force distribution in P", "largest |DEM - P| before parting", "agreement up to Fbar (N)",
+  b += html_table({"force distribution in P", "DEM - P at low force", "largest |DEM - P| before parting", "agreement up to Fbar (N)",
                    "parting Fbar (N)", "largest DEM - P", "at Fbar (N)"},
                   rows);
 

@@ -88,6 +88,8 @@ json fit_json(const prob::ForceFitResult& f) {
           {"mean", num(f.pdf.mean())},
           {"n", f.n},
           {"converged", f.summary.converged},
+          {"a_at_bound", f.summary.a_at_bound},
+          {"start", f.summary.start},
           {"termination", f.summary.termination}};
 }
 
@@ -166,7 +168,8 @@ VerifyData run_verification(const VerifyConfig& config,
   std::vector<double> forces;
   std::vector<std::string> labels;
   json stages = json::array();
-  std::string forces_csv = "stage,max_force_N,normalised\n";
+  std::string forces_csv = "stage,max_force_N,normalised,fn_N,fs_N,x_mm,y_mm,nx,ny,same_grain\n";
+  std::vector<std::string> force_details;  // fn, fs, contact point, normal, same grain
   for (const auto& s : r1.stages) {
     double sum = 0.0;
     std::size_t n = 0;
@@ -174,6 +177,10 @@ VerifyData run_verification(const VerifyConfig& config,
       if (!c.wall && c.type == AA && c.initially_bonded) {
         forces.push_back(c.max_force);
         labels.emplace_back(lab::to_string(s.stage));
+        const bool same_grain = s.snapshot.disks[c.i].grain == s.snapshot.disks[c.j].grain;
+        force_details.push_back(fmt::format("{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{}", c.fn, c.fs,
+                                            c.point.x * 1e3, c.point.y * 1e3, c.normal.x, c.normal.y,
+                                            same_grain ? 1 : 0));
         sum += c.max_force;
         ++n;
       }
@@ -198,15 +205,33 @@ VerifyData run_verification(const VerifyConfig& config,
   report({"fit"});
   const std::vector<double> normalised = prob::normalize_by_stage_mean(forces, labels);
   for (std::size_t i = 0; i < forces.size(); ++i)
-    forces_csv += fmt::format("{},{:.9g},{:.9g}\n", labels[i], forces[i], normalised[i]);
+    forces_csv += fmt::format("{},{:.9g},{:.9g},{}\n", labels[i], forces[i], normalised[i], force_details[i]);
   prob::ForceFitOptions fo;
   fo.bins = config.analysis.force_bins;
+  fo.fit_quantile = config.analysis.force_fit_quantile;
   fo.max_iterations = 5000;
   // A method that fails (e.g. Levenberg-Marquardt without convergence) is reported, not fatal,
   // as long as the other one succeeds; the analytic curve uses NLS when it converged, else MLE.
   std::optional<prob::ForceFitResult> fits[2];
+  // The histogram the NLS regresses on (and the report plots): equal-width bins on [0, the
+  // force_fit_quantile quantile], density = count / (all n * width) (prob/force_fit.h).
+  const double hist_upper = fo.fit_quantile < 1.0 ? prob::force_quantile(normalised, fo.fit_quantile)
+                                                  : *std::max_element(normalised.begin(), normalised.end());
+  const auto binned = static_cast<std::size_t>(std::count_if(
+      normalised.begin(), normalised.end(), [&](double x) { return x <= hist_upper; }));
+  const prob::DensityHistogram histogram = prob::density_histogram(
+      normalised, fo.bins ? fo.bins : prob::default_force_bins(binned), hist_upper);
   json fit_doc = {{"n", normalised.size()},
-                  {"normalisation", "each stage's forces / that stage's mean, then pooled"}};
+                  {"normalisation", "each stage's forces / that stage's mean, then pooled"},
+                  {"force_measure", std::string(dem::to_string(config.analysis.max_force))},
+                  {"contacts", "every initially bonded aggregate-aggregate contact at Case I, II, III "
+                               "of the unbreakable run"},
+                  {"histogram_rule",
+                   fmt::format("{} equal-width bins on [0, {:.4g}] (the {} quantile); density = count / "
+                               "(n width) with all n, so the {} forces above are outside the bins",
+                               histogram.centre.size(), hist_upper, fo.fit_quantile, normalised.size() - binned)},
+                  {"histogram_upper", hist_upper},
+                  {"forces_above_histogram", normalised.size() - binned}};
   const prob::ForceFitMethod methods[2] = {prob::ForceFitMethod::nls, prob::ForceFitMethod::mle};
   for (int m = 0; m < 2; ++m) {
     fo.method = methods[m];
@@ -221,8 +246,6 @@ VerifyData run_verification(const VerifyConfig& config,
     }
   }
   const prob::ForceFitResult* g_fit = fits[0] ? &*fits[0] : fits[1] ? &*fits[1] : nullptr;
-  const prob::DensityHistogram histogram =
-      prob::density_histogram(normalised, fo.bins ? fo.bins : prob::default_force_bins(normalised.size()));
   fit_doc["histogram"] = {{"centre", histogram.centre}, {"density", histogram.density}, {"width", histogram.width}};
   fit_doc["used_for_P"] = g_fit ? std::string(prob::to_string(g_fit->method)) : std::string("none");
   doc["force_fit"] = fit_doc;
@@ -430,7 +453,15 @@ VerifyData run_verification(const VerifyConfig& config,
   // ---- 6. comparison ----------------------------------------------------------------------
   auto comparison_json = [&](const std::vector<double>& a) {
     const CurveComparison c = compare_curves(fb, dem_frac, a, config.analysis.parting_tolerance);
+    // "Low force": up to half the parting force (half the recorded range when they never part),
+    // where the seed found the curves to agree; the largest signed DEM - P there.
+    const double low_upto = 0.5 * c.parting_fbar.value_or(fb.back());
+    double low = 0.0;
+    for (std::size_t i = 0; i < fb.size() && fb[i] <= low_upto; ++i)
+      if (std::fabs(dem_frac[i] - a[i]) > std::fabs(low)) low = dem_frac[i] - a[i];
     return json{{"tolerance", c.tolerance},
+                {"low_force_upto_fbar_N", low_upto},
+                {"low_force_largest_difference_signed", low},
                 {"largest_agreement_difference", c.largest_agreement_difference},
                 {"largest_agreement_signed", c.largest_agreement_signed},
                 {"agreement_upto_fbar_N", opt(c.agreement_upto_fbar)},

@@ -11,8 +11,8 @@
 //                (seed Table 5.5); seed (of the per-contact strength draws)
 //   [loading]    velocity_mm_s, stop_fraction, max_displacement_mm, max_steps, record_every,
 //                snapshot_every, unbreakable_factor, threads
-//   [analysis]   max_force ("tension_or_shear" | "magnitude"), force_bins, parting_tolerance,
-//                breakage_levels
+//   [analysis]   max_force ("tension_or_shear" | "magnitude"), force_bins, force_fit_quantile,
+//                parting_tolerance, breakage_levels
 //
 // Relative file names are resolved against the folder of the config file (for the embedded
 // default config, the shipped data/ folder). Every problem is a ConfigError (std::invalid_argument)
@@ -71,7 +71,11 @@ struct LoadingConfig {
 
 struct AnalysisConfig {
   dem::MaxForceDefinition max_force = dem::MaxForceDefinition::tension_or_shear;
-  std::size_t force_bins = 0;      // 0: prob::default_force_bins(n)
+  std::size_t force_bins = 0;      // 0: prob::default_force_bins(forces binned)
+  // The NLS histogram spans [0, this quantile of the normalised forces] (prob ForceFitOptions::
+  // fit_quantile): the DEM forces reach 10-15x their mean, and bins up to the maximum would put
+  // the body of the distribution into two or three bins.
+  double force_fit_quantile = 0.99;
   double parting_tolerance = 0.05; // |P - DEM fraction| above this = the curves part
   std::vector<double> breakage_levels{0.01, 0.05, 0.10, 0.25};
 };

@@ -44,7 +44,7 @@ struct VerifyData {
   nlohmann::json report;  // every number (schema: docs/verify.md)
   // Tables written beside report.json as CSV (header row first).
   std::string load_curve_csv;      // run,step,displacement_mm,load_N
-  std::string forces_csv;          // stage,max_force_N,normalised
+  std::string forces_csv;          // stage,max_force_N,normalised,fn_N,fs_N,x_mm,y_mm,nx,ny,same_grain
   std::string breakage_csv;        // step,displacement_mm,load_N,fbar_N,broken_AA,broken_fraction
   std::string analytic_csv;        // fbar_N,P_as_given,P_normalized
   std::string strengths_csv;       // drawn AA strengths (and the lab sample when given)
