@@ -32,8 +32,8 @@ void check_tolerance(const char* function, double tol) {
 // The next point of a root search on g(x) from evaluated points (x, g): inside a sign change the
 // secant of the bracketing pair, replaced by bisection when it falls in the outer tenths of the
 // bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
-// sign change the secant through the two points nearest the root, or a unit-slope step from one
-// point, limited to a factor `max_step` in exp(x). Returns the point and whether a bracket exists.
+// sign change a step outward from the end of the evaluated range (see below), limited to
+// `max_step_log` in x. Returns the point and whether a bracket exists.
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
                                         double default_slope, double max_step_log) {
   std::sort(points.begin(), points.end());
@@ -46,20 +46,24 @@ std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> p
       return {x, true};
     }
   }
-  // No sign change: all residuals have one sign. Use the two points with the smallest |g|.
-  std::sort(points.begin(), points.end(),
-            [](const auto& p, const auto& q) { return std::abs(p.second) < std::abs(q.second); });
-  const auto [x0, g0] = points.front();
+  // No sign change: every residual has one sign. The response is taken to grow with x, so the
+  // root lies beyond the largest x evaluated (all g < 0) or below the smallest (all g > 0): step
+  // on from that end, by the secant of the two points nearest it when that slope is sane, else by
+  // the default slope, and by at least a twentieth of max_step, so a saturated or noisy response
+  // walks to the end of the range (and is reported unreachable there) instead of wandering.
+  const bool below = points.front().second < 0.0;
+  const auto& end = below ? points.back() : points.front();
+  const auto& inner = below ? points[points.size() >= 2 ? points.size() - 2 : 0] : points[points.size() >= 2 ? 1 : 0];
   double slope = default_slope;
-  if (points.size() >= 2 && points[1].first != x0) {
-    const double s = (points[1].second - g0) / (points[1].first - x0);
-    // A slope of the wrong sign or near zero is noise (the response is taken to grow with the
-    // parameter); keep the default then.
-    if (std::isfinite(s) && s * default_slope > 0.0 && std::abs(s) > 0.05 * std::abs(default_slope))
-      slope = s;
+  if (inner.first != end.first) {
+    const double sl = (end.second - inner.second) / (end.first - inner.first);
+    if (std::isfinite(sl) && sl * default_slope > 0.0 && std::abs(sl) > 0.05 * std::abs(default_slope))
+      slope = sl;
   }
-  const double step = std::clamp(-g0 / slope, -max_step_log, max_step_log);
-  return {x0 + step, false};
+  double step = -end.second / slope;
+  step = below ? std::clamp(step, 0.05 * max_step_log, max_step_log)
+               : std::clamp(step, -max_step_log, -0.05 * max_step_log);
+  return {end.first + step, false};
 }
 
 }  // namespace
