@@ -159,6 +159,30 @@ TEST_CASE("A restored state with servo-controlled walls steps on bit-identically
   CHECK(b.save_state() == a.save_state());
 }
 
+TEST_CASE("A state saved just before a neighbour rebuild steps on bit-identically", "[dem]") {
+  // The rebuild decision is taken at the end of a step and carried out at the start of the next,
+  // so a checkpoint between the two must carry the decision: find such a step, save there.
+  const Model model = pulled_lattice(12);
+  Simulation probe(model);
+  probe.step(500);
+  std::size_t save_at = 0;
+  for (std::size_t k = 0; k < 5000 && save_at == 0; ++k) {
+    const std::size_t builds = probe.neighbour_builds();
+    probe.step(1);
+    if (probe.neighbour_builds() > builds) save_at = probe.step_count() - 1;
+  }
+  REQUIRE(save_at > 0);
+  Simulation a(model);
+  a.step(save_at);
+  const std::vector<std::uint8_t> saved = a.save_state();
+  a.step(2000);
+  Simulation b(model);
+  b.restore_state(saved);
+  b.step(2000);
+  CHECK(b.neighbour_builds() == a.neighbour_builds());
+  CHECK(b.save_state() == a.save_state());
+}
+
 TEST_CASE("A state saved on one thread and resumed on two steps on bit-identically", "[dem]") {
   // The engine gives the same bits for any thread count (test_determinism.cpp); a checkpoint
   // must keep that: a run may be resumed on a machine with another number of cores.
