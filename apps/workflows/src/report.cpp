@@ -258,7 +258,9 @@ fs::path build_report(const fs::path& dir) {
                      apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
     if (cmp.contains("as_given")) {
       // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on top.
-      f.series.push_back(line("P, g as fitted (as given), h truncated", fb,
+      const std::string used = ff.at("used_for_P").get<std::string>();
+      f.series.push_back(line(fmt::format("P, g as fitted (as given, area {:.3f}), h truncated",
+                                          ff.at(used).at("area").get<double>()), fb,
                               apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
       f.series.push_back(line("P, g normalised, h truncated", fb,
                               apps::read_csv_column(a, "P_normalized").values, "#2ca02c"));
@@ -272,6 +274,11 @@ fs::path build_report(const fs::path& dir) {
     }
     f.x_min = 0.0;
     f.y_min = 0.0;
+    // Head room for the five-entry legend (gnuplot puts it top left/right, over the data otherwise).
+    double y_top = 0.0;
+    for (const auto& s : f.series)
+      for (double y : s.y) y_top = std::max(y_top, y);
+    if (y_top > 0.0) f.y_max = 1.5 * y_top;
     apps::render_figure(f, fig / "probability");
   }
 
