@@ -219,9 +219,11 @@ struct LabArgs {
   bool no_stages = false;
   bool no_vtk = false;
   double strip_width_mm = 12.7;
+  std::string strip_face = "arc";
   std::string rate_study;
   int threads = 0;
   double damping = 0.7;
+  double safety = 0.8;
   std::string out;
   bool json = false;
   bool quiet = false;
@@ -380,6 +382,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   if (a.record_every == 0) throw std::invalid_argument("--record-every is 0, but must be >= 1");
   if (!(a.damping >= 0.0 && a.damping < 1.0))
     throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", a.damping));
+  if (!(a.safety > 0.0 && a.safety <= 1.0))
+    throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
   std::vector<double> rates;
   if (!a.rate_study.empty()) rates = parse_list("--rate-study", a.rate_study);
 
@@ -394,7 +398,13 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   o.stage_snapshots = !a.no_stages;
   o.threads = a.threads;
   o.damping = a.damping;
+  o.safety = a.safety;
   o.strip_width = a.strip_width_mm * 1e-3;
+  try {
+    o.strip_face = lab::parse_strip_face(a.strip_face);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--strip-face: ") + e.what());
+  }
   o.progress = progress_bar(!a.quiet);
   const std::filesystem::path out =
       a.out.empty() ? default_out_dir(std::string("lab-") + std::string(lab::to_string(test)))
@@ -411,9 +421,11 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"max_steps", a.max_steps},
               {"record_every", a.record_every},
               {"damping", a.damping},
+              {"safety", a.safety},
               {"density_scaling", !a.no_density_scaling},
               {"time_step_s_requested", a.time_step_s},
               {"strip_width_mm", a.strip_width_mm},
+              {"strip_face", a.strip_face},
               {"threads", a.threads},
               {"out", out.string()}};
 
@@ -456,7 +468,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     return;
   }
 
-  lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width);
+  lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width, o.strip_face);
   const lab::LabResult r = lab::run_lab_test(setup.model, test, setup.specimen.size_m,
                                              setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
@@ -553,8 +565,12 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   c->add_flag("--no-stages", a->no_stages, "skip the stage re-run (Case I/II/III snapshots)");
   c->add_flag("--no-vtk", a->no_vtk, "do not write .vtp snapshots");
   c->add_option("--strip-width-mm", a->strip_width_mm, "IDT loading strip width")->capture_default_str();
+  c->add_option("--strip-face", a->strip_face, "IDT strip face: arc (AASHTO T 322) or flat")
+      ->capture_default_str();
   c->add_option("--rate-study", a->rate_study, "V1,V2,... (mm/s): peak load against platen velocity");
   c->add_option("--damping", a->damping, "local damping coefficient")->capture_default_str();
+  c->add_option("--safety", a->safety, "time step / each disk's critical step (density scaling)")
+      ->capture_default_str();
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_option("--out", a->out, "output folder (default out/lab-<test>-<timestamp>)");
   c->add_flag("--json", a->json, "print the scalar results as JSON on stdout");

@@ -133,8 +133,16 @@ std::string_view to_string(Outcome outcome) {
   return outcome == Outcome::post_peak_drop ? "post_peak_drop" : "max_steps";
 }
 
+std::string_view to_string(StripFace face) { return face == StripFace::flat ? "flat" : "arc"; }
+
+StripFace parse_strip_face(std::string_view text) {
+  if (text == "arc") return StripFace::arc;
+  if (text == "flat") return StripFace::flat;
+  throw DemInputError(detail::format("strip face is '{}', but must be arc or flat", text));
+}
+
 void add_loading_walls(Model& model, LabTest test, const Materials& materials,
-                       double strip_width_m) {
+                       double strip_width_m, StripFace strip_face) {
   if (model.disks.empty()) throw DemInputError("add_loading_walls: the model has no disk");
   if (!materials.has_wall)
     throw DemInputError(materials.source +
@@ -151,11 +159,24 @@ void add_loading_walls(Model& model, LabTest test, const Materials& materials,
       throw DemInputError(detail::format(
           "add_loading_walls: strip width is {} m, but must be > 0 and below the diameter {} m",
           strip_width_m, 2.0 * R));
-    const double half = std::asin(0.5 * strip_width_m / R);
-    const double rt = touching_arc_radius(model, 0.5 * pi - half, 0.5 * pi + half);
-    const double rb = touching_arc_radius(model, 1.5 * pi - half, 1.5 * pi + half);
-    bottom = Wall::arc({0.0, 0.0}, rb, 1.5 * pi - half, 1.5 * pi + half, "bottom");
-    top = Wall::arc({0.0, 0.0}, rt, 0.5 * pi - half, 0.5 * pi + half, "top");
+    if (strip_face == StripFace::flat) {
+      // Flat faces strip_width wide on the highest / lowest disks under them.
+      const double hw = 0.5 * strip_width_m;
+      double yt = -std::numeric_limits<double>::infinity(), yb = -yt;
+      for (const Disk& d : model.disks) {
+        if (std::abs(d.position.x) >= hw + d.radius) continue;
+        yt = std::max(yt, d.position.y + d.radius);
+        yb = std::min(yb, d.position.y - d.radius);
+      }
+      bottom = Wall::segment({-hw, yb}, {hw, yb}, "bottom");
+      top = Wall::segment({-hw, yt}, {hw, yt}, "top");
+    } else {
+      const double half = std::asin(0.5 * strip_width_m / R);
+      const double rt = touching_arc_radius(model, 0.5 * pi - half, 0.5 * pi + half);
+      const double rb = touching_arc_radius(model, 1.5 * pi - half, 1.5 * pi + half);
+      bottom = Wall::arc({0.0, 0.0}, rb, 1.5 * pi - half, 1.5 * pi + half, "bottom");
+      top = Wall::arc({0.0, 0.0}, rt, 0.5 * pi - half, 0.5 * pi + half, "top");
+    }
   } else {
     const double margin = 0.5 * (xmax - xmin);
     bottom = Wall::segment({xmin - margin, ymin}, {xmax + margin, ymin}, "bottom");
@@ -344,7 +365,7 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
                                   const std::vector<double>& velocities, const LabOptions& options) {
   if (velocities.empty()) throw DemInputError("rate_study: no velocity given");
   Model model = model_without_walls;
-  add_loading_walls(model, test, materials, options.strip_width);
+  add_loading_walls(model, test, materials, options.strip_width, options.strip_face);
   std::vector<RatePoint> points;
   for (const double v : velocities) {
     LabOptions o = options;

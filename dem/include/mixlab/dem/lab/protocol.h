@@ -65,8 +65,14 @@ inline constexpr double idt_strip_width_m = 12.7e-3;
 /// spanning strip_width (chord), of the smallest radius that touches without overlap the disks
 /// under them. Stiffness from the materials' [wall] table. Throws DemInputError when the model
 /// has no disk, the materials have no [wall] table, or the strip is wider than the specimen.
+enum class StripFace : std::uint8_t { arc, flat };
+std::string_view to_string(StripFace face);
+/// "arc", "flat"; throws DemInputError listing them.
+StripFace parse_strip_face(std::string_view text);
+
 void add_loading_walls(Model& model, LabTest test, const Materials& materials,
-                       double strip_width_m = idt_strip_width_m);
+                       double strip_width_m = idt_strip_width_m,
+                       StripFace strip_face = StripFace::arc);
 
 struct LoadPoint {
   std::size_t step = 0;
@@ -112,6 +118,7 @@ struct LabOptions {
   double case_III_load = 2000.0;   // N
   int threads = 0;
   double strip_width = idt_strip_width_m;  // m
+  StripFace strip_face = StripFace::arc;   // IDT strips (rate_study adds the walls)
   MaxForceDefinition max_force_definition = MaxForceDefinition::tension_or_shear;
   std::function<void(const Progress&)> progress;  // called at every LoadPoint
 };
