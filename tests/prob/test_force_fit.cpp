@@ -176,4 +176,8 @@ TEST_CASE("force fits reject empty, negative and constant inputs", "[prob]") {
   neg[3] = -0.5;
   CHECK_THROWS_WITH(fit_force_pdf(neg), Catch::Contains("force 3 is -0.5"));
   CHECK_THROWS_AS(parse_force_fit_method("spss"), InputError);
+  ForceFitOptions o;
+  o.fit_quantile = 0.0;  // an empty histogram range
+  CHECK_THROWS_WITH(fit_force_pdf(std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, o),
+                    Catch::Contains("fit_quantile is 0"));
 }

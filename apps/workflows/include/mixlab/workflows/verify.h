@@ -5,7 +5,9 @@
 //      strength x unbreakable_factor (the seed's x10); the maximum contact force (DESIGN.md
 //      definition, tension_or_shear by default) of every initially bonded AA contact at the three
 //      load stages (Case I peak, II 50 % of the peak, III 2 kN: lab/protocol.h);
-//   2. forces normalised by each stage's mean and pooled; g fitted by NLS and MLE (prob/force_fit.h);
+//   2. forces normalised by each stage's mean and pooled; g fitted by NLS (on the density
+//      histogram up to the analysis.force_fit_quantile quantile, a >= 0 as an active bound) and
+//      by MLE (prob/force_fit.h); a fit that fails is reported with its reason;
 //   3. h: normal fitted to a lab CSV (ML, chi-square) or the given Table 5.5 parameters;
 //   4. the same specimen again with each AA bond's normal and shear strength drawn from h
 //      truncated to [min, max] (by inversion: phi = H^-1(H(min) + u (H(max) - H(min))), u from a
