@@ -255,6 +255,7 @@ snapshot_every = 200
 
 [analysis]
 max_force = "tension_or_shear"
+force_fit_quantile = 0.99   # NLS histogram on [0, 99 % quantile]: the forces reach 15x their mean
 parting_tolerance = 0.05
 )";
 }
