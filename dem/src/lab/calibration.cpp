@@ -35,7 +35,8 @@ void check_tolerance(const char* function, double tol) {
 // sign change a step outward from the end of the evaluated range (see below), limited to
 // `max_step_log` in x. Returns the point and whether a bracket exists.
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
-                                        double default_slope, double max_step_log) {
+                                        double default_slope, double max_step_log,
+                                        double min_step_log) {
   std::sort(points.begin(), points.end());
   for (std::size_t k = 0; k + 1 < points.size(); ++k) {
     const auto [a, ga] = points[k];
@@ -49,8 +50,8 @@ std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> p
   // No sign change: every residual has one sign. The response is taken to grow with x, so the
   // root lies beyond the largest x evaluated (all g < 0) or below the smallest (all g > 0): step
   // on from that end, by the secant of the two points nearest it when that slope is sane, else by
-  // the default slope, and by at least a twentieth of max_step, so a saturated or noisy response
-  // walks to the end of the range (and is reported unreachable there) instead of wandering.
+  // the default slope, and by at least min_step_log, so that a saturated or noisy response walks
+  // to the end of the range (and is reported unreachable there) instead of wandering.
   const bool below = points.front().second < 0.0;
   const auto& end = below ? points.back() : points.front();
   const auto& inner = below ? points[points.size() >= 2 ? points.size() - 2 : 0] : points[points.size() >= 2 ? 1 : 0];
@@ -61,8 +62,8 @@ std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> p
       slope = sl;
   }
   double step = -end.second / slope;
-  step = below ? std::clamp(step, 0.05 * max_step_log, max_step_log)
-               : std::clamp(step, -max_step_log, -0.05 * max_step_log);
+  step = below ? std::clamp(step, min_step_log, max_step_log)
+               : std::clamp(step, -max_step_log, -min_step_log);
   return {end.first + step, false};
 }
 
@@ -122,7 +123,8 @@ ScaleSearch search_scale(const std::function<Response(double)>& response, double
     points.emplace_back(std::log(p), std::log(r.value / target));
     // Unit slope in log-log: y proportional to p (exact for a linear lattice modulus, close for a
     // brittle strength); a factor of at most 10 per step.
-    auto [x, bracketed] = next_root_point(points, 1.0, std::log(10.0));
+    // No minimum step: the modulus response is smooth and a minimum would overshoot near the root.
+    auto [x, bracketed] = next_root_point(points, 1.0, std::log(10.0), 0.0);
     double next = std::exp(x);
     if (!bracketed) {
       const bool at_max = p >= pmax && next > pmax;
@@ -208,7 +210,8 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     if (std::abs(g) <= options.tolerance) continue;
     // UCS/tensile is taken to grow with s/n (shear strength carries compression), unless the
     // evaluated points show otherwise; at most a factor 2 in rho per step before a bracket.
-    auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0));
+    // At least 5 % in rho per step: the ratio saturates and is noisy, a smaller step stalls.
+    auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0), std::log(1.05));
     // Unreachable: no sign change, the next step leaves the range, and the range's end on that
     // side has been evaluated already (within 1 % in rho) without reaching the ratio.
     bool end_evaluated = false;
