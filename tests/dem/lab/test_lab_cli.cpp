@@ -103,3 +103,17 @@ TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cl
   for (const char* key : {"\"modulus_Pa\"", "\"peak_load_N\"", "\"strength_Pa\"", "\"steps\"", "\"wall_s\""})
     CHECK(text.str().find(key) != std::string::npos);
 }
+
+TEST_CASE("An unknown IDT strip face or a safety outside (0, 1] is exit 2 naming the option",
+          "[cli]") {
+  const Run face = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
+                       " --strip-face round");
+  CHECK(face.code == 2);
+  CHECK(lines(face.err) == 1);
+  CHECK(face.err.find("--strip-face") != std::string::npos);
+  const Run safety = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
+                         " --safety 1.5");
+  CHECK(safety.code == 2);
+  CHECK(lines(safety.err) == 1);
+  CHECK(safety.err.find("--safety") != std::string::npos);
+}
