@@ -34,6 +34,9 @@ using BondState = laws::ContactBond::State;
 constexpr std::uint8_t bonded_bit = 1;
 constexpr std::uint8_t initially_bonded_bit = 2;
 constexpr int outcome_shift = 2;  // bits 2..3: BondOutcome of a bond that broke
+// The stored overlap is not that of the previous step (the contact is new or was skipped as open
+// and unloaded), so the contact loop must take the previous distance from the positions.
+constexpr std::uint8_t stale_bit = 16;
 
 // The per-disk state the force and integration loops touch, one cache line per disk, so that a
 // contact gathers its two disks with two line reads instead of twelve scattered ones.
@@ -239,7 +242,7 @@ void Simulation::State::setup() {
         ball_ball_type(static_cast<Phase>(phase[i]), static_cast<Phase>(phase[j]));
     ci.push_back(i), cj.push_back(j);
     ctype.push_back(static_cast<std::uint8_t>(t));
-    cflags.push_back(bonded_bit | initially_bonded_bit);
+    cflags.push_back(bonded_bit | initially_bonded_bit | stale_bit);
     const double ov = ds[i].r + ds[j].r - std::hypot(ds[j].x - ds[i].x, ds[j].y - ds[i].y);
     cov.push_back(ov), cfs.push_back(0.0);
     cnb.push_back(model.bonds[b].n_strength), csb.push_back(model.bonds[b].s_strength);
@@ -427,7 +430,7 @@ void Simulation::State::build_neighbours() {
     nci.push_back(i), ncj.push_back(j);
     nctype.push_back(static_cast<std::uint8_t>(
         ball_ball_type(static_cast<Phase>(phase[i]), static_cast<Phase>(phase[j]))));
-    ncflags.push_back(0);
+    ncflags.push_back(stale_bit);
     ncov.push_back(ds[i].r + ds[j].r -
                    std::sqrt((ds[j].x - ds[i].x) * (ds[j].x - ds[i].x) +
                              (ds[j].y - ds[i].y) * (ds[j].y - ds[i].y)));
@@ -543,30 +546,43 @@ void Simulation::State::contact_forces() {
     const std::uint8_t flags = pflags[c];
     const bool bonded = (flags & bonded_bit) != 0;
     // Open, unbonded and unloaded: its force is already zero and stays so.
-    if (!bonded && d2 >= reach * reach && pov[c] <= 0.0 && pfs[c] == 0.0) continue;
+    if (!bonded && d2 >= reach * reach && pov[c] <= 0.0 && pfs[c] == 0.0) {
+      if (!(flags & stale_bit)) pflags[c] = static_cast<std::uint8_t>(flags | stale_bit);
+      continue;
+    }
     const double d = std::sqrt(d2);
-    const double inv = 1.0 / d;
-    const double nx = dx * inv, ny = dy * inv;
-    const double tx = -ny, ty = nx;
     // Tangential displacement of j's contact point relative to i's over the step from x(n-1) to
     // x(n) = x(n-1) + dt v(n-1/2). Its translational part is projected on the mean of the old and
     // new tangents: with the cross product C = dx*ddy - dy*ddx (the same for both ends of the step)
     // t_old.dd = C/d_old and t_new.dd = C/d. Using the mean makes the shear spring's energy change
     // match the trapezoid work of the rotating force to third order (docs/dem.md "Energy").
+    // d_old is the distance at x(n-1): the stored overlap gives it (reach - overlap(n-1)) unless
+    // the stored overlap is stale; then x(n-1) = x(n) - dt v(n-1/2) gives it. One division serves
+    // both reciprocals: 1/d = d_old q and 1/d_old = d q with q = 1/(d d_old).
     const double ddx = h * (b.vx - a.vx), ddy = h * (b.vy - a.vy);
-    const double ox = dx - ddx, oy = dy - ddy;
     const double cross = dx * ddy - dy * ddx;
-    const double d_old = std::sqrt(ox * ox + oy * oy);
-    const double inv_old = 1.0 / d_old;
+    double d_old;
+    if (flags & stale_bit) [[unlikely]] {
+      const double ox = dx - ddx, oy = dy - ddy;
+      d_old = std::sqrt(ox * ox + oy * oy);
+    } else {
+      d_old = reach - pov[c];
+    }
+    const double q = 1.0 / (d * d_old);
+    const double inv = d_old * q, inv_old = d * q;
+    const double nx = dx * inv, ny = dy * inv;
+    const double tx = -ny, ty = nx;
     const double dus = 0.5 * cross * (inv + inv_old) - h * (a.w * ri + b.w * rj);
     const laws::Kinematics k{reach - d, pov[c], d_old - d, dus};
     const auto res = Laws::evaluate(table[ptype[c]], BondState{pnb[c], psb[c]}, bonded, pfs[c], k);
     pov[c] = k.overlap;
     pfs[c] = res.fs;
     pf[c] = {res.fn * nx + res.fs * tx, res.fn * ny + res.fs * ty, res.fs};
+    if (flags & stale_bit) [[unlikely]]
+      pflags[c] = static_cast<std::uint8_t>(flags & ~stale_bit);
     if (res.broken != BondOutcome::intact) {
-      pflags[c] = static_cast<std::uint8_t>(
-          (flags & ~bonded_bit) | (static_cast<std::uint8_t>(res.broken) << outcome_shift));
+      pflags[c] = static_cast<std::uint8_t>((flags & ~(bonded_bit | stale_bit)) |
+                                            (static_cast<std::uint8_t>(res.broken) << outcome_shift));
       prel[c] += res.released;
     }
     if (res.dissipated != 0.0) pfric[c] += res.dissipated;
