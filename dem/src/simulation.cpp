@@ -14,10 +14,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <type_traits>
 #include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "mixlab/dem/errors.h"
 #include "mixlab/dem/laws.h"
@@ -87,6 +93,17 @@ struct Simulation::State {
   std::vector<double> cov, cfs, cnb, csb, cfric, crel;
   std::vector<ContactForce> cforce;
   std::vector<std::uint32_t> adj_off, adj;  // per disk: (contact << 1) | (disk is i)
+  // The disk loop's view of the contact list, rebuilt after each neighbour build (index_contacts):
+  // contacts [row_off[k], row_off[k+1]) have i == k (the list is sorted by i); in_adj[in_off[k] ..
+  // in_off[k+1]) are those with j == k, in contact order. adj lists the same contacts for a disk in
+  // the same order (its j-contacts have smaller indices than its i-contacts), so summing through
+  // these two gives the same bits without the sign and the index decoding.
+  std::vector<std::uint32_t> row_off, in_off, in_adj;
+  std::size_t indexed_build = 0;  // value of `builds` the three above belong to
+  // Upper bound on any disk's distance from its position at the last build (m), grown each step by
+  // dt * max speed, so the disk loop need not compare every disk with xb, yb; the exact check runs
+  // only once the bound reaches half the skin (advance()). move_ulp: rounding allowance per step (m).
+  double move_bound = 0.0, move_ulp = 0.0;
 
   // Wall contacts (candidates), sorted by (disk, wall).
   std::vector<std::uint32_t> wdisk, wwall;
@@ -117,6 +134,7 @@ struct Simulation::State {
   void advance(std::size_t count, bool measure_last);
   void build_neighbours();
   void contact_forces();  // inside a parallel region
+  void index_contacts();  // after a neighbour build: row_off, in_off, in_adj, move bound
   void wall_contact_forces();
   template <bool Damped, bool Measure>
   void integrate(double& max_shared);  // inside a parallel region
@@ -522,6 +540,29 @@ void Simulation::State::build_neighbours() {
 // ---------------------------------------------------------------------------------------------
 // Forces
 
+void Simulation::State::index_contacts() {
+  const std::size_t nc = ci.size();
+  row_off.assign(n + 1, 0);
+  in_off.assign(n + 1, 0);
+  for (std::size_t c = 0; c < nc; ++c) ++row_off[ci[c] + 1], ++in_off[cj[c] + 1];
+  for (std::size_t k = 0; k < n; ++k) row_off[k + 1] += row_off[k], in_off[k + 1] += in_off[k];
+  in_adj.resize(nc);
+  std::vector<std::uint32_t> fill(in_off.begin(), in_off.end() - 1);
+  for (std::size_t c = 0; c < nc; ++c) in_adj[fill[cj[c]]++] = static_cast<std::uint32_t>(c);
+  // The bound starts from the exact distance (zero right after a build). Rounding: each step moves
+  // a coordinate by fl(x + fl(dt v)), off the exact sum by at most an ulp of coordinates of size
+  // <= xmax (they stay within half the skin of where they were); move_ulp allows two of those.
+  double xmax = 0.0, d2 = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    xmax = std::max({xmax, std::abs(ds[k].x), std::abs(ds[k].y)});
+    const double ex = ds[k].x - xb[k], ey = ds[k].y - yb[k];
+    d2 = std::max(d2, ex * ex + ey * ey);
+  }
+  move_ulp = 2.0 * (xmax + skin) * std::numeric_limits<double>::epsilon();
+  move_bound = std::sqrt(d2);
+  indexed_build = builds;
+}
+
 void Simulation::State::contact_forces() {
   const auto count = static_cast<std::ptrdiff_t>(ci.size());
   const double h = dt;
@@ -534,8 +575,8 @@ void Simulation::State::contact_forces() {
   const double *pnb = cnb.data(), *psb = csb.data();
   ContactForce* pf = cforce.data();
   const LawParams* table = params.data();
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t c = 0; c < count; ++c) {
+  // Any contact, through the contact law (the general path).
+  const auto one = [=](std::ptrdiff_t c) {
     const std::uint32_t i = pi[c], j = pj[c];
     const DiskState& a = pd[i];
     const DiskState& b = pd[j];
@@ -548,7 +589,7 @@ void Simulation::State::contact_forces() {
     // Open, unbonded and unloaded: its force is already zero and stays so.
     if (!bonded && d2 >= reach * reach && pov[c] <= 0.0 && pfs[c] == 0.0) {
       if (!(flags & stale_bit)) pflags[c] = static_cast<std::uint8_t>(flags | stale_bit);
-      continue;
+      return;
     }
     const double d = std::sqrt(d2);
     // Tangential displacement of j's contact point relative to i's over the step from x(n-1) to
@@ -586,7 +627,87 @@ void Simulation::State::contact_forces() {
       prel[c] += res.released;
     }
     if (res.dissipated != 0.0) pfric[c] += res.dissipated;
+  };
+#if defined(__SSE2__)
+  // The common case, two contacts c, c+1 at once (one per SSE2 lane): both bonded, stored overlap
+  // current, and both bonds hold this step. Then Laws::evaluate returns the trial forces
+  // Fn = Kn overlap, Fs = Fs_old - Ks dus with nothing cut, dissipated or released, and the flags
+  // stay as they are; the lanes below do the operations of `one` and of that branch in the same
+  // order (no FMA: the build contracts nothing), so they give its bits. Anything else (a bond that
+  // breaks, an unbonded or stale contact) returns false having written nothing, and the pair goes
+  // through `one`.
+  static_assert(std::is_same_v<Laws, laws::PfcContactBondModel>,
+                "the paired fast path spells out the intact branch of PfcContactBondModel");
+  static_assert(sizeof(ContactForce) == 3 * sizeof(double));
+  const __m128d hh = _mm_set1_pd(h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  const std::ptrdiff_t pairs = count / 2;
+#pragma omp for schedule(static) nowait
+  for (std::ptrdiff_t p = 0; p < pairs; ++p) {
+    const std::ptrdiff_t c = 2 * p;
+    std::uint16_t f2;
+    std::memcpy(&f2, pflags + c, sizeof f2);
+    constexpr auto both = [](unsigned bits) { return static_cast<std::uint16_t>(bits * 0x0101u); };
+    if ((f2 & both(bonded_bit | stale_bit)) == both(bonded_bit)) {
+      const DiskState& a0 = pd[pi[c]];
+      const DiskState& b0 = pd[pj[c]];
+      const DiskState& a1 = pd[pi[c + 1]];
+      const DiskState& b1 = pd[pj[c + 1]];
+      // (x, y), (vx, vy), (w, r) are adjacent in DiskState: subtract per disk pair, then transpose.
+      const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
+      const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
+      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
+      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
+      const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
+      const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
+      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
+      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
+      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
+      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
+      const __m128d reach = _mm_add_pd(ra, rb);
+      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
+      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
+      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(pov + c));
+      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
+      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
+      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
+      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
+      const __m128d dus =
+          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
+                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
+      const __m128d overlap = _mm_sub_pd(reach, d);
+      const LawParams& p0 = table[ptype[c]];
+      const LawParams& p1 = table[ptype[c + 1]];
+      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
+      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
+      const __m128d fn = _mm_mul_pd(kn, overlap);                                // LinearNormal
+      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(pfs + c), _mm_mul_pd(ks, dus));  // trial shear
+      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
+      const __m128d broken =
+          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(pnb + c)),
+                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(psb + c)));
+      if (_mm_movemask_pd(broken) == 0) [[likely]] {
+        _mm_storeu_pd(pov + c, overlap);
+        _mm_storeu_pd(pfs + c, fs);
+        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
+        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
+        double* out = &pf[c].fx;  // (fx, fy, fs) of c, then of c + 1
+        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
+        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
+        continue;
+      }
+    }
+    one(c);
+    one(c + 1);
   }
+  // The odd last contact; the single's barrier is the one the disk loop needs after the forces.
+#pragma omp single
+  if (count % 2 != 0) one(count - 1);
+#else
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t c = 0; c < count; ++c) one(c);
+#endif
 }
 
 void Simulation::State::wall_contact_forces() {
@@ -616,31 +737,43 @@ void Simulation::State::wall_contact_forces() {
   }
 }
 
-// Sums the forces per disk, applies local damping and moves the disks. Returns the largest squared
-// displacement since the last neighbour build.
+// Sums the forces per disk, applies local damping and moves the disks. Returns (through
+// max_shared) the largest squared speed of the step, from which advance() bounds the displacement
+// since the last neighbour build.
 template <bool Damped, bool Measure>
 void Simulation::State::integrate(double& max_shared) {
   const double h = dt, alpha = opt.damping;
-  double max_d2 = 0.0;
+  double max_v2 = 0.0;
   const auto count = static_cast<std::ptrdiff_t>(n);
+  const bool walls = !wdisk.empty();
+  const std::uint32_t *prow = row_off.data(), *pin_off = in_off.data(), *pin = in_adj.data();
+  const ContactForce* pf = cforce.data();
 #pragma omp for schedule(static)
   for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
+    // Contacts where k is j (force +f on k) come first in contact order, then those where k is i
+    // (force -f), a contiguous run; the torque takes +Fs from both ends.
     double fx = 0.0, fy = 0.0, fs = 0.0;
-    for (std::uint32_t e = adj_off[k]; e < adj_off[k + 1]; ++e) {
-      const std::uint32_t code = adj[e];
-      const ContactForce& f = cforce[code >> 1];
-      const double s = (code & 1u) ? -1.0 : 1.0;
-      fx += s * f.fx;
-      fy += s * f.fy;
+    for (std::uint32_t e = pin_off[k]; e < pin_off[k + 1]; ++e) {
+      const ContactForce& f = pf[pin[e]];
+      fx += f.fx;
+      fy += f.fy;
       fs += f.fs;
     }
-    for (std::uint32_t e = wall_off[k]; e < wall_off[k + 1]; ++e) {
-      fx += wforce[e].fx;
-      fy += wforce[e].fy;
-      fs += wforce[e].fs;
+    for (std::uint32_t c = prow[k]; c < prow[k + 1]; ++c) {
+      fx -= pf[c].fx;
+      fy -= pf[c].fy;
+      fs += pf[c].fs;
+    }
+    if (walls) {
+      for (std::uint32_t e = wall_off[k]; e < wall_off[k + 1]; ++e) {
+        fx += wforce[e].fx;
+        fy += wforce[e].fy;
+        fs += wforce[e].fs;
+      }
     }
     const double tq = -ds[k].r * fs;
+    double vx, vy;
     if (fixity[k] == static_cast<std::uint8_t>(Fixity::free)) {
       double dfx = 0.0, dfy = 0.0, dtq = 0.0;
       if constexpr (Damped) {
@@ -661,31 +794,31 @@ void Simulation::State::integrate(double& max_shared) {
         meas_dc[k] = 0.5 * h * (dfx * vxn + dfy * vyn + dtq * wn);
       }
       ds[k].vx = vxn, ds[k].vy = vyn, ds[k].w = wn;
-      ds[k].x += h * vxn, ds[k].y += h * vyn;
       theta[k] += h * wn;
+      vx = vxn, vy = vyn;
     } else {
       pfx[k] = fx, pfy[k] = fy;
-      ds[k].x += h * ds[k].vx, ds[k].y += h * ds[k].vy;
+      vx = ds[k].vx, vy = ds[k].vy;
     }
-    const double ex = ds[k].x - xb[k], ey = ds[k].y - yb[k];
-    max_d2 = std::max(max_d2, ex * ex + ey * ey);
+    ds[k].x += h * vx, ds[k].y += h * vy;
+    max_v2 = std::max(max_v2, vx * vx + vy * vy);
   }
   // max is exact and order-free, so merging the threads' maxima keeps the result deterministic.
-#pragma omp critical(mixlab_dem_max_displacement)
-  max_shared = std::max(max_shared, max_d2);
+#pragma omp critical(mixlab_dem_max_speed)
+  max_shared = std::max(max_shared, max_v2);
 }
 
 // One parallel region per step: the contact loop, its implicit barrier, then the disk loop, so a
 // step costs one fork-join and one barrier (each a wait for the slowest thread).
 template <bool Damped, bool Measure>
 double Simulation::State::forces_and_motion() {
-  double max_d2 = 0.0;
+  double max_v2 = 0.0;
 #pragma omp parallel num_threads(threads) if (parallel)
   {
     contact_forces();
-    integrate<Damped, Measure>(max_d2);
+    integrate<Damped, Measure>(max_v2);
   }
-  return max_d2;
+  return max_v2;
 }
 
 double Simulation::State::elastic_energy() const {
@@ -800,20 +933,35 @@ void Simulation::State::advance(std::size_t count, bool measure_last) {
   const bool damped = s.opt.damping > 0.0;
   for (std::size_t q = 0; q < count; ++q) {
     if (s.rebuild_due) s.build_neighbours();
+    if (s.indexed_build != s.builds || s.in_adj.size() != s.ci.size()) s.index_contacts();
     s.wall_contact_forces();  // serial; reads positions only, so it can go before the contacts
     const bool measure = (measure_last && q + 1 == count) || (s.steps + 1) % s.opt.check_every == 0;
-    double d2;
+    double v2;
     if (damped)
-      d2 = measure ? s.forces_and_motion<true, true>() : s.forces_and_motion<true, false>();
+      v2 = measure ? s.forces_and_motion<true, true>() : s.forces_and_motion<true, false>();
     else
-      d2 = measure ? s.forces_and_motion<false, true>() : s.forces_and_motion<false, false>();
+      v2 = measure ? s.forces_and_motion<false, true>() : s.forces_and_motion<false, false>();
     s.finish_step(measure);
     double wall_move = 0.0;
     for (std::size_t wi = 0; wi < s.wall_disp.size(); ++wi)
       wall_move = std::max(wall_move, std::hypot(s.wall_disp[wi].x - s.wall_disp_build[wi].x,
                                                  s.wall_disp[wi].y - s.wall_disp_build[wi].y));
     const double half = 0.5 * s.skin;
-    if (!(d2 < half * half) || wall_move >= half) s.rebuild_due = true;
+    // No disk moved more than dt * (max speed) this step (x += dt v with that v), so while the
+    // summed bound stays below half the skin the exact test below cannot fire; once it does not,
+    // the exact test decides (the same one as on every step before) and restarts the bound.
+    // sqrt(v2) is within an ulp of the true speed: the factor 1 + 1e-12 covers it.
+    s.move_bound += s.dt * std::sqrt(v2) * (1.0 + 1e-12) + s.move_ulp;
+    if (!(s.move_bound < half * (1.0 - 1e-12))) {
+      double d2 = 0.0;
+      for (std::size_t k = 0; k < s.n; ++k) {
+        const double ex = s.ds[k].x - s.xb[k], ey = s.ds[k].y - s.yb[k];
+        d2 = std::max(d2, ex * ex + ey * ey);
+      }
+      if (!(d2 < half * half)) s.rebuild_due = true;
+      s.move_bound = std::sqrt(d2);
+    }
+    if (wall_move >= half) s.rebuild_due = true;
   }
 }
 
