@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -22,7 +23,7 @@
 #include <utility>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>  // SSE2 everywhere; AVX only inside target("avx") functions
 #endif
 
 #include "mixlab/dem/errors.h"
@@ -563,6 +564,204 @@ void Simulation::State::index_contacts() {
   indexed_build = builds;
 }
 
+namespace {
+
+// The contact arrays of State the contact loop's fast path reads and writes (see contact_forces).
+struct ContactSpan {
+  const std::uint32_t *i, *j;
+  const DiskState* disk;
+  const std::uint8_t *type, *flags;
+  double *overlap, *fs;
+  const double *n_strength, *s_strength;
+  ContactForce* force;
+  const LawParams* params;
+  double h;  // s, time step
+};
+
+constexpr std::uint32_t each_byte(unsigned bits) {
+  return static_cast<std::uint32_t>(bits) * 0x01010101u;
+}
+
+// The fast path: contacts evaluated several at a time, one per SIMD lane, when all of them are
+// bonded with a current stored overlap (not stale) and all bonds hold this step. Then
+// Laws::evaluate returns the trial forces Fn = Kn overlap, Fs = Fs_old - Ks dus with nothing cut,
+// dissipated or released, and the flags stay as they are. The lanes do the operations of
+// contact_forces' `one` and of that branch in the same order (no FMA: nothing is contracted), so
+// they give its bits. Any other group goes through `slow` (= `one`) contact by contact, having had
+// nothing written. [begin, end) holds whole groups.
+static_assert(std::is_same_v<Laws, laws::PfcContactBondModel>,
+              "the fast path spells out the intact-bond branch of PfcContactBondModel");
+static_assert(sizeof(ContactForce) == 3 * sizeof(double));
+static_assert(offsetof(DiskState, y) == offsetof(DiskState, x) + 8 &&
+                  offsetof(DiskState, vx) == offsetof(DiskState, x) + 16 &&
+                  offsetof(DiskState, vy) == offsetof(DiskState, x) + 24 &&
+                  offsetof(DiskState, r) == offsetof(DiskState, w) + 8,
+              "the lanes load (x, y, vx, vy) and (w, r) as runs");
+
+#if defined(__SSE2__)
+// Two contacts per step of the loop (SSE2, the x86-64 baseline).
+template <class Slow>
+void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff_t end,
+                        const Slow& slow) {
+  const __m128d hh = _mm_set1_pd(s.h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  for (std::ptrdiff_t c = begin; c < end; c += 2) {
+    std::uint16_t f2;
+    std::memcpy(&f2, s.flags + c, sizeof f2);
+    if ((f2 & (each_byte(bonded_bit | stale_bit) & 0xffffu)) == (each_byte(bonded_bit) & 0xffffu)) {
+      const DiskState& a0 = s.disk[s.i[c]];
+      const DiskState& b0 = s.disk[s.j[c]];
+      const DiskState& a1 = s.disk[s.i[c + 1]];
+      const DiskState& b1 = s.disk[s.j[c + 1]];
+      // Subtract per disk pair, then transpose to one contact per lane.
+      const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
+      const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
+      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
+      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
+      const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
+      const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
+      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
+      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
+      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
+      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
+      const __m128d reach = _mm_add_pd(ra, rb);
+      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
+      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
+      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(s.overlap + c));
+      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
+      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
+      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
+      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
+      const __m128d dus =
+          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
+                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
+      const __m128d overlap = _mm_sub_pd(reach, d);
+      const LawParams& p0 = s.params[s.type[c]];
+      const LawParams& p1 = s.params[s.type[c + 1]];
+      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
+      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
+      const __m128d fn = _mm_mul_pd(kn, overlap);                                  // LinearNormal
+      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(s.fs + c), _mm_mul_pd(ks, dus));  // shear trial
+      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
+      const __m128d broken =
+          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(s.n_strength + c)),
+                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(s.s_strength + c)));
+      if (_mm_movemask_pd(broken) == 0) [[likely]] {
+        _mm_storeu_pd(s.overlap + c, overlap);
+        _mm_storeu_pd(s.fs + c, fs);
+        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
+        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
+        double* out = &s.force[c].fx;  // (fx, fy, fs) of c, then of c + 1
+        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
+        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
+        continue;
+      }
+    }
+    slow(c);
+    slow(c + 1);
+  }
+}
+
+// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version.
+template <class Slow>
+__attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std::ptrdiff_t begin,
+                                                      std::ptrdiff_t end, const Slow& slow) {
+  const __m256d hh = _mm256_set1_pd(s.h), half = _mm256_set1_pd(0.5);
+  const __m256d unit = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  for (std::ptrdiff_t c = begin; c < end; c += 4) {
+    std::uint32_t f4;
+    std::memcpy(&f4, s.flags + c, sizeof f4);
+    if ((f4 & each_byte(bonded_bit | stale_bit)) == each_byte(bonded_bit)) {
+      const DiskState* a[4] = {&s.disk[s.i[c]], &s.disk[s.i[c + 1]], &s.disk[s.i[c + 2]],
+                               &s.disk[s.i[c + 3]]};
+      const DiskState* b[4] = {&s.disk[s.j[c]], &s.disk[s.j[c + 1]], &s.disk[s.j[c + 2]],
+                               &s.disk[s.j[c + 3]]};
+      // (dx, dy, dvx, dvy) per contact, transposed to one contact per lane.
+      const __m256d e0 = _mm256_sub_pd(_mm256_load_pd(&b[0]->x), _mm256_load_pd(&a[0]->x));
+      const __m256d e1 = _mm256_sub_pd(_mm256_load_pd(&b[1]->x), _mm256_load_pd(&a[1]->x));
+      const __m256d e2 = _mm256_sub_pd(_mm256_load_pd(&b[2]->x), _mm256_load_pd(&a[2]->x));
+      const __m256d e3 = _mm256_sub_pd(_mm256_load_pd(&b[3]->x), _mm256_load_pd(&a[3]->x));
+      const __m256d t0 = _mm256_unpacklo_pd(e0, e1), t1 = _mm256_unpackhi_pd(e0, e1);
+      const __m256d t2 = _mm256_unpacklo_pd(e2, e3), t3 = _mm256_unpackhi_pd(e2, e3);
+      const __m256d dx = _mm256_permute2f128_pd(t0, t2, 0x20);
+      const __m256d dy = _mm256_permute2f128_pd(t1, t3, 0x20);
+      const __m256d ddx = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t0, t2, 0x31));
+      const __m256d ddy = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t1, t3, 0x31));
+      // (w, r) of contacts 0 and 2 in one register, 1 and 3 in another: unpack gives lane order.
+      const __m256d wa02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[0]->w)),
+                                                _mm_load_pd(&a[2]->w), 1);
+      const __m256d wa13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[1]->w)),
+                                                _mm_load_pd(&a[3]->w), 1);
+      const __m256d wb02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[0]->w)),
+                                                _mm_load_pd(&b[2]->w), 1);
+      const __m256d wb13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[1]->w)),
+                                                _mm_load_pd(&b[3]->w), 1);
+      const __m256d wa = _mm256_unpacklo_pd(wa02, wa13), ra = _mm256_unpackhi_pd(wa02, wa13);
+      const __m256d wb = _mm256_unpacklo_pd(wb02, wb13), rb = _mm256_unpackhi_pd(wb02, wb13);
+      const __m256d reach = _mm256_add_pd(ra, rb);
+      const __m256d d =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+      const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(dx, ddy), _mm256_mul_pd(dy, ddx));
+      const __m256d d_old = _mm256_sub_pd(reach, _mm256_loadu_pd(s.overlap + c));
+      const __m256d q = _mm256_div_pd(unit, _mm256_mul_pd(d, d_old));
+      const __m256d inv = _mm256_mul_pd(d_old, q), inv_old = _mm256_mul_pd(d, q);
+      const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
+      const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
+      const __m256d dus = _mm256_sub_pd(
+          _mm256_mul_pd(_mm256_mul_pd(half, cross), _mm256_add_pd(inv, inv_old)),
+          _mm256_mul_pd(hh, _mm256_add_pd(_mm256_mul_pd(wa, ra), _mm256_mul_pd(wb, rb))));
+      const __m256d overlap = _mm256_sub_pd(reach, d);
+      std::uint32_t t4;
+      std::memcpy(&t4, s.type + c, sizeof t4);
+      __m256d kn, ks;
+      if (t4 == each_byte(s.type[c])) {  // one contact type in the group (the usual case)
+        kn = _mm256_set1_pd(s.params[s.type[c]].normal.kn);
+        ks = _mm256_set1_pd(s.params[s.type[c]].shear.ks);
+      } else {
+        const LawParams* p[4] = {&s.params[s.type[c]], &s.params[s.type[c + 1]],
+                                 &s.params[s.type[c + 2]], &s.params[s.type[c + 3]]};
+        kn = _mm256_set_pd(p[3]->normal.kn, p[2]->normal.kn, p[1]->normal.kn, p[0]->normal.kn);
+        ks = _mm256_set_pd(p[3]->shear.ks, p[2]->shear.ks, p[1]->shear.ks, p[0]->shear.ks);
+      }
+      const __m256d fn = _mm256_mul_pd(kn, overlap);
+      const __m256d fs = _mm256_sub_pd(_mm256_loadu_pd(s.fs + c), _mm256_mul_pd(ks, dus));
+      const __m256d broken = _mm256_or_pd(
+          _mm256_cmp_pd(_mm256_xor_pd(fn, sign), _mm256_loadu_pd(s.n_strength + c), _CMP_GE_OQ),
+          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c),
+                        _CMP_GE_OQ));
+      if (_mm256_movemask_pd(broken) == 0) [[likely]] {
+        _mm256_storeu_pd(s.overlap + c, overlap);
+        _mm256_storeu_pd(s.fs + c, fs);
+        const __m256d fx = _mm256_add_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, tx));
+        const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, ty));
+        double* out = &s.force[c].fx;  // (fx, fy, fs) of c, c + 1, c + 2, c + 3
+        const __m128d fx01 = _mm256_castpd256_pd128(fx), fx23 = _mm256_extractf128_pd(fx, 1);
+        const __m128d fy01 = _mm256_castpd256_pd128(fy), fy23 = _mm256_extractf128_pd(fy, 1);
+        const __m128d fs01 = _mm256_castpd256_pd128(fs), fs23 = _mm256_extractf128_pd(fs, 1);
+        _mm_storeu_pd(out, _mm_unpacklo_pd(fx01, fy01));
+        _mm_storeu_pd(out + 2, _mm_move_sd(fx01, fs01));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy01, fs01));
+        _mm_storeu_pd(out + 6, _mm_unpacklo_pd(fx23, fy23));
+        _mm_storeu_pd(out + 8, _mm_move_sd(fx23, fs23));
+        _mm_storeu_pd(out + 10, _mm_unpackhi_pd(fy23, fs23));
+        continue;
+      }
+    }
+    slow(c);
+    slow(c + 1);
+    slow(c + 2);
+    slow(c + 3);
+  }
+}
+
+bool cpu_has_avx() {
+  return __builtin_cpu_supports("avx");
+}
+#endif
+
+}  // namespace
+
 void Simulation::State::contact_forces() {
   const auto count = static_cast<std::ptrdiff_t>(ci.size());
   const double h = dt;
@@ -629,81 +828,26 @@ void Simulation::State::contact_forces() {
     if (res.dissipated != 0.0) pfric[c] += res.dissipated;
   };
 #if defined(__SSE2__)
-  // The common case, two contacts c, c+1 at once (one per SSE2 lane): both bonded, stored overlap
-  // current, and both bonds hold this step. Then Laws::evaluate returns the trial forces
-  // Fn = Kn overlap, Fs = Fs_old - Ks dus with nothing cut, dissipated or released, and the flags
-  // stay as they are; the lanes below do the operations of `one` and of that branch in the same
-  // order (no FMA: the build contracts nothing), so they give its bits. Anything else (a bond that
-  // breaks, an unbonded or stale contact) returns false having written nothing, and the pair goes
-  // through `one`.
-  static_assert(std::is_same_v<Laws, laws::PfcContactBondModel>,
-                "the paired fast path spells out the intact branch of PfcContactBondModel");
-  static_assert(sizeof(ContactForce) == 3 * sizeof(double));
-  const __m128d hh = _mm_set1_pd(h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
-  const __m128d sign = _mm_set1_pd(-0.0);
-  const std::ptrdiff_t pairs = count / 2;
+  // Blocks of contacts through the fast path (fast_contacts_*), whose lanes hand anything but an
+  // intact bond that holds to `one`; the widest the CPU has (the choice cannot change the bits).
+  const ContactSpan span{pi, pj, pd, ptype, pflags, pov, pfs, pnb, psb, pf, table, h};
+  const bool avx = cpu_has_avx();
+  constexpr std::ptrdiff_t block = 256;  // contacts per call; a multiple of 4
+  const std::ptrdiff_t blocks = count / block, whole = blocks * block;
 #pragma omp for schedule(static) nowait
-  for (std::ptrdiff_t p = 0; p < pairs; ++p) {
-    const std::ptrdiff_t c = 2 * p;
-    std::uint16_t f2;
-    std::memcpy(&f2, pflags + c, sizeof f2);
-    constexpr auto both = [](unsigned bits) { return static_cast<std::uint16_t>(bits * 0x0101u); };
-    if ((f2 & both(bonded_bit | stale_bit)) == both(bonded_bit)) {
-      const DiskState& a0 = pd[pi[c]];
-      const DiskState& b0 = pd[pj[c]];
-      const DiskState& a1 = pd[pi[c + 1]];
-      const DiskState& b1 = pd[pj[c + 1]];
-      // (x, y), (vx, vy), (w, r) are adjacent in DiskState: subtract per disk pair, then transpose.
-      const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
-      const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
-      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
-      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
-      const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
-      const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
-      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
-      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
-      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
-      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
-      const __m128d reach = _mm_add_pd(ra, rb);
-      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
-      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
-      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(pov + c));
-      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
-      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
-      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
-      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
-      const __m128d dus =
-          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
-                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
-      const __m128d overlap = _mm_sub_pd(reach, d);
-      const LawParams& p0 = table[ptype[c]];
-      const LawParams& p1 = table[ptype[c + 1]];
-      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
-      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
-      const __m128d fn = _mm_mul_pd(kn, overlap);                                // LinearNormal
-      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(pfs + c), _mm_mul_pd(ks, dus));  // trial shear
-      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
-      const __m128d broken =
-          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(pnb + c)),
-                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(psb + c)));
-      if (_mm_movemask_pd(broken) == 0) [[likely]] {
-        _mm_storeu_pd(pov + c, overlap);
-        _mm_storeu_pd(pfs + c, fs);
-        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
-        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
-        double* out = &pf[c].fx;  // (fx, fy, fs) of c, then of c + 1
-        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
-        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
-        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
-        continue;
-      }
-    }
-    one(c);
-    one(c + 1);
+  for (std::ptrdiff_t q = 0; q < blocks; ++q) {
+    if (avx)
+      fast_contacts_avx(span, q * block, (q + 1) * block, one);
+    else
+      fast_contacts_sse2(span, q * block, (q + 1) * block, one);
   }
-  // The odd last contact; the single's barrier is the one the disk loop needs after the forces.
+  // The rest (fewer than a block); the single's barrier is the one the disk loop needs.
 #pragma omp single
-  if (count % 2 != 0) one(count - 1);
+  {
+    const std::ptrdiff_t even = whole + (count - whole) / 2 * 2;
+    fast_contacts_sse2(span, whole, even, one);
+    if (even < count) one(count - 1);
+  }
 #else
 #pragma omp for schedule(static)
   for (std::ptrdiff_t c = 0; c < count; ++c) one(c);
