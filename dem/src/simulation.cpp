@@ -892,22 +892,29 @@ void Simulation::State::integrate(double& max_shared) {
   const bool walls = !wdisk.empty();
   const std::uint32_t *prow = row_off.data(), *pin_off = in_off.data(), *pin = in_adj.data();
   const ContactForce* pf = cforce.data();
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
+  // This thread's block of disks, as schedule(static) would give it, so that each disk's list
+  // ends where the next one's begins (one offset load per list instead of two). No barrier is
+  // needed at the end: the parallel region's own follows.
+  const std::ptrdiff_t nt = omp_get_num_threads(), t = omp_get_thread_num();
+  const std::ptrdiff_t lo = count / nt * t + std::min(t, count % nt);
+  const std::ptrdiff_t hi = lo + count / nt + (t < count % nt ? 1 : 0);
+  std::uint32_t in_e = pin_off[lo];
+  std::uint32_t out_c = prow[lo];
+  for (std::ptrdiff_t kk = lo; kk < hi; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     // Contacts where k is j (force +f on k) come first in contact order, then those where k is i
     // (force -f), a contiguous run; the torque takes +Fs from both ends.
     double fx = 0.0, fy = 0.0, fs = 0.0;
-    for (std::uint32_t e = pin_off[k]; e < pin_off[k + 1]; ++e) {
-      const ContactForce& f = pf[pin[e]];
+    for (const std::uint32_t in_end = pin_off[k + 1]; in_e != in_end; ++in_e) {
+      const ContactForce& f = pf[pin[in_e]];
       fx += f.fx;
       fy += f.fy;
       fs += f.fs;
     }
-    for (std::uint32_t c = prow[k]; c < prow[k + 1]; ++c) {
-      fx -= pf[c].fx;
-      fy -= pf[c].fy;
-      fs += pf[c].fs;
+    for (const std::uint32_t out_end = prow[k + 1]; out_c != out_end; ++out_c) {
+      fx -= pf[out_c].fx;
+      fy -= pf[out_c].fy;
+      fs += pf[out_c].fs;
     }
     if (walls) {
       for (std::uint32_t e = wall_off[k]; e < wall_off[k + 1]; ++e) {
