@@ -100,7 +100,11 @@ struct Simulation::State {
   // the same order (its j-contacts have smaller indices than its i-contacts), so summing through
   // these two gives the same bits without the sign and the index decoding.
   std::vector<std::uint32_t> row_off, in_off, in_adj;
-  std::size_t indexed_build = 0;  // value of `builds` the three above belong to
+  // The contact list the three above index: its build count, and the address of its storage,
+  // which changes whenever the list is replaced (build_neighbours swaps in new vectors; a restore
+  // assigns new ones), so advance() re-indexes after either.
+  std::size_t indexed_build = 0;
+  const std::uint32_t* indexed_list = nullptr;
   // Upper bound on any disk's distance from its position at the last build (m), grown each step by
   // dt * max speed, so the disk loop need not compare every disk with xb, yb; the exact check runs
   // only once the bound reaches half the skin (advance()). move_ulp: rounding allowance per step (m).
@@ -562,6 +566,7 @@ void Simulation::State::index_contacts() {
   move_ulp = 2.0 * (xmax + skin) * std::numeric_limits<double>::epsilon();
   move_bound = std::sqrt(d2);
   indexed_build = builds;
+  indexed_list = ci.data();
 }
 
 namespace {
@@ -1084,7 +1089,9 @@ void Simulation::State::advance(std::size_t count, bool measure_last) {
   const bool damped = s.opt.damping > 0.0;
   for (std::size_t q = 0; q < count; ++q) {
     if (s.rebuild_due) s.build_neighbours();
-    if (s.indexed_build != s.builds || s.in_adj.size() != s.ci.size()) s.index_contacts();
+    if (s.indexed_build != s.builds || s.indexed_list != s.ci.data() ||
+        s.in_adj.size() != s.ci.size())
+      s.index_contacts();
     s.wall_contact_forces();  // serial; reads positions only, so it can go before the contacts
     const bool measure = (measure_last && q + 1 == count) || (s.steps + 1) % s.opt.check_every == 0;
     double v2;
