@@ -64,8 +64,10 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
 
+// 1, -1 or 0 (also for NaN), without branches: the signs of vibrating disks' velocities are
+// unpredictable, and the damped disk loop takes three per disk.
 double sign_of(double v) {
-  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+  return static_cast<double>(static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0));
 }
 
 }  // namespace
