@@ -13,12 +13,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <type_traits>
 #include <utility>
+
+#if defined(__SSE2__)
+#include <immintrin.h>  // SSE2 everywhere; AVX only inside target("avx") functions
+#endif
 
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
@@ -36,6 +42,9 @@ using BondState = laws::ContactBond::State;
 constexpr std::uint8_t bonded_bit = 1;
 constexpr std::uint8_t initially_bonded_bit = 2;
 constexpr int outcome_shift = 2;  // bits 2..3: BondOutcome of a bond that broke
+// The stored overlap is not that of the previous step (the contact is new or was skipped as open
+// and unloaded), so the contact loop must take the previous distance from the positions.
+constexpr std::uint8_t stale_bit = 16;
 
 // The per-disk state the force and integration loops touch, one cache line per disk, so that a
 // contact gathers its two disks with two line reads instead of twelve scattered ones.
@@ -56,8 +65,10 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
 
+// 1, -1 or 0 (also for NaN), without branches: the signs of vibrating disks' velocities are
+// unpredictable, and the damped disk loop takes three per disk.
 double sign_of(double v) {
-  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+  return static_cast<double>(static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0));
 }
 
 }  // namespace
@@ -86,6 +97,21 @@ struct Simulation::State {
   std::vector<double> cov, cfs, cnb, csb, cfric, crel;
   std::vector<ContactForce> cforce;
   std::vector<std::uint32_t> adj_off, adj;  // per disk: (contact << 1) | (disk is i)
+  // The disk loop's view of the contact list, rebuilt after each neighbour build (index_contacts):
+  // contacts [row_off[k], row_off[k+1]) have i == k (the list is sorted by i); in_adj[in_off[k] ..
+  // in_off[k+1]) are those with j == k, in contact order. adj lists the same contacts for a disk in
+  // the same order (its j-contacts have smaller indices than its i-contacts), so summing through
+  // these two gives the same bits without the sign and the index decoding.
+  std::vector<std::uint32_t> row_off, in_off, in_adj;
+  // The contact list the three above index: its build count, and the address of its storage,
+  // which changes whenever the list is replaced (build_neighbours swaps in new vectors; a restore
+  // assigns new ones), so advance() re-indexes after either.
+  std::size_t indexed_build = 0;
+  const std::uint32_t* indexed_list = nullptr;
+  // Upper bound on any disk's distance from its position at the last build (m), grown each step by
+  // dt * max speed, so the disk loop need not compare every disk with xb, yb; the exact check runs
+  // only once the bound reaches half the skin (advance()). move_ulp: rounding allowance per step (m).
+  double move_bound = 0.0, move_ulp = 0.0;
 
   // Wall contacts (candidates), sorted by (disk, wall).
   std::vector<std::uint32_t> wdisk, wwall;
@@ -116,6 +142,7 @@ struct Simulation::State {
   void advance(std::size_t count, bool measure_last);
   void build_neighbours();
   void contact_forces();  // inside a parallel region
+  void index_contacts();  // after a neighbour build: row_off, in_off, in_adj, move bound
   void wall_contact_forces();
   template <bool Damped, bool Measure>
   void integrate(double& max_shared);  // inside a parallel region
@@ -241,7 +268,7 @@ void Simulation::State::setup() {
         ball_ball_type(static_cast<Phase>(phase[i]), static_cast<Phase>(phase[j]));
     ci.push_back(i), cj.push_back(j);
     ctype.push_back(static_cast<std::uint8_t>(t));
-    cflags.push_back(bonded_bit | initially_bonded_bit);
+    cflags.push_back(bonded_bit | initially_bonded_bit | stale_bit);
     const double ov = ds[i].r + ds[j].r - std::hypot(ds[j].x - ds[i].x, ds[j].y - ds[i].y);
     cov.push_back(ov), cfs.push_back(0.0);
     cnb.push_back(model.bonds[b].n_strength), csb.push_back(model.bonds[b].s_strength);
@@ -429,7 +456,7 @@ void Simulation::State::build_neighbours() {
     nci.push_back(i), ncj.push_back(j);
     nctype.push_back(static_cast<std::uint8_t>(
         ball_ball_type(static_cast<Phase>(phase[i]), static_cast<Phase>(phase[j]))));
-    ncflags.push_back(0);
+    ncflags.push_back(stale_bit);
     ncov.push_back(ds[i].r + ds[j].r -
                    std::sqrt((ds[j].x - ds[i].x) * (ds[j].x - ds[i].x) +
                              (ds[j].y - ds[i].y) * (ds[j].y - ds[i].y)));
@@ -521,6 +548,228 @@ void Simulation::State::build_neighbours() {
 // ---------------------------------------------------------------------------------------------
 // Forces
 
+void Simulation::State::index_contacts() {
+  const std::size_t nc = ci.size();
+  row_off.assign(n + 1, 0);
+  in_off.assign(n + 1, 0);
+  for (std::size_t c = 0; c < nc; ++c) ++row_off[ci[c] + 1], ++in_off[cj[c] + 1];
+  for (std::size_t k = 0; k < n; ++k) row_off[k + 1] += row_off[k], in_off[k + 1] += in_off[k];
+  in_adj.resize(nc);
+  std::vector<std::uint32_t> fill(in_off.begin(), in_off.end() - 1);
+  for (std::size_t c = 0; c < nc; ++c) in_adj[fill[cj[c]]++] = static_cast<std::uint32_t>(c);
+  // The bound starts from the exact distance (zero right after a build). Rounding: each step moves
+  // a coordinate by fl(x + fl(dt v)), off the exact sum by at most an ulp of coordinates of size
+  // <= xmax (they stay within half the skin of where they were); move_ulp allows two of those.
+  double xmax = 0.0, d2 = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    xmax = std::max({xmax, std::abs(ds[k].x), std::abs(ds[k].y)});
+    const double ex = ds[k].x - xb[k], ey = ds[k].y - yb[k];
+    d2 = std::max(d2, ex * ex + ey * ey);
+  }
+  move_ulp = 2.0 * (xmax + skin) * std::numeric_limits<double>::epsilon();
+  move_bound = std::sqrt(d2);
+  indexed_build = builds;
+  indexed_list = ci.data();
+}
+
+namespace {
+
+// The contact arrays of State the contact loop's fast path reads and writes (see contact_forces).
+struct ContactSpan {
+  const std::uint32_t *i, *j;
+  const DiskState* disk;
+  const std::uint8_t *type, *flags;
+  double *overlap, *fs;
+  const double *n_strength, *s_strength;
+  ContactForce* force;
+  const LawParams* params;
+  double h;  // s, time step
+};
+
+constexpr std::uint32_t each_byte(unsigned bits) {
+  return static_cast<std::uint32_t>(bits) * 0x01010101u;
+}
+
+// The fast path: contacts evaluated several at a time, one per SIMD lane, when all of them are
+// bonded with a current stored overlap (not stale) and all bonds hold this step. Then
+// Laws::evaluate returns the trial forces Fn = Kn overlap, Fs = Fs_old - Ks dus with nothing cut,
+// dissipated or released, and the flags stay as they are. The lanes do the operations of
+// contact_forces' `one` and of that branch in the same order (no FMA: nothing is contracted), so
+// they give its bits. Any other group goes through `slow` (= `one`) contact by contact, having had
+// nothing written. [begin, end) holds whole groups.
+static_assert(std::is_same_v<Laws, laws::PfcContactBondModel>,
+              "the fast path spells out the intact-bond branch of PfcContactBondModel");
+static_assert(sizeof(ContactForce) == 3 * sizeof(double));
+static_assert(offsetof(DiskState, y) == offsetof(DiskState, x) + 8 &&
+                  offsetof(DiskState, vx) == offsetof(DiskState, x) + 16 &&
+                  offsetof(DiskState, vy) == offsetof(DiskState, x) + 24 &&
+                  offsetof(DiskState, r) == offsetof(DiskState, w) + 8,
+              "the lanes load (x, y, vx, vy) and (w, r) as runs");
+
+#if defined(__SSE2__)
+// Two contacts per step of the loop (SSE2, the x86-64 baseline).
+template <class Slow>
+void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff_t end,
+                        const Slow& slow) {
+  const __m128d hh = _mm_set1_pd(s.h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  for (std::ptrdiff_t c = begin; c < end; c += 2) {
+    std::uint16_t f2;
+    std::memcpy(&f2, s.flags + c, sizeof f2);
+    if ((f2 & (each_byte(bonded_bit | stale_bit) & 0xffffu)) == (each_byte(bonded_bit) & 0xffffu)) {
+      const DiskState& a0 = s.disk[s.i[c]];
+      const DiskState& b0 = s.disk[s.j[c]];
+      const DiskState& a1 = s.disk[s.i[c + 1]];
+      const DiskState& b1 = s.disk[s.j[c + 1]];
+      // Subtract per disk pair, then transpose to one contact per lane.
+      const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
+      const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
+      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
+      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
+      const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
+      const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
+      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
+      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
+      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
+      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
+      const __m128d reach = _mm_add_pd(ra, rb);
+      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
+      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
+      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(s.overlap + c));
+      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
+      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
+      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
+      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
+      const __m128d dus =
+          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
+                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
+      const __m128d overlap = _mm_sub_pd(reach, d);
+      const LawParams& p0 = s.params[s.type[c]];
+      const LawParams& p1 = s.params[s.type[c + 1]];
+      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
+      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
+      const __m128d fn = _mm_mul_pd(kn, overlap);                                  // LinearNormal
+      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(s.fs + c), _mm_mul_pd(ks, dus));  // shear trial
+      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
+      const __m128d broken =
+          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(s.n_strength + c)),
+                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(s.s_strength + c)));
+      if (_mm_movemask_pd(broken) == 0) [[likely]] {
+        _mm_storeu_pd(s.overlap + c, overlap);
+        _mm_storeu_pd(s.fs + c, fs);
+        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
+        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
+        double* out = &s.force[c].fx;  // (fx, fy, fs) of c, then of c + 1
+        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
+        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
+        continue;
+      }
+    }
+    slow(c);
+    slow(c + 1);
+  }
+}
+
+// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version.
+template <class Slow>
+__attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std::ptrdiff_t begin,
+                                                      std::ptrdiff_t end, const Slow& slow) {
+  const __m256d hh = _mm256_set1_pd(s.h), half = _mm256_set1_pd(0.5);
+  const __m256d unit = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  for (std::ptrdiff_t c = begin; c < end; c += 4) {
+    std::uint32_t f4;
+    std::memcpy(&f4, s.flags + c, sizeof f4);
+    if ((f4 & each_byte(bonded_bit | stale_bit)) == each_byte(bonded_bit)) {
+      const DiskState* a[4] = {&s.disk[s.i[c]], &s.disk[s.i[c + 1]], &s.disk[s.i[c + 2]],
+                               &s.disk[s.i[c + 3]]};
+      const DiskState* b[4] = {&s.disk[s.j[c]], &s.disk[s.j[c + 1]], &s.disk[s.j[c + 2]],
+                               &s.disk[s.j[c + 3]]};
+      // (dx, dy, dvx, dvy) per contact, transposed to one contact per lane.
+      const __m256d e0 = _mm256_sub_pd(_mm256_load_pd(&b[0]->x), _mm256_load_pd(&a[0]->x));
+      const __m256d e1 = _mm256_sub_pd(_mm256_load_pd(&b[1]->x), _mm256_load_pd(&a[1]->x));
+      const __m256d e2 = _mm256_sub_pd(_mm256_load_pd(&b[2]->x), _mm256_load_pd(&a[2]->x));
+      const __m256d e3 = _mm256_sub_pd(_mm256_load_pd(&b[3]->x), _mm256_load_pd(&a[3]->x));
+      const __m256d t0 = _mm256_unpacklo_pd(e0, e1), t1 = _mm256_unpackhi_pd(e0, e1);
+      const __m256d t2 = _mm256_unpacklo_pd(e2, e3), t3 = _mm256_unpackhi_pd(e2, e3);
+      const __m256d dx = _mm256_permute2f128_pd(t0, t2, 0x20);
+      const __m256d dy = _mm256_permute2f128_pd(t1, t3, 0x20);
+      const __m256d ddx = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t0, t2, 0x31));
+      const __m256d ddy = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t1, t3, 0x31));
+      // (w, r) of contacts 0 and 2 in one register, 1 and 3 in another: unpack gives lane order.
+      const __m256d wa02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[0]->w)),
+                                                _mm_load_pd(&a[2]->w), 1);
+      const __m256d wa13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[1]->w)),
+                                                _mm_load_pd(&a[3]->w), 1);
+      const __m256d wb02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[0]->w)),
+                                                _mm_load_pd(&b[2]->w), 1);
+      const __m256d wb13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[1]->w)),
+                                                _mm_load_pd(&b[3]->w), 1);
+      const __m256d wa = _mm256_unpacklo_pd(wa02, wa13), ra = _mm256_unpackhi_pd(wa02, wa13);
+      const __m256d wb = _mm256_unpacklo_pd(wb02, wb13), rb = _mm256_unpackhi_pd(wb02, wb13);
+      const __m256d reach = _mm256_add_pd(ra, rb);
+      const __m256d d =
+          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+      const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(dx, ddy), _mm256_mul_pd(dy, ddx));
+      const __m256d d_old = _mm256_sub_pd(reach, _mm256_loadu_pd(s.overlap + c));
+      const __m256d q = _mm256_div_pd(unit, _mm256_mul_pd(d, d_old));
+      const __m256d inv = _mm256_mul_pd(d_old, q), inv_old = _mm256_mul_pd(d, q);
+      const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
+      const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
+      const __m256d dus = _mm256_sub_pd(
+          _mm256_mul_pd(_mm256_mul_pd(half, cross), _mm256_add_pd(inv, inv_old)),
+          _mm256_mul_pd(hh, _mm256_add_pd(_mm256_mul_pd(wa, ra), _mm256_mul_pd(wb, rb))));
+      const __m256d overlap = _mm256_sub_pd(reach, d);
+      std::uint32_t t4;
+      std::memcpy(&t4, s.type + c, sizeof t4);
+      __m256d kn, ks;
+      if (t4 == each_byte(s.type[c])) {  // one contact type in the group (the usual case)
+        kn = _mm256_set1_pd(s.params[s.type[c]].normal.kn);
+        ks = _mm256_set1_pd(s.params[s.type[c]].shear.ks);
+      } else {
+        const LawParams* p[4] = {&s.params[s.type[c]], &s.params[s.type[c + 1]],
+                                 &s.params[s.type[c + 2]], &s.params[s.type[c + 3]]};
+        kn = _mm256_set_pd(p[3]->normal.kn, p[2]->normal.kn, p[1]->normal.kn, p[0]->normal.kn);
+        ks = _mm256_set_pd(p[3]->shear.ks, p[2]->shear.ks, p[1]->shear.ks, p[0]->shear.ks);
+      }
+      const __m256d fn = _mm256_mul_pd(kn, overlap);
+      const __m256d fs = _mm256_sub_pd(_mm256_loadu_pd(s.fs + c), _mm256_mul_pd(ks, dus));
+      const __m256d broken = _mm256_or_pd(
+          _mm256_cmp_pd(_mm256_xor_pd(fn, sign), _mm256_loadu_pd(s.n_strength + c), _CMP_GE_OQ),
+          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c),
+                        _CMP_GE_OQ));
+      if (_mm256_movemask_pd(broken) == 0) [[likely]] {
+        _mm256_storeu_pd(s.overlap + c, overlap);
+        _mm256_storeu_pd(s.fs + c, fs);
+        const __m256d fx = _mm256_add_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, tx));
+        const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, ty));
+        double* out = &s.force[c].fx;  // (fx, fy, fs) of c, c + 1, c + 2, c + 3
+        const __m128d fx01 = _mm256_castpd256_pd128(fx), fx23 = _mm256_extractf128_pd(fx, 1);
+        const __m128d fy01 = _mm256_castpd256_pd128(fy), fy23 = _mm256_extractf128_pd(fy, 1);
+        const __m128d fs01 = _mm256_castpd256_pd128(fs), fs23 = _mm256_extractf128_pd(fs, 1);
+        _mm_storeu_pd(out, _mm_unpacklo_pd(fx01, fy01));
+        _mm_storeu_pd(out + 2, _mm_move_sd(fx01, fs01));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy01, fs01));
+        _mm_storeu_pd(out + 6, _mm_unpacklo_pd(fx23, fy23));
+        _mm_storeu_pd(out + 8, _mm_move_sd(fx23, fs23));
+        _mm_storeu_pd(out + 10, _mm_unpackhi_pd(fy23, fs23));
+        continue;
+      }
+    }
+    slow(c);
+    slow(c + 1);
+    slow(c + 2);
+    slow(c + 3);
+  }
+}
+
+bool cpu_has_avx() {
+  return __builtin_cpu_supports("avx");
+}
+#endif
+
+}  // namespace
+
 void Simulation::State::contact_forces() {
   const auto count = static_cast<std::ptrdiff_t>(ci.size());
   const double h = dt;
@@ -533,8 +782,8 @@ void Simulation::State::contact_forces() {
   const double *pnb = cnb.data(), *psb = csb.data();
   ContactForce* pf = cforce.data();
   const LawParams* table = params.data();
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t c = 0; c < count; ++c) {
+  // Any contact, through the contact law (the general path).
+  const auto one = [=](std::ptrdiff_t c) {
     const std::uint32_t i = pi[c], j = pj[c];
     const DiskState& a = pd[i];
     const DiskState& b = pd[j];
@@ -545,34 +794,72 @@ void Simulation::State::contact_forces() {
     const std::uint8_t flags = pflags[c];
     const bool bonded = (flags & bonded_bit) != 0;
     // Open, unbonded and unloaded: its force is already zero and stays so.
-    if (!bonded && d2 >= reach * reach && pov[c] <= 0.0 && pfs[c] == 0.0) continue;
+    if (!bonded && d2 >= reach * reach && pov[c] <= 0.0 && pfs[c] == 0.0) {
+      if (!(flags & stale_bit)) pflags[c] = static_cast<std::uint8_t>(flags | stale_bit);
+      return;
+    }
     const double d = std::sqrt(d2);
-    const double inv = 1.0 / d;
-    const double nx = dx * inv, ny = dy * inv;
-    const double tx = -ny, ty = nx;
     // Tangential displacement of j's contact point relative to i's over the step from x(n-1) to
     // x(n) = x(n-1) + dt v(n-1/2). Its translational part is projected on the mean of the old and
     // new tangents: with the cross product C = dx*ddy - dy*ddx (the same for both ends of the step)
     // t_old.dd = C/d_old and t_new.dd = C/d. Using the mean makes the shear spring's energy change
     // match the trapezoid work of the rotating force to third order (docs/dem.md "Energy").
+    // d_old is the distance at x(n-1): the stored overlap gives it (reach - overlap(n-1)) unless
+    // the stored overlap is stale; then x(n-1) = x(n) - dt v(n-1/2) gives it. One division serves
+    // both reciprocals: 1/d = d_old q and 1/d_old = d q with q = 1/(d d_old).
     const double ddx = h * (b.vx - a.vx), ddy = h * (b.vy - a.vy);
-    const double ox = dx - ddx, oy = dy - ddy;
     const double cross = dx * ddy - dy * ddx;
-    const double d_old = std::sqrt(ox * ox + oy * oy);
-    const double inv_old = 1.0 / d_old;
+    double d_old;
+    if (flags & stale_bit) [[unlikely]] {
+      const double ox = dx - ddx, oy = dy - ddy;
+      d_old = std::sqrt(ox * ox + oy * oy);
+    } else {
+      d_old = reach - pov[c];
+    }
+    const double q = 1.0 / (d * d_old);
+    const double inv = d_old * q, inv_old = d * q;
+    const double nx = dx * inv, ny = dy * inv;
+    const double tx = -ny, ty = nx;
     const double dus = 0.5 * cross * (inv + inv_old) - h * (a.w * ri + b.w * rj);
     const laws::Kinematics k{reach - d, pov[c], d_old - d, dus};
     const auto res = Laws::evaluate(table[ptype[c]], BondState{pnb[c], psb[c]}, bonded, pfs[c], k);
     pov[c] = k.overlap;
     pfs[c] = res.fs;
     pf[c] = {res.fn * nx + res.fs * tx, res.fn * ny + res.fs * ty, res.fs};
+    if (flags & stale_bit) [[unlikely]]
+      pflags[c] = static_cast<std::uint8_t>(flags & ~stale_bit);
     if (res.broken != BondOutcome::intact) {
-      pflags[c] = static_cast<std::uint8_t>(
-          (flags & ~bonded_bit) | (static_cast<std::uint8_t>(res.broken) << outcome_shift));
+      pflags[c] = static_cast<std::uint8_t>((flags & ~(bonded_bit | stale_bit)) |
+                                            (static_cast<std::uint8_t>(res.broken) << outcome_shift));
       prel[c] += res.released;
     }
     if (res.dissipated != 0.0) pfric[c] += res.dissipated;
+  };
+#if defined(__SSE2__)
+  // Blocks of contacts through the fast path (fast_contacts_*), whose lanes hand anything but an
+  // intact bond that holds to `one`; the widest the CPU has (the choice cannot change the bits).
+  const ContactSpan span{pi, pj, pd, ptype, pflags, pov, pfs, pnb, psb, pf, table, h};
+  const bool avx = cpu_has_avx();
+  constexpr std::ptrdiff_t block = 256;  // contacts per call; a multiple of 4
+  const std::ptrdiff_t blocks = count / block, whole = blocks * block;
+#pragma omp for schedule(static) nowait
+  for (std::ptrdiff_t q = 0; q < blocks; ++q) {
+    if (avx)
+      fast_contacts_avx(span, q * block, (q + 1) * block, one);
+    else
+      fast_contacts_sse2(span, q * block, (q + 1) * block, one);
   }
+  // The rest (fewer than a block); the single's barrier is the one the disk loop needs.
+#pragma omp single
+  {
+    const std::ptrdiff_t even = whole + (count - whole) / 2 * 2;
+    fast_contacts_sse2(span, whole, even, one);
+    if (even < count) one(count - 1);
+  }
+#else
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t c = 0; c < count; ++c) one(c);
+#endif
 }
 
 void Simulation::State::wall_contact_forces() {
@@ -602,31 +889,50 @@ void Simulation::State::wall_contact_forces() {
   }
 }
 
-// Sums the forces per disk, applies local damping and moves the disks. Returns the largest squared
-// displacement since the last neighbour build.
+// Sums the forces per disk, applies local damping and moves the disks. Returns (through
+// max_shared) the largest squared speed of the step, from which advance() bounds the displacement
+// since the last neighbour build.
 template <bool Damped, bool Measure>
 void Simulation::State::integrate(double& max_shared) {
   const double h = dt, alpha = opt.damping;
-  double max_d2 = 0.0;
+  double max_v2 = 0.0;
   const auto count = static_cast<std::ptrdiff_t>(n);
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
+  const bool walls = !wdisk.empty();
+  const std::uint32_t *prow = row_off.data(), *pin_off = in_off.data(), *pin = in_adj.data();
+  const ContactForce* pf = cforce.data();
+  // This thread's block of disks, as schedule(static) would give it, so that each disk's list
+  // ends where the next one's begins (one offset load per list instead of two). No barrier is
+  // needed at the end: the parallel region's own follows.
+  const std::ptrdiff_t nt = omp_get_num_threads(), t = omp_get_thread_num();
+  const std::ptrdiff_t lo = count / nt * t + std::min(t, count % nt);
+  const std::ptrdiff_t hi = lo + count / nt + (t < count % nt ? 1 : 0);
+  std::uint32_t in_e = pin_off[lo];
+  std::uint32_t out_c = prow[lo];
+  for (std::ptrdiff_t kk = lo; kk < hi; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
+    // Contacts where k is j (force +f on k) come first in contact order, then those where k is i
+    // (force -f), a contiguous run; the torque takes +Fs from both ends.
     double fx = 0.0, fy = 0.0, fs = 0.0;
-    for (std::uint32_t e = adj_off[k]; e < adj_off[k + 1]; ++e) {
-      const std::uint32_t code = adj[e];
-      const ContactForce& f = cforce[code >> 1];
-      const double s = (code & 1u) ? -1.0 : 1.0;
-      fx += s * f.fx;
-      fy += s * f.fy;
+    for (const std::uint32_t in_end = pin_off[k + 1]; in_e != in_end; ++in_e) {
+      const ContactForce& f = pf[pin[in_e]];
+      fx += f.fx;
+      fy += f.fy;
       fs += f.fs;
     }
-    for (std::uint32_t e = wall_off[k]; e < wall_off[k + 1]; ++e) {
-      fx += wforce[e].fx;
-      fy += wforce[e].fy;
-      fs += wforce[e].fs;
+    for (const std::uint32_t out_end = prow[k + 1]; out_c != out_end; ++out_c) {
+      fx -= pf[out_c].fx;
+      fy -= pf[out_c].fy;
+      fs += pf[out_c].fs;
+    }
+    if (walls) {
+      for (std::uint32_t e = wall_off[k]; e < wall_off[k + 1]; ++e) {
+        fx += wforce[e].fx;
+        fy += wforce[e].fy;
+        fs += wforce[e].fs;
+      }
     }
     const double tq = -ds[k].r * fs;
+    double vx, vy;
     if (fixity[k] == static_cast<std::uint8_t>(Fixity::free)) {
       double dfx = 0.0, dfy = 0.0, dtq = 0.0;
       if constexpr (Damped) {
@@ -647,31 +953,31 @@ void Simulation::State::integrate(double& max_shared) {
         meas_dc[k] = 0.5 * h * (dfx * vxn + dfy * vyn + dtq * wn);
       }
       ds[k].vx = vxn, ds[k].vy = vyn, ds[k].w = wn;
-      ds[k].x += h * vxn, ds[k].y += h * vyn;
       theta[k] += h * wn;
+      vx = vxn, vy = vyn;
     } else {
       pfx[k] = fx, pfy[k] = fy;
-      ds[k].x += h * ds[k].vx, ds[k].y += h * ds[k].vy;
+      vx = ds[k].vx, vy = ds[k].vy;
     }
-    const double ex = ds[k].x - xb[k], ey = ds[k].y - yb[k];
-    max_d2 = std::max(max_d2, ex * ex + ey * ey);
+    ds[k].x += h * vx, ds[k].y += h * vy;
+    max_v2 = std::max(max_v2, vx * vx + vy * vy);
   }
   // max is exact and order-free, so merging the threads' maxima keeps the result deterministic.
-#pragma omp critical(mixlab_dem_max_displacement)
-  max_shared = std::max(max_shared, max_d2);
+#pragma omp critical(mixlab_dem_max_speed)
+  max_shared = std::max(max_shared, max_v2);
 }
 
 // One parallel region per step: the contact loop, its implicit barrier, then the disk loop, so a
 // step costs one fork-join and one barrier (each a wait for the slowest thread).
 template <bool Damped, bool Measure>
 double Simulation::State::forces_and_motion() {
-  double max_d2 = 0.0;
+  double max_v2 = 0.0;
 #pragma omp parallel num_threads(threads) if (parallel)
   {
     contact_forces();
-    integrate<Damped, Measure>(max_d2);
+    integrate<Damped, Measure>(max_v2);
   }
-  return max_d2;
+  return max_v2;
 }
 
 double Simulation::State::elastic_energy() const {
@@ -786,20 +1092,37 @@ void Simulation::State::advance(std::size_t count, bool measure_last) {
   const bool damped = s.opt.damping > 0.0;
   for (std::size_t q = 0; q < count; ++q) {
     if (s.rebuild_due) s.build_neighbours();
+    if (s.indexed_build != s.builds || s.indexed_list != s.ci.data() ||
+        s.in_adj.size() != s.ci.size())
+      s.index_contacts();
     s.wall_contact_forces();  // serial; reads positions only, so it can go before the contacts
     const bool measure = (measure_last && q + 1 == count) || (s.steps + 1) % s.opt.check_every == 0;
-    double d2;
+    double v2;
     if (damped)
-      d2 = measure ? s.forces_and_motion<true, true>() : s.forces_and_motion<true, false>();
+      v2 = measure ? s.forces_and_motion<true, true>() : s.forces_and_motion<true, false>();
     else
-      d2 = measure ? s.forces_and_motion<false, true>() : s.forces_and_motion<false, false>();
+      v2 = measure ? s.forces_and_motion<false, true>() : s.forces_and_motion<false, false>();
     s.finish_step(measure);
     double wall_move = 0.0;
     for (std::size_t wi = 0; wi < s.wall_disp.size(); ++wi)
       wall_move = std::max(wall_move, std::hypot(s.wall_disp[wi].x - s.wall_disp_build[wi].x,
                                                  s.wall_disp[wi].y - s.wall_disp_build[wi].y));
     const double half = 0.5 * s.skin;
-    if (!(d2 < half * half) || wall_move >= half) s.rebuild_due = true;
+    // No disk moved more than dt * (max speed) this step (x += dt v with that v), so while the
+    // summed bound stays below half the skin the exact test below cannot fire; once it does not,
+    // the exact test decides (the same one as on every step before) and restarts the bound.
+    // sqrt(v2) is within an ulp of the true speed: the factor 1 + 1e-12 covers it.
+    s.move_bound += s.dt * std::sqrt(v2) * (1.0 + 1e-12) + s.move_ulp;
+    if (!(s.move_bound < half * (1.0 - 1e-12))) {
+      double d2 = 0.0;
+      for (std::size_t k = 0; k < s.n; ++k) {
+        const double ex = s.ds[k].x - s.xb[k], ey = s.ds[k].y - s.yb[k];
+        d2 = std::max(d2, ex * ex + ey * ey);
+      }
+      if (!(d2 < half * half)) s.rebuild_due = true;
+      s.move_bound = std::sqrt(d2);
+    }
+    if (wall_move >= half) s.rebuild_due = true;
   }
 }
 
@@ -1332,6 +1655,9 @@ void Simulation::restore_state(const std::vector<std::uint8_t>& bytes) {
   s.last_measured = r.u64();
   for (std::size_t& b : s.initial_bonds) b = r.u64();
   if (!r.at_end()) r.fail("unexpected bytes after the state");
+  // The disk loop's contact index and displacement bound are derived data, not saved: force
+  // advance() to rebuild them from the restored list (the storage-address test would too).
+  s.indexed_build = std::numeric_limits<std::size_t>::max();
   state_ = std::move(next);
 }
 
