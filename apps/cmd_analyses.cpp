@@ -354,7 +354,7 @@ void run_forces(const ForcesArgs& a) {
       std::array<double, 3> max_internal{};
       an::StageForces case_III{};
       an::NormalisedCompression norm_III;
-      for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I: ascending load for the figure
+      for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I
         const auto& st = stages[s];
         if (!st.snapshot) continue;
         const auto& snap = st.snapshot->snapshot;
@@ -403,6 +403,12 @@ void run_forces(const ForcesArgs& a) {
         }
       }
       normalised_mean[m.label].push_back(norm_III.summary.mean);
+      {  // by applied load: Case III (2 kN) may lie above the peak of a weak mixture
+        std::vector<std::pair<double, double>> pts;
+        for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
+        std::sort(pts.begin(), pts.end());
+        for (std::size_t q = 0; q < pts.size(); ++q) bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
+      }
       buildup.series.push_back(bs);
       summary_csv += fmt::format(
           "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
@@ -671,8 +677,14 @@ void run_variability(const VariabilityArgs& a) {
     by_mixture.skip_missing = true;
     const CsvColumn means = read_csv_column(lab_file, "mean_kPa", by_mixture);
     for (std::size_t i = 0; i < means.values.size(); ++i) lab_mean[means.groups[i]] = means.values[i];
-    const CsvColumn sds = read_csv_column(lab_file, "sd_kPa", by_mixture);
-    for (std::size_t i = 0; i < sds.values.size(); ++i) lab_sd[sds.groups[i]] = sds.values[i];
+    // An sd column whose cells are all empty (the seed tabulates no lab scatter) means "not
+    // known"; any other problem with it is bad input as usual.
+    try {
+      const CsvColumn sds = read_csv_column(lab_file, "sd_kPa", by_mixture);
+      for (std::size_t i = 0; i < sds.values.size(); ++i) lab_sd[sds.groups[i]] = sds.values[i];
+    } catch (const std::invalid_argument& e) {
+      if (std::string(e.what()).find("has no values") == std::string::npos) throw;
+    }
   }
   std::string runs_csv = "mixture,reference,repeat,seed,strength_kPa,peak_N,outcome\n";
   std::string sum_csv = "mixture,reference_strength_kPa,n,mean_kPa,sd_kPa,cov_pct,lab_mean_kPa,lab_sd_kPa\n";

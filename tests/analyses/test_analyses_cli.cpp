@@ -128,6 +128,20 @@ TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond 
   CHECK(fs::exists(dir.path() / "c" / "crack_rankings.csv"));
 }
 
+TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3", "[cli]") {
+  ScratchDir dir;
+  const auto r = run_mixlab("variability --mixture " + pfc_2mm() + " --repeats 2 --threads 2 --quiet --json --out '" +
+                                (dir.path() / "v").string() + "'",
+                            dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json m = json::parse(r.out)["mixtures"][0];
+  CHECK(m["n"] == 2);
+  CHECK(m["lab_mean_kPa"] == 455.0);  // seed table 3.3, hard limestone PFC
+  CHECK(m["lab_sd_kPa"].is_null());   // not tabulated in the seed (figure 3.10 only)
+  CHECK(fs::exists(dir.path() / "v" / "variability_summary.csv"));
+}
+
 TEST_CASE("bad analysis options are refused with one line and exit code 2", "[cli]") {
   ScratchDir dir;
   struct Case {
