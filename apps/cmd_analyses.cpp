@@ -692,7 +692,7 @@ void run_variability(const VariabilityArgs& a) {
   Figure fig = make_figure("Mixture strength with variable aggregate bond strength (seed figure 3.10)",
                            "mixture (1 = first)", "IDT strength (kPa)");
   Series model_pts = make_series("model repeats", SeriesStyle::points);
-  Series model_mean = make_series("model mean +- sd", SeriesStyle::points);
+  Series model_mean = make_series("model mean (sd in variability_summary.csv)", SeriesStyle::points);
   model_mean.color = "#d62728";
   Series lab_pts = make_series("lab mean (" + lab_file.filename().string() + ")", SeriesStyle::points);
   lab_pts.color = "#2ca02c";
