@@ -146,6 +146,7 @@ json force_pdf_json(const prob::ForcePdf& g, bool normalized) {
 struct ForcefitOptions {
   std::string file, column, stage_column, method = "nls", out;
   int bins = 0;
+  double fit_quantile = 1.0;
   bool json_out = false;
 };
 
@@ -172,7 +173,7 @@ json forcefit_json(const prob::ForceFitResult& r, const ForcefitOptions& o, std:
           {"normalisation", "each force divided by the mean force of its stage, then pooled"},
           {"force_pdf", fp}, {"r_squared", null_if_nan(r.r_squared)}, {"sse", r.sse},
           {"log_likelihood", null_if_nan(r.log_likelihood)},
-          {"bin_width", r.histogram.width}, {"bins", bins},
+          {"bin_width", r.histogram.width}, {"fit_quantile", o.fit_quantile}, {"bins", bins},
           {"summary", {{"converged", s.converged}, {"solver", s.solver}, {"termination", s.termination},
                        {"start", s.start}, {"iterations", s.iterations},
                        {"function_evaluations", s.function_evaluations},
@@ -203,6 +204,7 @@ void run_forcefit(const ForcefitOptions& o) {
   fo.method = method;
   if (o.bins < 0) throw std::invalid_argument(fmt::format("--bins: {} is not >= 2", o.bins));
   fo.bins = static_cast<std::size_t>(o.bins);
+  fo.fit_quantile = o.fit_quantile;
   const prob::ForceFitResult r = prob::fit_force_pdf(f, fo);
   const json doc = forcefit_json(r, o, stages);
 
@@ -228,7 +230,8 @@ void run_forcefit(const ForcefitOptions& o) {
     fig.series = {bars, line};
     render_figure(fig, dir / "forcefit");
     json info = run_info({{"file", o.file}, {"column", o.column}, {"stage_column", o.stage_column},
-                          {"method", o.method}, {"bins", r.histogram.centre.size()}});
+                          {"method", o.method}, {"bins", r.histogram.centre.size()},
+                          {"fit_quantile", o.fit_quantile}});
     info["summary"] = doc;
     write_file_atomic(dir / "run.json", to_json_text(info));
   }
@@ -682,6 +685,10 @@ void add_prob_commands(CLI::App& app) {
   f->add_option("--stage-column", ff->stage_column, "column of load-stage labels; forces are divided by their stage's mean");
   f->add_option("--method", ff->method, "nls (least squares on the histogram, the seed's) | mle (raw forces)")->capture_default_str();
   f->add_option("--bins", ff->bins, "histogram bins, at least 2 (default: ceil(2 n^(1/3)))")->check(CLI::Range(2, 1000000));
+  f->add_option("--fit-quantile", ff->fit_quantile,
+                "nls: the histogram spans [0, this quantile of the forces] (default 1 = the maximum; "
+                "mixlab verify uses 0.99 for heavy-tailed DEM forces)")
+      ->check(CLI::Range(0.5, 1.0));
   f->add_flag("--json", ff->json_out, "print one JSON document on stdout");
   f->add_option("--out", ff->out, "write bins.csv, forcefit.svg/png and run.json here");
   f->callback([ff] { run_forcefit(*ff); });

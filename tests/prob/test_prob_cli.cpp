@@ -77,3 +77,30 @@ TEST_CASE("forcefit fits the synthetic forces and reports area and mean", "[cli]
   CHECK(r.out.find("\"std_errors\"") != std::string::npos);
   CHECK(r.out.find("\"converged\": true") != std::string::npos);
 }
+
+TEST_CASE("forcefit --fit-quantile bins the NLS histogram up to that quantile of the forces",
+          "[cli]") {
+  const std::string file =
+      std::string(MIXLAB_SOURCE_DIR) + "/tests/reference/prob/synthetic_forces.csv";
+  const Run full = run("forcefit " + file + " --column f --bins 20 --json");
+  const Run body = run("forcefit " + file + " --column f --bins 20 --fit-quantile 0.9 --json");
+  REQUIRE(full.code == 0);
+  REQUIRE(body.code == 0);
+  CHECK(body.out.find("\"fit_quantile\": 0.9") != std::string::npos);
+  // Same bin count over [0, q90] instead of [0, max]: the bins must be narrower (the 90 %
+  // quantile of a sample with a tail is below its maximum). The widths come from the JSON.
+  const auto width = [](const std::string& out) {
+    const auto at = out.find("\"bin_width\": ");
+    REQUIRE(at != std::string::npos);
+    return std::stod(out.substr(at + 13));
+  };
+  CHECK(width(body.out) < 0.95 * width(full.out));
+}
+
+TEST_CASE("forcefit refuses a --fit-quantile outside [0.5, 1] with exit code 2", "[cli]") {
+  const Run r = run(std::string("forcefit ") + MIXLAB_SOURCE_DIR +
+                    "/tests/reference/prob/synthetic_forces.csv --column f --fit-quantile 1.5");
+  CHECK(r.code == 2);
+  CHECK(lines(r.err) == "1");
+  CHECK(r.err.find("--fit-quantile") != std::string::npos);
+}
