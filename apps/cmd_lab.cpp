@@ -9,12 +9,19 @@
 // Everything goes into --out DIR, atomically: force_displacement.csv, force_displacement.svg/png,
 // stage_<case>.vtp and contacts_<case>.csv (the three load stages), final.vtp, result.json,
 // run.json; with --rate-study rate_study.csv and rate_study.svg/png. See docs/lab.md.
+//
+// Checkpoints (issue 8, docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
+// --checkpoint-seconds S write --out DIR/checkpoint-<step>.bin during the loading run (the last two
+// are kept); the same command plus --resume DIR continues the newest accepted one, with outputs the
+// same bytes as an uninterrupted run's (but the wall times). SIGINT/SIGTERM during a checkpointed
+// run stop it after a final checkpoint (exit 1, no results written).
 #include "cmd_lab_shared.h"
 #include "gradation_input.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -32,6 +39,7 @@
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lab/protocol.h"
 #include "mixlab/dem/lab/specimen_model.h"
 #include "mixlab/dem/output.h"
@@ -227,7 +235,50 @@ struct LabArgs {
   std::string out;
   bool json = false;
   bool quiet = false;
+  std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
+  double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
+  std::string resume;                // folder whose newest checkpoint to continue
 };
+
+// Set by the SIGINT/SIGTERM handler of a checkpointed lab run and read at every LoadPoint (through
+// LabCheckpoints::stop); a lock-free sig_atomic_t is all a handler may touch. Owned by apps/, not
+// by the library. (apps/cmd_dem.cpp has the same pair for dem ucs.)
+volatile std::sig_atomic_t lab_stop_signal = 0;
+
+extern "C" void on_lab_stop_signal(int signal_number) { lab_stop_signal = signal_number; }
+
+// Routes SIGINT and SIGTERM to on_lab_stop_signal while it lives, then restores the old handlers.
+class LabStopSignals {
+ public:
+  LabStopSignals() {
+    lab_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_lab_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~LabStopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  LabStopSignals(const LabStopSignals&) = delete;
+  LabStopSignals& operator=(const LabStopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// The command's options that a resume must repeat besides the loading options the library checks
+// itself (velocity, stop fraction, damping, ...) and the model its hash covers: named here so a
+// refusal says which option differs.
+std::string lab_context(lab::LabTest test, const LabArgs& a) {
+  return fmt::format("mixlab lab {}: specimen={} materials={} thickness_mm={} strip_width_mm={} "
+                     "strip_face={}",
+                     lab::to_string(test), a.specimen, a.materials, a.thickness_mm,
+                     a.strip_width_mm, a.strip_face);
+}
 
 std::vector<double> parse_list(const std::string& option, const std::string& text) {
   std::vector<double> out;
@@ -386,6 +437,17 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
   std::vector<double> rates;
   if (!a.rate_study.empty()) rates = parse_list("--rate-study", a.rate_study);
+  if (!(a.checkpoint_seconds >= 0.0) || !std::isfinite(a.checkpoint_seconds))
+    throw std::invalid_argument(
+        fmt::format("--checkpoint-seconds is {}, but must be >= 0", a.checkpoint_seconds));
+  const bool checkpointing = a.checkpoint_every > 0 || a.checkpoint_seconds > 0.0;
+  if ((checkpointing || !a.resume.empty()) && !rates.empty())
+    throw std::invalid_argument(
+        "--checkpoint-every/--checkpoint-seconds/--resume checkpoint one lab test, not a "
+        "--rate-study");
+  if (checkpointing && a.out.empty() && a.resume.empty())
+    throw std::invalid_argument(
+        "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
 
   LabSetup setup = prepare_lab(a.specimen, a.materials, test, a.thickness_mm, 1.0);
   lab::LabOptions o;
@@ -407,8 +469,18 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   }
   o.progress = progress_bar(!a.quiet);
   const std::filesystem::path out =
-      a.out.empty() ? default_out_dir(std::string("lab-") + std::string(lab::to_string(test)))
-                    : std::filesystem::path(a.out);
+      !a.out.empty()      ? std::filesystem::path(a.out)
+      : !a.resume.empty() ? std::filesystem::path(a.resume)
+                          : default_out_dir(std::string("lab-") + std::string(lab::to_string(test)));
+  std::optional<LabStopSignals> signals;
+  if (checkpointing || !a.resume.empty()) {
+    o.checkpoints.dir = out;
+    o.checkpoints.every_steps = a.checkpoint_every;
+    o.checkpoints.every_seconds = a.checkpoint_seconds;
+    o.checkpoints.resume = a.resume;
+    o.checkpoints.context = lab_context(test, a);
+    o.checkpoints.stop = [] { return lab_stop_signal != 0; };
+  }
 
   json config{{"test", lab::to_string(test)},
               {"specimen", a.specimen},
@@ -469,9 +541,24 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   }
 
   lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width, o.strip_face);
-  const lab::LabResult r = lab::run_lab_test(setup.model, test, setup.specimen.size_m,
-                                             setup.specimen.width_m, o);
+  if (o.checkpoints.stop) signals.emplace();
+  lab::LabResult r;
+  try {
+    r = lab::run_lab_test(setup.model, test, setup.specimen.size_m, setup.specimen.width_m, o);
+  } catch (const dem::CheckpointError& e) {
+    throw std::invalid_argument(fmt::format("--resume {}: {}", a.resume, e.what()));
+  }
   if (!a.quiet) fmt::print(stderr, "\n");
+  if (!r.resume_note.empty())
+    fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
+               r.resume_note, r.resumed_from.string());
+  if (r.paused)
+    throw std::runtime_error(fmt::format(
+        "lab {}: stopped by signal {} at step {} after writing {}; continue with the same command "
+        "and --resume {}",
+        lab::to_string(test), static_cast<int>(lab_stop_signal), r.steps,
+        r.last_checkpoint.string(), out.string()));
+  signals.reset();
   if (r.outcome == lab::Outcome::max_steps)
     fmt::print(stderr,
                "mixlab lab: warning: the load did not fall below {} of its peak within {} steps; "
@@ -575,6 +662,14 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   c->add_option("--out", a->out, "output folder (default out/lab-<test>-<timestamp>)");
   c->add_flag("--json", a->json, "print the scalar results as JSON on stdout");
   c->add_flag("--quiet", a->quiet, "no progress bar on stderr");
+  c->add_option("--checkpoint-every", a->checkpoint_every,
+                "write --out DIR/checkpoint-<step>.bin every this many steps of the loading run "
+                "(keeps the last 2)");
+  c->add_option("--checkpoint-seconds", a->checkpoint_seconds,
+                "also write a checkpoint after this many seconds of wall time since the last");
+  c->add_option("--resume", a->resume,
+                "continue the loading run from the newest complete checkpoint in this folder (give "
+                "the same options; --out defaults to it)");
   c->callback([test, a] { run_lab(test, *a); });
 }
 

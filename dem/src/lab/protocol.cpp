@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "../text.h"
+#include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
 #include "mixlab/dem/simulation.h"
 
@@ -100,6 +103,113 @@ void check_options(const LabOptions& o) {
     bad(detail::format("case_III_load is {} N, but must be > 0", o.case_III_load));
   if (!(o.time_step >= 0.0 && std::isfinite(o.time_step)))
     bad(detail::format("time_step is {} s, but must be >= 0", o.time_step));
+}
+
+// The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
+// wall velocities set after construction are in the saved state and would silently win, and the
+// stop rule and record spacing decide which steps the run takes. Doubles at 17 digits, so any
+// difference shows. threads are not here: any thread count gives the same bits.
+std::string loading_options_text(LabTest test, const LabOptions& o) {
+  std::ostringstream os;
+  os << std::setprecision(17) << "lab " << to_string(test) << ": velocity_m_s=" << o.velocity
+     << " stop_fraction=" << o.stop_fraction << " damping=" << o.damping << " safety=" << o.safety
+     << " density_scaling=" << (o.density_scaling ? 1 : 0) << " time_step_s=" << o.time_step
+     << " record_every=" << o.record_every << " confirm_records=" << o.confirm_records
+     << " max_steps=" << o.max_steps;
+  return os.str();
+}
+
+// Where the loading loop of run_lab_test stands between two LoadPoints.
+struct LoadingState {
+  std::vector<LoadPoint> curve;
+  double peak = -std::numeric_limits<double>::infinity();
+  std::size_t peak_index = 0;
+  std::size_t below = 0;  // consecutive records below the stop fraction
+};
+
+constexpr const char* lab_context_tag = "mixlab lab loading run v1";
+
+// CheckpointData::context of a lab checkpoint: tag, loading options, caller's text, then the
+// loading state, little-endian with doubles by bit pattern (ByteWriter), so it restores exactly.
+std::string encode_context(const std::string& options_text, const std::string& caller,
+                           const LoadingState& st) {
+  ByteWriter w;
+  w.text(lab_context_tag);
+  w.text(options_text);
+  w.text(caller);
+  w.u64(st.curve.size());
+  for (const LoadPoint& p : st.curve) {
+    w.u64(p.step);
+    for (double v : {p.time, p.displacement, p.load, p.load_top, p.load_bottom}) w.f64(v);
+    for (std::size_t b : p.broken) w.u64(b);
+  }
+  w.f64(st.peak);
+  w.u64(st.peak_index);
+  w.u64(st.below);
+  return {w.data().begin(), w.data().end()};
+}
+
+struct DecodedContext {
+  std::string options_text, caller;
+  LoadingState state;
+};
+
+// Throws CheckpointError (via ByteReader) when the context is not a lab context of this layout.
+DecodedContext decode_context(const std::string& context, const std::filesystem::path& file) {
+  const std::vector<std::uint8_t> bytes(context.begin(), context.end());
+  ByteReader r(bytes, file.string() + ": checkpoint refused: lab context");
+  DecodedContext d;
+  if (r.text() != lab_context_tag) r.fail("not written by mixlab lab (run_lab_test)");
+  d.options_text = r.text();
+  d.caller = r.text();
+  const std::size_t n = r.count(8 * 9);
+  d.state.curve.resize(n);
+  for (LoadPoint& p : d.state.curve) {
+    p.step = r.u64();
+    for (double* v : {&p.time, &p.displacement, &p.load, &p.load_top, &p.load_bottom}) *v = r.f64();
+    for (std::size_t& b : p.broken) b = r.u64();
+  }
+  d.state.peak = r.f64();
+  d.state.peak_index = r.u64();
+  d.state.below = r.u64();
+  if (!r.at_end()) r.fail("trailing bytes");
+  if (d.state.curve.empty() || d.state.peak_index >= d.state.curve.size())
+    r.fail("peak index outside the curve");
+  return d;
+}
+
+// Restores the newest accepted checkpoint of `dir` into sim (see LabCheckpoints::resume).
+LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
+                            const std::string& options_text, const std::string& caller,
+                            LabResult& result) {
+  const auto files = list_checkpoints(dir);
+  if (files.empty())
+    throw CheckpointError(detail::format(
+        "run_lab_test: resume {}: no checkpoint-*.bin files in this folder", dir.string()));
+  std::optional<CheckpointError> newest_refusal;
+  for (const auto& file : files) {
+    DecodedContext d;
+    try {
+      const CheckpointData data = restore_checkpoint(file, sim);
+      d = decode_context(data.context, file);
+    } catch (const CheckpointError& e) {
+      if (!newest_refusal) newest_refusal = e;
+      continue;
+    }
+    if (d.options_text != options_text || d.caller != caller)
+      throw DemInputError(detail::format(
+          "{} was written by a run with other options ({}; {}); this run has ({}; {}); resume "
+          "with the same options",
+          file.string(), d.options_text, d.caller, options_text, caller));
+    if (d.state.curve.back().step != sim.step_count())
+      throw CheckpointError(detail::format(
+          "{}: checkpoint refused: its curve ends at step {}, its state at step {}", file.string(),
+          d.state.curve.back().step, sim.step_count()));
+    result.resumed_from = file;
+    if (newest_refusal) result.resume_note = newest_refusal->what();
+    return std::move(d.state);
+  }
+  throw *newest_refusal;
 }
 
 }  // namespace
@@ -269,16 +379,35 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   Simulation sim = make_sim();
   result.time_step = sim.time_step();
   const auto initial = sim.initial_bonds();
-  result.curve.push_back(read(sim, initial));
-  double peak = -std::numeric_limits<double>::infinity();
-  std::size_t peak_index = 0;
+  const LabCheckpoints& ck = options.checkpoints;
+  const std::string options_text = loading_options_text(test, options);
+  LoadingState st;
+  if (!ck.resume.empty()) {
+    st = resume_loading(ck.resume, sim, options_text, ck.context, result);
+  } else {
+    st.curve.push_back(read(sim, initial));
+  }
+  std::vector<LoadPoint>& curve = st.curve;
+  double& peak = st.peak;
+  std::size_t& peak_index = st.peak_index;
+  std::size_t& below = st.below;
+  const bool checkpointing =
+      !ck.dir.empty() && (ck.every_steps > 0 || ck.every_seconds > 0.0 || ck.stop);
+  std::size_t last_saved_step = sim.step_count();
+  auto last_saved_time = std::chrono::steady_clock::now();
+  auto save = [&] {
+    CheckpointData data;
+    data.context = encode_context(options_text, ck.context, st);
+    result.last_checkpoint = save_checkpoint(ck.dir, sim, data);
+    last_saved_step = sim.step_count();
+    last_saved_time = std::chrono::steady_clock::now();
+  };
   result.outcome = Outcome::max_steps;
-  std::size_t below = 0;  // consecutive records below the stop fraction
   while (sim.step_count() < options.max_steps) {
     sim.step(std::min(options.record_every, options.max_steps - sim.step_count()));
     const LoadPoint p = read(sim, initial);
-    result.curve.push_back(p);
-    if (p.load > peak) peak = p.load, peak_index = result.curve.size() - 1;
+    curve.push_back(p);
+    if (p.load > peak) peak = p.load, peak_index = curve.size() - 1;
     const bool damaged = p.broken[0] + p.broken[1] + p.broken[2] > 0;
     const bool post_peak = damaged && p.load < peak;
     if (options.progress) {
@@ -294,7 +423,21 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       result.outcome = Outcome::post_peak_drop;
       break;
     }
+    if (!checkpointing) continue;
+    const bool stop = ck.stop && ck.stop();
+    const bool due =
+        (ck.every_steps > 0 && sim.step_count() / ck.every_steps > last_saved_step / ck.every_steps) ||
+        (ck.every_seconds > 0.0 && seconds_since(last_saved_time) >= ck.every_seconds);
+    if (due || (stop && last_saved_step != sim.step_count())) save();
+    if (stop) {
+      result.paused = true;
+      result.steps = sim.step_count();
+      result.run_seconds = seconds_since(start);
+      result.curve = std::move(curve);
+      return result;
+    }
   }
+  result.curve = std::move(curve);
   result.steps = sim.step_count();
   result.run_seconds = seconds_since(start);
   result.final_snapshot = sim.snapshot(options.max_force_definition);

@@ -27,6 +27,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -102,6 +103,32 @@ struct Progress {
   std::size_t target_step = 0;  // of the re-run
 };
 
+/// Checkpoints of the loading run (issue 8, docs/reliability.md "Checkpoint and resume"). Each
+/// checkpoint (checkpoint.h: save_checkpoint, the newest two kept) holds the Simulation's state
+/// and, in CheckpointData::context, the protocol's own state: the LoadPoint curve so far, the peak
+/// and its index, the count of records below the stop fraction, the loading options that shape the
+/// run (velocity, stop_fraction, damping, safety, time step, record_every, confirm_records,
+/// max_steps, density scaling) and the caller's `context` text. The stage re-run is not
+/// checkpointed: it is a deterministic re-run from step 0 and is done again after a resume.
+/// Checkpoints are taken only at LoadPoints (every record_every steps), so a resumed run takes the
+/// same sequence of Simulation::step calls and gives the same bits as an uninterrupted one.
+struct LabCheckpoints {
+  std::filesystem::path dir;   // folder of checkpoint-<step>.bin; empty = no checkpoints
+  /// A checkpoint at the first LoadPoint at or past each multiple of this step count; 0 = none.
+  std::size_t every_steps = 0;
+  double every_seconds = 0.0;  // also after this much wall time since the last one (s); 0 = none
+  /// Polled at every LoadPoint (e.g. a SIGINT/SIGTERM flag owned by the application; the library
+  /// installs no handler): true = write a checkpoint now and pause (LabResult::paused).
+  std::function<bool()> stop;
+  /// Folder whose newest accepted checkpoint the loading run continues from; empty = from step 0.
+  /// A refused newest one (CheckpointError: corrupt, truncated, another model) falls back to the
+  /// one before it (LabResult::resume_note says so); when all are refused, the newest's
+  /// CheckpointError is thrown. A checkpoint written with other loading options or another
+  /// `context` throws DemInputError naming both (a resume must continue the same run).
+  std::filesystem::path resume;
+  std::string context;  // the caller's text stored in every checkpoint and compared on resume
+};
+
 struct LabOptions {
   double velocity = 0.05;     // m/s, top platen speed (a numerical rate, see above), > 0
   double stop_fraction = 0.7; // stop when P < stop_fraction * peak, in (0, 1)
@@ -121,6 +148,7 @@ struct LabOptions {
   StripFace strip_face = StripFace::arc;   // IDT strips (rate_study adds the walls)
   MaxForceDefinition max_force_definition = MaxForceDefinition::tension_or_shear;
   std::function<void(const Progress&)> progress;  // called at every LoadPoint
+  LabCheckpoints checkpoints;  // none by default
 };
 
 enum class Outcome : std::uint8_t { post_peak_drop, max_steps };
@@ -154,11 +182,18 @@ struct LabResult {
   std::vector<StageSnapshot> stages;            // in LoadStage order, those that were reached
   Snapshot final_snapshot;
   double run_seconds = 0.0;     // wall time of the loading run
-  double rerun_seconds = 0.0;   // wall time of the stage re-run
+  double rerun_seconds = 0.0;   // wall time of the stage re-run (of this process)
+  /// LabCheckpoints::stop asked to stop: the loading run paused after writing last_checkpoint;
+  /// only test, size ... velocity, curve and steps are set (no peak analysis, no snapshots).
+  bool paused = false;
+  std::filesystem::path last_checkpoint;  // the newest checkpoint this call wrote (empty if none)
+  std::filesystem::path resumed_from;     // the checkpoint the loading run continued from
+  std::string resume_note;  // non-empty when a newer checkpoint was refused: its error
 };
 
 /// The test on a model that already has its loading walls (add_loading_walls). `size`, `width`
-/// as in LabResult. Throws DemInputError for bad options, DemInstabilityError from the engine.
+/// as in LabResult. Throws DemInputError for bad options, DemInstabilityError from the engine,
+/// CheckpointError / DemInputError / DemOutputError for checkpoints (LabCheckpoints).
 LabResult run_lab_test(const Model& model, LabTest test, double size_m, double width_m,
                        const LabOptions& options);
 
