@@ -20,8 +20,21 @@ add_dependencies(test_reliability mixlab)
 mixlab_add_test(test_resume
   SOURCES
     ../cli/cli_runner.cpp
+    child_process.cpp
     test_resume.cpp
   LIBS mixlab::dem nlohmann_json::nlohmann_json)
 target_include_directories(test_resume PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)
 target_compile_definitions(test_resume PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>")
 add_dependencies(test_resume mixlab)
+
+# Issue 8, checkpoint and resume of `mixlab lab` (the loading run of idt): SIGKILL, SIGTERM,
+# corrupt checkpoints and other options on resume, through the built `mixlab`.
+mixlab_add_test(test_lab_resume
+  SOURCES
+    ../cli/cli_runner.cpp
+    child_process.cpp
+    test_lab_resume.cpp
+  LIBS mixlab::dem nlohmann_json::nlohmann_json)
+target_include_directories(test_lab_resume PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)
+target_compile_definitions(test_lab_resume PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>")
+add_dependencies(test_lab_resume mixlab)

@@ -5,15 +5,10 @@
 // lattice is small (12 x 12 disks, about 3,000 steps) so the whole file runs in a few seconds.
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,10 +16,16 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/cli_runner.h"
+#include "child_process.h"
 #include "mixlab/dem/checkpoint.h"
 
 namespace fs = std::filesystem;
+using mixlab::test::Child;
+using mixlab::test::flip_a_byte;
 using mixlab::test::ScratchDir;
+using mixlab::test::slurp;
+using mixlab::test::wait_for;
+using mixlab::test::wait_for_checkpoint_after;
 
 namespace {
 
@@ -39,60 +40,6 @@ std::vector<std::string> ucs_args(const fs::path& out) {
           "50",
           "--out",
           out.string()};
-}
-
-struct Child {
-  pid_t pid = -1;
-  fs::path err;  // its stderr
-};
-
-// Starts mixlab with `args`, stdout and stderr to files in `log_dir`.
-Child start(std::vector<std::string> args, const fs::path& log_dir, const std::string& tag) {
-  Child c;
-  c.err = log_dir / (tag + ".err");
-  const fs::path out = log_dir / (tag + ".out");
-  args.insert(args.begin(), MIXLAB_EXE);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  c.pid = ::fork();
-  REQUIRE(c.pid >= 0);
-  if (c.pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(o, 1), ::dup2(e, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return c;
-}
-
-// Waits for the child; its exit code, or 128 + signal if a signal ended it.
-int wait_for(const Child& c) {
-  int status = 0;
-  ::waitpid(c.pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Polls until `dir` holds a checkpoint of a step after `after` (or the child ended: returns 0).
-std::size_t wait_for_checkpoint_after(const fs::path& dir, std::size_t after, const Child& c) {
-  for (int k = 0; k < 60000; ++k) {
-    for (const fs::path& f : mixlab::dem::list_checkpoints(dir)) {
-      const std::string name = f.filename().string();  // checkpoint-<12 digits>.bin
-      const std::size_t step = std::stoull(name.substr(11, 12));
-      if (step > after) return step;
-    }
-    int status = 0;
-    if (::waitpid(c.pid, &status, WNOHANG) == c.pid) return 0;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  FAIL("no new checkpoint after step " << after << " within 60 s");
-  return 0;
 }
 
 // run.json without what differs between any two runs: the start time, the command line and the
@@ -122,7 +69,7 @@ TEST_CASE("dem ucs killed with SIGKILL at several points and resumed gives the o
           "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
-  const Child whole = start(ucs_args(ref), tmp.path(), "ref");
+  const Child whole = mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref");
   REQUIRE(wait_for(whole) == 0);
 
   std::vector<std::string> args = ucs_args(run);
@@ -132,7 +79,7 @@ TEST_CASE("dem ucs killed with SIGKILL at several points and resumed gives the o
   std::size_t after = 0;
   int kills = 0;
   for (int attempt = 0; attempt < 4; ++attempt) {
-    const Child c = start(attempt == 0 ? args : resume_args, tmp.path(), "run");
+    const Child c = mixlab::test::start_mixlab(attempt == 0 ? args : resume_args, tmp.path(), "run");
     const std::size_t step = wait_for_checkpoint_after(run, after, c);
     if (step == 0) break;  // it finished before a new checkpoint: nothing left to kill
     // Kill at different offsets after the checkpoint: at once, and 2, 4, 6 ms later.
@@ -143,7 +90,7 @@ TEST_CASE("dem ucs killed with SIGKILL at several points and resumed gives the o
     after = step + 400;  // the next kill after a later checkpoint
   }
   CHECK(kills >= 3);
-  const Child last = start(resume_args, tmp.path(), "last");
+  const Child last = mixlab::test::start_mixlab(resume_args, tmp.path(), "last");
   REQUIRE(wait_for(last) == 0);
   require_same_outputs(ref, run);
 }
@@ -153,11 +100,11 @@ TEST_CASE("dem ucs stopped by SIGTERM writes a final checkpoint, says how to res
           "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
-  REQUIRE(wait_for(start(ucs_args(ref), tmp.path(), "ref")) == 0);
+  REQUIRE(wait_for(mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref")) == 0);
 
   std::vector<std::string> args = ucs_args(run);
   args.insert(args.end(), {"--checkpoint-every", "500"});
-  const Child c = start(args, tmp.path(), "run");
+  const Child c = mixlab::test::start_mixlab(args, tmp.path(), "run");
   REQUIRE(wait_for_checkpoint_after(run, 0, c) > 0);
   ::kill(c.pid, SIGTERM);
   CHECK(wait_for(c) == 1);
@@ -170,7 +117,7 @@ TEST_CASE("dem ucs stopped by SIGTERM writes a final checkpoint, says how to res
   REQUIRE_FALSE(files.empty());
 
   args.insert(args.end(), {"--resume", run.string()});
-  REQUIRE(wait_for(start(args, tmp.path(), "resume")) == 0);
+  REQUIRE(wait_for(mixlab::test::start_mixlab(args, tmp.path(), "resume")) == 0);
   require_same_outputs(ref, run);
 }
 
@@ -181,18 +128,12 @@ namespace {
 std::vector<std::string> killed_run(const ScratchDir& tmp, const fs::path& run) {
   std::vector<std::string> args = ucs_args(run);
   args.insert(args.end(), {"--checkpoint-every", "100"});
-  const Child c = start(args, tmp.path(), "run");
+  const Child c = mixlab::test::start_mixlab(args, tmp.path(), "run");
   REQUIRE(wait_for_checkpoint_after(run, 100, c) > 0);  // two checkpoints: 100 and 200
   ::kill(c.pid, SIGKILL);
   wait_for(c);
   args.insert(args.end(), {"--resume", run.string()});
   return args;
-}
-
-void flip_a_byte(const fs::path& file) {
-  std::string bytes = slurp(file);
-  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 1);
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
 }
 
 }  // namespace
@@ -205,7 +146,7 @@ TEST_CASE("dem ucs --resume refuses corrupt checkpoints with one error line and 
   const auto files = mixlab::dem::list_checkpoints(run);
   REQUIRE(files.size() >= 2);  // 3 if the kill fell between writing one and deleting the oldest
   for (const fs::path& f : files) flip_a_byte(f);
-  const Child r = start(args, tmp.path(), "resume");
+  const Child r = mixlab::test::start_mixlab(args, tmp.path(), "resume");
   CHECK(wait_for(r) == 2);
   const std::string err = slurp(r.err);
   CHECK(mixlab::test::line_count(err) == 1);
@@ -219,12 +160,12 @@ TEST_CASE("dem ucs --resume with a corrupt newest checkpoint continues from the 
           "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
-  REQUIRE(wait_for(start(ucs_args(ref), tmp.path(), "ref")) == 0);
+  REQUIRE(wait_for(mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref")) == 0);
   const std::vector<std::string> args = killed_run(tmp, run);
   const auto files = mixlab::dem::list_checkpoints(run);
   REQUIRE(files.size() >= 2);  // 3 if the kill fell between writing one and deleting the oldest
   flip_a_byte(files[0]);
-  const Child r = start(args, tmp.path(), "resume");
+  const Child r = mixlab::test::start_mixlab(args, tmp.path(), "resume");
   REQUIRE(wait_for(r) == 0);
   const std::string err = slurp(r.err);
   CHECK(mixlab::test::line_count(err) == 1);
@@ -238,7 +179,7 @@ TEST_CASE("dem ucs --resume with other run options is refused with exit code 2",
   const fs::path run = tmp.path() / "run";
   std::vector<std::string> args = killed_run(tmp, run);
   args.insert(args.end(), {"--damping", "0.5"});
-  const Child r = start(args, tmp.path(), "resume");
+  const Child r = mixlab::test::start_mixlab(args, tmp.path(), "resume");
   CHECK(wait_for(r) == 2);
   const std::string err = slurp(r.err);
   CHECK(mixlab::test::line_count(err) == 1);

@@ -1,0 +1,297 @@
+// Kill and resume of `mixlab lab` (issue 8, docs/reliability.md "Checkpoint and resume"): an IDT
+// on a small uniform matrix disk (4 mm pixels, 489 disks, about 10,000 steps, well under a second
+// uninterrupted) is started with checkpoints as a child process, SIGKILLed at several points just
+// after a fresh checkpoint appeared, resumed each time, and its force_displacement.csv, the
+// stage snapshots and result.json (less its wall times) must be the same bytes as an
+// uninterrupted run's: the checkpoint must carry the curve, the peak tracking and the stop count
+// of the loading run, and the stage re-run after a resume must find the same steps.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "../cli/cli_runner.h"
+#include "child_process.h"
+#include "mixlab/dem/checkpoint.h"
+#include "mixlab/dem/lab/protocol.h"
+#include "mixlab/dem/lab/specimen_model.h"
+#include "mixlab/dem/materials.h"
+#include "mixlab/dem/specimen/geometry.h"
+
+namespace fs = std::filesystem;
+using mixlab::test::Child;
+using mixlab::test::ScratchDir;
+using mixlab::test::slurp;
+using mixlab::test::start_mixlab;
+using mixlab::test::wait_for;
+using mixlab::test::wait_for_checkpoint_after;
+
+namespace {
+
+std::vector<std::string> idt_args(const fs::path& out) {
+  return {"lab",
+          "idt",
+          "--specimen",
+          "uniform:pixel_mm=4,phase=matrix",
+          "--materials",
+          mixlab::test::data_file("materials/presets/matrix.toml").string(),
+          "--quiet",
+          "--out",
+          out.string()};
+}
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+// result.json without what differs between any two runs: the wall-clock seconds.
+nlohmann::json stable_result(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(slurp(dir / "result.json"));
+  for (const char* key : {"wall_s", "loading_wall_s", "stage_rerun_wall_s"}) {
+    REQUIRE(j.contains(key));
+    j.erase(key);
+  }
+  return j;
+}
+
+void require_same_outputs(const fs::path& a, const fs::path& b) {
+  for (const char* name : {"force_displacement.csv", "force_displacement.svg",
+                           "contacts_case_I_peak.csv", "contacts_case_II_half_peak.csv",
+                           "stage_case_I_peak.vtp", "final.vtp"}) {
+    INFO(name);
+    const std::string x = slurp(a / name), y = slurp(b / name);
+    REQUIRE_FALSE(x.empty());
+    CHECK(x == y);  // byte for byte
+  }
+  CHECK(stable_result(a) == stable_result(b));
+}
+
+const std::vector<std::string> every_200 = {"--checkpoint-every", "200"};
+
+}  // namespace
+
+TEST_CASE("lab idt killed with SIGKILL at several points and resumed gives the outputs of an "
+          "uninterrupted run byte for byte",
+          "[cli]") {
+  ScratchDir tmp;
+  const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
+  REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
+
+  const std::vector<std::string> args = with(idt_args(run), every_200);
+  const std::vector<std::string> resume_args = with(args, {"--resume", run.string()});
+  std::size_t after = 0;
+  int kills = 0;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const Child c = start_mixlab(attempt == 0 ? args : resume_args, tmp.path(), "run");
+    const std::size_t step = wait_for_checkpoint_after(run, after, c);
+    if (step == 0) break;  // it finished before a new checkpoint: nothing left to kill
+    // Kill at different offsets after the checkpoint: at once, 3 and 6 ms later.
+    std::this_thread::sleep_for(std::chrono::milliseconds(3 * attempt));
+    ::kill(c.pid, SIGKILL);
+    wait_for(c);
+    ++kills;
+    after = step + 1000;  // the next kill after a later checkpoint
+  }
+  CHECK(kills >= 2);  // 3 unless a loaded machine let a run pass 1,000 steps between two polls
+  REQUIRE(wait_for(start_mixlab(resume_args, tmp.path(), "last")) == 0);
+  require_same_outputs(ref, run);
+}
+
+TEST_CASE("lab idt stopped by SIGTERM writes a final checkpoint and no result, and its resume "
+          "gives the uninterrupted outputs",
+          "[cli]") {
+  ScratchDir tmp;
+  const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
+  REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
+  const std::vector<std::string> args = with(idt_args(run), every_200);
+  const Child c = start_mixlab(args, tmp.path(), "run");
+  REQUIRE(wait_for_checkpoint_after(run, 0, c) > 0);
+  ::kill(c.pid, SIGTERM);
+  const int code = wait_for(c);
+  CHECK(code == 1);
+  const std::string err = slurp(c.err);
+  CHECK(mixlab::test::line_count(err) == 1);
+  CHECK_THAT(err, Catch::Contains("stopped by signal 15") && Catch::Contains("--resume"));
+  CHECK_FALSE(fs::exists(run / "result.json"));  // no output that looks complete
+  REQUIRE_FALSE(mixlab::dem::list_checkpoints(run).empty());
+  REQUIRE(wait_for(start_mixlab(with(args, {"--resume", run.string()}), tmp.path(), "resume")) ==
+          0);
+  require_same_outputs(ref, run);
+}
+
+namespace {
+
+// A checkpointed run into `run`, killed after its second checkpoint; returns its arguments.
+std::vector<std::string> killed_run(const ScratchDir& tmp, const fs::path& run) {
+  const std::vector<std::string> args = with(idt_args(run), every_200);
+  const Child c = start_mixlab(args, tmp.path(), "run");
+  REQUIRE(wait_for_checkpoint_after(run, 200, c) > 0);  // two checkpoints: 200 and 400
+  ::kill(c.pid, SIGKILL);
+  wait_for(c);
+  return args;
+}
+
+}  // namespace
+
+TEST_CASE("lab idt --resume refuses corrupt checkpoints with one error line and exit code 2",
+          "[cli]") {
+  ScratchDir tmp;
+  const fs::path run = tmp.path() / "run";
+  const std::vector<std::string> args = killed_run(tmp, run);
+  const auto files = mixlab::dem::list_checkpoints(run);
+  REQUIRE(files.size() >= 2);
+  for (const fs::path& f : files) mixlab::test::flip_a_byte(f);
+  const Child r = start_mixlab(with(args, {"--resume", run.string()}), tmp.path(), "resume");
+  CHECK(wait_for(r) == 2);
+  const std::string err = slurp(r.err);
+  CHECK(mixlab::test::line_count(err) == 1);
+  CHECK_THAT(err, Catch::Contains(files[0].string()) && Catch::Contains("checksum mismatch"));
+  CHECK_FALSE(fs::exists(run / "result.json"));
+}
+
+TEST_CASE("lab idt --resume with a corrupt newest checkpoint continues from the one before it "
+          "and still gives the uninterrupted outputs",
+          "[cli]") {
+  ScratchDir tmp;
+  const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
+  REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
+  const std::vector<std::string> args = killed_run(tmp, run);
+  const auto files = mixlab::dem::list_checkpoints(run);
+  REQUIRE(files.size() >= 2);
+  mixlab::test::flip_a_byte(files[0]);
+  const Child r = start_mixlab(with(args, {"--resume", run.string()}), tmp.path(), "resume");
+  REQUIRE(wait_for(r) == 0);
+  const std::string err = slurp(r.err);
+  CHECK(mixlab::test::line_count(err) == 1);
+  CHECK_THAT(err, Catch::Contains("checksum mismatch") &&
+                      Catch::Contains("resumed from the previous checkpoint " + files[1].string()));
+  require_same_outputs(ref, run);
+}
+
+TEST_CASE("lab idt --resume with another platen velocity is refused with exit code 2", "[cli]") {
+  // The velocity is not in the model (the platen is set moving after construction) but is in the
+  // saved wall state, so without the options check a resume would silently keep the old one.
+  ScratchDir tmp;
+  const fs::path run = tmp.path() / "run";
+  const std::vector<std::string> args = killed_run(tmp, run);
+  const Child r = start_mixlab(with(args, {"--resume", run.string(), "--velocity-mm-s", "40"}),
+                               tmp.path(), "resume");
+  CHECK(wait_for(r) == 2);
+  const std::string err = slurp(r.err);
+  CHECK(mixlab::test::line_count(err) == 1);
+  CHECK_THAT(err, Catch::Contains("other options") && Catch::Contains("velocity_m_s=0.04"));
+}
+
+namespace {
+
+namespace lab = mixlab::dem::lab;
+namespace sp = mixlab::dem::specimen;
+
+// The model of `lab idt --specimen uniform:pixel_mm=4,phase=matrix --materials matrix.toml`:
+// the matrix preset at 4 mm and 50 mm thickness on the 100 mm disk, with its arc strips.
+mixlab::dem::Model idt_model() {
+  const double p = 4e-3;
+  const auto m = lab::at_resolution(
+      mixlab::dem::load_materials(mixlab::test::data_file("materials/presets/matrix.toml").string()),
+      p, 0.05);
+  const int n = sp::geometry_box_pixels(sp::Geometry::disk100, p);
+  const auto mask = sp::geometry_mask(sp::Geometry::disk100, n, n);
+  std::vector<sp::Phase> phases;
+  for (bool in : mask) phases.push_back(in ? sp::Phase::matrix : sp::Phase::outside);
+  mixlab::dem::Model model = lab::specimen_model(sp::Raster(n, n, p, phases), m, {});
+  lab::add_loading_walls(model, lab::LabTest::idt, m);
+  return model;
+}
+
+void require_same_curve(const std::vector<lab::LoadPoint>& a, const std::vector<lab::LoadPoint>& b) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    INFO("LoadPoint " << k);
+    CHECK(a[k].step == b[k].step);
+    CHECK(a[k].time == b[k].time);  // bit for bit: the same steps in the same order
+    CHECK(a[k].displacement == b[k].displacement);
+    CHECK(a[k].load == b[k].load);
+    CHECK(a[k].load_top == b[k].load_top);
+    CHECK(a[k].load_bottom == b[k].load_bottom);
+    CHECK(a[k].broken == b[k].broken);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("run_lab_test paused before the peak, after it and inside the stop confirmation and "
+          "resumed each time from its checkpoint gives the uninterrupted result",
+          "[dem]") {
+  // Uninterrupted, this IDT peaks at step 4940 and first falls below 0.7 of the peak at step 9740;
+  // the 10 confirming records end it at 9920 (measured with the CLI command above). Pausing at
+  // 1000 checks the curve; at 6000 the peak tracking (a lost peak would move peak_index); at 9800,
+  // three records into the confirmation, the count of records below the stop fraction (a lost
+  // count would end the run three records late).
+  const mixlab::dem::Model model = idt_model();
+  lab::LabOptions plain;
+  plain.progress = nullptr;
+  const lab::LabResult whole = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, plain);
+  REQUIRE(whole.outcome == lab::Outcome::post_peak_drop);
+  REQUIRE(whole.curve[whole.peak_index].step < 6000);
+  REQUIRE(whole.steps > 9800);
+
+  ScratchDir tmp;
+  std::size_t step = 0, target = 0;
+  lab::LabOptions o;
+  o.progress = [&](const lab::Progress& p) { step = p.step; };
+  o.checkpoints.dir = tmp.path();
+  o.checkpoints.every_steps = 100000;  // only the final checkpoint of each pause
+  o.checkpoints.stop = [&] { return step >= target; };
+  o.checkpoints.context = "test";
+  for (const std::size_t pause : {1000, 6000, 9800}) {
+    target = pause;
+    const lab::LabResult part = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+    REQUIRE(part.paused);
+    CHECK(part.steps == pause);
+    CHECK(part.last_checkpoint == mixlab::dem::checkpoint_path(tmp.path(), pause));
+    o.checkpoints.resume = tmp.path();
+  }
+  target = 1u << 30;
+  const lab::LabResult resumed = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE_FALSE(resumed.paused);
+  CHECK(resumed.resumed_from == mixlab::dem::checkpoint_path(tmp.path(), 9800));
+  CHECK(resumed.resume_note.empty());
+  require_same_curve(resumed.curve, whole.curve);
+  CHECK(resumed.steps == whole.steps);
+  CHECK(resumed.peak_index == whole.peak_index);
+  CHECK(resumed.peak_load == whole.peak_load);
+  CHECK(resumed.stiffness == whole.stiffness);
+  REQUIRE(resumed.stages.size() == whole.stages.size());
+  for (std::size_t k = 0; k < whole.stages.size(); ++k) {
+    CHECK(resumed.stages[k].step == whole.stages[k].step);
+    CHECK(resumed.stages[k].load == whole.stages[k].load);
+  }
+  CHECK(resumed.failure_at_end.all.total() == whole.failure_at_end.all.total());
+}
+
+TEST_CASE("run_lab_test refuses to resume a checkpoint written with another stop fraction",
+          "[dem]") {
+  const mixlab::dem::Model model = idt_model();
+  ScratchDir tmp;
+  bool stop = false;
+  lab::LabOptions o;
+  o.checkpoints.dir = tmp.path();
+  o.checkpoints.stop = [&] { return stop; };
+  o.progress = [&](const lab::Progress& p) { stop = p.step >= 400; };
+  REQUIRE(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o).paused);
+  o.checkpoints.resume = tmp.path();
+  o.stop_fraction = 0.5;
+  CHECK_THROWS_AS(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
+                  mixlab::dem::DemInputError);
+  CHECK_THROWS_WITH(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
+                    Catch::Contains("stop_fraction=0.69999999999999996") &&
+                        Catch::Contains("stop_fraction=0.5"));
+}
