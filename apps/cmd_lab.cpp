@@ -270,14 +270,15 @@ class LabStopSignals {
   struct sigaction old_term_ {};
 };
 
-// The command's options that a resume must repeat besides the loading options the library checks
-// itself (velocity, stop fraction, damping, ...) and the model its hash covers: named here so a
-// refusal says which option differs.
+// The command's model options, stored in each checkpoint so that a resume with another specimen,
+// thickness or strip is refused naming them (the model hash would refuse it too, but only as
+// "another model"). The materials' content is covered by the model hash, not their path, so a
+// resume from another working folder is accepted. The loading options (velocity, stop fraction,
+// damping, ...) the library stores and checks itself.
 std::string lab_context(lab::LabTest test, const LabArgs& a) {
-  return fmt::format("mixlab lab {}: specimen={} materials={} thickness_mm={} strip_width_mm={} "
-                     "strip_face={}",
-                     lab::to_string(test), a.specimen, a.materials, a.thickness_mm,
-                     a.strip_width_mm, a.strip_face);
+  return fmt::format("mixlab lab {}: specimen={} thickness_mm={} strip_width_mm={} strip_face={}",
+                     lab::to_string(test), a.specimen, a.thickness_mm, a.strip_width_mm,
+                     a.strip_face);
 }
 
 std::vector<double> parse_list(const std::string& option, const std::string& text) {
@@ -542,12 +543,9 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
 
   lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width, o.strip_face);
   if (o.checkpoints.stop) signals.emplace();
-  lab::LabResult r;
-  try {
-    r = lab::run_lab_test(setup.model, test, setup.specimen.size_m, setup.specimen.width_m, o);
-  } catch (const dem::CheckpointError& e) {
-    throw std::invalid_argument(fmt::format("--resume {}: {}", a.resume, e.what()));
-  }
+  // A refused checkpoint (dem::CheckpointError, a std::invalid_argument: exit 2) names its file.
+  const lab::LabResult r =
+      lab::run_lab_test(setup.model, test, setup.specimen.size_m, setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
   if (!r.resume_note.empty())
     fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",

@@ -187,7 +187,7 @@ TEST_CASE("lab idt --resume with another platen velocity is refused with exit co
   CHECK(wait_for(r) == 2);
   const std::string err = slurp(r.err);
   CHECK(mixlab::test::line_count(err) == 1);
-  CHECK_THAT(err, Catch::Contains("other options") && Catch::Contains("velocity_m_s=0.04"));
+  CHECK_THAT(err, Catch::Contains("other options") && Catch::Contains("velocity_m_s=0.04 "));
 }
 
 namespace {
@@ -292,6 +292,6 @@ TEST_CASE("run_lab_test refuses to resume a checkpoint written with another stop
   CHECK_THROWS_AS(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
                   mixlab::dem::DemInputError);
   CHECK_THROWS_WITH(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
-                    Catch::Contains("stop_fraction=0.69999999999999996") &&
+                    Catch::Contains("stop_fraction=0.7") &&
                         Catch::Contains("stop_fraction=0.5"));
 }

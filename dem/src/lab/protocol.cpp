@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
+#include <charconv>
 #include <limits>
-#include <sstream>
 
 #include "../text.h"
 #include "mixlab/dem/checkpoint.h"
@@ -107,16 +106,22 @@ void check_options(const LabOptions& o) {
 
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
 // wall velocities set after construction are in the saved state and would silently win, and the
-// stop rule and record spacing decide which steps the run takes. Doubles at 17 digits, so any
-// difference shows. threads are not here: any thread count gives the same bits.
+// stop rule and record spacing decide which steps the run takes. Doubles in the shortest text that
+// reads back to the same bits (std::to_chars), so any difference shows. threads are not here: any
+// thread count gives the same bits.
+std::string exact(double v) {
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
+
 std::string loading_options_text(LabTest test, const LabOptions& o) {
-  std::ostringstream os;
-  os << std::setprecision(17) << "lab " << to_string(test) << ": velocity_m_s=" << o.velocity
-     << " stop_fraction=" << o.stop_fraction << " damping=" << o.damping << " safety=" << o.safety
-     << " density_scaling=" << (o.density_scaling ? 1 : 0) << " time_step_s=" << o.time_step
-     << " record_every=" << o.record_every << " confirm_records=" << o.confirm_records
-     << " max_steps=" << o.max_steps;
-  return os.str();
+  return detail::format(
+      "lab {}: velocity_m_s={} stop_fraction={} damping={} safety={} density_scaling={} "
+      "time_step_s={} record_every={} confirm_records={} max_steps={}",
+      to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
+      exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
+      o.confirm_records, o.max_steps);
 }
 
 // Where the loading loop of run_lab_test stands between two LoadPoints.
@@ -185,7 +190,7 @@ LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
   const auto files = list_checkpoints(dir);
   if (files.empty())
     throw CheckpointError(detail::format(
-        "run_lab_test: resume {}: no checkpoint-*.bin files in this folder", dir.string()));
+        "run_lab_test: resume from {}: no checkpoint-*.bin files in this folder", dir.string()));
   std::optional<CheckpointError> newest_refusal;
   for (const auto& file : files) {
     DecodedContext d;
