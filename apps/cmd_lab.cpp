@@ -469,10 +469,10 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
-  const std::filesystem::path out =
-      !a.out.empty()      ? std::filesystem::path(a.out)
-      : !a.resume.empty() ? std::filesystem::path(a.resume)
-                          : default_out_dir(std::string("lab-") + std::string(lab::to_string(test)));
+  const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
+  const std::filesystem::path out = !a.out.empty()      ? std::filesystem::path(a.out)
+                                    : !a.resume.empty() ? std::filesystem::path(a.resume)
+                                                        : default_out_dir(default_name);
   std::optional<LabStopSignals> signals;
   if (checkpointing || !a.resume.empty()) {
     o.checkpoints.dir = out;

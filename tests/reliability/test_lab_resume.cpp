@@ -199,9 +199,8 @@ namespace sp = mixlab::dem::specimen;
 // the matrix preset at 4 mm and 50 mm thickness on the 100 mm disk, with its arc strips.
 mixlab::dem::Model idt_model() {
   const double p = 4e-3;
-  const auto m = lab::at_resolution(
-      mixlab::dem::load_materials(mixlab::test::data_file("materials/presets/matrix.toml").string()),
-      p, 0.05);
+  const std::string preset = mixlab::test::data_file("materials/presets/matrix.toml").string();
+  const auto m = lab::at_resolution(mixlab::dem::load_materials(preset), p, 0.05);
   const int n = sp::geometry_box_pixels(sp::Geometry::disk100, p);
   const auto mask = sp::geometry_mask(sp::Geometry::disk100, n, n);
   std::vector<sp::Phase> phases;
@@ -211,7 +210,8 @@ mixlab::dem::Model idt_model() {
   return model;
 }
 
-void require_same_curve(const std::vector<lab::LoadPoint>& a, const std::vector<lab::LoadPoint>& b) {
+void require_same_curve(const std::vector<lab::LoadPoint>& a,
+                        const std::vector<lab::LoadPoint>& b) {
   REQUIRE(a.size() == b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     INFO("LoadPoint " << k);
@@ -230,18 +230,27 @@ void require_same_curve(const std::vector<lab::LoadPoint>& a, const std::vector<
 TEST_CASE("run_lab_test paused before the peak, after it and inside the stop confirmation and "
           "resumed each time from its checkpoint gives the uninterrupted result",
           "[dem]") {
-  // Uninterrupted, this IDT peaks at step 4940 and first falls below 0.7 of the peak at step 9740;
-  // the 10 confirming records end it at 9920 (measured with the CLI command above). Pausing at
-  // 1000 checks the curve; at 6000 the peak tracking (a lost peak would move peak_index); at 9800,
-  // three records into the confirmation, the count of records below the stop fraction (a lost
-  // count would end the run three records late).
+  // The pause points come from the uninterrupted run (so they stay right when the engine
+  // changes): halfway to the peak checks the curve; halfway from the peak to the first record
+  // below the stop fraction checks the peak tracking (a lost peak would move peak_index); three
+  // records after that first one, inside the 10-record confirmation, checks the count of records
+  // below the stop fraction (a lost count would end the run three records late).
   const mixlab::dem::Model model = idt_model();
-  lab::LabOptions plain;
-  plain.progress = nullptr;
+  const lab::LabOptions plain;
   const lab::LabResult whole = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, plain);
   REQUIRE(whole.outcome == lab::Outcome::post_peak_drop);
-  REQUIRE(whole.curve[whole.peak_index].step < 6000);
-  REQUIRE(whole.steps > 9800);
+  const std::size_t every = plain.record_every;
+  const std::size_t peak_step = whole.curve[whole.peak_index].step;
+  std::size_t first_below = 0;
+  for (std::size_t k = whole.peak_index; k < whole.curve.size() && first_below == 0; ++k)
+    if (whole.curve[k].load < plain.stop_fraction * whole.peak_load)
+      first_below = whole.curve[k].step;
+  REQUIRE(first_below > peak_step + 2 * every);
+  REQUIRE(first_below + 3 * every < whole.steps);
+  const std::vector<std::size_t> pauses = {
+      peak_step / 2 / every * every, (peak_step + first_below) / 2 / every * every,
+      first_below + 3 * every};
+  REQUIRE(pauses[0] > 0);
 
   ScratchDir tmp;
   std::size_t step = 0, target = 0;
@@ -251,7 +260,7 @@ TEST_CASE("run_lab_test paused before the peak, after it and inside the stop con
   o.checkpoints.every_steps = 100000;  // only the final checkpoint of each pause
   o.checkpoints.stop = [&] { return step >= target; };
   o.checkpoints.context = "test";
-  for (const std::size_t pause : {1000, 6000, 9800}) {
+  for (const std::size_t pause : pauses) {
     target = pause;
     const lab::LabResult part = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
     REQUIRE(part.paused);
@@ -262,7 +271,7 @@ TEST_CASE("run_lab_test paused before the peak, after it and inside the stop con
   target = 1u << 30;
   const lab::LabResult resumed = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
   REQUIRE_FALSE(resumed.paused);
-  CHECK(resumed.resumed_from == mixlab::dem::checkpoint_path(tmp.path(), 9800));
+  CHECK(resumed.resumed_from == mixlab::dem::checkpoint_path(tmp.path(), pauses[2]));
   CHECK(resumed.resume_note.empty());
   require_same_curve(resumed.curve, whole.curve);
   CHECK(resumed.steps == whole.steps);

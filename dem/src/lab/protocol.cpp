@@ -430,8 +430,9 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     }
     if (!checkpointing) continue;
     const bool stop = ck.stop && ck.stop();
+    const std::size_t n = ck.every_steps;
     const bool due =
-        (ck.every_steps > 0 && sim.step_count() / ck.every_steps > last_saved_step / ck.every_steps) ||
+        (n > 0 && sim.step_count() / n > last_saved_step / n) ||
         (ck.every_seconds > 0.0 && seconds_since(last_saved_time) >= ck.every_seconds);
     if (due || (stop && last_saved_step != sim.step_count())) save();
     if (stop) {

@@ -181,8 +181,8 @@ struct LabResult {
   std::optional<FailureMode> failure_at_peak;  // from the Case I snapshot
   std::vector<StageSnapshot> stages;            // in LoadStage order, those that were reached
   Snapshot final_snapshot;
-  double run_seconds = 0.0;     // wall time of the loading run
-  double rerun_seconds = 0.0;   // wall time of the stage re-run (of this process)
+  double run_seconds = 0.0;     // wall time of the loading run in this call (since a resume)
+  double rerun_seconds = 0.0;   // wall time of the stage re-run
   /// LabCheckpoints::stop asked to stop: the loading run paused after writing last_checkpoint;
   /// only test, size ... velocity, curve and steps are set (no peak analysis, no snapshots).
   bool paused = false;
