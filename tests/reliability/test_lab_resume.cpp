@@ -304,3 +304,39 @@ TEST_CASE("run_lab_test refuses to resume a checkpoint written with another stop
                     Catch::Contains("stop_fraction=0.7") &&
                         Catch::Contains("stop_fraction=0.5"));
 }
+
+TEST_CASE("run_lab_test stopped during the stage re-run resumes from the checkpoint of the ended "
+          "loading run and gives the uninterrupted stages",
+          "[dem]") {
+  const mixlab::dem::Model model = idt_model();
+  const lab::LabResult whole = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, {});
+  REQUIRE(whole.stages.size() == 3);
+  ScratchDir tmp;
+  bool in_rerun = false;
+  lab::LabOptions o;
+  o.progress = [&](const lab::Progress& p) { in_rerun = p.rerun; };
+  o.checkpoints.dir = tmp.path();
+  o.checkpoints.stop = [&] { return in_rerun; };
+  const lab::LabResult part = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE(part.paused);
+  CHECK(part.stages.empty());
+  CHECK(part.steps == whole.steps);
+  // The checkpoint written when the loading run ended, not one before it.
+  CHECK(part.last_checkpoint == mixlab::dem::checkpoint_path(tmp.path(), whole.steps));
+
+  o.checkpoints.stop = [] { return false; };
+  o.checkpoints.resume = tmp.path();
+  const lab::LabResult rest = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE_FALSE(rest.paused);
+  CHECK(rest.resumed_from == part.last_checkpoint);
+  require_same_curve(rest.curve, whole.curve);
+  CHECK(rest.outcome == whole.outcome);
+  CHECK(rest.peak_load == whole.peak_load);
+  REQUIRE(rest.stages.size() == whole.stages.size());
+  for (std::size_t k = 0; k < whole.stages.size(); ++k) {
+    CHECK(rest.stages[k].step == whole.stages[k].step);
+    CHECK(rest.stages[k].load == whole.stages[k].load);
+    CHECK(rest.stages[k].snapshot.contacts.size() == whole.stages[k].snapshot.contacts.size());
+  }
+  CHECK(rest.failure_at_peak->all.total() == whole.failure_at_peak->all.total());
+}

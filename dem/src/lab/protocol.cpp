@@ -130,6 +130,7 @@ struct LoadingState {
   double peak = -std::numeric_limits<double>::infinity();
   std::size_t peak_index = 0;
   std::size_t below = 0;  // consecutive records below the stop fraction
+  bool done = false;      // the loading run has ended (only the stage re-run is left)
 };
 
 constexpr const char* lab_context_tag = "mixlab lab loading run v1";
@@ -151,6 +152,7 @@ std::string encode_context(const std::string& options_text, const std::string& c
   w.f64(st.peak);
   w.u64(st.peak_index);
   w.u64(st.below);
+  w.u8(st.done ? 1 : 0);
   return {w.data().begin(), w.data().end()};
 }
 
@@ -177,6 +179,7 @@ DecodedContext decode_context(const std::string& context, const std::filesystem:
   d.state.peak = r.f64();
   d.state.peak_index = r.u64();
   d.state.below = r.u64();
+  d.state.done = r.u8() != 0;
   if (!r.at_end()) r.fail("trailing bytes");
   if (d.state.curve.empty() || d.state.peak_index >= d.state.curve.size())
     r.fail("peak index outside the curve");
@@ -407,8 +410,8 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     last_saved_step = sim.step_count();
     last_saved_time = std::chrono::steady_clock::now();
   };
-  result.outcome = Outcome::max_steps;
-  while (sim.step_count() < options.max_steps) {
+  const bool resumed_done = st.done;
+  while (!st.done && sim.step_count() < options.max_steps) {
     sim.step(std::min(options.record_every, options.max_steps - sim.step_count()));
     const LoadPoint p = read(sim, initial);
     curve.push_back(p);
@@ -424,10 +427,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     // The drop must persist: a bond breaking under a platen can make the load dip for a wave
     // transit and recover, which is not the post-peak branch.
     below = (damaged && peak > 0.0 && p.load < options.stop_fraction * peak) ? below + 1 : 0;
-    if (below >= options.confirm_records) {
-      result.outcome = Outcome::post_peak_drop;
-      break;
-    }
+    if (below >= options.confirm_records) break;
     if (!checkpointing) continue;
     const bool stop = ck.stop && ck.stop();
     const std::size_t n = ck.every_steps;
@@ -443,6 +443,13 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       return result;
     }
   }
+  result.outcome =
+      below >= options.confirm_records ? Outcome::post_peak_drop : Outcome::max_steps;
+  // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take
+  // as long as the loading up to the peak) resumes with the re-run only.
+  st.done = true;
+  if (checkpointing && !resumed_done) save();
+  if (resumed_done) result.last_checkpoint = result.resumed_from;
   result.curve = std::move(curve);
   result.steps = sim.step_count();
   result.run_seconds = seconds_since(start);
@@ -489,6 +496,11 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
         pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
         pr.load = read(again, initial).load, pr.peak = result.peak_load;
         options.progress(pr);
+      }
+      if (checkpointing && ck.stop && ck.stop()) {
+        result.paused = true;  // the loading results are set, the stages are not
+        result.rerun_seconds = seconds_since(rerun_start);
+        return result;
       }
     }
     const LoadPoint check = read(again, initial);

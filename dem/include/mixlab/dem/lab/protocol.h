@@ -109,7 +109,9 @@ struct Progress {
 /// and its index, the count of records below the stop fraction, the loading options that shape the
 /// run (velocity, stop_fraction, damping, safety, time step, record_every, confirm_records,
 /// max_steps, density scaling) and the caller's `context` text. The stage re-run is not
-/// checkpointed: it is a deterministic re-run from step 0 and is done again after a resume.
+/// checkpointed: it is a deterministic re-run from step 0 and is done again after a resume; a
+/// checkpoint is written when the loading run ends, so a stop during the re-run loses only the
+/// re-run.
 /// Checkpoints are taken only at LoadPoints (every record_every steps), so a resumed run takes the
 /// same sequence of Simulation::step calls and gives the same bits as an uninterrupted one.
 struct LabCheckpoints {
@@ -183,8 +185,10 @@ struct LabResult {
   Snapshot final_snapshot;
   double run_seconds = 0.0;     // wall time of the loading run in this call (since a resume)
   double rerun_seconds = 0.0;   // wall time of the stage re-run
-  /// LabCheckpoints::stop asked to stop: the loading run paused after writing last_checkpoint;
-  /// only test, size ... velocity, curve and steps are set (no peak analysis, no snapshots).
+  /// LabCheckpoints::stop asked to stop. During the loading run: it paused after writing
+  /// last_checkpoint, and only test, size ... velocity, curve and steps are set. During the stage
+  /// re-run: last_checkpoint is the one written when the loading run ended, the loading results
+  /// (peak, strength, ...) are set, the stages are not; a resume from it re-runs the stages only.
   bool paused = false;
   std::filesystem::path last_checkpoint;  // the newest checkpoint this call wrote (empty if none)
   std::filesystem::path resumed_from;     // the checkpoint the loading run continued from
