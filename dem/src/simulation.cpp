@@ -314,14 +314,24 @@ void Simulation::State::setup() {
     dt = opt.safety * crit;
   }
   if (opt.density_scaling) {
-    // m' such that safety*sqrt(m'/k) = dt, likewise for the inertia.
+    // m' such that safety*sqrt(m'/k) = dt; the inertia rotational_inertia_margin times the one
+    // that would make the rotational step equal dt. Why the margin: a shear spring moves the
+    // contact point through both translation and rotation (v_t + r w), so with I' = sum(ks r^2)
+    // (dt/safety)^2 the coupled mode is twice as stiff as either estimate, and local damping, which
+    // opposes the sign of v(n-1/2), makes a mode that reverses every step (1 + alpha) times
+    // stiffer. Gershgorin's bound on the mass-normalised stiffness of a disk with equal kn and ks
+    // is (1 + sqrt 2 + 2/sqrt(margin)) (safety/dt)^2, so margin 4 keeps omega^2 dt^2 (1 + alpha)
+    // below the leapfrog limit 4 for alpha <= 0.8 at safety 0.8 (without it a two-bond aggregate
+    // disk of a 2.5 mm IDT grew 1.19x per step). Static results do not depend on the inertia.
+    constexpr double rotational_inertia_margin = 4.0;
     const double s = (dt / opt.safety) * (dt / opt.safety);
     for (std::uint32_t k = 0; k < n; ++k) {
       if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
       double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
       double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
       m[k] = ktk * s;
-      inertia[k] = std::max(krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
+      inertia[k] =
+          std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
     }
   }
   for (std::uint32_t k = 0; k < n; ++k) {

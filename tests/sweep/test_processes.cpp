@@ -150,8 +150,11 @@ TEST_CASE("under mpirun -np 2 the table equals the thread pool's", "[sweep][mpi]
   Scratch scratch;
   const auto reference = uninterrupted(scratch);
   const auto db = scratch / "mpi/results.db";
-  const auto r =
-      sw::test::run_command(mpi_command(mpirun, 2, driver_command(db, "--quiet")), scratch);
+  // 50 ms per run (2 s of work in all), so rank 1 has started and asked for work before rank 0's
+  // own worker could finish every run alone: instant toy runs made the "both ranks computed"
+  // check below depend on how fast mpirun started rank 1 (it failed once on a loaded machine).
+  const auto r = sw::test::run_command(
+      mpi_command(mpirun, 2, driver_command(db, "--delay-ms 50 --quiet")), scratch);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json summary = json::parse(r.out);  // only rank 0 prints
