@@ -8,6 +8,7 @@ add_library(mixlab_appkit
   appkit/plot.cpp
   appkit/run_info.cpp
   appkit/html.cpp
+  appkit/stop_signals.cpp
 )
 target_include_directories(mixlab_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mixlab_appkit SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})

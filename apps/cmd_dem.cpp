@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,6 +34,7 @@
 #include "appkit/atomic_file.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
+#include "appkit/stop_signals.h"
 #include "commands.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lattice.h"
@@ -59,37 +59,6 @@ struct UcsOptions {
   std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
   double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
   std::string resume;                // folder whose newest checkpoint to continue
-};
-
-// Set by the SIGINT/SIGTERM handler of a checkpointed run and read between steps; the only
-// state a signal handler may touch (a lock-free sig_atomic_t). Owned here, not by the engine.
-volatile std::sig_atomic_t stop_signal = 0;
-
-extern "C" void on_stop_signal(int signal_number) {
-  stop_signal = signal_number;
-}
-
-// Routes SIGINT and SIGTERM to on_stop_signal while it lives, then restores the old handlers.
-class StopSignals {
- public:
-  StopSignals() {
-    stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
 };
 
 // The options that shape the run beyond the model (which the checkpoint's model hash covers): a
@@ -284,7 +253,7 @@ void run_ucs(const UcsOptions& o) {
     auto last_time = std::chrono::steady_clock::now();
     run.on_progress = [&](const dem::RunProgress& progress) {
       const auto now = std::chrono::steady_clock::now();
-      const bool interrupted = stop_signal != 0;
+      const bool interrupted = stop_signal() != 0;
       const bool due =
           (o.checkpoint_every > 0 && sim.step_count() % o.checkpoint_every == 0) ||
           (o.checkpoint_seconds > 0.0 &&
@@ -301,7 +270,7 @@ void run_ucs(const UcsOptions& o) {
     throw std::runtime_error(fmt::format(
         "dem ucs: stopped by signal {} at step {} after writing {}; continue with the same "
         "command and --resume {}",
-        static_cast<int>(stop_signal), sim.step_count(), last_checkpoint.string(), out));
+        stop_signal(), sim.step_count(), last_checkpoint.string(), out));
   signals.reset();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

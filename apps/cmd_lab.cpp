@@ -21,7 +21,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -38,6 +37,7 @@
 #include "appkit/number_text.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
+#include "appkit/stop_signals.h"
 #include "commands.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lab/protocol.h"
@@ -238,36 +238,6 @@ struct LabArgs {
   std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
   double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
   std::string resume;                // folder whose newest checkpoint to continue
-};
-
-// Set by the SIGINT/SIGTERM handler of a checkpointed lab run and read at every LoadPoint (through
-// LabCheckpoints::stop); a lock-free sig_atomic_t is all a handler may touch. Owned by apps/, not
-// by the library. (apps/cmd_dem.cpp has the same pair for dem ucs.)
-volatile std::sig_atomic_t lab_stop_signal = 0;
-
-extern "C" void on_lab_stop_signal(int signal_number) { lab_stop_signal = signal_number; }
-
-// Routes SIGINT and SIGTERM to on_lab_stop_signal while it lives, then restores the old handlers.
-class LabStopSignals {
- public:
-  LabStopSignals() {
-    lab_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_lab_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~LabStopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  LabStopSignals(const LabStopSignals&) = delete;
-  LabStopSignals& operator=(const LabStopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
 };
 
 // The command's model options, stored in each checkpoint so that a resume with another specimen,
@@ -473,14 +443,14 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   const std::filesystem::path out = !a.out.empty()      ? std::filesystem::path(a.out)
                                     : !a.resume.empty() ? std::filesystem::path(a.resume)
                                                         : default_out_dir(default_name);
-  std::optional<LabStopSignals> signals;
+  std::optional<StopSignals> signals;
   if (checkpointing || !a.resume.empty()) {
     o.checkpoints.dir = out;
     o.checkpoints.every_steps = a.checkpoint_every;
     o.checkpoints.every_seconds = a.checkpoint_seconds;
     o.checkpoints.resume = a.resume;
     o.checkpoints.context = lab_context(test, a);
-    o.checkpoints.stop = [] { return lab_stop_signal != 0; };
+    o.checkpoints.stop = [] { return stop_signal() != 0; };
   }
 
   json config{{"test", lab::to_string(test)},
@@ -554,7 +524,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::runtime_error(fmt::format(
         "lab {}: stopped by signal {} at step {} after writing {}; continue with the same command "
         "and --resume {}",
-        lab::to_string(test), static_cast<int>(lab_stop_signal), r.steps,
+        lab::to_string(test), stop_signal(), r.steps,
         r.last_checkpoint.string(), out.string()));
   signals.reset();
   if (r.outcome == lab::Outcome::max_steps)
