@@ -41,4 +41,19 @@ void shake(Model& model, double v, std::uint64_t seed) {
   }
 }
 
+Model breaking_lattice(std::size_t n, std::uint64_t strength_seed, std::uint64_t shake_seed) {
+  Materials mat = uniform_materials(2e8, 2500.0, 0.5, 40.0, 40.0);
+  Model model = lattice_model(n, n, 1e-3, mat);
+  std::mt19937_64 rng(strength_seed);
+  for (Bond& b : model.bonds) {
+    b.n_strength = 20.0 + 40.0 * uniform01(rng);
+    b.s_strength = 20.0 + 40.0 * uniform01(rng);
+  }
+  LatticeSpec spec;
+  spec.nx = n, spec.ny = n, spec.spacing = 1e-3;
+  add_prescribed_rows(model, spec, {0.0, 0.02});
+  shake(model, 0.05, shake_seed);
+  return model;
+}
+
 }  // namespace mixlab::dem::test

@@ -24,4 +24,9 @@ double uniform01(std::mt19937_64& rng);
 /// Gives every free disk a random velocity of magnitude up to v and a random spin up to v/r.
 void shake(Model& model, double v, std::uint64_t seed);
 
+/// An n x n lattice (1 mm spacing) with bond strengths drawn uniformly from [20, 60) N
+/// (strength_seed), the bottom row fixed and the top row pulled up at 0.02 m/s, every free disk
+/// shaken (shake_seed): bonds break, contacts slip and the neighbour list is rebuilt.
+Model breaking_lattice(std::size_t n, std::uint64_t strength_seed, std::uint64_t shake_seed);
+
 }  // namespace mixlab::dem::test

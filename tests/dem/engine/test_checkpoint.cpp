@@ -24,20 +24,7 @@ namespace {
 
 // A lattice with random bond strengths and velocities, pulled by prescribed rows until bonds
 // break, so the saved state has broken bonds, slipping contacts and neighbour rebuilds.
-Model pulled_lattice(std::size_t n) {
-  Materials mat = uniform_materials(2e8, 2500.0, 0.5, 40.0, 40.0);
-  Model model = lattice_model(n, n, 1e-3, mat);
-  std::mt19937_64 rng(5);
-  for (Bond& b : model.bonds) {
-    b.n_strength = 20.0 + 40.0 * uniform01(rng);
-    b.s_strength = 20.0 + 40.0 * uniform01(rng);
-  }
-  LatticeSpec spec;
-  spec.nx = n, spec.ny = n, spec.spacing = 1e-3;
-  add_prescribed_rows(model, spec, {0.0, 0.02});
-  shake(model, 0.05, 11);
-  return model;
-}
+Model pulled_lattice(std::size_t n) { return breaking_lattice(n, 5, 11); }
 
 // A lattice compressed between platens, the top one servo-controlled, so walls, wall contacts and
 // the servo's velocity are part of the state.

@@ -16,25 +16,12 @@ using namespace mixlab::dem::test;
 namespace {
 
 // A lattice with per-bond random strengths, perturbed velocities, pulled until bonds break.
-Model breaking_lattice(std::size_t n) {
-  Materials mat = uniform_materials(2e8, 2500.0, 0.5, 40.0, 40.0);
-  Model model = lattice_model(n, n, 1e-3, mat);
-  std::mt19937_64 rng(17);
-  for (Bond& b : model.bonds) {
-    b.n_strength = 20.0 + 40.0 * uniform01(rng);
-    b.s_strength = 20.0 + 40.0 * uniform01(rng);
-  }
-  LatticeSpec spec;
-  spec.nx = n, spec.ny = n, spec.spacing = 1e-3;
-  add_prescribed_rows(model, spec, {0.0, 0.02});
-  shake(model, 0.05, 23);
-  return model;
-}
+Model breaking(std::size_t n) { return test::breaking_lattice(n, 17, 23); }
 
 }  // namespace
 
 TEST_CASE("Renumbering the disks gives bit-identical results", "[dem]") {
-  Model a = breaking_lattice(12);
+  Model a = breaking(12);
   // b: the same disks in a shuffled order, bonds remapped and listed in reverse with i, j swapped.
   std::vector<std::size_t> perm(a.disks.size());
   std::iota(perm.begin(), perm.end(), std::size_t{0});
@@ -63,7 +50,7 @@ TEST_CASE("Renumbering the disks gives bit-identical results", "[dem]") {
 }
 
 TEST_CASE("One and two OpenMP threads give bit-identical results", "[dem]") {
-  const Model model = breaking_lattice(40);
+  const Model model = breaking(40);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     SimulationOptions opt;
