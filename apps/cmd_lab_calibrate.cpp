@@ -41,28 +41,6 @@ using nlohmann::json;
 
 namespace {
 
-// The start of an aggregate calibration when no --materials is given: the seed's values where it
-// states them (section "DEM of aggregates": density 2560 kg/m^3, kn/ks = 1, wall friction 0.5, a
-// small ball friction), placeholders for what the calibration sets (stiffness, bond strengths).
-// The platens are 1e12 N/m, far stiffer than any calibrated ball (about 7e9 N/m for 71 GPa).
-constexpr const char* aggregate_start_toml = R"([aggregate]
-density_kg_per_m3 = 2560.0
-kn_N_per_m = 1.0e9
-ks_N_per_m = 1.0e9
-
-[wall]
-kn_N_per_m = 1.0e12
-ks_N_per_m = 1.0e12
-
-[contact.AA]
-friction_coefficient = 0.2
-bond_normal_N = 1000.0
-bond_shear_N = 1000.0
-
-[contact.wall]
-friction_coefficient = 0.5
-)";
-
 struct CalibrateArgs {
   std::string lab_row;
   std::string lab_table;
@@ -196,7 +174,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   targets.tensile = 1e3 * lab_value(table, "aggregate", a.lab_row, "tensile_strength_kPa", opt);
 
   const dem::Materials start = a.materials.empty()
-                                   ? dem::parse_materials(aggregate_start_toml, "built-in aggregate start")
+                                   ? lab::seed_aggregate_start()
                                    : dem::load_materials(a.materials);
   lab::AggregateCalibrationOptions o;
   o.pixel_m = a.pixel_mm * 1e-3;

@@ -295,6 +295,27 @@ Materials with_phase_stiffness(const Materials& materials, Phase phase, double k
   return out;
 }
 
+Materials seed_aggregate_start() {
+  static constexpr const char* toml = R"([aggregate]
+density_kg_per_m3 = 2560.0
+kn_N_per_m = 1.0e9
+ks_N_per_m = 1.0e9
+
+[wall]
+kn_N_per_m = 1.0e12
+ks_N_per_m = 1.0e12
+
+[contact.AA]
+friction_coefficient = 0.2
+bond_normal_N = 1000.0
+bond_shear_N = 1000.0
+
+[contact.wall]
+friction_coefficient = 0.5
+)";
+  return parse_materials(toml, "built-in aggregate start (seed section DEM of aggregates)");
+}
+
 Materials with_aggregate(const Materials& mixture, const Materials& aggregate) {
   if (!aggregate.phase[static_cast<std::size_t>(Phase::aggregate)].present)
     throw CalibrationInputError(detail::format(

@@ -19,23 +19,6 @@ using mixlab::dem::Phase;
 
 namespace {
 
-// Seed section "DEM of aggregates": density 2560 kg/m^3, kn = ks, wall friction 0.5; the same
-// start the CLI builds in (apps/cmd_lab_calibrate.cpp).
-const char* start_toml = R"([aggregate]
-density_kg_per_m3 = 2560.0
-kn_N_per_m = 1.0e9
-ks_N_per_m = 1.0e9
-[wall]
-kn_N_per_m = 1.0e12
-ks_N_per_m = 1.0e12
-[contact.AA]
-friction_coefficient = 0.2
-bond_normal_N = 1000.0
-bond_shear_N = 1000.0
-[contact.wall]
-friction_coefficient = 0.5
-)";
-
 // Hard limestone, seed table 3.2 (data/seed-tables/table_3_2_aggregate_lab.csv).
 const lab::AggregateTargets hard_limestone{71209e6, 71892e3, 9735e3};
 
@@ -134,7 +117,7 @@ TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for t
 }
 
 TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and re-forms AM", "[dem]") {
-  mixlab::dem::Materials agg = mixlab::dem::parse_materials(start_toml, "agg");
+  mixlab::dem::Materials agg = lab::seed_aggregate_start();
   agg.pixel_mm = 2.0, agg.thickness_mm = 50.0;
   agg.contacts[ContactType::aggregate_aggregate].bond_normal = 400.0;
   mixlab::dem::Materials mix = mixlab::dem::load_materials(
@@ -157,7 +140,7 @@ TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the 
   // dynamic start of the loading and the fit (measured 0.4-0.6 %); 2 % allows for it.
   auto o = cheap_options();
   o.strengths.max_iterations = 1;  // the strength stage is not under test here
-  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto start = lab::seed_aggregate_start();
   const auto c = lab::calibrate_aggregate(start, hard_limestone, o);
   REQUIRE(!c.stiffness.steps.empty());
   CHECK(c.stiffness.steps.front().parameter == Approx(2.0 * 71209e6 * 0.05).epsilon(1e-12));
@@ -167,7 +150,7 @@ TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the 
 }
 
 TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm", "[dem]") {
-  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto start = lab::seed_aggregate_start();
   const auto c = lab::calibrate_aggregate(start, hard_limestone, cheap_options());
   INFO(c.reason);
   REQUIRE(c.status == lab::SearchStatus::converged);
@@ -187,7 +170,7 @@ TEST_CASE("An unreachable strength ratio on the DEM cores is refused with the be
   // 2 mm, docs/calibration.md).
   auto targets = hard_limestone;
   targets.tensile = targets.compressive / 40.0;
-  const auto start = mixlab::dem::parse_materials(start_toml, "start");
+  const auto start = lab::seed_aggregate_start();
   const auto c = lab::calibrate_aggregate(start, targets, cheap_options());
   CHECK(c.status == lab::SearchStatus::unreachable);
   CHECK(c.reason.find("out of reach") != std::string::npos);

@@ -205,6 +205,12 @@ struct AggregateCalibration {
   std::string reason;
 };
 
+/// The start of an aggregate calibration, from what the seed states (section "DEM of aggregates":
+/// density 2560 kg/m^3, kn = ks, wall friction 0.5, a small ball friction 0.2) and placeholders for
+/// what the calibration sets (ball stiffness 1e9 N/m, bond strengths 1000 N). Platens 1e12 N/m, far
+/// stiffer than any calibrated ball (about 7e9 N/m for 71 GPa).
+Materials seed_aggregate_start();
+
 /// Stiffness first (search_scale on the aggregate ball kn, from the square-lattice value
 /// kn = 2 E t, i.e. Kn = E t for two equal balls in series), then the AA bond strengths
 /// (search_strengths from n = sigma_t d t, the bond force of the Brazilian centre) on the
