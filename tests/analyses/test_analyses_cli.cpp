@@ -34,12 +34,17 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
+// These tests check the sweep runner and the bookkeeping, which do not depend on the rate; they run
+// at 50 mm/s, several times fewer steps than the default of 3.125 mm/s (docs/analyses.md "Loading
+// rate"), to stay quick.
+const std::string fast_rate = " --velocity-mm-s 50";
+
 std::string pfc_2mm() {
   return "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() + ",pixel_mm=2,seed=3";
 }
 
 std::string small_blend(const fs::path& out, const std::string& extra) {
-  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2 --quiet --json --out '" +
+  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2" + fast_rate + " --quiet --json --out '" +
          out.string() + "' " + extra;
 }
 
@@ -123,7 +128,7 @@ TEST_CASE("the blend sweep under mpirun -np 2 gives the thread pool's table", "[
 
 TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond count", "[cli]") {
   ScratchDir dir;
-  const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + " --quiet --json --out '" + (dir.path() / "c").string() + "'",
+  const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + fast_rate + " --quiet --json --out '" + (dir.path() / "c").string() + "'",
                             dir.path());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -141,7 +146,7 @@ TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond 
 
 TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3", "[cli]") {
   ScratchDir dir;
-  const auto r = run_mixlab("variability --mixture " + pfc_2mm() + " --repeats 2 --threads 2 --quiet --json --out '" +
+  const auto r = run_mixlab("variability --mixture " + pfc_2mm() + fast_rate + " --repeats 2 --threads 2 --quiet --json --out '" +
                                 (dir.path() / "v").string() + "'",
                             dir.path());
   INFO(r.err);
@@ -191,9 +196,11 @@ TEST_CASE("a volumetrics table that is incomplete, out of range or combined with
 namespace {
 
 // The issue's blending sweep: the four shipped gradations at 1 mm pixels, 11 soft percentages,
-// 9 repeats (0 % and 100 % run once: 4 x (9 x 9 + 2) = 332 distinct runs).
+// 9 repeats (0 % and 100 % run once: 4 x (9 x 9 + 2) = 332 distinct runs). At 50 mm/s, like the
+// other runner tests: the identity of the three tables does not depend on the rate, and the
+// default 3.125 mm/s would make this case take about 4 x as long.
 std::vector<std::string> full_blend_args(const fs::path& out, const std::string& extra) {
-  std::vector<std::string> a{"blend", "--pixel-mm", "1", "--quiet", "--json", "--out", out.string()};
+  std::vector<std::string> a{"blend", "--pixel-mm", "1", "--velocity-mm-s", "50", "--quiet", "--json", "--out", out.string()};
   std::istringstream words(extra);
   for (std::string w; words >> w;) a.push_back(w);
   return a;
