@@ -64,7 +64,7 @@ struct CommonArgs {
   std::string materials;
   double thickness_mm = 50.0;
   // The presets' calibration rate (calibrate matrix). At 1 mm with the design voids, halving it
-  // changes the IDT peak by -1.4 % (Superpave-C) and +2.0 % (CMHB-C); 50 mm/s was 65 % above it
+  // changes the IDT peak by -1.4 % (Superpave-C) and -2.0 % (CMHB-C); 50 mm/s was 65 % above it
   // (docs/analyses.md "Loading rate", which also gives the mixtures that have not converged).
   double velocity_mm_s = 3.125;
   std::size_t max_steps = 400000;
