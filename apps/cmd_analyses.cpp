@@ -392,6 +392,7 @@ void run_forces(const ForcesArgs& a) {
       std::vector<StageRun> stages;
       const std::vector<std::pair<std::string, double>> targets{
           {"case_I_peak", r.peak_load}, {"case_II_half_peak", 0.5 * r.peak_load}, {"case_III_2kN", a.case_III_load}};
+      std::vector<double> stage_scale;  // the bond strength factor each stage was reached with
       for (const auto& [name, target] : targets) {
         note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
         stages.push_back(force_stage(strong, name, target, limit_for(target), a.common));
@@ -400,9 +401,23 @@ void run_forces(const ForcesArgs& a) {
         // 4 x the budget before giving up on the stage.
         if (!stages.back().snapshot)
           stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
+        // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
+        // x10 PFC with voids peaks near 1.5 kN). Its stage is run again with bonds 10 x stronger,
+        // up to twice: the forces of a model that stays elastic do not depend on its strengths
+        // (x10 and x100 give the same Case I forces, docs/analyses.md), so the stage stays
+        // comparable with the other mixtures'. The scale is reported per stage.
+        double scale = a.strength_scale;
+        for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
+          scale *= 10.0;
+          note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds", scale / 10.0, name, scale));
+          LabSetup stronger = prepare_lab(m.specimen, g.materials, lab::LabTest::idt, a.common.thickness_mm, scale);
+          lab::add_loading_walls(stronger.model, lab::LabTest::idt, stronger.materials);
+          stages.back() = force_stage(stronger, name, target, 4 * limit_for(target), a.common);
+        }
         if (!stages.back().snapshot)
           fmt::print(stderr, "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) within {} steps\n",
-                     m.label, g.label, a.strength_scale, name, target, 4 * limit_for(target));
+                     m.label, g.label, scale, name, target, 4 * limit_for(target));
+        stage_scale.push_back(scale);
       }
       json jr{{"mixture", m.label}, {"aggregate", g.label}, {"strength_kPa", r.strength * 1e-3},
               {"peak_N", r.peak_load}, {"outcome", lab::to_string(r.outcome)},
@@ -437,7 +452,8 @@ void run_forces(const ForcesArgs& a) {
                         {"mean_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
                         {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
                         {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
-                        {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3}};
+                        {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
+                        {"strength_scale", stage_scale[s]}};
         if (st.stage == "case_III_2kN") {
           case_III = f;
           norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3, pixel, t);
@@ -495,13 +511,16 @@ void run_forces(const ForcesArgs& a) {
   for (const auto& g : aggregates) {
     std::string high, weak;
     double high_v = -1.0, weak_v = 1e300;
+    json missing = json::array();  // mixtures whose strong runs never reached Case III
     for (const auto& jr : rows) {
       if (jr["aggregate"] != g.label) continue;
+      if (!jr.contains("case_III_2kN")) missing.push_back(jr["mixture"]);
       if (jr.contains("case_III_2kN") && jr["case_III_2kN"]["max_internal_N"].get<double>() > high_v)
         high_v = jr["case_III_2kN"]["max_internal_N"].get<double>(), high = jr["mixture"];
       if (jr["strength_kPa"].get<double>() < weak_v) weak_v = jr["strength_kPa"].get<double>(), weak = jr["mixture"];
     }
-    finding[g.label] = {{"highest_max_internal_force_case_III", high}, {"lowest_strength", weak}};
+    finding[g.label] = {{"highest_max_internal_force_case_III", high}, {"lowest_strength", weak},
+                        {"without_case_III", missing}};
   }
 
   write_file_atomic(out / "stage_statistics.csv", stats_csv);

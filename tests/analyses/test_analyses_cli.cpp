@@ -126,6 +126,31 @@ TEST_CASE("the blend sweep under mpirun -np 2 gives the thread pool's table", "[
   CHECK(read_text(dir.path() / "t" / "blend_summary.csv") == read_text(dir.path() / "m" / "blend_summary.csv"));
 }
 
+TEST_CASE("forces strengthens the bonds further when a weak mixture breaks before the equal load", "[cli]") {
+  // The PFC with its design voids at 2 mm (seed 7) and the calibrated preset peaks at 377 N; its
+  // x10 model breaks before Case III (2 kN), so that stage must be run on x100 bonds (measured:
+  // docs/analyses.md, the 2 mm table).
+  ScratchDir dir;
+  const std::string pfc = "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() +
+                          ",pixel_mm=2,seed=7,area_fraction=0.575,void_fraction=0.2";
+  const std::string preset = mixlab::test::data_file("materials/presets/mixture-hard_limestone-Superpave-C.toml").string();
+  const auto r = run_mixlab("forces --mixture " + pfc + " --materials '" + preset + "'" + fast_rate +
+                                " --quiet --json --out '" + (dir.path() / "f").string() + "'",
+                            dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  const json& m = j["mixtures"].at(0);
+  REQUIRE(m.contains("case_III_2kN"));
+  CHECK(m["case_III_2kN"]["strength_scale"] == 100.0);
+  CHECK(m["case_III_2kN"]["load_N"].get<double>() >= 2000.0);
+  CHECK(m["case_I_peak"]["strength_scale"] == 10.0);
+  CHECK(m["case_II_half_peak"]["strength_scale"] == 10.0);
+  CHECK(j["finding"]["hard_limestone"]["without_case_III"].empty());
+  CHECK(j["finding"]["hard_limestone"]["highest_max_internal_force_case_III"] == "pfc");
+  CHECK(r.err.find("again with x100 bonds") == std::string::npos);  // --quiet: no progress notes
+}
+
 TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond count", "[cli]") {
   ScratchDir dir;
   const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + fast_rate + " --quiet --json --out '" + (dir.path() / "c").string() + "'",
