@@ -1109,7 +1109,7 @@ void run_blend(const BlendArgs& a) {
     fig.series.push_back(lo);
     fig.series.push_back(s);
     pts.x = sx, pts.y = sy;
-    seg_fig.series.push_back(pts);
+    if (!sx.empty()) seg_fig.series.push_back(pts);  // only 0 % and 100 %: no blended run to show
     seg_json[m.label] = {{"pearson_r", pearson(sx, sy)}, {"runs", sx.size()}};
   }
   fig.y_min = 0.0;
@@ -1221,14 +1221,20 @@ void run_blend(const BlendArgs& a) {
   write_file_atomic(out / "segregation.csv", seg_csv);
   write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp_csv);
   render_figure(fig, out / "blend_strength");
-  render_figure(seg_fig, out / "segregation");
-  if (!cmp_fig.series.empty()) render_figure(cmp_fig, out / "lab_comparison");
+  // A figure without a point is not drawn (gnuplot refuses an empty range) and not listed.
+  json files{"blend_runs.csv", "blend_summary.csv", "strength_reduction_table_4_1.csv", "segregation.csv",
+             "lab_comparison_table_4_2.csv", "blend_strength.svg", "sweep.db"};
+  if (!seg_fig.series.empty()) {
+    render_figure(seg_fig, out / "segregation");
+    files.push_back("segregation.svg");
+  }
+  if (!cmp_fig.series.empty()) {
+    render_figure(cmp_fig, out / "lab_comparison");
+    files.push_back("lab_comparison.svg");
+  }
   json summary{{"soft", main_soft.description}, {"runs", sweep.size()}, {"earlier_runs", res.earlier},
                {"mixtures", rows}, {"segregation", seg_json}, {"lab_comparison", cmp_json},
-               {"lab_file", lab_file.string()}, {"blend_chart", chart_json},
-               {"files", {"blend_runs.csv", "blend_summary.csv", "strength_reduction_table_4_1.csv",
-                          "segregation.csv", "lab_comparison_table_4_2.csv", "blend_strength.svg",
-                          "segregation.svg", "lab_comparison.svg", "sweep.db"}}};
+               {"lab_file", lab_file.string()}, {"blend_chart", chart_json}, {"files", files}};
   json run_doc = run_info(description);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));

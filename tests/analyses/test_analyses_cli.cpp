@@ -96,6 +96,22 @@ TEST_CASE("a small blend sweep runs once per distinct blend and resumes without 
   CHECK(refused.err.find("--resume") != std::string::npos);
 }
 
+TEST_CASE("a blend of only 0 and 100 % soft writes its tables and leaves out the empty segregation figure", "[cli]") {
+  // The segregation measure uses the blended runs (0 < p < 100); with none, gnuplot used to fail
+  // on the empty figure and the command exited 1 after its sweep had run.
+  ScratchDir dir;
+  const auto r = run_mixlab("blend --mixture " + pfc_2mm() + " --percents 0,100 --repeats 1" + fast_rate +
+                                " --quiet --json --out '" + (dir.path() / "b").string() + "'",
+                            dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["runs"] == 2);
+  CHECK(fs::exists(dir.path() / "b" / "segregation.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "b" / "segregation.svg"));
+  for (const auto& f : j["files"]) CHECK(fs::exists(dir.path() / "b" / f.get<std::string>()));
+}
+
 TEST_CASE("the blend sweep gives the same table on 1 and 2 threads", "[cli]") {
   ScratchDir dir;
   const auto one = run_mixlab(small_blend(dir.path() / "one", "--threads 1"), dir.path());
