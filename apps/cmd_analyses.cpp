@@ -402,9 +402,9 @@ void run_forces(const ForcesArgs& a) {
         if (!stages.back().snapshot)
           stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
         // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
-        // x10 PFC with voids peaks near 1.5 kN). Its stage is run again with bonds 10 x stronger,
+        // x10 PFC with its design voids does). Its stage is run again with bonds 10 x stronger,
         // up to twice: the forces of a model that stays elastic do not depend on its strengths
-        // (x10 and x100 give the same Case I forces, docs/analyses.md), so the stage stays
+        // (x10 and x100 give the same Case I and II forces, docs/analyses.md), so the stage stays
         // comparable with the other mixtures'. The scale is reported per stage.
         double scale = a.strength_scale;
         for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
