@@ -193,6 +193,15 @@ fs::path out_dir(const CommonArgs& a, const std::string& command) {
   return a.out.empty() ? default_out_dir(command) : fs::path(a.out);
 }
 
+// A specimen ready for the IDT: built from SPECIMEN and MATERIALS, bond strengths x
+// strength_scale, the loading strips added.
+LabSetup idt_setup(const std::string& specimen, const std::string& materials, double thickness_mm,
+                   double strength_scale) {
+  LabSetup setup = prepare_lab(specimen, materials, lab::LabTest::idt, thickness_mm, strength_scale);
+  lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
+  return setup;
+}
+
 lab::LabOptions lab_options(double velocity_mm_s, std::size_t max_steps, bool stages, int threads) {
   lab::LabOptions o;
   o.velocity = velocity_mm_s * 1e-3;
@@ -373,8 +382,7 @@ void run_forces(const ForcesArgs& a) {
       ++k;
       note(a.common, fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k,
                                  mixtures.size() * aggregates.size()));
-      LabSetup weak = prepare_lab(m.specimen, g.materials, lab::LabTest::idt, a.common.thickness_mm, 1.0);
-      lab::add_loading_walls(weak.model, lab::LabTest::idt, weak.materials);
+      const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
       const lab::LabResult r = lab::run_lab_test(weak.model, lab::LabTest::idt, weak.specimen.size_m,
                                                  weak.specimen.width_m,
                                                  lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
@@ -385,9 +393,7 @@ void run_forces(const ForcesArgs& a) {
       auto limit_for = [&](double target) {
         return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) + 1000;
       };
-      LabSetup strong = prepare_lab(m.specimen, g.materials, lab::LabTest::idt, a.common.thickness_mm,
-                                    a.strength_scale);
-      lab::add_loading_walls(strong.model, lab::LabTest::idt, strong.materials);
+      const LabSetup strong = idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
       const double pixel = strong.specimen.raster.pixel_size_m();
       std::vector<StageRun> stages;
       const std::vector<std::pair<std::string, double>> targets{
@@ -410,9 +416,8 @@ void run_forces(const ForcesArgs& a) {
         for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
           scale *= 10.0;
           note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds", scale / 10.0, name, scale));
-          LabSetup stronger = prepare_lab(m.specimen, g.materials, lab::LabTest::idt, a.common.thickness_mm, scale);
-          lab::add_loading_walls(stronger.model, lab::LabTest::idt, stronger.materials);
-          stages.back() = force_stage(stronger, name, target, 4 * limit_for(target), a.common);
+          stages.back() = force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
+                                      target, 4 * limit_for(target), a.common);
         }
         if (!stages.back().snapshot)
           fmt::print(stderr, "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) within {} steps\n",
@@ -1300,8 +1305,7 @@ void run_cracks(const CracksArgs& a) {
   std::size_t k = 0;
   for (const auto& m : mixtures) {
     note(a.common, fmt::format("cracks: {} ({}/{})", m.label, ++k, mixtures.size()));
-    LabSetup setup = prepare_lab(m.specimen, materials, lab::LabTest::idt, a.common.thickness_mm, 1.0);
-    lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
+    const LabSetup setup = idt_setup(m.specimen, materials, a.common.thickness_mm, 1.0);
     lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
     o.progress = progress_bar(!a.common.quiet);
     const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
