@@ -331,7 +331,18 @@ json conversion_json(const lab::ResolutionConversion& c) {
           {"specimen_thickness_mm", c.to_thickness_m * 1e3},
           {"bond_strength_factor", c.strength_factor},
           {"stiffness_factor", c.stiffness_factor},
-          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"}};
+          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"},
+          {"caveat", resolution_caveat(c)}};
+}
+
+std::string resolution_caveat(const lab::ResolutionConversion& c) {
+  if (!c.calibrated || c.from_pixel_m == c.to_pixel_m) return "";
+  return fmt::format(
+      "forces stated at {:g} mm pixels ([calibration]), run at {:g} mm: the conversion keeps a "
+      "homogeneous lattice's strength, not a mixture's or a vacancy core's (the 2 mm Superpave-C "
+      "preset loses a third of its IDT strength at 0.5 mm: docs/calibration.md \"Presets and "
+      "pixel size\"); for strengths, use a preset calibrated at this pixel size",
+      c.from_pixel_m * 1e3, c.to_pixel_m * 1e3);
 }
 
 LabSetup prepare_lab(const std::string& specimen_text, const std::string& materials_path,
@@ -452,6 +463,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
+  if (const std::string caveat = resolution_caveat(setup.conversion); !caveat.empty() && !a.quiet)
+    fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
   const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
   const std::filesystem::path out = !a.out.empty()      ? std::filesystem::path(a.out)
                                     : !a.resume.empty() ? std::filesystem::path(a.resume)

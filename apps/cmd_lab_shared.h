@@ -48,6 +48,9 @@ std::function<void(const dem::lab::Progress&)> progress_bar(bool enabled);
 
 nlohmann::json failure_json(const dem::lab::FailureMode& failure);
 nlohmann::json conversion_json(const dem::lab::ResolutionConversion& conversion);
+// Empty when the materials were calibrated at the specimen's pixel size (or carry no
+// [calibration]); else one sentence on what the strength conversion does not preserve.
+std::string resolution_caveat(const dem::lab::ResolutionConversion& conversion);
 
 /// mixlab calibrate aggregate|matrix (apps/cmd_lab_calibrate.cpp).
 void add_calibrate_command(CLI::App& app);

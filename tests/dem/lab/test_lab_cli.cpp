@@ -117,3 +117,34 @@ TEST_CASE("An unknown IDT strip face or a safety outside (0, 1] is exit 2 naming
   CHECK(lines(safety.err) == 1);
   CHECK(safety.err.find("--safety") != std::string::npos);
 }
+
+TEST_CASE("A preset run at another pixel size than its [calibration] is noted on stderr and in "
+          "run.json, and one run at its own is not", "[cli]") {
+  // matrix.toml states its forces at 0.5 mm; the specimen is at 4 mm. A copy stating 4 mm is the
+  // same model with nothing converted. A few hundred steps suffice: the note comes before the run.
+  const auto own = std::filesystem::temp_directory_path() / "mixlab-lab-own-pixel.toml";
+  {
+    std::ifstream in(matrix);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const auto at = s.find("pixel_mm = 0.5");
+    REQUIRE(at != std::string::npos);
+    s.replace(at, 14, "pixel_mm = 4.0");
+    std::ofstream(own) << s;
+  }
+  for (const auto& [file, noted] : {std::pair<std::string, bool>{matrix, true}, {own.string(), false}}) {
+    CAPTURE(file);
+    const mixlab::test::ScratchDir scratch;
+    const auto r = mixlab::test::run_mixlab(
+        "lab idt --specimen uniform:pixel_mm=4 --materials " + file +
+            " --max-steps 200 --no-stages --no-vtk --out out",
+        scratch.path());
+    REQUIRE(r.exit_code == 0);
+    CHECK((r.err.find("note: ") != std::string::npos) == noted);
+    std::ifstream in(scratch.path() / "out" / "run.json");
+    std::stringstream run_json;
+    run_json << in.rdbuf();
+    CHECK((run_json.str().find("a preset calibrated at this pixel size") != std::string::npos) == noted);
+  }
+}
