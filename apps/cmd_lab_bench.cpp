@@ -1,8 +1,9 @@
 // mixlab bench lab: the timing of issue 5. The IDT of a synthetic 100 mm Superpave-C specimen at
-// 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the calibrated mixture preset
-// data/materials/presets/mixture-hard_limestone-Superpave-C.toml (calibrated at 2 mm, converted to
-// the pixel size by at_resolution) run to 70 % of its peak after the peak, without the stage
-// re-run, at the velocity where the rate study of docs/lab.md shows this specimen's peak converged;
+// 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the mixture preset calibrated at that
+// pixel size, data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm.toml (at another
+// --pixel-mm, the 2 mm preset converted by at_resolution), run to 70 % of its peak after the peak,
+// without the stage re-run, at the velocity where the rate study of docs/lab.md shows this
+// specimen's peak converged;
 // prints the wall time of the loading run (the issue's target is under 30 s on the 2-core
 // machine), what it computed, and the platen imbalance at the peak (the quasi-static check).
 #include <chrono>
@@ -19,9 +20,9 @@ namespace {
 
 struct BenchLabArgs {
   double pixel_mm = 0.5;
-  // docs/lab.md "Seating the strips": on this specimen the peak has converged at 6.25 mm/s (the
-  // first splitting cascade; faster runs carry the load past it on the damping's drag, the
-  // platens' loads differing by 14-35 % at 12.5-50 mm/s).
+  // docs/lab.md "Seating the strips": on this specimen the peak has converged at 6.25 mm/s, with
+  // the 2 mm preset converted and with the 0.5 mm preset (3.125 mm/s: +1.6 % and +1.2 %; at
+  // 12.5 mm/s the platens' loads differ by 13-14 % at the peak).
   double velocity_mm_s = 6.25;
   std::string materials;
   int threads = 0;
@@ -31,10 +32,10 @@ struct BenchLabArgs {
 
 void run_bench_lab(const BenchLabArgs& a) {
   namespace lab = mixlab::dem::lab;
+  const char* preset = a.pixel_mm == 0.5 ? "mixture-hard_limestone-Superpave-C-0.5mm.toml"
+                                          : "mixture-hard_limestone-Superpave-C.toml";
   const std::string materials =
-      a.materials.empty()
-          ? (data_dir() / "materials/presets/mixture-hard_limestone-Superpave-C.toml").string()
-          : a.materials;
+      a.materials.empty() ? (data_dir() / "materials/presets" / preset).string() : a.materials;
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
@@ -91,7 +92,8 @@ void add_bench_lab_command(CLI::App& bench) {
   c->add_option("--pixel-mm", a->pixel_mm, "pixel size")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "platen velocity")->capture_default_str();
   c->add_option("--materials", a->materials,
-                "materials TOML (default: the calibrated hard-limestone Superpave-C mixture)");
+                "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at "
+                "0.5 mm, or at 2 mm for another --pixel-mm)");
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_flag("--json", a->json, "print the figures as JSON");
   c->add_flag("--quiet", a->quiet, "no progress bar");

@@ -198,6 +198,28 @@ TEST_CASE("The hard limestone preset's cores give the strengths its calibration 
   CHECK(c.tensile == Approx(9725.8e3).epsilon(1e-5));
 }
 
+TEST_CASE("The 0.5 mm hard limestone preset's cores give the strengths its calibration recorded",
+          "[dem][slow]") {
+  // As above at 0.5 mm (100 x 100 disks), with the rates the preset was calibrated at, 15.25 and
+  // 25.5 mm/s (half the seed's: docs/calibration.md "Presets and pixel size"): its comments record
+  // UCS 71188.6 kPa and tensile 9837.89 kPa (six digits, hence 1e-5), within 2 % of table 3.2's
+  // 71892 and 9735 kPa. data/materials/presets/aggregate-hard_limestone-0.5mm.toml.
+  const auto m = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-hard_limestone-0.5mm.toml");
+  lab::CoreOptions o;
+  o.pixel_m = 0.5e-3;
+  o.ucs.velocity = 15.25e-3;
+  o.brazilian.velocity = 25.5e-3;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  const lab::CoreStrengths c = lab::core_strengths(m, o, 1);
+  REQUIRE(c.compressive_failed);
+  REQUIRE(c.tensile_failed);
+  CHECK(c.compressive == Approx(71188.6e3).epsilon(1e-5));
+  CHECK(c.tensile == Approx(9837.89e3).epsilon(1e-5));
+  CHECK(std::abs(c.compressive / 71892e3 - 1.0) < 0.02);
+  CHECK(std::abs(c.tensile / 9735e3 - 1.0) < 0.02);
+}
+
 TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-seed range", "[dem]") {
   // Hand values: means (80 + 40)/2 = 60 and (10 + 2)/2 = 6, ratio of means 10, not the mean
   // ratio (8 + 20)/2 = 14; the second core's UCS did not fail.

@@ -257,14 +257,16 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
   CHECK_THROWS_AS(lab::parse_lab_test("triaxial"), mixlab::dem::DemInputError);
 }
 
-// The issue's specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with the calibrated
-// hard-limestone mixture preset (calibrated at 2 mm, converted to p by at_resolution), flat strips.
+// The issue's specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated
+// hard-limestone mixture preset (converted to p by at_resolution when calibrated at another pixel
+// size), flat strips.
 struct MixtureSetup {
   Materials materials;
   Model model;  // without walls
 };
 
-MixtureSetup superpave_c(double p) {
+MixtureSetup superpave_c(double p,
+                         const std::string& preset = "mixture-hard_limestone-Superpave-C.toml") {
   std::ifstream in(data + "gradations/superpave-c.csv");
   std::string line;
   std::getline(in, line);  // header: sieve_mm,percent_passing
@@ -279,8 +281,7 @@ MixtureSetup superpave_c(double p) {
   so.pixel_size_m = p;
   std::mt19937_64 engine(7);
   const auto syn = sp::synthesize_specimen(sp::Gradation(s_m, pp), so, engine);
-  Materials m = mixlab::dem::load_materials(data +
-                                            "materials/presets/mixture-hard_limestone-Superpave-C.toml");
+  Materials m = mixlab::dem::load_materials(data + "materials/presets/" + preset);
   m = lab::at_resolution(m, p, 0.05);
   return {m, lab::specimen_model(syn.raster, m)};
 }
@@ -311,10 +312,12 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
 
 TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots",
           "[dem][slow]") {
-  // The issue's specimen at the bench's default velocity (apps/cmd_lab_bench.cpp), 6.25 mm/s:
-  // 271 000 steps to 70 % post-peak and 128 000 for the re-run to the peak (docs/lab.md).
-  // Quasi-static at the peak: the two platens within 10 % (5.5 % measured; 14 % at 12.5 mm/s).
-  MixtureSetup s = superpave_c(0.5e-3);
+  // The issue's specimen with the preset calibrated at 0.5 mm, at the bench's default velocity
+  // (apps/cmd_lab_bench.cpp), 6.25 mm/s, where this peak has converged (3.125 mm/s: +1.2 %,
+  // docs/lab.md). Quasi-static at the peak: the two platens within 10 % (14 % at 12.5 mm/s with
+  // the 2 mm preset). The strength is the calibration's: table 3.3's 827 kPa within the 2 %
+  // tolerance of `calibrate matrix` (docs/calibration.md "Presets and pixel size").
+  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
   Model model = s.model;
   lab::add_loading_walls(model, lab::LabTest::idt, s.materials);
   lab::LabOptions o;
@@ -324,6 +327,7 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   CHECK(r.curve.back().load < 0.7 * r.peak_load);
   CHECK(r.peak_load > 0.0);
   CHECK(r.strength == Approx(2.0 * r.peak_load / (M_PI * 0.1 * 0.05)));
+  CHECK(std::abs(r.strength / 827e3 - 1.0) < 0.02);
   REQUIRE(r.stages.size() == 3);
   CHECK(r.stages[0].load == r.peak_load);
   CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.10);
