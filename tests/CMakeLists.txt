@@ -13,9 +13,15 @@ function(mixlab_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mixlab_catch_main ${ARG_LIBS} mixlab_warnings)
-  catch_discover_tests(${name} TEST_SPEC "~[slow]~[mpi]" TEST_PREFIX "${name}: ")
-  catch_discover_tests(${name} TEST_SPEC "[mpi]~[slow]" TEST_PREFIX "${name}: " PROPERTIES LABELS mpi)
-  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}: " PROPERTIES LABELS slow)
+  # --warn NoTests: a ctest entry whose name does not select its case (Catch2 reads an unbalanced
+  # ']' in a case name as the end of a tag, and discovery then merges two cases into one entry
+  # that selects neither) fails instead of passing with "No tests ran".
+  catch_discover_tests(${name} TEST_SPEC "~[slow]~[mpi]" TEST_PREFIX "${name}: "
+                       EXTRA_ARGS --warn NoTests)
+  catch_discover_tests(${name} TEST_SPEC "[mpi]~[slow]" TEST_PREFIX "${name}: "
+                       EXTRA_ARGS --warn NoTests PROPERTIES LABELS mpi)
+  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}: "
+                       EXTRA_ARGS --warn NoTests PROPERTIES LABELS slow)
 endfunction()
 
 add_subdirectory(stats)

@@ -493,7 +493,7 @@ TEST_CASE("The equiprobable chi-square agrees with an independent SciPy computat
 // ---- parametric bootstrap p-values
 // ---------------------------------------------------------------
 
-TEST_CASE("Bootstrap EDF p-values lie in (0, 1] on the grid k / (1 + replicates)", "[stats]") {
+TEST_CASE("Bootstrap EDF p-values lie in 0 < p <= 1 on the grid k / (1 + replicates)", "[stats]") {
   const std::vector<double> x = reference_dataset("glass");
   const FitResult f = fit(Family::normal, x);
   Engine engine(42);

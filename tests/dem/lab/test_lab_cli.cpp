@@ -104,7 +104,7 @@ TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cl
     CHECK(text.str().find(key) != std::string::npos);
 }
 
-TEST_CASE("An unknown IDT strip face or a safety outside (0, 1] is exit 2 naming the option",
+TEST_CASE("An unknown IDT strip face or a safety not in 0 < s <= 1 is exit 2 naming the option",
           "[cli]") {
   const Run face = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
                        " --strip-face round");
@@ -118,8 +118,8 @@ TEST_CASE("An unknown IDT strip face or a safety outside (0, 1] is exit 2 naming
   CHECK(safety.err.find("--safety") != std::string::npos);
 }
 
-TEST_CASE("A preset run at another pixel size than its [calibration] is noted on stderr and in "
-          "run.json, and one run at its own is not", "[cli]") {
+TEST_CASE("A preset run at another pixel size than its calibration table's is noted on stderr "
+          "and in run.json, and one run at its own is not", "[cli]") {
   // matrix.toml states its forces at 0.5 mm; the specimen is at 4 mm. A copy stating 4 mm is the
   // same model with nothing converted. A few hundred steps suffice: the note comes before the run.
   const auto own = std::filesystem::temp_directory_path() / "mixlab-lab-own-pixel.toml";
