@@ -223,6 +223,7 @@ TEST_CASE("Every positive parameter of every family is checked", "[stats]") {
   const auto& ref = GENERATE(from_range(scipy_references()));
   CAPTURE(name_of(ref.family));
   const auto names = mixlab::stats::parameter_names(ref.family);
+  std::size_t checked = 0;
   for (std::size_t i = 0; i < ref.parameters.size(); ++i) {
     const bool location_like = names[i] == "location" || names[i] == "meanlog" ||
                                (ref.family == Family::normal && names[i] == "mean") ||
@@ -233,7 +234,10 @@ TEST_CASE("Every positive parameter of every family is checked", "[stats]") {
     CAPTURE(names[i]);
     CHECK_THROWS_WITH(Distribution(ref.family, p),
                       Catch::Matchers::Contains(std::string(names[i]) + " is 0, but must be > 0"));
+    ++checked;
   }
+  // Only the uniform family (min, max: both locations) has no parameter that must be positive.
+  CHECK((checked > 0) == (ref.family != Family::uniform));
 }
 
 TEST_CASE("A wrong number of parameters is rejected", "[stats]") {
