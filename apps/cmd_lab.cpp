@@ -320,7 +320,7 @@ json failure_json(const lab::FailureMode& f) {
            "|y| < half the half-height; axial_band: |x| < a tenth of the half-height"}};
 }
 
-json conversion_json(const lab::ResolutionConversion& c) {
+json conversion_json(const lab::ResolutionConversion& c, bool heterogeneous) {
   if (!c.calibrated)
     return {{"converted", false},
             {"note", "the materials file has no [calibration]: forces and stiffnesses used as given"}};
@@ -332,11 +332,13 @@ json conversion_json(const lab::ResolutionConversion& c) {
           {"bond_strength_factor", c.strength_factor},
           {"stiffness_factor", c.stiffness_factor},
           {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"},
-          {"caveat", resolution_caveat(c)}};
+          {"caveat", resolution_caveat(c, heterogeneous)}};
 }
 
-std::string resolution_caveat(const lab::ResolutionConversion& c) {
-  if (!c.calibrated || c.from_pixel_m == c.to_pixel_m) return "";
+std::string resolution_caveat(const lab::ResolutionConversion& c, bool heterogeneous) {
+  if (!c.calibrated || !heterogeneous ||
+      std::abs(c.to_pixel_m / c.from_pixel_m - 1.0) < 1e-9)  // the same pixel size, as typed
+    return "";
   return fmt::format(
       "forces stated at {:g} mm pixels ([calibration]), run at {:g} mm: the conversion keeps a "
       "homogeneous lattice's strength, not a mixture's or a vacancy core's (the 2 mm Superpave-C "
@@ -351,7 +353,9 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
     throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", thickness_mm));
   LabSpecimen specimen = make_specimen(specimen_text, test);
   const dem::Materials raw = dem::load_materials(materials_path);
-  LabSetup setup{std::move(specimen), {}, {}, {}};
+  LabSetup setup{std::move(specimen), {}, {}, {}, false};
+  const dem::specimen::PhaseCounts counts = dem::specimen::count_phases(setup.specimen.raster);
+  setup.heterogeneous = counts.air_void > 0 || (counts.aggregate > 0 && counts.matrix > 0);
   setup.materials = lab::at_resolution(raw, setup.specimen.raster.pixel_size_m(),
                                        thickness_mm * 1e-3, &setup.conversion);
   lab::SpecimenModelOptions mo;
@@ -463,7 +467,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
-  if (const std::string caveat = resolution_caveat(setup.conversion); !caveat.empty() && !a.quiet)
+  if (const std::string caveat = resolution_caveat(setup.conversion, setup.heterogeneous);
+      !caveat.empty() && !a.quiet)
     fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
   const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
   const std::filesystem::path out = !a.out.empty()      ? std::filesystem::path(a.out)
@@ -483,7 +488,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"specimen", a.specimen},
               {"specimen_resolved", setup.specimen.description},
               {"materials", a.materials},
-              {"materials_resolution", conversion_json(setup.conversion)},
+              {"materials_resolution", conversion_json(setup.conversion, setup.heterogeneous)},
               {"thickness_mm", a.thickness_mm},
               {"velocity_mm_per_s", a.velocity_mm_s},
               {"stop_fraction", a.stop_fraction},
@@ -669,7 +674,7 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_option("--out", a->out, "output folder (default out/lab-<test>-<timestamp>)");
   c->add_flag("--json", a->json, "print the scalar results as JSON on stdout");
-  c->add_flag("--quiet", a->quiet, "no progress bar on stderr");
+  c->add_flag("--quiet", a->quiet, "no progress bar or notes on stderr");
   c->add_option("--checkpoint-every", a->checkpoint_every,
                 "write --out DIR/checkpoint-<step>.bin every this many steps of the loading run "
                 "(keeps the last 2)");

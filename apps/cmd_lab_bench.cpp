@@ -20,9 +20,9 @@ namespace {
 
 struct BenchLabArgs {
   double pixel_mm = 0.5;
-  // docs/lab.md "Seating the strips": on this specimen the peak has converged at 6.25 mm/s, with
-  // the 2 mm preset converted and with the 0.5 mm preset (3.125 mm/s: +1.6 % and +1.2 %; at
-  // 12.5 mm/s the platens' loads differ by 13-14 % at the peak).
+  // docs/lab.md "Seating the strips": on this specimen the peak has converged at 6.25 mm/s with
+  // the 0.5 mm preset (3.125 mm/s: +1.2 %; 12.5 mm/s: -2.8 %, the platens' loads 12.6 % apart at
+  // the peak), as it had with the session-3 2 mm preset converted (3.125 mm/s: +1.6 %).
   double velocity_mm_s = 6.25;
   std::string materials;
   int threads = 0;
@@ -55,7 +55,7 @@ void run_bench_lab(const BenchLabArgs& a) {
                      {"pixel_mm", a.pixel_mm},
                      {"velocity_mm_per_s", a.velocity_mm_s},
                      {"materials", materials},
-                     {"materials_resolution", conversion_json(setup.conversion)},
+                     {"materials_resolution", conversion_json(setup.conversion, setup.heterogeneous)},
                      {"strip_face", lab::to_string(o.strip_face)},
                      {"disks", r.disks},
                      {"bonds", r.bonds},

@@ -118,13 +118,18 @@ TEST_CASE("An unknown IDT strip face or a safety not in 0 < s <= 1 is exit 2 nam
   CHECK(safety.err.find("--safety") != std::string::npos);
 }
 
-TEST_CASE("A preset run at another pixel size than its calibration table's is noted on stderr "
-          "and in run.json, and one run at its own is not", "[cli]") {
-  // matrix.toml states its forces at 0.5 mm; the specimen is at 4 mm. A copy stating 4 mm is the
-  // same model with nothing converted. A few hundred steps suffice: the note comes before the run.
-  const auto own = std::filesystem::temp_directory_path() / "mixlab-lab-own-pixel.toml";
+TEST_CASE("A preset run on a mixture at another pixel size than its calibration table's is noted "
+          "on stderr and in run.json, and not at its own pixel size or on a one-phase specimen",
+          "[cli]") {
+  // mixture-hard_limestone.toml states its forces at 0.5 mm; the specimens are at 4 mm. A copy
+  // stating 4 mm is the same model with nothing converted. The homogeneous matrix disk keeps its
+  // strength under the conversion (docs/calibration.md "Presets and pixel size"), so it gets no
+  // note. A few hundred steps suffice: the note comes before the run.
+  const mixlab::test::ScratchDir files;
+  const std::string mixture = data + "materials/presets/mixture-hard_limestone.toml";
+  const auto own = files.path() / "own-pixel.toml";
   {
-    std::ifstream in(matrix);
+    std::ifstream in(mixture);
     std::stringstream text;
     text << in.rdbuf();
     std::string s = text.str();
@@ -133,18 +138,26 @@ TEST_CASE("A preset run at another pixel size than its calibration table's is no
     s.replace(at, 14, "pixel_mm = 4.0");
     std::ofstream(own) << s;
   }
-  for (const auto& [file, noted] : {std::pair<std::string, bool>{matrix, true}, {own.string(), false}}) {
-    CAPTURE(file);
+  const std::string synthetic =
+      "synthetic:gradation=" + data + "gradations/superpave-c.csv,pixel_mm=4,seed=7";
+  struct Case {
+    std::string specimen, materials;
+    bool noted;
+  };
+  for (const Case& c : {Case{synthetic, mixture, true}, Case{synthetic, own.string(), false},
+                        Case{"uniform:pixel_mm=4,phase=matrix", matrix, false}}) {
+    CAPTURE(c.specimen, c.materials);
     const mixlab::test::ScratchDir scratch;
-    const auto r = mixlab::test::run_mixlab(
-        "lab idt --specimen uniform:pixel_mm=4 --materials " + file +
-            " --max-steps 200 --no-stages --no-vtk --out out",
-        scratch.path());
+    const auto r = mixlab::test::run_mixlab("lab idt --specimen " + c.specimen + " --materials " +
+                                                c.materials + " --max-steps 200 --no-stages --no-vtk --out out",
+                                            scratch.path());
     REQUIRE(r.exit_code == 0);
-    CHECK((r.err.find("note: ") != std::string::npos) == noted);
+    CHECK((r.err.find("note: ") != std::string::npos) == c.noted);
     std::ifstream in(scratch.path() / "out" / "run.json");
+    REQUIRE(in);
     std::stringstream run_json;
     run_json << in.rdbuf();
-    CHECK((run_json.str().find("a preset calibrated at this pixel size") != std::string::npos) == noted);
+    CHECK(run_json.str().find("\"materials_resolution\"") != std::string::npos);
+    CHECK((run_json.str().find("a preset calibrated at this pixel size") != std::string::npos) == c.noted);
   }
 }

@@ -314,8 +314,8 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
           "[dem][slow]") {
   // The issue's specimen with the preset calibrated at 0.5 mm, at the bench's default velocity
   // (apps/cmd_lab_bench.cpp), 6.25 mm/s, where this peak has converged (3.125 mm/s: +1.2 %,
-  // docs/lab.md). Quasi-static at the peak: the two platens within 10 % (14 % at 12.5 mm/s with
-  // the 2 mm preset). The strength is the calibration's: table 3.3's 827 kPa within the 2 %
+  // docs/lab.md). Quasi-static at the peak: the two platens within 10 % (6.4 % measured; 12.6 %
+  // at 12.5 mm/s). The strength is the calibration's: table 3.3's 827 kPa within the 2 %
   // tolerance of `calibrate matrix` (docs/calibration.md "Presets and pixel size").
   MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
   Model model = s.model;
