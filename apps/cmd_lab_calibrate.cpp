@@ -279,8 +279,9 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         fmt::format("Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
                     "--vacancy-fraction {} --seed {}{}",
                     a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
-        fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {}`", a.ucs_velocity_mm_s,
-                    a.brazilian_velocity_mm_s),
+        fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {} --max-steps {}{}`",
+                    a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.max_steps,
+                    a.materials.empty() ? "" : " --materials " + a.materials),
         "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the [calibration]",
         "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
         "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
@@ -432,9 +433,10 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                     a.aggregate_preset),
         fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate matrix --mixture {}",
                     a.mixture),
-        fmt::format("--aggregate {} --pixel-mm {} --velocity-mm-s {}` to the IDT strength of seed table 3.3",
-                    a.aggregate, a.pixel_mm, a.idt_velocity_mm_s),
-        fmt::format("on {}.", specimen_text),
+        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} --max-steps {}",
+                    a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps),
+        fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.", mixture_start,
+                    specimen_text),
         "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};
     const std::vector<std::string> record{
         fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3, c.strength * 1e-3, pct(err)),

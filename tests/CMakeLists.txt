@@ -13,9 +13,10 @@ function(mixlab_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mixlab_catch_main ${ARG_LIBS} mixlab_warnings)
-  # --warn NoTests: a ctest entry whose name does not select its case (Catch2 reads an unbalanced
-  # ']' in a case name as the end of a tag, and discovery then merges two cases into one entry
-  # that selects neither) fails instead of passing with "No tests ran".
+  # --warn NoTests: a ctest entry that selects no case fails instead of passing with "No tests
+  # ran". Such an entry came from a case name with an unbalanced ']' ("(0, 1]"): CMake does not
+  # split a list at ';' inside unbalanced brackets, so discovery merged that case and the ones
+  # listed after it into one entry, whose name matched none of them.
   catch_discover_tests(${name} TEST_SPEC "~[slow]~[mpi]" TEST_PREFIX "${name}: "
                        EXTRA_ARGS --warn NoTests)
   catch_discover_tests(${name} TEST_SPEC "[mpi]~[slow]" TEST_PREFIX "${name}: "
