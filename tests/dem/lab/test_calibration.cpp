@@ -180,20 +180,33 @@ TEST_CASE("An unreachable strength ratio on the DEM cores is refused with the be
 
 // ---- the strength cores on their own (core_strengths, summarize_cores, pores) -----------------
 
+namespace {
+
+// The seed-1 strength cores of a shipped aggregate preset at pixel_m, loaded at the UCS and
+// Brazilian platen velocities (m/s) it was calibrated at; both cores must have failed.
+lab::CoreStrengths preset_cores(const std::string& preset, double pixel_m, double ucs_velocity,
+                                double brazilian_velocity) {
+  const auto m = mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                             "/data/materials/presets/" + preset);
+  lab::CoreOptions o;
+  o.pixel_m = pixel_m;
+  o.ucs.velocity = ucs_velocity;
+  o.brazilian.velocity = brazilian_velocity;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  const lab::CoreStrengths c = lab::core_strengths(m, o, 1);
+  REQUIRE(c.compressive_failed);
+  REQUIRE(c.tensile_failed);
+  return c;
+}
+
+}  // namespace
+
 TEST_CASE("The hard limestone preset's cores give the strengths its calibration recorded", "[dem]") {
   // core_strengths builds the cores calibrate_aggregate evaluates (seed 1 UCS, seed 2 Brazilian,
   // vacancy 0.05, 2 mm, 30.5 and 51 mm/s), so the preset's bond strengths must give the values
   // its [calibration] comments record: UCS 73157.2 kPa, tensile 9725.8 kPa (six digits printed,
   // hence 1e-5), data/materials/presets/aggregate-hard_limestone.toml. Same engine, same bits.
-  const auto m = mixlab::dem::load_materials(
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-hard_limestone.toml");
-  lab::CoreOptions o;
-  o.ucs.velocity = 30.5e-3;
-  o.brazilian.velocity = 51e-3;
-  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
-  const lab::CoreStrengths c = lab::core_strengths(m, o, 1);
-  REQUIRE(c.compressive_failed);
-  REQUIRE(c.tensile_failed);
+  const lab::CoreStrengths c = preset_cores("aggregate-hard_limestone.toml", 2e-3, 30.5e-3, 51e-3);
   CHECK(c.compressive == Approx(73157.2e3).epsilon(1e-5));
   CHECK(c.tensile == Approx(9725.8e3).epsilon(1e-5));
 }
@@ -204,16 +217,8 @@ TEST_CASE("The 0.5 mm hard limestone preset's cores give the strengths its calib
   // 25.5 mm/s (half the seed's: docs/calibration.md "Presets and pixel size"): its comments record
   // UCS 71188.6 kPa and tensile 9837.89 kPa (six digits, hence 1e-5), within 2 % of table 3.2's
   // 71892 and 9735 kPa. data/materials/presets/aggregate-hard_limestone-0.5mm.toml.
-  const auto m = mixlab::dem::load_materials(
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-hard_limestone-0.5mm.toml");
-  lab::CoreOptions o;
-  o.pixel_m = 0.5e-3;
-  o.ucs.velocity = 15.25e-3;
-  o.brazilian.velocity = 25.5e-3;
-  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
-  const lab::CoreStrengths c = lab::core_strengths(m, o, 1);
-  REQUIRE(c.compressive_failed);
-  REQUIRE(c.tensile_failed);
+  const lab::CoreStrengths c =
+      preset_cores("aggregate-hard_limestone-0.5mm.toml", 0.5e-3, 15.25e-3, 25.5e-3);
   CHECK(c.compressive == Approx(71188.6e3).epsilon(1e-5));
   CHECK(c.tensile == Approx(9837.89e3).epsilon(1e-5));
   CHECK(std::abs(c.compressive / 71892e3 - 1.0) < 0.02);
