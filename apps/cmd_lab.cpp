@@ -320,7 +320,8 @@ json failure_json(const lab::FailureMode& f) {
            "|y| < half the half-height; axial_band: |x| < a tenth of the half-height"}};
 }
 
-json conversion_json(const lab::ResolutionConversion& c, bool heterogeneous) {
+json conversion_json(const LabSetup& setup) {
+  const lab::ResolutionConversion& c = setup.conversion;
   if (!c.calibrated)
     return {{"converted", false},
             {"note", "the materials file has no [calibration]: forces and stiffnesses used as given"}};
@@ -332,10 +333,13 @@ json conversion_json(const lab::ResolutionConversion& c, bool heterogeneous) {
           {"bond_strength_factor", c.strength_factor},
           {"stiffness_factor", c.stiffness_factor},
           {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"},
-          {"caveat", resolution_caveat(c, heterogeneous)}};
+          {"caveat", resolution_caveat(setup)}};
 }
 
-std::string resolution_caveat(const lab::ResolutionConversion& c, bool heterogeneous) {
+std::string resolution_caveat(const LabSetup& setup) {
+  const lab::ResolutionConversion& c = setup.conversion;
+  const dem::specimen::PhaseCounts n = dem::specimen::count_phases(setup.specimen.raster);
+  const bool heterogeneous = n.air_void > 0 || (n.aggregate > 0 && n.matrix > 0);
   if (!c.calibrated || !heterogeneous ||
       std::abs(c.to_pixel_m / c.from_pixel_m - 1.0) < 1e-9)  // the same pixel size, as typed
     return "";
@@ -353,9 +357,7 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
     throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", thickness_mm));
   LabSpecimen specimen = make_specimen(specimen_text, test);
   const dem::Materials raw = dem::load_materials(materials_path);
-  LabSetup setup{std::move(specimen), {}, {}, {}, false};
-  const dem::specimen::PhaseCounts counts = dem::specimen::count_phases(setup.specimen.raster);
-  setup.heterogeneous = counts.air_void > 0 || (counts.aggregate > 0 && counts.matrix > 0);
+  LabSetup setup{std::move(specimen), {}, {}, {}};
   setup.materials = lab::at_resolution(raw, setup.specimen.raster.pixel_size_m(),
                                        thickness_mm * 1e-3, &setup.conversion);
   lab::SpecimenModelOptions mo;
@@ -467,7 +469,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
-  if (const std::string caveat = resolution_caveat(setup.conversion, setup.heterogeneous);
+  if (const std::string caveat = resolution_caveat(setup);
       !caveat.empty() && !a.quiet)
     fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
   const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
@@ -488,7 +490,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"specimen", a.specimen},
               {"specimen_resolved", setup.specimen.description},
               {"materials", a.materials},
-              {"materials_resolution", conversion_json(setup.conversion, setup.heterogeneous)},
+              {"materials_resolution", conversion_json(setup)},
               {"thickness_mm", a.thickness_mm},
               {"velocity_mm_per_s", a.velocity_mm_s},
               {"stop_fraction", a.stop_fraction},

@@ -55,7 +55,7 @@ void run_bench_lab(const BenchLabArgs& a) {
                      {"pixel_mm", a.pixel_mm},
                      {"velocity_mm_per_s", a.velocity_mm_s},
                      {"materials", materials},
-                     {"materials_resolution", conversion_json(setup.conversion, setup.heterogeneous)},
+                     {"materials_resolution", conversion_json(setup)},
                      {"strip_face", lab::to_string(o.strip_face)},
                      {"disks", r.disks},
                      {"bonds", r.bonds},

@@ -30,7 +30,6 @@ struct LabSetup {
   dem::Materials materials;  // converted to the specimen's resolution
   dem::lab::ResolutionConversion conversion;
   dem::Model model;          // disks and bonds, no walls yet
-  bool heterogeneous = false;  // two phases or air voids: a converted preset's strength is not kept
 };
 
 /// The test geometry of each test: rect50, disk50, disk100.
@@ -48,11 +47,11 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
 std::function<void(const dem::lab::Progress&)> progress_bar(bool enabled);
 
 nlohmann::json failure_json(const dem::lab::FailureMode& failure);
-nlohmann::json conversion_json(const dem::lab::ResolutionConversion& conversion, bool heterogeneous);
-// One sentence on what the strength conversion does not preserve, for a heterogeneous specimen
-// (LabSetup::heterogeneous) run with materials whose [calibration] pixel size is not the
-// specimen's; empty otherwise (the conversion keeps a homogeneous lattice's strength).
-std::string resolution_caveat(const dem::lab::ResolutionConversion& conversion, bool heterogeneous);
+nlohmann::json conversion_json(const LabSetup& setup);
+// One sentence on what the strength conversion does not preserve, for a specimen with two phases
+// or air voids run with materials whose [calibration] pixel size is not the specimen's; empty
+// otherwise (the conversion keeps a one-phase lattice's strength).
+std::string resolution_caveat(const LabSetup& setup);
 
 /// mixlab calibrate aggregate|matrix (apps/cmd_lab_calibrate.cpp).
 void add_calibrate_command(CLI::App& app);
