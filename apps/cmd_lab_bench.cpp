@@ -24,6 +24,7 @@ struct BenchLabArgs {
   // the 0.5 mm preset (3.125 mm/s: +1.2 %; 12.5 mm/s: -2.8 %, the platens' loads 12.6 % apart at
   // the peak), as it had with the session-3 2 mm preset converted (3.125 mm/s: +1.6 %).
   double velocity_mm_s = 6.25;
+  std::size_t max_steps = 400000;  // as lab idt; a small value checks the set-up in seconds
   std::string materials;
   int threads = 0;
   bool json = false;
@@ -45,12 +46,15 @@ void run_bench_lab(const BenchLabArgs& a) {
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
+  o.max_steps = a.max_steps;
   o.stage_snapshots = false;
   o.threads = a.threads;
   o.progress = progress_bar(!a.quiet);
   const lab::LabResult r =
       lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m, setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
+  // The timing is the issue's only when the run reached 70 % post-peak (not --max-steps first).
+  const bool completed = r.outcome == lab::Outcome::post_peak_drop;
   nlohmann::json doc{{"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
                      {"pixel_mm", a.pixel_mm},
                      {"velocity_mm_per_s", a.velocity_mm_s},
@@ -67,7 +71,9 @@ void run_bench_lab(const BenchLabArgs& a) {
                      {"specimen_build_s", build_s},
                      {"wall_s", r.run_seconds},
                      {"steps_per_s", static_cast<double>(r.steps) / r.run_seconds},
-                     {"target_s", 30.0}};
+                     {"target_s", 30.0},
+                     {"target_met", completed ? nlohmann::json(r.run_seconds < 30.0)
+                                              : nlohmann::json(nullptr)}};
   if (a.json) {
     fmt::print("{}", to_json_text(doc));
     return;
@@ -81,7 +87,9 @@ void run_bench_lab(const BenchLabArgs& a) {
              "under 30 s: {}\n",
              r.peak_load * 1e-3, r.strength * 1e-3,
              100.0 * lab::platen_imbalance(r.curve[r.peak_index]),
-             r.run_seconds < 30.0 ? "met" : "NOT met");
+             !completed              ? "not judged (stopped at --max-steps)"
+             : r.run_seconds < 30.0 ? "met"
+                                    : "NOT met");
 }
 
 }  // namespace
@@ -91,6 +99,9 @@ void add_bench_lab_command(CLI::App& bench) {
   CLI::App* c = bench.add_subcommand("lab", "time the 100 mm IDT to 70 % post-peak (issue 5)");
   c->add_option("--pixel-mm", a->pixel_mm, "pixel size")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "platen velocity")->capture_default_str();
+  c->add_option("--max-steps", a->max_steps,
+                 "give up after this many steps (a small value checks the set-up only)")
+      ->capture_default_str();
   c->add_option("--materials", a->materials,
                 "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at "
                 "0.5 mm, or at 2 mm for another --pixel-mm)");

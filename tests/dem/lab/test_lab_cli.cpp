@@ -9,6 +9,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_runner.h"
 
 namespace {
@@ -160,4 +162,27 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
     CHECK(run_json.str().find("\"materials_resolution\"") != std::string::npos);
     CHECK((run_json.str().find("a preset calibrated at this pixel size") != std::string::npos) == c.noted);
   }
+}
+
+TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrated at 0.5 mm, at "
+          "6.25 mm/s and unconverted", "[cli]") {
+  // What `mixlab bench lab` times must stay the issue's case (docs/lab.md "Bench"): the synthetic
+  // seed-7 specimen of 31 428 disks and 62 456 bonds (the counts docs/lab.md records for it), the
+  // preset whose calibration table says 0.5 mm (so nothing is converted), and the rate where the
+  // rate study found its peak converged.
+  // 40 steps check the set-up only; an unfinished run is not judged against the 30 s target.
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab("bench lab --max-steps 40 --json --quiet", scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("disks") == 31428);
+  CHECK(doc.at("bonds") == 62456);
+  CHECK(doc.at("steps") == 40);
+  CHECK(doc.at("outcome") == "max_steps");
+  CHECK(doc.at("target_met").is_null());
+  CHECK(doc.at("velocity_mm_per_s") == 6.25);
+  const std::string materials = doc.at("materials");
+  CHECK(materials.ends_with("/mixture-hard_limestone-Superpave-C-0.5mm.toml"));
+  CHECK(doc.at("materials_resolution").at("converted") == false);
+  CHECK(doc.at("materials_resolution").at("calibrated_pixel_mm") == 0.5);
 }
