@@ -435,6 +435,10 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                     a.mixture),
         fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} --max-steps {}",
                     a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps),
+        fmt::format("--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} --thickness-mm {} "
+                    "--tolerance {}{}",
+                    gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
+                    a.idt_table.empty() ? "" : " --idt-table " + a.idt_table),
         fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.", mixture_start,
                     specimen_text),
         "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};

@@ -403,3 +403,42 @@ TEST_CASE("calibrate aggregate with an unreachable lab row is exit 1 and writes 
   CHECK(!std::filesystem::exists(scratch.path() / "out" / "aggregate-odd.toml"));
   CHECK(std::filesystem::exists(scratch.path() / "out" / "calibration.json"));
 }
+
+TEST_CASE("The command in a calibrated mixture preset's header reproduces the preset byte for byte",
+          "[cli]") {
+  // The header is the record of how a shipped preset was made (data/materials/presets/): every
+  // option that changes the result must be in it. A coarse 4 mm Superpave-C with a non-default
+  // seed, area and void fraction (each changes the specimen, hence the achieved strength in the
+  // record lines) is calibrated, then the header's command is run again. ~1 s each.
+  const mixlab::test::ScratchDir scratch;
+  const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
+  const auto first = mixlab::test::run_mixlab(
+      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " + data +
+          "materials/presets/aggregate-hard_limestone.toml --pixel-mm 4 --velocity-mm-s 25 "
+          "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet --out a",
+      scratch.path());
+  REQUIRE(first.exit_code == 0);
+  const auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string preset = read(scratch.path() / "a" / "mixture-hard_limestone-Superpave-C.toml");
+  // The command runs from "`mixlab " to the next backtick, over "# "-prefixed header lines.
+  const auto open = preset.find("`mixlab ");
+  REQUIRE(open != std::string::npos);
+  const auto close = preset.find('`', open + 1);
+  REQUIRE(close != std::string::npos);
+  const std::string body = preset.substr(open + 8, close - open - 8);
+  std::string command;
+  for (std::size_t k = 0; k < body.size(); ++k) {
+    if (body[k] != '\n') {
+      command += body[k];
+      continue;
+    }
+    command += ' ';
+    if (body.compare(k + 1, 2, "# ") == 0) k += 2;
+  }
+  const auto again = mixlab::test::run_mixlab(command + " --quiet --out b", scratch.path());
+  REQUIRE(again.exit_code == 0);
+  CHECK(read(scratch.path() / "b" / "mixture-hard_limestone-Superpave-C.toml") == preset);
+}
