@@ -1,6 +1,7 @@
 // Bad input to `mixlab lab`: one error line on stderr and exit code 2 (DESIGN.md, Command line).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -185,4 +186,24 @@ TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrate
   CHECK(materials.ends_with("/mixture-hard_limestone-Superpave-C-0.5mm.toml"));
   CHECK(doc.at("materials_resolution").at("converted") == false);
   CHECK(doc.at("materials_resolution").at("calibrated_pixel_mm") == 0.5);
+}
+
+TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2 % at 6.25 mm/s",
+          "[cli][slow]") {
+  // data/materials/presets/mixture-hard_limestone-CMHB-C-0.5mm.toml was calibrated by the command
+  // in its header on this specimen (the design volumetrics of data/gradations/volumetrics.csv) to
+  // 731 kPa (seed table 3.3) with `calibrate matrix`'s 2 % tolerance; it recorded 722.0 kPa.
+  // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
+  // the bits the calibration recorded).
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab idt --specimen synthetic:gradation=" + data +
+          "gradations/cmhb-c.csv,pixel_mm=0.5,seed=7,area_fraction=0.605,void_fraction=0.04 "
+          "--materials " + data + "materials/presets/mixture-hard_limestone-CMHB-C-0.5mm.toml "
+          "--velocity-mm-s 6.25 --max-steps 1500000 --no-stages --no-vtk --json --quiet --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("outcome") == "post_peak_drop");
+  CHECK(std::abs(doc.at("strength_Pa").get<double>() / 731e3 - 1.0) < 0.02);
 }
