@@ -1,4 +1,6 @@
-// Bad input to `mixlab lab`: one error line on stderr and exit code 2 (DESIGN.md, Command line).
+// `mixlab lab` and `mixlab bench lab` run as a user runs them: bad input (one error line on stderr,
+// exit code 2; DESIGN.md, Command line), the outputs of a coarse IDT, the pixel-size note, the
+// bench's set-up, and the 0.5 mm CMHB-C preset against table 3.3 ([slow]).
 #include <catch2/catch.hpp>
 
 #include <cmath>
