@@ -10,12 +10,10 @@
 #include <stdexcept>
 
 namespace mixlab::test {
-namespace {
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
-}  // namespace
 
 ScratchDir::ScratchDir() {
   std::string templ = (std::filesystem::temp_directory_path() / "mixlab-test-XXXXXX").string();
@@ -43,8 +41,8 @@ CliResult run_mixlab(const std::string& args, const std::filesystem::path& cwd) 
   const int status = std::system(command.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = read_file(out);
+  r.err = read_file(err);
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;

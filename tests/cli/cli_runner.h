@@ -30,6 +30,9 @@ class ScratchDir {
 /// Runs `mixlab ARGS` (ARGS is shell text, quote paths yourself) with the working directory `cwd`.
 CliResult run_mixlab(const std::string& args, const std::filesystem::path& cwd);
 
+/// The whole content of a file ("" if it cannot be opened).
+std::string read_file(const std::filesystem::path& path);
+
 /// Number of non-empty lines in a text.
 int line_count(const std::string& text);
 

@@ -418,11 +418,8 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
           "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet --out a",
       scratch.path());
   REQUIRE(first.exit_code == 0);
-  const auto read = [](const std::filesystem::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  const std::string preset = read(scratch.path() / "a" / "mixture-hard_limestone-Superpave-C.toml");
+  const std::string preset =
+      mixlab::test::read_file(scratch.path() / "a" / "mixture-hard_limestone-Superpave-C.toml");
   // The command runs from "`mixlab " to the next backtick, over "# "-prefixed header lines.
   const auto open = preset.find("`mixlab ");
   REQUIRE(open != std::string::npos);
@@ -440,5 +437,6 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
   }
   const auto again = mixlab::test::run_mixlab(command + " --quiet --out b", scratch.path());
   REQUIRE(again.exit_code == 0);
-  CHECK(read(scratch.path() / "b" / "mixture-hard_limestone-Superpave-C.toml") == preset);
+  CHECK(mixlab::test::read_file(scratch.path() / "b" / "mixture-hard_limestone-Superpave-C.toml") ==
+        preset);
 }

@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -102,11 +101,9 @@ TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cl
   for (const char* f : {"force_displacement.csv", "result.json", "run.json",
                         "contacts_case_I_peak.csv", "stage_case_I_peak.vtp", "final.vtp"})
     CHECK(std::filesystem::exists(dir / f));
-  std::ifstream in(dir.string() + ".json");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = mixlab::test::read_file(dir.string() + ".json");
   for (const char* key : {"\"modulus_Pa\"", "\"peak_load_N\"", "\"strength_Pa\"", "\"steps\"", "\"wall_s\""})
-    CHECK(text.str().find(key) != std::string::npos);
+    CHECK(text.find(key) != std::string::npos);
 }
 
 TEST_CASE("An unknown IDT strip face or a safety not in 0 < s <= 1 is exit 2 naming the option",
@@ -134,10 +131,7 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
   const std::string mixture = data + "materials/presets/mixture-hard_limestone.toml";
   const auto own = files.path() / "own-pixel.toml";
   {
-    std::ifstream in(mixture);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
+    std::string s = mixlab::test::read_file(mixture);
     const auto at = s.find("pixel_mm = 0.5");
     REQUIRE(at != std::string::npos);
     s.replace(at, 14, "pixel_mm = 4.0");
@@ -158,12 +152,10 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
                                             scratch.path());
     REQUIRE(r.exit_code == 0);
     CHECK((r.err.find("note: ") != std::string::npos) == c.noted);
-    std::ifstream in(scratch.path() / "out" / "run.json");
-    REQUIRE(in);
-    std::stringstream run_json;
-    run_json << in.rdbuf();
-    CHECK(run_json.str().find("\"materials_resolution\"") != std::string::npos);
-    CHECK((run_json.str().find("a preset calibrated at this pixel size") != std::string::npos) == c.noted);
+    REQUIRE(std::filesystem::exists(scratch.path() / "out" / "run.json"));
+    const std::string run_json = mixlab::test::read_file(scratch.path() / "out" / "run.json");
+    CHECK(run_json.find("\"materials_resolution\"") != std::string::npos);
+    CHECK((run_json.find("a preset calibrated at this pixel size") != std::string::npos) == c.noted);
   }
 }
 
