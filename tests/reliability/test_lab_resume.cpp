@@ -207,6 +207,7 @@ void require_same_curve(const std::vector<lab::LoadPoint>& a,
     CHECK(a[k].load_top == b[k].load_top);
     CHECK(a[k].load_bottom == b[k].load_bottom);
     CHECK(a[k].broken == b[k].broken);
+    CHECK(a[k].velocity == b[k].velocity);
   }
 }
 
@@ -269,6 +270,53 @@ TEST_CASE("run_lab_test paused before the peak, after it and inside the stop con
     CHECK(resumed.stages[k].load == whole.stages[k].load);
   }
   CHECK(resumed.failure_at_end.all.total() == whole.failure_at_end.all.total());
+}
+
+TEST_CASE("run_lab_test with the quiet-interval rate, paused inside a slow interval after a break "
+          "and resumed, gives the uninterrupted result",
+          "[dem]") {
+  // The schedule's state (the step of the last break) is not in the checkpoint: the resumed run
+  // rebuilds it from the curve. Paused 2 records after the first break, inside the quiet_steps
+  // window: a resumed run that forgot the break would move the platen fast and change the bits.
+  const mixlab::dem::Model model = idt_model();
+  lab::LabOptions plain;
+  plain.fast_velocity = 0.2;
+  plain.quiet_steps = 200;
+  const lab::LabResult whole = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, plain);
+  REQUIRE(whole.outcome == lab::Outcome::post_peak_drop);
+  std::size_t first_break = 0;
+  for (const auto& p : whole.curve)
+    if (first_break == 0 && p.broken[0] + p.broken[1] + p.broken[2] > 0) first_break = p.step;
+  REQUIRE(first_break > 0);
+  const std::size_t pause = first_break + 2 * plain.record_every;
+  REQUIRE(pause < whole.steps);
+
+  ScratchDir tmp;
+  std::size_t step = 0;
+  lab::LabOptions o = plain;
+  o.progress = [&](const lab::Progress& p) {
+    if (!p.rerun) step = p.step;  // the stage re-run passes the pause step again
+  };
+  o.checkpoints.dir = tmp.path();
+  o.checkpoints.every_steps = 100000;
+  o.checkpoints.stop = [&] { return step >= pause && step < pause + plain.record_every; };
+  o.checkpoints.context = "test";
+  const lab::LabResult part = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE(part.paused);
+  REQUIRE(part.steps == pause);
+  o.checkpoints.resume = tmp.path();
+  const lab::LabResult resumed = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE_FALSE(resumed.paused);
+  require_same_curve(resumed.curve, whole.curve);
+  CHECK(resumed.peak_load == whole.peak_load);
+  REQUIRE(resumed.stages.size() == whole.stages.size());
+  for (std::size_t k = 0; k < whole.stages.size(); ++k)
+    CHECK(resumed.stages[k].load == whole.stages[k].load);
+  // A checkpoint of this run is refused by a constant-rate run (the options text names the rate).
+  lab::LabOptions constant = o;
+  constant.fast_velocity = 0.0;
+  CHECK_THROWS_WITH(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, constant),
+                    Catch::Contains("fast_velocity_m_s=0.2"));
 }
 
 TEST_CASE("run_lab_test refuses to resume a checkpoint written with another stop fraction",

@@ -102,6 +102,10 @@ void check_options(const LabOptions& o) {
     bad(detail::format("case_III_load is {} N, but must be > 0", o.case_III_load));
   if (!(o.time_step >= 0.0 && std::isfinite(o.time_step)))
     bad(detail::format("time_step is {} s, but must be >= 0", o.time_step));
+  if (!(o.fast_velocity == 0.0 || (std::isfinite(o.fast_velocity) && o.fast_velocity > o.velocity)))
+    bad(detail::format("fast_velocity is {} m/s, but must be 0 (off) or above the velocity {} m/s",
+                       o.fast_velocity, o.velocity));
+  if (o.quiet_steps == 0) bad("quiet_steps is 0, but must be >= 1");
 }
 
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
@@ -121,7 +125,11 @@ std::string loading_options_text(LabTest test, const LabOptions& o) {
       "time_step_s={} record_every={} confirm_records={} max_steps={}",
       to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
       exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
-      o.confirm_records, o.max_steps);
+      o.confirm_records, o.max_steps) +
+         // Only when on, so that checkpoints of constant-rate runs keep their text.
+         (o.fast_velocity > 0.0 ? detail::format(" fast_velocity_m_s={} quiet_steps={}",
+                                                 exact(o.fast_velocity), o.quiet_steps)
+                                : std::string());
 }
 
 // Where the loading loop of run_lab_test stands between two LoadPoints.
@@ -308,6 +316,18 @@ void add_loading_walls(Model& model, LabTest test, const Materials& materials,
   model.walls.push_back(top);
 }
 
+PlatenSchedule::PlatenSchedule(const LabOptions& options)
+    : slow_(options.velocity), fast_(options.fast_velocity), quiet_(options.quiet_steps) {}
+
+double PlatenSchedule::next(const LoadPoint& point) {
+  const std::size_t broken = point.broken[0] + point.broken[1] + point.broken[2];
+  if (broken != broken_) any_break_ = true, last_break_step_ = point.step;
+  broken_ = broken;
+  if (!(fast_ > slow_)) return slow_;
+  if (any_break_ && point.step - last_break_step_ < quiet_) return slow_;
+  return fast_;
+}
+
 double platen_imbalance(const LoadPoint& point) {
   if (!(point.load > 0.0)) return 0.0;
   return std::abs(point.load_top - point.load_bottom) / point.load;
@@ -415,10 +435,21 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     last_saved_step = sim.step_count();
     last_saved_time = std::chrono::steady_clock::now();
   };
+  // The platen speed of the next interval from the records so far (replayed after a resume, whose
+  // decoded curve does not hold the speeds).
+  PlatenSchedule schedule(options);
+  double speed = options.velocity;
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    if (k > 0) curve[k].velocity = speed;
+    speed = schedule.next(curve[k]);
+  }
   const bool resumed_done = st.done;
   while (!st.done && sim.step_count() < options.max_steps) {
+    sim.set_wall_velocity(1, {0.0, -speed});
     sim.step(std::min(options.record_every, options.max_steps - sim.step_count()));
-    const LoadPoint p = read(sim, initial);
+    LoadPoint p = read(sim, initial);
+    p.velocity = speed;
+    speed = schedule.next(p);
     curve.push_back(p);
     if (p.load > peak) peak = p.load, peak_index = curve.size() - 1;
     const bool damaged = p.broken[0] + p.broken[1] + p.broken[2] > 0;
@@ -492,9 +523,12 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   const auto rerun_start = std::chrono::steady_clock::now();
   Simulation again = make_sim();
   std::vector<StageSnapshot> taken;
+  std::size_t next_point = 1;  // the record that ends the re-run's current interval
   for (const Stage& s : by_step) {
     const std::size_t target = result.curve[s.index].step;
     while (again.step_count() < target) {
+      while (result.curve[next_point].step <= again.step_count()) ++next_point;
+      again.set_wall_velocity(1, {0.0, -result.curve[next_point].velocity});
       again.step(std::min(options.record_every, target - again.step_count()));
       if (options.progress) {
         Progress pr;

@@ -212,6 +212,69 @@ TEST_CASE("The three load stages are snapshot at their steps by a deterministic 
   CHECK(r.strength == Approx(2.0 * r.peak_load / (M_PI * 0.1 * 0.05)));
 }
 
+TEST_CASE("The platen schedule is fast until a break, slow for quiet_steps after each break, then "
+          "fast again",
+          "[dem]") {
+  // LabOptions::fast_velocity: the rule of PlatenSchedule, record by record (steps 20 apart).
+  lab::LabOptions o;
+  o.velocity = 0.00625;
+  o.fast_velocity = 0.05;
+  o.quiet_steps = 60;
+  lab::PlatenSchedule s(o);
+  auto at = [](std::size_t step, std::size_t broken_mm) {
+    lab::LoadPoint p;
+    p.step = step;
+    p.broken = {0, broken_mm, 0};
+    return p;
+  };
+  CHECK(s.next(at(0, 0)) == 0.05);   // no break yet
+  CHECK(s.next(at(20, 0)) == 0.05);
+  CHECK(s.next(at(40, 2)) == 0.00625);  // a break shows at step 40
+  CHECK(s.next(at(60, 2)) == 0.00625);  // 20 steps since it
+  CHECK(s.next(at(80, 2)) == 0.00625);  // 40
+  CHECK(s.next(at(100, 2)) == 0.05);    // 60 = quiet_steps without a break
+  CHECK(s.next(at(120, 3)) == 0.00625);  // the next break restarts the count
+  CHECK(s.next(at(180, 3)) == 0.05);
+  // Off (fast_velocity 0): always the velocity, breaks or not.
+  lab::PlatenSchedule off(lab::LabOptions{});
+  CHECK(off.next(at(0, 0)) == lab::LabOptions{}.velocity);
+  CHECK(off.next(at(20, 5)) == lab::LabOptions{}.velocity);
+}
+
+TEST_CASE("A quiet-interval IDT records both platen speeds and its stage re-run replays them",
+          "[dem]") {
+  // The re-run of the stages throws LabError unless it reproduces the first run's loads bit for
+  // bit, which it can only do by moving the platen at the same speeds on the same steps.
+  Setup s = homogeneous_idt(2e-3, 3.0, 1.0);
+  lab::LabOptions o;
+  o.velocity = 0.05;
+  o.fast_velocity = 0.2;
+  o.quiet_steps = 200;
+  const lab::LabResult r = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE(r.outcome == lab::Outcome::post_peak_drop);
+  REQUIRE(r.stages.size() == 3);
+  CHECK(r.stages[0].load == r.peak_load);
+  std::size_t fast = 0, slow = 0;
+  for (std::size_t k = 1; k < r.curve.size(); ++k) {
+    const double v = r.curve[k].velocity;
+    REQUIRE((v == 0.05 || v == 0.2));
+    (v == 0.2 ? fast : slow) += 1;
+    // The interval after a record that shows a new break is slow.
+    const auto total = [&](std::size_t i) {
+      return r.curve[i].broken[0] + r.curve[i].broken[1] + r.curve[i].broken[2];
+    };
+    if (k >= 2 && total(k - 1) != total(k - 2)) CHECK(v == 0.05);
+    if (total(k - 1) == 0) CHECK(v == 0.2);
+  }
+  CHECK(fast > 0);
+  CHECK(slow > 0);
+  // The platen has closed by the sum of speed x interval.
+  double closed = 0.0;
+  for (std::size_t k = 1; k < r.curve.size(); ++k)
+    closed += r.curve[k].velocity * (r.curve[k].time - r.curve[k - 1].time);
+  CHECK(r.curve.back().displacement == Approx(closed).epsilon(1e-9));
+}
+
 TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   // Seed figure 3.2 on the splitting disk above (2 mm, s/n = 10, flat strips). Measured with
   // `mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials <matrix.toml with
@@ -250,6 +313,16 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
   o.stop_fraction = 1.5;
   CHECK_THROWS_WITH(lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o),
                     Catch::Contains("stop_fraction"));
+  o.stop_fraction = 0.7;
+  o.fast_velocity = 0.05;  // not above the velocity
+  CHECK_THROWS_WITH(lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o),
+                    Catch::Contains("fast_velocity"));
+  o.fast_velocity = 0.2;
+  o.quiet_steps = 0;
+  CHECK_THROWS_WITH(lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o),
+                    Catch::Contains("quiet_steps"));
+  o.fast_velocity = 0.0;
+  o.quiet_steps = 2000;
   Model m = s.model;
   m.walls.clear();
   CHECK_THROWS_WITH(lab::add_loading_walls(m, lab::LabTest::idt, s.materials, 0.5),
@@ -331,4 +404,29 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   REQUIRE(r.stages.size() == 3);
   CHECK(r.stages[0].load == r.peak_load);
   CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.10);
+}
+
+TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 % of the "
+          "constant-rate peaks in fewer steps",
+          "[dem][slow]") {
+  // docs/lab.md "Quiet-interval loading": 6.25 mm/s after each break for 1000 steps, 25 mm/s
+  // otherwise. Measured: 6583.9 N in 190 660 steps (`mixlab lab idt ... --velocity-mm-s 6.25
+  // --fast-velocity-mm-s 25 --quiet-steps 1000`). The references are the constant-rate peaks of
+  // the same case, 6528.9 N at 6.25 mm/s (319 940 steps) and 6605.3 N at 3.125 mm/s (docs/lab.md,
+  // the rate row of the 0.5 mm preset); 2 % is the rate studies' convergence criterion and the
+  // calibration tolerance. Fewer steps: at most 0.7 x the constant rate's (1.68 x fewer measured).
+  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
+  Model model = s.model;
+  lab::add_loading_walls(model, lab::LabTest::idt, s.materials);
+  lab::LabOptions o;
+  o.velocity = 0.00625;
+  o.fast_velocity = 0.025;
+  o.quiet_steps = 1000;
+  o.stage_snapshots = false;
+  const lab::LabResult r = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
+  CAPTURE(r.peak_load, r.steps);
+  REQUIRE(r.outcome == lab::Outcome::post_peak_drop);
+  CHECK(std::abs(r.peak_load / 6528.9 - 1.0) < 0.02);
+  CHECK(std::abs(r.peak_load / 6605.3 - 1.0) < 0.02);
+  CHECK(r.steps < 319940u * 7 / 10);
 }

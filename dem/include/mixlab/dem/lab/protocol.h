@@ -98,6 +98,9 @@ struct LoadPoint {
   double load_top = 0.0;       // N
   double load_bottom = 0.0;    // N
   std::array<std::size_t, 3> broken{};  // broken AA, MM, AM bonds so far
+  /// m/s, the top platen's speed over the record interval ending here (0 at the first point);
+  /// LabOptions::velocity unless the quiet-interval rate (LabOptions::fast_velocity) is on.
+  double velocity = 0.0;
 };
 
 struct StageSnapshot {
@@ -148,6 +151,11 @@ struct LabCheckpoints {
 
 struct LabOptions {
   double velocity = 0.05;     // m/s, top platen speed (a numerical rate, see above), > 0
+  /// Quiet-interval loading (PlatenSchedule): m/s, the speed of the top platen while no bond has
+  /// broken for quiet_steps steps (and before the first break); `velocity` otherwise. 0 (default)
+  /// = off, every interval at `velocity`. Must be 0 or > velocity.
+  double fast_velocity = 0.0;
+  std::size_t quiet_steps = 2000;  // steps after a break at `velocity`, >= 1
   double stop_fraction = 0.7; // stop when P < stop_fraction * peak, in (0, 1)
   double damping = 0.7;       // local damping alpha
   double safety = 0.8;
@@ -208,6 +216,28 @@ struct LabResult {
   std::filesystem::path last_checkpoint;  // the newest checkpoint this call wrote (empty if none)
   std::filesystem::path resumed_from;     // the checkpoint the loading run continued from
   std::string resume_note;  // non-empty when a newer checkpoint was refused: its error
+};
+
+/// The platen speed of each record interval (LabOptions::fast_velocity). A bond break is a pulse
+/// that the damped disks need a few wave transits to absorb; a platen moving fast meanwhile drags
+/// the load above its quasi-static value (docs/lab.md "Seating the strips"). Between breaks the
+/// specimen is elastic, and an elastic disk converges at 100 mm/s. So the platen moves at the
+/// converged `velocity` from the record that shows a break until quiet_steps steps have passed
+/// without one, and at fast_velocity otherwise. The speed of the next interval depends only on the
+/// records so far, so a resumed run and the stage re-run replay the same speeds.
+class PlatenSchedule {
+ public:
+  explicit PlatenSchedule(const LabOptions& options);
+  /// Takes the next record (in order, starting with the one at step 0) and returns the speed of
+  /// the interval after it (m/s).
+  double next(const LoadPoint& point);
+
+ private:
+  double slow_, fast_;
+  std::size_t quiet_;
+  std::size_t broken_ = 0;  // total broken bonds at the last record
+  bool any_break_ = false;
+  std::size_t last_break_step_ = 0;
 };
 
 /// The test on a model that already has its loading walls (add_loading_walls). `size`, `width`
