@@ -232,6 +232,8 @@ struct LabArgs {
   std::string materials;
   double thickness_mm = 50.0;
   double velocity_mm_s = 50.0;
+  double fast_velocity_mm_s = 0.0;  // 0 = constant velocity
+  std::size_t quiet_steps = 2000;
   double stop_fraction = 0.7;
   std::size_t max_steps = 400000;
   std::size_t record_every = 20;
@@ -281,11 +283,12 @@ std::vector<double> parse_list(const std::string& option, const std::string& tex
 }
 
 std::string curve_csv(const lab::LabResult& r) {
-  std::string t = "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM\n";
+  std::string t = "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM,"
+      "velocity_mm_s\n";
   for (const auto& p : r.curve)
-    t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{}\n", p.step, p.time,
+    t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g}\n", p.step, p.time,
                      p.displacement * 1e3, p.load, p.load_top, p.load_bottom, p.broken[0],
-                     p.broken[1], p.broken[2]);
+                     p.broken[1], p.broken[2], p.velocity * 1e3);
   return t;
 }
 
@@ -367,6 +370,16 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
   return setup;
 }
 
+void check_quiet_interval_options(double fast_velocity_mm_s, double velocity_mm_s,
+                                  std::size_t quiet_steps) {
+  if (!(fast_velocity_mm_s == 0.0 ||
+        (std::isfinite(fast_velocity_mm_s) && fast_velocity_mm_s > velocity_mm_s)))
+    throw std::invalid_argument(fmt::format(
+        "--fast-velocity-mm-s is {}, but must be 0 (off) or above --velocity-mm-s ({})",
+        fast_velocity_mm_s, velocity_mm_s));
+  if (quiet_steps == 0) throw std::invalid_argument("--quiet-steps is 0, but must be >= 1");
+}
+
 std::function<void(const lab::Progress&)> progress_bar(bool enabled) {
   if (!enabled) return {};
   auto last = std::make_shared<std::chrono::steady_clock::time_point>();
@@ -436,6 +449,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", a.damping));
   if (!(a.safety > 0.0 && a.safety <= 1.0))
     throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
+  check_quiet_interval_options(a.fast_velocity_mm_s, a.velocity_mm_s, a.quiet_steps);
   std::vector<double> rates;
   if (!a.rate_study.empty()) rates = parse_list("--rate-study", a.rate_study);
   if (!(a.checkpoint_seconds >= 0.0) || !std::isfinite(a.checkpoint_seconds))
@@ -453,6 +467,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   LabSetup setup = prepare_lab(a.specimen, a.materials, test, a.thickness_mm, 1.0);
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
+  o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
+  o.quiet_steps = a.quiet_steps;
   o.stop_fraction = a.stop_fraction;
   o.max_steps = a.max_steps;
   o.record_every = a.record_every;
@@ -493,6 +509,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"materials_resolution", conversion_json(setup)},
               {"thickness_mm", a.thickness_mm},
               {"velocity_mm_per_s", a.velocity_mm_s},
+              {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
+              {"quiet_steps", a.quiet_steps},
               {"stop_fraction", a.stop_fraction},
               {"max_steps", a.max_steps},
               {"record_every", a.record_every},
@@ -656,6 +674,13 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
       ->check(CLI::ExistingFile);
   c->add_option("--thickness-mm", a->thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "top platen velocity (numerical rate)")->capture_default_str();
+  c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
+                "quiet-interval loading: this velocity while no bond has broken for --quiet-steps "
+                "steps, --velocity-mm-s after a break (0 = off)")
+      ->capture_default_str();
+  c->add_option("--quiet-steps", a->quiet_steps,
+                "steps at --velocity-mm-s after each bond break (with --fast-velocity-mm-s)")
+      ->capture_default_str();
   c->add_option("--stop-fraction", a->stop_fraction, "stop when the load falls below this fraction of the peak")
       ->capture_default_str();
   c->add_option("--max-steps", a->max_steps, "give up after this many steps")->capture_default_str();

@@ -7,6 +7,8 @@
 // prints the wall time of the loading run (the issue's target is under 30 s on the 2-core
 // machine), what it computed, and the platen imbalance at the peak (the quasi-static check).
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +26,8 @@ struct BenchLabArgs {
   // the 0.5 mm preset (3.125 mm/s: +1.2 %; 12.5 mm/s: -2.8 %, the platens' loads 12.6 % apart at
   // the peak), as it had with the session-3 2 mm preset converted (3.125 mm/s: +1.6 %).
   double velocity_mm_s = 6.25;
+  double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
+  std::size_t quiet_steps = 2000;
   std::size_t max_steps = 400000;  // as lab idt; a small value checks the set-up in seconds
   std::string materials;
   int threads = 0;
@@ -40,12 +44,15 @@ void run_bench_lab(const BenchLabArgs& a) {
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
+  check_quiet_interval_options(a.fast_velocity_mm_s, a.velocity_mm_s, a.quiet_steps);
   const auto t0 = std::chrono::steady_clock::now();
   LabSetup setup = prepare_lab(specimen, materials, lab::LabTest::idt, 50.0, 1.0);
   lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
+  o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
+  o.quiet_steps = a.quiet_steps;
   o.max_steps = a.max_steps;
   o.stage_snapshots = false;
   o.threads = a.threads;
@@ -58,6 +65,8 @@ void run_bench_lab(const BenchLabArgs& a) {
   nlohmann::json doc{{"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
                      {"pixel_mm", a.pixel_mm},
                      {"velocity_mm_per_s", a.velocity_mm_s},
+                     {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
+                     {"quiet_steps", a.quiet_steps},
                      {"materials", materials},
                      {"materials_resolution", conversion_json(setup)},
                      {"strip_face", lab::to_string(o.strip_face)},
@@ -80,6 +89,12 @@ void run_bench_lab(const BenchLabArgs& a) {
   }
   fmt::print("bench lab: IDT of a synthetic Superpave-C 100 mm specimen at {} mm ({} disks, {} bonds)\n",
              a.pixel_mm, r.disks, r.bonds);
+  if (a.fast_velocity_mm_s > 0.0)
+    fmt::print("  platen at {} mm/s for {} steps after each bond break, {} mm/s otherwise "
+               "(quiet-interval loading)\n",
+               a.velocity_mm_s, a.quiet_steps, a.fast_velocity_mm_s);
+  else
+    fmt::print("  platen at {} mm/s\n", a.velocity_mm_s);
   fmt::print("  {} steps to {} of the peak ({}): {:.2f} s ({:.0f} steps/s); specimen build {:.2f} s\n",
              r.steps, o.stop_fraction, lab::to_string(r.outcome), r.run_seconds,
              static_cast<double>(r.steps) / r.run_seconds, build_s);
@@ -99,6 +114,12 @@ void add_bench_lab_command(CLI::App& bench) {
   CLI::App* c = bench.add_subcommand("lab", "time the 100 mm IDT to 70 % post-peak (issue 5)");
   c->add_option("--pixel-mm", a->pixel_mm, "pixel size")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "platen velocity")->capture_default_str();
+  c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
+                "quiet-interval loading: this velocity while no bond has broken for --quiet-steps "
+                "steps (0 = off)")
+      ->capture_default_str();
+  c->add_option("--quiet-steps", a->quiet_steps, "steps at --velocity-mm-s after each bond break")
+      ->capture_default_str();
   c->add_option("--max-steps", a->max_steps,
                  "give up after this many steps (a small value checks the set-up only)")
       ->capture_default_str();

@@ -89,6 +89,13 @@ std::vector<BadOptions> bad_options_table() {
       {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.1,"
        "void_placement=foam",
        "void_placement"},
+      // lab: the quiet-interval rate must be faster than the converged one, and quiet for >= 1 step
+      {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2 "
+       "--velocity-mm-s 6.25 --fast-velocity-mm-s 5",
+       "--fast-velocity-mm-s"},
+      {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2 "
+       "--fast-velocity-mm-s 100 --quiet-steps 0",
+       "--quiet-steps"},
       // calibrate cores: an empty seed list is not seed 0 (CLI11 read '' as 0)
       {"calibrate cores --materials {aggregate} --seeds ''", "--seeds"},
   };
