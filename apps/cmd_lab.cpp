@@ -233,7 +233,7 @@ struct LabArgs {
   double thickness_mm = 50.0;
   double velocity_mm_s = 50.0;
   double fast_velocity_mm_s = 0.0;  // 0 = constant velocity
-  std::size_t quiet_steps = 2000;
+  std::size_t quiet_steps = 1000;
   double stop_fraction = 0.7;
   std::size_t max_steps = 400000;
   std::size_t record_every = 20;

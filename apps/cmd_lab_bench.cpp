@@ -27,7 +27,7 @@ struct BenchLabArgs {
   // the peak), as it had with the session-3 2 mm preset converted (3.125 mm/s: +1.6 %).
   double velocity_mm_s = 6.25;
   double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
-  std::size_t quiet_steps = 2000;
+  std::size_t quiet_steps = 1000;
   std::size_t max_steps = 400000;  // as lab idt; a small value checks the set-up in seconds
   std::string materials;
   int threads = 0;

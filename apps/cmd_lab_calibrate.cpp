@@ -70,6 +70,8 @@ struct CalibrateArgs {
   // "Seating the strips": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
   // rate the shipped mixture preset was calibrated at.
   double idt_velocity_mm_s = 3.125;
+  double idt_fast_velocity_mm_s = 0.0;  // quiet-interval loading of the IDT runs; 0 = off
+  std::size_t quiet_steps = 1000;
   std::uint64_t specimen_seed = 7;
   double area_fraction = 0.45;  // of the synthetic specimen (data/gradations/volumetrics.csv)
   double void_fraction = 0.0;   // air voids of the synthetic specimen
@@ -324,6 +326,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
 
 void run_calibrate_matrix(const CalibrateArgs& a) {
   check_common(a);
+  check_quiet_interval_options(a.idt_fast_velocity_mm_s, a.idt_velocity_mm_s, a.quiet_steps);
   if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
     throw std::invalid_argument("calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
   const std::string table =
@@ -381,6 +384,8 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   lab::MatrixCalibrationOptions o;
   o.thickness_m = t;
   o.idt = lab_options(a, a.idt_velocity_mm_s);
+  o.idt.fast_velocity = a.idt_fast_velocity_mm_s * 1e-3;
+  o.idt.quiet_steps = a.quiet_steps;
   o.search.tolerance = a.tolerance;
   o.search.max_iterations = a.max_iterations;
   std::FILE* log = log_stream(a);
@@ -426,15 +431,21 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
               {"aggregate_preset", a.aggregate_preset}, {"materials", mixture_start},
               {"gradation", gradation}, {"specimen", specimen_text}, {"pixel_mm", a.pixel_mm},
               {"thickness_mm", a.thickness_mm}, {"tolerance", a.tolerance},
-              {"velocity_mm_per_s", a.idt_velocity_mm_s}, {"max_steps", a.max_steps}, {"out", out.string()}};
+              {"velocity_mm_per_s", a.idt_velocity_mm_s},
+              {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s}, {"quiet_steps", a.quiet_steps},
+              {"max_steps", a.max_steps}, {"out", out.string()}};
   if (ok) {
     const std::vector<std::string> header{
         fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture, a.aggregate,
                     a.aggregate_preset),
         fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate matrix --mixture {}",
                     a.mixture),
-        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} --max-steps {}",
-                    a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps),
+        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} --max-steps {}{}",
+                    a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps,
+                    a.idt_fast_velocity_mm_s > 0.0
+                        ? fmt::format(" --fast-velocity-mm-s {} --quiet-steps {}",
+                                      a.idt_fast_velocity_mm_s, a.quiet_steps)
+                        : std::string()),
         fmt::format("--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} --thickness-mm {} "
                     "--tolerance {}{}",
                     gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
@@ -634,6 +645,12 @@ void add_calibrate_command(CLI::App& app) {
                 "air voids of the synthetic specimen (share of its area; PFC about 0.20)")
       ->capture_default_str();
   m->add_option("--velocity-mm-s", mx->idt_velocity_mm_s, "IDT strip velocity")->capture_default_str();
+  m->add_option("--fast-velocity-mm-s", mx->idt_fast_velocity_mm_s,
+                "quiet-interval loading of the IDT runs: this velocity while no bond has broken for "
+                "--quiet-steps steps (0 = off; docs/lab.md)")
+      ->capture_default_str();
+  m->add_option("--quiet-steps", mx->quiet_steps, "steps at --velocity-mm-s after each bond break")
+      ->capture_default_str();
   add_common_options(m, *mx);
   m->callback([mx] { run_calibrate_matrix(*mx); });
 

@@ -409,13 +409,17 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
   // The header is the record of how a shipped preset was made (data/materials/presets/): every
   // option that changes the result must be in it. A coarse 4 mm Superpave-C with a non-default
   // seed, area and void fraction (each changes the specimen, hence the achieved strength in the
-  // record lines) is calibrated, then the header's command is run again. ~1 s each.
+  // record lines) is calibrated, then the header's command is run again. ~1 s each. Once more
+  // with quiet-interval loading, which changes the IDT runs' steps and so the achieved strength.
+  const std::string loading = GENERATE(std::string(), std::string(" --fast-velocity-mm-s 100 --quiet-steps 500"));
+  CAPTURE(loading);
   const mixlab::test::ScratchDir scratch;
   const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
   const auto first = mixlab::test::run_mixlab(
       "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " + data +
           "materials/presets/aggregate-hard_limestone.toml --pixel-mm 4 --velocity-mm-s 25 "
-          "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet --out a",
+          "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet --out a" +
+          loading,
       scratch.path());
   REQUIRE(first.exit_code == 0);
   const std::string preset =

@@ -322,7 +322,7 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
   CHECK_THROWS_WITH(lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o),
                     Catch::Contains("quiet_steps"));
   o.fast_velocity = 0.0;
-  o.quiet_steps = 2000;
+  o.quiet_steps = 1000;
   Model m = s.model;
   m.walls.clear();
   CHECK_THROWS_WITH(lab::add_loading_walls(m, lab::LabTest::idt, s.materials, 0.5),

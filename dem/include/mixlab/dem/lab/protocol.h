@@ -155,7 +155,9 @@ struct LabOptions {
   /// broken for quiet_steps steps (and before the first break); `velocity` otherwise. 0 (default)
   /// = off, every interval at `velocity`. Must be 0 or > velocity.
   double fast_velocity = 0.0;
-  std::size_t quiet_steps = 2000;  // steps after a break at `velocity`, >= 1
+  /// Steps at `velocity` after a break, >= 1. 1000 with fast_velocity 25 mm/s on the 0.5 mm
+  /// Superpave-C IDT peaked within 1 % of the constant 6.25 mm/s run (docs/lab.md).
+  std::size_t quiet_steps = 1000;
   double stop_fraction = 0.7; // stop when P < stop_fraction * peak, in (0, 1)
   double damping = 0.7;       // local damping alpha
   double safety = 0.8;
