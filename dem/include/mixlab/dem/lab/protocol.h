@@ -126,10 +126,11 @@ struct Progress {
 /// and, in CheckpointData::context, the protocol's own state: the LoadPoint curve so far, the peak
 /// and its index, the count of records below the stop fraction, the loading options that shape the
 /// run (velocity, stop_fraction, damping, safety, time step, record_every, confirm_records,
-/// max_steps, density scaling) and the caller's `context` text. The stage re-run is not
-/// checkpointed: it is a deterministic re-run from step 0 and is done again after a resume; a
-/// checkpoint is written when the loading run ends, so a stop during the re-run loses only the
-/// re-run.
+/// max_steps, density scaling; fast_velocity and quiet_steps when on) and the caller's `context`
+/// text. The PlatenSchedule's state is not stored: a resumed run replays it over the curve. The
+/// stage re-run is not checkpointed: it is a deterministic re-run from step 0 and is done again
+/// after a resume; a checkpoint is written when the loading run ends, so a stop during the re-run
+/// loses only the re-run.
 /// Checkpoints are taken only at LoadPoints (every record_every steps), so a resumed run takes the
 /// same sequence of Simulation::step calls and gives the same bits as an uninterrupted one.
 struct LabCheckpoints {
