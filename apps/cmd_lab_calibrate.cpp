@@ -73,6 +73,7 @@ struct CalibrateArgs {
   double idt_fast_velocity_mm_s = 0.0;  // quiet-interval loading of the IDT runs; 0 = off
   std::size_t quiet_steps = 1000;
   std::uint64_t specimen_seed = 7;
+  std::size_t specimen_seeds = 1;  // IDT specimens per evaluation (seeds specimen_seed, + 1, ...)
   double area_fraction = 0.45;  // of the synthetic specimen (data/gradations/volumetrics.csv)
   double void_fraction = 0.0;   // air voids of the synthetic specimen
   std::string out;
@@ -366,12 +367,26 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   const std::string mixture_start =
       a.materials.empty() ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
                           : a.materials;
-  std::string specimen_text = fmt::format("synthetic:gradation={},pixel_mm={},seed={}", gradation,
-                                          a.pixel_mm, a.specimen_seed);
-  // Only when asked, so a default calibration names (and rebuilds) the same specimen as before.
-  if (a.area_fraction != 0.45 || a.void_fraction != 0.0)
-    specimen_text += fmt::format(",area_fraction={},void_fraction={}", a.area_fraction, a.void_fraction);
+  if (a.specimen_seeds < 1 || a.specimen_seeds > 64)
+    throw std::invalid_argument(
+        fmt::format("--specimen-seeds is {}, but must be in [1, 64]", a.specimen_seeds));
+  const auto text_of_seed = [&](std::uint64_t seed) {
+    std::string text =
+        fmt::format("synthetic:gradation={},pixel_mm={},seed={}", gradation, a.pixel_mm, seed);
+    // Only when asked, so a default calibration names (and rebuilds) the same specimen as before.
+    if (a.area_fraction != 0.45 || a.void_fraction != 0.0)
+      text += fmt::format(",area_fraction={},void_fraction={}", a.area_fraction, a.void_fraction);
+    return text;
+  };
+  const std::string specimen_text = text_of_seed(a.specimen_seed);
   LabSpecimen specimen = make_specimen(specimen_text, lab::LabTest::idt);
+  std::vector<dem::specimen::Raster> rasters{specimen.raster};
+  for (std::uint64_t k = 1; k < a.specimen_seeds; ++k)
+    rasters.push_back(make_specimen(text_of_seed(a.specimen_seed + k), lab::LabTest::idt).raster);
+  const std::string specimens_text =
+      a.specimen_seeds > 1 ? fmt::format("{} and seeds {} to {} (the mean strength)", specimen_text,
+                                         a.specimen_seed + 1, a.specimen_seed + a.specimen_seeds - 1)
+                           : specimen_text;
   const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
   const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
   const dem::Materials aggregate = dem::load_materials(a.aggregate_preset);
@@ -401,10 +416,10 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   if (!a.quiet)
     fmt::print(log, "calibrate matrix {} {}: target IDT strength {:.4g} kPa (table 3.3), specimen {}, "
                "{} disks; the matrix stiffness is not matched (table 3.3 gives no mixture stiffness)\n",
-               a.aggregate, a.mixture, target * 1e-3, specimen_text,
+               a.aggregate, a.mixture, target * 1e-3, specimens_text,
                std::count_if(specimen.raster.phases().begin(), specimen.raster.phases().end(),
                              [](auto p) { return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix; }));
-  const lab::MatrixCalibration c = lab::calibrate_matrix(specimen.raster, start, target, o);
+  const lab::MatrixCalibration c = lab::calibrate_matrix(rasters, start, target, o);
 
   const std::filesystem::path out =
       a.out.empty() ? default_out_dir("calibrate-matrix") : std::filesystem::path(a.out);
@@ -426,10 +441,13 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                                {"AM_bond_normal_N", am.bond_normal}, {"AM_bond_shear_N", am.bond_shear}}},
                {"iterations", steps},
                {"specimen", specimen.description},
+               {"specimen_seeds", a.specimen_seeds},
+               {"specimen_strengths_Pa", c.specimen_strengths},
                {"preset", ok ? json(preset_name) : json(nullptr)}};
   json config{{"command", "calibrate matrix"}, {"mixture", a.mixture}, {"aggregate", a.aggregate},
               {"aggregate_preset", a.aggregate_preset}, {"materials", mixture_start},
-              {"gradation", gradation}, {"specimen", specimen_text}, {"pixel_mm", a.pixel_mm},
+              {"gradation", gradation}, {"specimen", specimen_text}, {"specimen_seeds", a.specimen_seeds},
+              {"pixel_mm", a.pixel_mm},
               {"thickness_mm", a.thickness_mm}, {"tolerance", a.tolerance},
               {"velocity_mm_per_s", a.idt_velocity_mm_s},
               {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s}, {"quiet_steps", a.quiet_steps},
@@ -447,15 +465,21 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                                       a.idt_fast_velocity_mm_s, a.quiet_steps)
                         : std::string()),
         fmt::format("--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} --thickness-mm {} "
-                    "--tolerance {}{}",
+                    "--tolerance {}{}{}",
                     gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
-                    a.idt_table.empty() ? "" : " --idt-table " + a.idt_table),
+                    a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
+                    a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
         fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.", mixture_start,
-                    specimen_text),
+                    specimens_text),
         "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};
-    const std::vector<std::string> record{
+    std::vector<std::string> record{
         fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3, c.strength * 1e-3, pct(err)),
         fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)", c.stiffness)};
+    if (c.specimen_strengths.size() > 1) {
+      std::string each;
+      for (double v : c.specimen_strengths) each += fmt::format("{}{:.6g}", each.empty() ? "" : ", ", v * 1e-3);
+      record.push_back(fmt::format("idt_strength_kPa of each specimen = {}", each));
+    }
     write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
   }
   write_file_atomic(out / "calibration.json", to_json_text(summary));
@@ -639,6 +663,10 @@ void add_calibrate_command(CLI::App& app) {
   m->add_option("--idt-table", mx->idt_table, "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
       ->check(CLI::ExistingFile);
   m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")->capture_default_str();
+  m->add_option("--specimen-seeds", mx->specimen_seeds,
+                "specimens per evaluation, seeds --specimen-seed and the next ones; their mean IDT "
+                "strength is matched")
+      ->capture_default_str();
   m->add_option("--area-fraction", mx->area_fraction, "aggregate area fraction of the synthetic specimen")
       ->capture_default_str();
   m->add_option("--void-fraction", mx->void_fraction,

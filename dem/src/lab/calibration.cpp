@@ -522,8 +522,15 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
 
 MatrixCalibration calibrate_matrix(const specimen::Raster& mixture, const Materials& start,
                                    double target_strength, const MatrixCalibrationOptions& options) {
+  return calibrate_matrix(std::vector<specimen::Raster>{mixture}, start, target_strength, options);
+}
+
+MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures,
+                                   const Materials& start, double target_strength,
+                                   const MatrixCalibrationOptions& options) {
   check_positive("calibrate_matrix", "target_strength", target_strength);
   check_positive("calibrate_matrix", "options.thickness_m", options.thickness_m);
+  if (mixtures.empty()) throw DemInputError("calibrate_matrix: no specimen given");
   const auto scaled = [&](double factor) {
     Materials m = start;
     for (ContactType type : {ContactType::matrix_matrix, ContactType::aggregate_matrix}) {
@@ -533,19 +540,34 @@ MatrixCalibration calibrate_matrix(const specimen::Raster& mixture, const Materi
     return m;
   };
   MatrixCalibration out;
-  std::vector<std::pair<double, double>> stiffness_at;  // factor -> stiffness
+  struct Evaluation {
+    double factor, stiffness;
+    std::vector<double> strengths;
+  };
+  std::vector<Evaluation> evaluations;
   const auto strength_of = [&](double factor) {
-    const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m, 1.0,
-                                 options.idt, 0.0);
-    stiffness_at.emplace_back(factor, r.stiffness);
-    return Response{r.strength, r.outcome == Outcome::post_peak_drop};
+    Evaluation e{factor, 0.0, {}};
+    double sum = 0.0;
+    bool valid = true;  // every specimen reached the post-peak drop
+    for (const specimen::Raster& mixture : mixtures) {
+      const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m,
+                                   1.0, options.idt, 0.0);
+      e.strengths.push_back(r.strength);
+      sum += r.strength;
+      e.stiffness += r.stiffness;
+      valid = valid && r.outcome == Outcome::post_peak_drop;
+    }
+    const auto n = static_cast<double>(mixtures.size());
+    e.stiffness /= n;
+    evaluations.push_back(e);
+    return Response{sum / n, valid};
   };
   out.search = search_scale(strength_of, target_strength, 1.0, options.search, options.on_step);
   out.status = out.search.status;
   out.reason = out.search.reason;
   out.strength = out.search.response;
-  for (const auto& [f, k] : stiffness_at)
-    if (f == out.search.parameter) out.stiffness = k;
+  for (const Evaluation& e : evaluations)
+    if (e.factor == out.search.parameter) out.stiffness = e.stiffness, out.specimen_strengths = e.strengths;
   out.materials = scaled(out.search.parameter > 0.0 ? out.search.parameter : 1.0);
   return out;
 }

@@ -410,8 +410,10 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
   // option that changes the result must be in it. A coarse 4 mm Superpave-C with a non-default
   // seed, area and void fraction (each changes the specimen, hence the achieved strength in the
   // record lines) is calibrated, then the header's command is run again. ~1 s each. Once more
-  // with quiet-interval loading, which changes the IDT runs' steps and so the achieved strength.
-  const std::string loading = GENERATE(std::string(), std::string(" --fast-velocity-mm-s 100 --quiet-steps 500"));
+  // with quiet-interval loading, which changes the IDT runs' steps and so the achieved strength,
+  // and once over two specimens (their mean).
+  const std::string loading = GENERATE(std::string(), std::string(" --fast-velocity-mm-s 100 --quiet-steps 500"),
+                                       std::string(" --specimen-seeds 2"));
   CAPTURE(loading);
   const mixlab::test::ScratchDir scratch;
   const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
@@ -443,4 +445,45 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
   REQUIRE(again.exit_code == 0);
   CHECK(mixlab::test::read_file(scratch.path() / "b" / "mixture-hard_limestone-Superpave-C.toml") ==
         preset);
+}
+
+TEST_CASE("calibrate matrix --specimen-seeds matches the mean strength of its specimens, each of "
+          "which lab idt reproduces with the preset",
+          "[cli]") {
+  // Two coarse 4 mm Superpave-C specimens (seeds 3 and 4). The preset's record lines give the
+  // achieved mean and each specimen's strength at the factor found ({:.6g}, so compared within
+  // 1e-5 relative: two roundings of 5e-6). `lab idt` on seed 4's specimen with the preset is a
+  // separate path through the CLI; it must give that specimen's strength.
+  const mixlab::test::ScratchDir scratch;
+  const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
+  const auto r = mixlab::test::run_mixlab(
+      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " + data +
+          "materials/presets/aggregate-hard_limestone.toml --pixel-mm 4 --velocity-mm-s 25 "
+          "--specimen-seed 3 --specimen-seeds 2 --tolerance 0.05 --quiet --out a",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto preset_path = scratch.path() / "a" / "mixture-hard_limestone-Superpave-C.toml";
+  const std::string preset = mixlab::test::read_file(preset_path);
+  CHECK(preset.find("--specimen-seeds 2") != std::string::npos);
+  const auto number_after = [](const std::string& text, const std::string& key) {
+    const auto at = text.find(key);
+    REQUIRE(at != std::string::npos);
+    return std::stod(text.substr(at + key.size()));
+  };
+  const double achieved = number_after(preset, "achieved ");
+  const auto each_at = preset.find("idt_strength_kPa of each specimen = ");
+  REQUIRE(each_at != std::string::npos);
+  const double first = number_after(preset, "idt_strength_kPa of each specimen = ");
+  const double second = std::stod(preset.substr(preset.find(", ", each_at) + 2));
+  CAPTURE(achieved, first, second);
+  CHECK(first != second);  // two different specimens
+  CHECK(std::abs(0.5 * (first + second) / achieved - 1.0) < 1e-5);
+  const std::string gradation = data + "gradations/superpave-c.csv";
+  const auto idt = mixlab::test::run_mixlab(
+      "lab idt --specimen synthetic:gradation=" + gradation + ",pixel_mm=4,seed=4 --materials " +
+          preset_path.string() + " --velocity-mm-s 25 --no-stages --no-vtk --quiet --json --out b",
+      scratch.path());
+  REQUIRE(idt.exit_code == 0);
+  const double lab_kpa = number_after(idt.out, "\"strength_Pa\": ") * 1e-3;
+  CHECK(std::abs(lab_kpa / second - 1.0) < 1e-5);
 }

@@ -294,8 +294,10 @@ struct MatrixCalibration {
   /// `start` with the MM and AM bond strengths (normal and shear) multiplied by the factor found.
   Materials materials;
   ScaleSearch search;  // parameter = that factor, response = IDT strength (Pa)
-  double strength = 0.0;   // Pa, IDT strength achieved by `materials`
-  double stiffness = 0.0;  // N/m, IDT stiffness (linear part) of that run
+  double strength = 0.0;   // Pa, IDT strength achieved by `materials` (mean over the specimens)
+  double stiffness = 0.0;  // N/m, IDT stiffness (linear part) of that run (mean likewise)
+  /// Pa, the IDT strength of each specimen at the factor found, in the order given.
+  std::vector<double> specimen_strengths;
   std::string reason;
 };
 
@@ -305,5 +307,14 @@ struct MatrixCalibration {
 /// be at the raster's resolution (at_resolution).
 MatrixCalibration calibrate_matrix(const specimen::Raster& mixture, const Materials& start,
                                    double target_strength, const MatrixCalibrationOptions& options);
+
+/// The same search on several specimens of the mixture (e.g. synthetic ones of several seeds):
+/// the response is the mean IDT strength over them, as the lab value is the mean of its
+/// specimens; a factor at which any of them fails to reach the post-peak drop is a failed
+/// evaluation. One raster gives the same bits as the overload above. Throws DemInputError when
+/// `mixtures` is empty.
+MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures,
+                                   const Materials& start, double target_strength,
+                                   const MatrixCalibrationOptions& options);
 
 }  // namespace mixlab::dem::lab
