@@ -383,6 +383,14 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
+// The bench's IDT (apps/cmd_lab_bench.cpp): the 0.5 mm specimen of seed 7 with the preset
+// calibrated at 0.5 mm, with its flat strips.
+Model bench_idt_model() {
+  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
+  lab::add_loading_walls(s.model, lab::LabTest::idt, s.materials);
+  return s.model;
+}
+
 TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots",
           "[dem][slow]") {
   // The issue's specimen with the preset calibrated at 0.5 mm, at the bench's default velocity
@@ -390,9 +398,7 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   // docs/lab.md). Quasi-static at the peak: the two platens within 10 % (6.4 % measured; 12.6 %
   // at 12.5 mm/s). The strength is the calibration's: table 3.3's 827 kPa within the 2 %
   // tolerance of `calibrate matrix` (docs/calibration.md "Presets and pixel size").
-  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
-  Model model = s.model;
-  lab::add_loading_walls(model, lab::LabTest::idt, s.materials);
+  const Model model = bench_idt_model();
   lab::LabOptions o;
   o.velocity = 0.00625;
   const lab::LabResult r = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
@@ -415,9 +421,7 @@ TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 %
   // the same case, 6528.9 N at 6.25 mm/s (319 940 steps) and 6605.3 N at 3.125 mm/s (docs/lab.md,
   // the rate row of the 0.5 mm preset); 2 % is the rate studies' convergence criterion and the
   // calibration tolerance. Fewer steps: at most 0.7 x the constant rate's (1.68 x fewer measured).
-  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
-  Model model = s.model;
-  lab::add_loading_walls(model, lab::LabTest::idt, s.materials);
+  const Model model = bench_idt_model();
   lab::LabOptions o;
   o.velocity = 0.00625;
   o.fast_velocity = 0.025;
