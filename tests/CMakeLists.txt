@@ -3,9 +3,11 @@
 # Tests tagged [mpi] (they launch programs under mpirun) get the label `mpi`, so that
 # `./run-tests --sanitize` can run them without leak detection (Open MPI's plugins leak at exit and
 # are unloaded before LeakSanitizer reports, so their leaks cannot be suppressed by name).
-add_library(mixlab_catch_main STATIC catch_main.cpp)
-target_link_libraries(mixlab_catch_main PUBLIC Catch2::Catch2)
-target_compile_definitions(mixlab_catch_main PUBLIC
+# Catch2's main() comes prebuilt with Debian's libcatch2-dev (libCatch2WithMain.a): compiling it
+# from the single header took 31 s of CPU in every build (g++ -O3).
+add_library(mixlab_catch_main INTERFACE)
+target_link_libraries(mixlab_catch_main INTERFACE Catch2::Catch2WithMain)
+target_compile_definitions(mixlab_catch_main INTERFACE
   MIXLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # mixlab_add_test(NAME SOURCES... LIBS ...): a Catch2 executable whose cases are discovered.
@@ -13,6 +15,11 @@ function(mixlab_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mixlab_catch_main ${ARG_LIBS} mixlab_warnings)
+  # The test files themselves at -O1 in a Release build: they set up cases and compare results,
+  # the work is in the -O3 libraries they link. g++ compiles them in 0.5-0.6 x the time of -O3
+  # (test_distribution.cpp 8.5 -> 4.4 s, test_analyses_cli.cpp 12.8 -> 7.1 s); the bits of what
+  # they compute do not change (no fast-math, no FMA on x86-64's baseline).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   # --warn NoTests: a ctest entry that selects no case fails instead of passing with "No tests
   # ran". Such an entry came from a case name with an unbalanced ']' ("(0, 1]"): CMake does not
   # split a list at ';' inside unbalanced brackets, so discovery merged that case and the ones
