@@ -1,5 +1,6 @@
 # One Catch2 executable per module; every TEST_CASE becomes a CTest test (catch_discover_tests).
 # Tests tagged [slow] get the CTest label `slow` and are left out of the default ./run-tests.
+# Tests tagged [long] stay in it but are scheduled first (see below).
 # Tests tagged [mpi] (they launch programs under mpirun) get the label `mpi`, so that
 # `./run-tests --sanitize` can run them without leak detection (Open MPI's plugins leak at exit and
 # are unloaded before LeakSanitizer reports, so their leaks cannot be suppressed by name).
@@ -24,8 +25,13 @@ function(mixlab_add_test name)
   # ran". Such an entry came from a case name with an unbalanced ']' ("(0, 1]"): CMake does not
   # split a list at ';' inside unbalanced brackets, so discovery merged that case and the ones
   # listed after it into one entry, whose name matched none of them.
-  catch_discover_tests(${name} TEST_SPEC "~[slow]~[mpi]" TEST_PREFIX "${name}: "
+  catch_discover_tests(${name} TEST_SPEC "~[slow]~[mpi]~[long]" TEST_PREFIX "${name}: "
                        EXTRA_ARGS --warn NoTests)
+  # [long]: a default test of several seconds, started first (CTest runs tests in descending
+  # COST when it has no timings of its own, as in a clean clone), so that `ctest --parallel 2`
+  # does not end with one core idle while the other finishes a 30 s test.
+  catch_discover_tests(${name} TEST_SPEC "[long]~[slow]~[mpi]" TEST_PREFIX "${name}: "
+                       EXTRA_ARGS --warn NoTests PROPERTIES COST 1000)
   catch_discover_tests(${name} TEST_SPEC "[mpi]~[slow]" TEST_PREFIX "${name}: "
                        EXTRA_ARGS --warn NoTests PROPERTIES LABELS mpi)
   catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}: "

@@ -112,7 +112,7 @@ TEST_CASE("a blend of only 0 and 100 % soft writes its tables and leaves out the
   for (const auto& f : j["files"]) CHECK(fs::exists(dir.path() / "b" / f.get<std::string>()));
 }
 
-TEST_CASE("the blend sweep gives the same table on 1 and 2 threads", "[cli]") {
+TEST_CASE("the blend sweep gives the same table on 1 and 2 threads", "[cli][long]") {
   ScratchDir dir;
   const auto one = run_mixlab(small_blend(dir.path() / "one", "--threads 1"), dir.path());
   const auto two = run_mixlab(small_blend(dir.path() / "two", "--threads 2"), dir.path());
@@ -142,7 +142,7 @@ TEST_CASE("the blend sweep under mpirun -np 2 gives the thread pool's table", "[
   CHECK(read_text(dir.path() / "t" / "blend_summary.csv") == read_text(dir.path() / "m" / "blend_summary.csv"));
 }
 
-TEST_CASE("forces strengthens the bonds further when a weak mixture breaks before the equal load", "[cli]") {
+TEST_CASE("forces strengthens the bonds further when a weak mixture breaks before the equal load", "[cli][long]") {
   // The PFC with its design voids at 2 mm (seed 7) and the calibrated preset peaks at 377 N; its
   // x10 model breaks before Case III (2 kN), so that stage must be run on x100 bonds (measured:
   // docs/analyses.md, the 2 mm table).

@@ -63,7 +63,7 @@ Run run(const std::string& args) {
 }
 }  // namespace
 
-TEST_CASE("the verification runs end to end and report.json has every section", "[workflows][dem]") {
+TEST_CASE("the verification runs end to end and report.json has every section", "[workflows][dem][long]") {
   const fs::path dir = fresh_dir("pipeline");
   const VerifyConfig config = parse_verify_config(kCoarse, "coarse", kData);
   const fs::path html = verify_to_folder(config, dir, {});

@@ -150,7 +150,7 @@ TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the 
   CHECK(std::abs(c.modulus / 71209e6 - 1.0) <= 0.005);
 }
 
-TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm", "[dem]") {
+TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm", "[dem][long]") {
   const auto start = lab::seed_aggregate_start();
   const auto c = lab::calibrate_aggregate(start, hard_limestone, cheap_options());
   INFO(c.reason);
@@ -405,7 +405,7 @@ TEST_CASE("calibrate aggregate with an unreachable lab row is exit 1 and writes 
 }
 
 TEST_CASE("The command in a calibrated mixture preset's header reproduces the preset byte for byte",
-          "[cli]") {
+          "[cli][long]") {
   // The header is the record of how a shipped preset was made (data/materials/presets/): every
   // option that changes the result must be in it. A coarse 4 mm Superpave-C with a non-default
   // seed, area and void fraction (each changes the specimen, hence the achieved strength in the
