@@ -232,11 +232,17 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
     }
     std::fflush(log);
   };
+  // The start file's mineral grains are kept (the search does not move them).
+  const std::string grains_note =
+      start.mineral_grains
+          ? fmt::format(", mineral grains {} mm with the bonds inside a grain x {}",
+                        start.mineral_grains->size_mm, start.mineral_grains->bond_factor)
+          : "";
   if (!a.quiet)
     fmt::print(log, "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
-               "(tolerance {} %), {} mm pixels, vacancy fraction {}{}\n",
+               "(tolerance {} %), {} mm pixels, vacancy fraction {}{}{}\n",
                a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
-               100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note);
+               100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
   const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
 
   const std::filesystem::path out =
@@ -260,7 +266,11 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
                {"parameters",
                 {{"kn_N_per_m", c.materials.phase[0].kn}, {"ks_N_per_m", c.materials.phase[0].ks},
                  {"bond_normal_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_normal},
-                 {"bond_shear_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_shear}}},
+                 {"bond_shear_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_shear},
+                 {"mineral_grain_size_mm",
+                  c.materials.mineral_grains ? json(c.materials.mineral_grains->size_mm) : json()},
+                 {"mineral_grain_bond_factor",
+                  c.materials.mineral_grains ? json(c.materials.mineral_grains->bond_factor) : json()}}},
                {"stiffness_iterations", stiff},
                {"strength_iterations", str},
                {"specimens",
@@ -278,7 +288,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
               {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s}, {"max_steps", a.max_steps},
               {"out", out.string()}};
   if (ok) {
-    const std::vector<std::string> header{
+    std::vector<std::string> header{
         fmt::format("Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
                     "--vacancy-fraction {} --seed {}{}",
                     a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
@@ -289,6 +299,10 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
         "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
         "square lattices with the vacancy fraction above (a perfect lattice cannot fail in compression)."};
+    if (start.mineral_grains)
+      header.push_back(fmt::format(
+          "Mineral grains from the start file ([mineral_grains], kept by the search): {} mm, the AA bonds "
+          "inside a grain x {}.", start.mineral_grains->size_mm, start.mineral_grains->bond_factor));
     const std::vector<std::string> record{
         fmt::format("vacancy_fraction = {}, seed = {}{}", a.vacancy_fraction, a.seed,
                     a.strength_seeds > 1 ? fmt::format(", strength_seeds = {}", a.strength_seeds) : ""),
@@ -304,7 +318,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
     // The best point, for inspection only: its name and first lines say it is not calibrated.
     const std::string best_name = "aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml";
     summary["best_point_file"] = best_name;
-    const std::vector<std::string> header{
+    std::vector<std::string> header{
         fmt::format("NOT CALIBRATED: aggregate {} ({}): {}", a.lab_row, lab::to_string(c.status), c.reason),
         "Best point of `mixlab calibrate aggregate`: " + line + ".",
         fmt::format("Cores: {} mm pixels, vacancy fraction {}, seed {}{} (docs/calibration.md).", a.pixel_mm,
@@ -453,7 +467,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
               {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s}, {"quiet_steps", a.quiet_steps},
               {"max_steps", a.max_steps}, {"out", out.string()}};
   if (ok) {
-    const std::vector<std::string> header{
+    std::vector<std::string> header{
         fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture, a.aggregate,
                     a.aggregate_preset),
         fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate matrix --mixture {}",
@@ -511,6 +525,8 @@ struct CoresArgs {
   std::optional<double> friction;     // AA Coulomb coefficient
   std::optional<double> shear_ratio;  // s_bond/n_bond, n_bond kept
   std::optional<double> ks_ratio;     // ks/kn of the aggregate balls, kn kept
+  std::optional<double> grain_size_mm;      // [mineral_grains] size_mm (adds the table if absent)
+  std::optional<double> grain_bond_factor;  // [mineral_grains] bond_factor
   double ucs_velocity_mm_s = 30.5;
   double brazilian_velocity_mm_s = 51.0;
   std::size_t max_steps = 400000;
@@ -539,6 +555,10 @@ void run_calibrate_cores(const CoresArgs& a) {
     throw std::invalid_argument(fmt::format("--friction is {}, but must be >= 0", *a.friction));
   if (a.shear_ratio) positive_option("--shear-ratio", *a.shear_ratio);
   if (a.ks_ratio) positive_option("--ks-ratio", *a.ks_ratio);
+  if (a.grain_size_mm) positive_option("--grain-size-mm", *a.grain_size_mm);
+  if (a.grain_bond_factor && !(*a.grain_bond_factor >= 1.0 && std::isfinite(*a.grain_bond_factor)))
+    throw std::invalid_argument(
+        fmt::format("--grain-bond-factor is {}, but must be >= 1", *a.grain_bond_factor));
 
   const double d = a.pixel_mm * 1e-3, t = a.thickness_mm * 1e-3;
   dem::Materials m = lab::at_resolution(dem::load_materials(a.materials), d, t);
@@ -551,6 +571,16 @@ void run_calibrate_cores(const CoresArgs& a) {
     const double kn = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)].kn;
     m = lab::with_phase_stiffness(m, dem::Phase::aggregate, kn, *a.ks_ratio * kn);
   }
+  if (a.grain_size_mm || a.grain_bond_factor) {
+    if (!m.mineral_grains && !(a.grain_size_mm && a.grain_bond_factor))
+      throw std::invalid_argument(fmt::format(
+          "--materials {} has no [mineral_grains] table: give both --grain-size-mm and "
+          "--grain-bond-factor", a.materials));
+    dem::MineralGrains g = m.mineral_grains.value_or(dem::MineralGrains{});
+    if (a.grain_size_mm) g.size_mm = *a.grain_size_mm;
+    if (a.grain_bond_factor) g.bond_factor = *a.grain_bond_factor;
+    m.mineral_grains = g;
+  }
   lab::CoreOptions o;
   o.pixel_m = d, o.thickness_m = t, o.vacancy_fraction = a.vacancy_fraction, o.pore_pixels = a.pore_pixels;
   CalibrateArgs la;
@@ -560,10 +590,14 @@ void run_calibrate_cores(const CoresArgs& a) {
 
   std::FILE* log = a.json ? stderr : stdout;
   const auto& pa = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
+  const std::string grains =
+      m.mineral_grains ? fmt::format(", mineral grains {} mm (bonds inside x {})",
+                                     m.mineral_grains->size_mm, m.mineral_grains->bond_factor)
+                       : std::string();
   fmt::print(log, "cores of {}: AA friction {}, n_bond {:.5g} N, s_bond {:.5g} N (s/n {:.3g}), ks/kn {:.3g}, "
-             "{} mm pixels, vacancy fraction {}, pores {} x {}\n",
+             "{} mm pixels, vacancy fraction {}, pores {} x {}{}\n",
              a.materials, aa.friction, aa.bond_normal, aa.bond_shear, aa.bond_shear / aa.bond_normal,
-             pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels);
+             pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels, grains);
   std::vector<lab::CoreStrengths> cores;
   json rows = json::array();
   for (const std::uint64_t seed : a.seeds) {
@@ -584,7 +618,9 @@ void run_calibrate_cores(const CoresArgs& a) {
                {"levers", {{"friction_coefficient", aa.friction}, {"bond_normal_N", aa.bond_normal},
                            {"bond_shear_N", aa.bond_shear}, {"ks_over_kn", pa.ks / pa.kn},
                            {"vacancy_fraction", a.vacancy_fraction}, {"pore_pixels", a.pore_pixels},
-                           {"pixel_mm", a.pixel_mm}}},
+                           {"pixel_mm", a.pixel_mm},
+                           {"mineral_grain_size_mm", m.mineral_grains ? json(m.mineral_grains->size_mm) : json()},
+                           {"mineral_grain_bond_factor", m.mineral_grains ? json(m.mineral_grains->bond_factor) : json()}}},
                {"cores", rows},
                {"mean_ucs_Pa", e.mean_compressive}, {"mean_tensile_Pa", e.mean_tensile},
                {"ratio_of_means", e.ratio_of_means}, {"ratio_min", e.ratio_min},
@@ -699,10 +735,14 @@ void add_calibrate_command(CLI::App& app) {
   k->add_option("--seeds", co->seeds, "vacancy seeds, comma separated (Brazilian core: seed + 1)")
       ->delimiter(',')->check(no_empty_item)->capture_default_str();
   // Plain doubles for CLI11; copied into the optionals only when given.
-  auto given = std::make_shared<std::array<double, 3>>();
+  auto given = std::make_shared<std::array<double, 5>>();
   CLI::Option* friction = k->add_option("--friction", (*given)[0], "AA friction coefficient (default: the file's)");
   CLI::Option* shear = k->add_option("--shear-ratio", (*given)[1], "s_bond/n_bond, n_bond kept (default: the file's)");
   CLI::Option* ks = k->add_option("--ks-ratio", (*given)[2], "aggregate ks/kn, kn kept (default: the file's)");
+  CLI::Option* grain_size = k->add_option("--grain-size-mm", (*given)[3],
+                                          "mineral grain size (default: the file's [mineral_grains])");
+  CLI::Option* grain_factor = k->add_option("--grain-bond-factor", (*given)[4],
+                                            "AA bonds inside a mineral grain: strengths x this");
   k->add_option("--ucs-velocity-mm-s", co->ucs_velocity_mm_s, "platen velocity of the UCS runs")
       ->capture_default_str();
   k->add_option("--brazilian-velocity-mm-s", co->brazilian_velocity_mm_s,
@@ -710,10 +750,12 @@ void add_calibrate_command(CLI::App& app) {
   k->add_option("--max-steps", co->max_steps, "step budget of each virtual test")->capture_default_str();
   k->add_option("--out", co->out, "write cores.json and run.json to this folder");
   k->add_flag("--json", co->json, "print the result as JSON on stdout (lines go to stderr)");
-  k->callback([co, given, friction, shear, ks] {
+  k->callback([co, given, friction, shear, ks, grain_size, grain_factor] {
     if (friction->count() > 0) co->friction = (*given)[0];
     if (shear->count() > 0) co->shear_ratio = (*given)[1];
     if (ks->count() > 0) co->ks_ratio = (*given)[2];
+    if (grain_size->count() > 0) co->grain_size_mm = (*given)[3];
+    if (grain_factor->count() > 0) co->grain_bond_factor = (*given)[4];
     run_calibrate_cores(*co);
   });
 }

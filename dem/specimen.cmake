@@ -8,4 +8,5 @@ set(MIXLAB_DEM_SPECIMEN_SOURCES
   src/specimen/synthetic.cpp
   src/specimen/encode.cpp
   src/specimen/codec.cpp
+  src/specimen/mineral_cells.cpp
 )

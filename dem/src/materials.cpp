@@ -40,6 +40,7 @@ const std::map<std::string, std::string, std::less<>> unitless_hints{
     {"s_bond", "bond_shear_N"},
     {"pixel", "pixel_mm"},
     {"thickness", "thickness_mm"},
+    {"size", "size_mm"},
     {"friction", "friction_coefficient"},
     {"mu", "friction_coefficient"}};
 
@@ -136,9 +137,11 @@ Materials parse_materials(std::string_view text, const std::string& source) {
   mat.source = source;
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
-    if (k != "aggregate" && k != "matrix" && k != "wall" && k != "contact" && k != "calibration")
+    if (k != "aggregate" && k != "matrix" && k != "wall" && k != "contact" && k != "calibration" &&
+        k != "mineral_grains")
       rd.fail(k + rd.line_of(node),
-              "unknown table (expected aggregate, matrix, wall, contact, calibration)");
+              "unknown table (expected aggregate, matrix, wall, contact, calibration, "
+              "mineral_grains)");
   }
   const std::vector<KeySpec> ball_keys{
       {"density_kg_per_m3", 1.0, true, 100.0, 25000.0},
@@ -221,6 +224,17 @@ Materials parse_materials(std::string_view text, const std::string& source) {
         rd.read(*t, "calibration", {{"pixel_mm", 1.0, true}, {"thickness_mm", 1.0, true}});
     if (m.count("pixel_mm")) mat.pixel_mm = m.at("pixel_mm");
     if (m.count("thickness_mm")) mat.thickness_mm = m.at("thickness_mm");
+  }
+  if (const toml::table* t = rd.table_at(root, "mineral_grains", "mineral_grains")) {
+    if (!agg.present) rd.fail("mineral_grains", "needs an [aggregate] table (grains are the rock's)");
+    // A grain below 10 um or above 100 mm is a unit slip (size_mm written in m or in um); the
+    // factor is a strength ratio >= 1 (1: the grains are not there).
+    const auto m = rd.read(*t, "mineral_grains",
+                           {{"size_mm", 1.0, true, 0.01, 100.0}, {"bond_factor", 1.0, true, 1.0, 1e9}});
+    MineralGrains g;
+    g.size_mm = rd.required(m, "mineral_grains", "size_mm");
+    g.bond_factor = rd.required(m, "mineral_grains", "bond_factor");
+    mat.mineral_grains = g;
   }
   return mat;
 }

@@ -5,5 +5,6 @@ mixlab_add_test(test_dem_specimen
     specimen/test_image.cpp
     specimen/test_gradation.cpp
     specimen/test_synthetic.cpp
+    specimen/test_mineral_cells.cpp
   LIBS mixlab::dem opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(test_dem_specimen SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

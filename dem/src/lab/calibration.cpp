@@ -349,17 +349,24 @@ Materials with_aggregate(const Materials& mixture, const Materials& aggregate) {
   const ContactParams& aa = agg.contacts[ContactType::aggregate_aggregate];
   ContactParams& row = out.contacts[ContactType::aggregate_aggregate];
   row = aa;
+  out.mineral_grains = agg.mineral_grains;
   return with_phase_stiffness(out, Phase::aggregate, pa.kn, pa.ks);
 }
 
 namespace {
 
+// The mineral-cell seed of the core built with raster seed `seed`: its own stream, not the
+// vacancy engine's (the same seed would reuse the vacancy draws as cell centres). "minerals" in
+// ASCII.
+std::uint64_t mineral_seed_of(std::uint64_t seed) { return seed ^ 0x6d696e6572616c73ULL; }
+
 LabResult run_test(const specimen::Raster& raster, const Materials& materials, LabTest test,
                    double thickness_m, double strength_scale, LabOptions options,
-                   double stop_after_strain) {
+                   double stop_after_strain, std::uint64_t mineral_seed = 1) {
   SpecimenModelOptions mo;
   mo.thickness_m = thickness_m;
   mo.strength_scale = strength_scale;
+  mo.mineral_seed = mineral_seed;
   Model model = specimen_model(raster, materials, mo);
   add_loading_walls(model, test, materials, options.strip_width, options.strip_face);
   const double size = raster.height() * raster.pixel_size_m();
@@ -374,13 +381,15 @@ LabResult run_test(const specimen::Raster& raster, const Materials& materials, L
   return run_lab_test(model, test, size, width, options);
 }
 
-// The UCS and Brazilian runs of one calibration point on given cores.
+// The UCS and Brazilian runs of one calibration point on the cores of `seed` (rasters of seeds
+// `seed` and `seed` + 1).
 CoreStrengths strengths_on(const specimen::Raster& ucs_core, const specimen::Raster& disk_core,
-                           const Materials& materials, double thickness_m, const LabOptions& ucs,
-                           const LabOptions& brazilian) {
-  const LabResult u = run_test(ucs_core, materials, LabTest::ucs, thickness_m, 1.0, ucs, 0.0);
-  const LabResult b =
-      run_test(disk_core, materials, LabTest::brazilian, thickness_m, 1.0, brazilian, 0.0);
+                           std::uint64_t seed, const Materials& materials, double thickness_m,
+                           const LabOptions& ucs, const LabOptions& brazilian) {
+  const LabResult u = run_test(ucs_core, materials, LabTest::ucs, thickness_m, 1.0, ucs, 0.0,
+                               mineral_seed_of(seed));
+  const LabResult b = run_test(disk_core, materials, LabTest::brazilian, thickness_m, 1.0,
+                               brazilian, 0.0, mineral_seed_of(seed + 1));
   CoreStrengths out;
   out.compressive = u.strength, out.tensile = b.strength, out.core_modulus = u.modulus;
   out.compressive_failed = u.outcome == Outcome::post_peak_drop;
@@ -398,7 +407,7 @@ CoreStrengths core_strengths(const Materials& materials, const CoreOptions& opti
       LabTest::ucs, options.pixel_m, options.vacancy_fraction, seed, options.pore_pixels);
   const specimen::Raster disk_core = rock_core_raster(
       LabTest::brazilian, options.pixel_m, options.vacancy_fraction, seed + 1, options.pore_pixels);
-  CoreStrengths out = strengths_on(ucs_core, disk_core, materials, options.thickness_m,
+  CoreStrengths out = strengths_on(ucs_core, disk_core, seed, materials, options.thickness_m,
                                    options.ucs, options.brazilian);
   out.seed = seed;
   return out;
@@ -459,7 +468,7 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
   const auto modulus_of = [&](double kn) {
     const Materials trial = with_phase_stiffness(m, Phase::aggregate, kn, shear_ratio * kn);
     const LabResult r = run_test(lattice, trial, LabTest::ucs, t, options.unbreakable_scale,
-                                 options.ucs, options.modulus_strain);
+                                 options.ucs, options.modulus_strain, mineral_seed_of(options.seed));
     return Response{r.modulus, positive(r.modulus)};
   };
   out.stiffness = search_scale(modulus_of, targets.modulus, 2.0 * targets.modulus * t,
@@ -476,25 +485,30 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
   }
 
   // Stage 2: the AA bond strengths on the vacancy cores (one pair per seed, built once).
-  std::vector<std::pair<specimen::Raster, specimen::Raster>> cores;
+  struct CorePair {
+    specimen::Raster ucs, disk;
+    std::uint64_t seed;
+  };
+  std::vector<CorePair> cores;
   for (std::size_t k = 0; k < options.strength_seeds; ++k) {
     const std::uint64_t seed = options.seed + k;
-    cores.emplace_back(rock_core_raster(LabTest::ucs, d, options.vacancy_fraction, seed),
-                       rock_core_raster(LabTest::brazilian, d, options.vacancy_fraction, seed + 1));
+    cores.push_back({rock_core_raster(LabTest::ucs, d, options.vacancy_fraction, seed),
+                     rock_core_raster(LabTest::brazilian, d, options.vacancy_fraction, seed + 1),
+                     seed});
   }
   const auto strengths_of = [&](double n, double s) {
     Materials trial = m;
     trial.contacts[ContactType::aggregate_aggregate].bond_normal = n;
     trial.contacts[ContactType::aggregate_aggregate].bond_shear = s;
     if (cores.size() == 1) {
-      const CoreStrengths c =
-          strengths_on(cores[0].first, cores[0].second, trial, t, options.ucs, options.brazilian);
+      const CoreStrengths c = strengths_on(cores[0].ucs, cores[0].disk, cores[0].seed, trial, t,
+                                           options.ucs, options.brazilian);
       return StrengthResponse{c.compressive, c.tensile, c.compressive_failed, c.tensile_failed};
     }
     StrengthResponse r;
-    for (const auto& [ucs_core, disk_core] : cores) {
-      const CoreStrengths c =
-          strengths_on(ucs_core, disk_core, trial, t, options.ucs, options.brazilian);
+    for (const CorePair& core : cores) {
+      const CoreStrengths c = strengths_on(core.ucs, core.disk, core.seed, trial, t, options.ucs,
+                                           options.brazilian);
       // A pair that did not fail has no strength to average: the search stops on it.
       if (!c.compressive_failed || !c.tensile_failed)
         return StrengthResponse{c.compressive, c.tensile, c.compressive_failed, c.tensile_failed};

@@ -1,11 +1,14 @@
 #include "mixlab/dem/lab/specimen_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "../text.h"
 #include "mixlab/dem/errors.h"
+#include "mixlab/dem/specimen/mineral_cells.h"
 
 namespace mixlab::dem::lab {
 namespace {
@@ -126,12 +129,33 @@ Model specimen_model(const specimen::Raster& raster, const Materials& materials,
       return disk_of[static_cast<std::size_t>(row) * static_cast<std::size_t>(w) +
                      static_cast<std::size_t>(col)];
     };
+    std::optional<specimen::MineralCells> cells;
+    double factor = 1.0;
+    if (materials.mineral_grains) {
+      // A grain of exactly one pixel may come out a rounding below 1 (0.09 mm / 9e-5 m).
+      const double cell_px = materials.mineral_grains->size_mm / (d * 1e3);
+      if (!(cell_px >= 1.0 - 1e-9))
+        throw DemInputError(detail::format(
+            "{}: mineral_grains.size_mm is {} mm, below the pixel size {} mm: the lattice cannot "
+            "resolve grains smaller than one disk",
+            materials.source, materials.mineral_grains->size_mm, d * 1e3));
+      cells = specimen::mineral_cells(w, h, std::max(1.0, cell_px), options.mineral_seed);
+      factor = materials.mineral_grains->bond_factor;
+    }
+    const ContactParams& aa = model.contacts[ContactType::aggregate_aggregate];
+    const auto bond = [&](int c0, int r0, int c1, int r1) {
+      const std::size_t i = at(c0, r0), j = at(c1, r1);
+      if (cells && raster.phase(c0, r0) == specimen::Phase::aggregate &&
+          raster.phase(c1, r1) == specimen::Phase::aggregate && cells->at(c0, r0) == cells->at(c1, r1))
+        model.add_bond(i, j, factor * aa.bond_normal, factor * aa.bond_shear);
+      else
+        model.add_bond(i, j);
+    };
     for (int row = 0; row < h; ++row) {
       for (int col = 0; col < w; ++col) {
-        const std::size_t k = at(col, row);
-        if (k == none) continue;
-        if (col + 1 < w && at(col + 1, row) != none) model.add_bond(k, at(col + 1, row));
-        if (row + 1 < h && at(col, row + 1) != none) model.add_bond(k, at(col, row + 1));
+        if (at(col, row) == none) continue;
+        if (col + 1 < w && at(col + 1, row) != none) bond(col, row, col + 1, row);
+        if (row + 1 < h && at(col, row + 1) != none) bond(col, row, col, row + 1);
       }
     }
   }
@@ -172,6 +196,10 @@ std::string materials_toml(const Materials& materials, const std::vector<std::st
   }
   text += "[contact.wall]\nfriction_coefficient = " +
           exact(materials.contacts[ContactType::aggregate_wall].friction) + "\n";
+  if (materials.mineral_grains) {
+    text += "\n[mineral_grains]\nsize_mm = " + exact(materials.mineral_grains->size_mm) +
+            "\nbond_factor = " + exact(materials.mineral_grains->bond_factor) + "\n";
+  }
   if (materials.pixel_mm || materials.thickness_mm) {
     text += "\n[calibration]\n";
     if (materials.pixel_mm) text += "pixel_mm = " + exact(*materials.pixel_mm) + "\n";

@@ -81,6 +81,91 @@ TEST_CASE("A materials file missing a required key is rejected", "[dem]") {
                     Contains("contact.MM") && Contains("bond_shear_N"));
 }
 
+namespace {
+// A rock file with mineral grains (materials.h [mineral_grains]); `grains` is the table's body.
+std::string rock_with_grains(const std::string& grains) {
+  return R"(
+[aggregate]
+density_kg_per_m3 = 2650
+kn_N_per_m = 4.0e9
+ks_N_per_m = 2.0e9
+[contact.AA]
+friction_coefficient = 0.5
+bond_normal_N = 100
+bond_shear_N = 200
+[mineral_grains]
+)" + grains;
+}
+}  // namespace
+
+TEST_CASE("A mineral grains table gives the grain size in mm as written and the bond factor",
+          "[dem][mineral_grains]") {
+  const Materials m =
+      parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 50\n"), "r.toml");
+  REQUIRE(m.mineral_grains.has_value());
+  CHECK(m.mineral_grains->size_mm == 3.0);
+  CHECK(m.mineral_grains->bond_factor == 50.0);
+  CHECK_FALSE(parse_materials(good, "good.toml").mineral_grains.has_value());
+  // The plausible range's ends are accepted.
+  CHECK_NOTHROW(parse_materials(rock_with_grains("size_mm = 0.01\nbond_factor = 1\n"), "r.toml"));
+  CHECK_NOTHROW(parse_materials(rock_with_grains("size_mm = 100\nbond_factor = 1e9\n"), "r.toml"));
+}
+
+TEST_CASE("A mineral grains table with an unknown key is rejected naming the key",
+          "[dem][mineral_grains]") {
+  CHECK_THROWS_AS(
+      parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 50\ncolour = 1\n"), "r.toml"),
+      DemInputError);
+  CHECK_THROWS_WITH(
+      parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 50\ncolour = 1\n"), "r.toml"),
+      Contains("r.toml") && Contains("mineral_grains.colour") && Contains("unknown key"));
+}
+
+TEST_CASE("A mineral grains table missing its bond factor is rejected", "[dem][mineral_grains]") {
+  CHECK_THROWS_AS(parse_materials(rock_with_grains("size_mm = 3\n"), "r.toml"), DemInputError);
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("size_mm = 3\n"), "r.toml"),
+                    Contains("mineral_grains") && Contains("missing key bond_factor"));
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("bond_factor = 50\n"), "r.toml"),
+                    Contains("mineral_grains") && Contains("missing key size_mm"));
+}
+
+TEST_CASE("A mineral bond factor below 1 or a grain size outside 0.01-100 mm is rejected",
+          "[dem][mineral_grains]") {
+  CHECK_THROWS_AS(parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 0.5\n"), "r.toml"),
+                  DemInputError);
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 0.5\n"), "r.toml"),
+                    Contains("mineral_grains.bond_factor") && Contains("plausible range"));
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("size_mm = 3\nbond_factor = 0\n"), "r.toml"),
+                    Contains("mineral_grains.bond_factor") && Contains("must be > 0"));
+  CHECK_THROWS_WITH(
+      parse_materials(rock_with_grains("size_mm = 0.003\nbond_factor = 50\n"), "r.toml"),
+      Contains("mineral_grains.size_mm") && Contains("plausible range"));
+  CHECK_THROWS_WITH(
+      parse_materials(rock_with_grains("size_mm = 3000\nbond_factor = 50\n"), "r.toml"),
+      Contains("mineral_grains.size_mm") && Contains("plausible range"));
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("size_mm = -3\nbond_factor = 50\n"), "r.toml"),
+                    Contains("mineral_grains.size_mm") && Contains("must be > 0"));
+}
+
+TEST_CASE("A mineral grain size without its unit is rejected with the spelling size_mm",
+          "[dem][mineral_grains]") {
+  CHECK_THROWS_AS(parse_materials(rock_with_grains("size = 3\nbond_factor = 50\n"), "r.toml"),
+                  DemInputError);
+  CHECK_THROWS_WITH(parse_materials(rock_with_grains("size = 3\nbond_factor = 50\n"), "r.toml"),
+                    Contains("mineral_grains.size") && Contains("write size_mm"));
+}
+
+TEST_CASE("A mineral grains table without an aggregate table is rejected",
+          "[dem][mineral_grains]") {
+  // `good` has only [matrix]: grains belong to the rock.
+  CHECK_THROWS_AS(
+      parse_materials(good + "[mineral_grains]\nsize_mm = 3\nbond_factor = 50\n", "f.toml"),
+      DemInputError);
+  CHECK_THROWS_WITH(
+      parse_materials(good + "[mineral_grains]\nsize_mm = 3\nbond_factor = 50\n", "f.toml"),
+      Contains("f.toml") && Contains("mineral_grains") && Contains("[aggregate]"));
+}
+
 TEST_CASE("A snapshot is written as VTK PolyData with disks and contacts", "[dem]") {
   Materials mat = uniform_materials(2e8, 2500.0, 0.5, 1e12, 1e12);
   Model model = lattice_model(3, 2, 1e-3, mat);

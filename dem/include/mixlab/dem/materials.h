@@ -16,6 +16,9 @@
 //   [calibration]                # optional: the resolution the force values belong to
 //   pixel_mm = 0.5
 //   thickness_mm = 1000.0
+//   [mineral_grains]             # optional, needs [aggregate]: the rock's mineral grains
+//   size_mm = 3.0                # cell spacing of their Voronoi tessellation (mineral_cells.h)
+//   bond_factor = 1000.0         # AA bonds inside one grain: strengths x this (>= 1)
 //
 // Unknown keys, a key without a unit (e.g. "kn"), a missing required key, a negative or
 // non-finite value, or a stiffness that is not > 0 each throw DemInputError naming the file,
@@ -37,12 +40,19 @@ struct PhaseMaterial {
   bool present = false;  // the file has this phase's table
 };
 
+/// Mineral grains of the aggregate (grain-based model; specimen_model.h says how they bond).
+struct MineralGrains {
+  double size_mm = 0.0;      // mm as written (like pixel_mm): one grain per size x size on average
+  double bond_factor = 1.0;  // AA bonds inside a grain carry bond_factor x the AA strengths
+};
+
 struct Materials {
   std::array<PhaseMaterial, 2> phase{};  // indexed by Phase
   double wall_kn = 0.0, wall_ks = 0.0;   // N/m
   bool has_wall = false;
   ContactTable contacts;  // kn, ks as series values; friction; bond strengths
   std::optional<double> pixel_mm, thickness_mm;  // calibration metadata, as written
+  std::optional<MineralGrains> mineral_grains;   // none: every AA bond has the AA strengths
   std::string source;                            // file name, for messages and run.json
 };
 

@@ -170,8 +170,8 @@ specimen::Raster rock_core_raster(LabTest test, double pixel_m, double vacancy_f
 /// stiffnesses of the contact rows that involve the phase recomputed (materials.h).
 Materials with_phase_stiffness(const Materials& materials, Phase phase, double kn, double ks);
 
-/// `mixture` with its [aggregate] table and AA contact row replaced by those of `aggregate`
-/// (after converting `aggregate` to the mixture's calibration pixel and thickness, when both
+/// `mixture` with its [aggregate] table, AA contact row and [mineral_grains] replaced by those of
+/// `aggregate` (after converting `aggregate` to the mixture's calibration pixel and thickness, when both
 /// record them: at_resolution), and the AM series stiffness recomputed. Throws
 /// CalibrationInputError when `aggregate` has no [aggregate] table.
 Materials with_aggregate(const Materials& mixture, const Materials& aggregate);

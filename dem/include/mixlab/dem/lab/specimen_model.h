@@ -8,6 +8,15 @@
 // contact type (AA inside or between grains, MM, AM at the interface) with the table's strengths.
 // Disks keep their grain id (matrix: -1).
 //
+// Mineral grains (materials [mineral_grains], optional): the raster is tessellated into mineral
+// cells of size_mm (specimen::mineral_cells, cell_px = size / pixel size, seeded with
+// SpecimenModelOptions::mineral_seed), and an AA bond whose two pixels lie in one cell gets
+// bond_factor x the AA strengths (x strength_scale); AA bonds across a cell boundary, MM and AM
+// bonds keep the table's. This is the grain-based model of Potyondy (2010) on the pixel lattice:
+// stronger (or, with a large factor, practically unbreakable) grains that interlock along
+// polygonal boundaries (docs/calibration.md "Mineral grains"). A file without the table gives the
+// same model as before, bit for bit.
+//
 // Resolution: contact-bond strengths are forces. At a given stress the force a bond carries, and
 // so the strength it needs, scales with the contact width d and the thickness t; the contact
 // stiffness for a given modulus scales with t only (square lattice: Kn = E t). A materials file
@@ -18,6 +27,7 @@
 // and the conversion is reported (ResolutionConversion) so that run.json can say so. A file
 // without [calibration] is used as given (factors 1, `calibrated` false).
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -52,11 +62,14 @@ struct SpecimenModelOptions {
   /// Multiply every bond strength by this (e.g. 1e6 for "unbreakable" bonds when calibrating the
   /// stiffness, or 10 for the seed's internal-force runs without breakage). > 0.
   double strength_scale = 1.0;
+  /// Seed of the mineral-cell tessellation (used only when the materials have [mineral_grains]).
+  std::uint64_t mineral_seed = 1;
 };
 
 /// The disks and bonds of `raster` with `materials` (already at the raster's resolution; see
 /// at_resolution). Walls are added by the test protocols (protocol.h). Throws DemInputError when
-/// the raster has no disk, or a phase the specimen contains has no table in the materials file.
+/// the raster has no disk, or a phase the specimen contains has no table in the materials file,
+/// or the mineral grains are smaller than one pixel (the lattice cannot resolve them).
 Model specimen_model(const specimen::Raster& raster, const Materials& materials,
                      const SpecimenModelOptions& options = {});
 
