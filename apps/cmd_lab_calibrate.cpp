@@ -55,6 +55,7 @@ struct CalibrateArgs {
   double vacancy_fraction = 0.05;
   std::uint64_t seed = 1;
   std::size_t strength_seeds = 1;  // core pairs per strength evaluation (seeds seed, seed + 1, ...)
+  double start_shear_ratio = 2.0;  // s/n at the first strength evaluation
   double tolerance = 0.02;
   std::size_t max_iterations = 12;
   double ucs_velocity_mm_s = 30.5;        // seed figure 3.2a
@@ -178,7 +179,8 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         fmt::format("--strength-seeds is {}, but must be in [1, 64]", a.strength_seeds));
   // Named in the outputs only when > 1, so a one-pair run writes the files it always wrote.
   const std::string ensemble_option =
-      a.strength_seeds > 1 ? fmt::format(" --strength-seeds {}", a.strength_seeds) : "";
+      (a.strength_seeds > 1 ? fmt::format(" --strength-seeds {}", a.strength_seeds) : "") +
+      (a.start_shear_ratio != 2.0 ? fmt::format(" --start-shear-ratio {}", a.start_shear_ratio) : "");
   const std::string ensemble_note =
       a.strength_seeds > 1
           ? fmt::format(", strengths the mean over {} core pairs (seeds {} to {})", a.strength_seeds,
@@ -212,6 +214,11 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   o.stiffness.max_iterations = std::max<std::size_t>(a.max_iterations, 2);
   o.strengths.tolerance = a.tolerance;
   o.strengths.max_iterations = a.max_iterations;
+  if (!(a.start_shear_ratio >= o.strengths.ratio_min && a.start_shear_ratio <= o.strengths.ratio_max))
+    throw std::invalid_argument(fmt::format("--start-shear-ratio is {}, but must be in [{}, {}]",
+                                            a.start_shear_ratio, o.strengths.ratio_min,
+                                            o.strengths.ratio_max));
+  o.strengths.ratio_start = a.start_shear_ratio;
   std::FILE* log = log_stream(a);
   const double E = targets.modulus;
   o.on_stiffness_step = [&](const lab::ScaleStep& s) {
@@ -283,7 +290,8 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
               {"materials", a.materials.empty() ? "built-in aggregate start" : a.materials},
               {"pixel_mm", a.pixel_mm}, {"thickness_mm", a.thickness_mm},
               {"vacancy_fraction", a.vacancy_fraction}, {"seed", a.seed},
-              {"strength_seeds", a.strength_seeds}, {"tolerance", a.tolerance},
+              {"strength_seeds", a.strength_seeds}, {"start_shear_ratio", a.start_shear_ratio},
+              {"tolerance", a.tolerance},
               {"max_iterations", a.max_iterations}, {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
               {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s}, {"max_steps", a.max_steps},
               {"out", out.string()}};
@@ -677,6 +685,9 @@ void add_calibrate_command(CLI::App& app) {
   c->add_option("--seed", ag->seed, "seed of the vacancies")->capture_default_str();
   c->add_option("--strength-seeds", ag->strength_seeds,
                 "core pairs per strength evaluation, seeds --seed onwards; their mean strengths are fitted")
+      ->capture_default_str();
+  c->add_option("--start-shear-ratio", ag->start_shear_ratio,
+                "s_bond/n_bond of the first strength evaluation, in [1, 16]")
       ->capture_default_str();
   c->add_option("--ucs-velocity-mm-s", ag->ucs_velocity_mm_s, "platen velocity of the UCS runs")
       ->capture_default_str();

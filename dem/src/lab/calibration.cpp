@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <tuple>
 #include <utility>
 
 #include "mixlab/dem/lab/specimen_model.h"
@@ -34,6 +35,25 @@ void check_tolerance(const char* function, double tol) {
 // bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
 // sign change a step outward from the end of the evaluated range (see below), limited to
 // `max_step_log` in x. Returns the point and whether a bracket exists.
+// Points at one x (a noisy response evaluated again where only the level moved) become one point
+// with their mean residual.
+std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<double, double>> points) {
+  std::sort(points.begin(), points.end());
+  std::vector<std::pair<double, double>> merged;
+  std::vector<double> count;
+  for (const auto& [x, g] : points) {
+    if (!merged.empty() && merged.back().first == x) {
+      merged.back().second += g;
+      count.back() += 1.0;
+    } else {
+      merged.emplace_back(x, g);
+      count.push_back(1.0);
+    }
+  }
+  for (std::size_t k = 0; k < merged.size(); ++k) merged[k].second /= count[k];
+  return merged;
+}
+
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
                                         double default_slope, double max_step_log,
                                         double min_step_log) {
@@ -217,6 +237,21 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     bool end_evaluated = false;
     for (const auto& [lr, gr] : points)
       end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+    // next_root_point looks for a sign change between distinct rho only, so residuals of both
+    // signs at one rho (noise) can hide a bracket: the soft limestone search with mineral grains
+    // evaluated s/n 11.376 four times (ratios 9.27-10.38 around its 10.22), then 16 above it, and
+    // was called unreachable (docs/calibration.md "Mineral grains"). With residuals of both signs
+    // the target is not out of reach: search again on the points merged per rho. (Only here, so
+    // that the searches that never met this case keep their paths and the shipped presets.)
+    bool both_signs = false;
+    for (const auto& [lr, gr] : points) both_signs = both_signs || ((gr < 0.0) != (g < 0.0));
+    if (!bracketed && end_evaluated && both_signs) {
+      std::tie(x, bracketed) =
+          next_root_point(merge_equal_x(points), 1.0, std::log(2.0), std::log(1.05));
+      end_evaluated = false;
+      for (const auto& [lr, gr] : points)
+        end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+    }
     if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
       double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;

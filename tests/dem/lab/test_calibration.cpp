@@ -104,6 +104,48 @@ TEST_CASE("search_strengths reports a strength ratio outside its ratio range as 
   CHECK(r.reason.find("out of reach") != std::string::npos);
 }
 
+TEST_CASE("search_strengths does not call a ratio unreachable that it has met on both sides at one s/n",
+          "[dem]") {
+  // A replay of a real noisy search: the first nine strength evaluations of `mixlab calibrate
+  // aggregate --lab-row soft_limestone --pixel-mm 1 --materials out/s9/softls-g3.toml
+  // --strength-seeds 6` (the soft limestone best point with 3 mm unbreakable mineral grains;
+  // calibration.json of 2026-12-14, 02:20 UTC, values as written there). Evaluations 6-9 are at
+  // s/n 11.376 with UCS/tensile 10.13, 10.38, 10.11, 9.27 around the target 48.056 / 4.702 =
+  // 10.22, evaluation 5 at s/n 16 gave 11.90. Before the fix, evaluation 9 ended the search as
+  // `unreachable` (the sign change at one s/n was skipped). Now the search must go on to an s/n
+  // between 11.376 and 16; the replay then answers with the targets themselves, so it converges.
+  struct Logged {
+    double n, s, ucs, tensile;
+  };
+  const std::vector<Logged> log{
+      {235.10000000000002, 470.20000000000005, 21713467.813171998, 3270923.9025820014},
+      {419.3415886143659, 1291.2316928774496, 42145212.365971684, 5878967.232828612},
+      {400.45932861167205, 2466.1793194442143, 62592729.421685345, 6939622.447682131},
+      {288.8309111447471, 2593.7274696045542, 58212144.36148647, 6327980.317595288},
+      {226.21397618918672, 3619.423619026987, 62813861.94369728, 5280376.508179315},
+      {186.7129163156741, 2124.083722436564, 45948270.12256282, 4536179.416105433},
+      {194.40605601508554, 2211.6024283322126, 51490780.73974874, 4959417.796619366},
+      {182.8709937768808, 2080.377238233211, 49065551.607061714, 4853239.899795639},
+      {178.13765227313928, 2026.5297924366248, 44426571.3217265, 4791759.094485398}};
+  const lab::StrengthTargets targets{48056e3, 4702e3};
+  std::size_t call = 0;
+  const auto replay = [&](double n, double s) {
+    const std::size_t k = call++;
+    if (k >= log.size()) return lab::StrengthResponse{targets.compressive, targets.tensile, true, true};
+    // The search must take the logged path (same arithmetic, so to the last bits; 1e-12 allows
+    // for the 17 digits of the JSON).
+    CHECK(n == Approx(log[k].n).epsilon(1e-12));
+    CHECK(s == Approx(log[k].s).epsilon(1e-12));
+    return lab::StrengthResponse{log[k].ucs, log[k].tensile, true, true};
+  };
+  const auto r = lab::search_strengths(replay, targets, 4702e3 * 1e-3 * 0.05, {});
+  REQUIRE(r.steps.size() == 10);
+  CHECK(r.status == lab::SearchStatus::converged);
+  const double rho = r.steps.back().bond_shear / r.steps.back().bond_normal;
+  CHECK(rho > 11.376);
+  CHECK(rho < 16.0);
+}
+
 TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for the same seed", "[dem]") {
   const sp::Raster a = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
   const sp::Raster b = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
