@@ -360,6 +360,42 @@ TEST_CASE("AA friction from 0.2 to 1.0 leaves the granite cores' UCS/tensile rat
   }
 }
 
+TEST_CASE("Unbreakable 3 mm mineral grains lift the granite cores' UCS/tensile ratio above 12 at 1 mm",
+          "[dem][slow]") {
+  // docs/calibration.md "Mineral grains": the granite best point of the plain lattice
+  // (aggregate-granite.NOT-CALIBRATED.toml, converted to 1 mm) gives a ratio of means of 7.97
+  // over seeds 1-6; with [mineral_grains] size 3 mm, bond factor 1e6 it gives 13.60 over seeds
+  // 1-12 (`mixlab calibrate cores --materials out/s9/granite-g3.toml --pixel-mm 1 --seeds 1,...,12`,
+  // 2026-12-14; seeds 1-6: 13.36, 7-12: 13.85). The run is deterministic, so these are exact for
+  // this engine; the bounds (above 12 with grains, below 10 without, the same margins as the
+  // friction test above) are what the finding needs, and leave room for engine changes that move
+  // single cores (per-seed ratios 7.5-23).
+  auto m = lab::at_resolution(
+      mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                  "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml"),
+      1e-3, 0.05);
+  lab::CoreOptions o;
+  o.pixel_m = 1e-3;
+  o.ucs.velocity = 30.5e-3;
+  o.brazilian.velocity = 51e-3;
+  o.ucs.max_steps = o.brazilian.max_steps = 1000000;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  const auto ensemble = [&](const mixlab::dem::Materials& mat, std::uint64_t seeds) {
+    std::vector<lab::CoreStrengths> cores;
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) cores.push_back(lab::core_strengths(mat, o, seed));
+    return lab::summarize_cores(cores);
+  };
+  const lab::CoreEnsemble plain = ensemble(m, 6);
+  INFO("no grains, seeds 1-6: ratio of means " << plain.ratio_of_means);
+  CHECK(plain.ratio_of_means < 10.0);
+  m.mineral_grains = mixlab::dem::MineralGrains{3.0, 1e6};
+  const lab::CoreEnsemble grained = ensemble(m, 12);
+  INFO("3 mm grains, seeds 1-12: ratio of means " << grained.ratio_of_means);
+  CHECK(grained.unfailed == 0);
+  CHECK(grained.ratio_of_means > 12.0);
+  CHECK(grained.ratio_of_means < 15.5);
+}
+
 // ---- CLI ---------------------------------------------------------------------------------------
 
 namespace {
