@@ -437,6 +437,30 @@ TEST_CASE("calibrate aggregate with zero strength seeds is exit 2", "[cli]") {
   CHECK(r.err.find("--strength-seeds is 0") != std::string::npos);
 }
 
+TEST_CASE("calibrate aggregate with a start shear ratio outside [1, 16] is exit 2 naming the option",
+          "[cli]") {
+  const auto r = cli("calibrate aggregate --lab-row granite --start-shear-ratio 20");
+  CHECK(r.exit_code == 2);
+  CHECK(mixlab::test::line_count(r.err) == 1);
+  CHECK(r.err.find("--start-shear-ratio is 20") != std::string::npos);
+}
+
+TEST_CASE("calibrate cores with a grain bond factor below 1 or a grain size alone is exit 2", "[cli]") {
+  const mixlab::test::ScratchDir scratch;
+  const std::string preset =
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
+  const auto factor = mixlab::test::run_mixlab(
+      "calibrate cores --grain-size-mm 3 --grain-bond-factor 0.5 --materials " + preset, scratch.path());
+  CHECK(factor.exit_code == 2);
+  CHECK(mixlab::test::line_count(factor.err) == 1);
+  CHECK(factor.err.find("--grain-bond-factor is 0.5") != std::string::npos);
+  // That file has no [mineral_grains]: a size without a factor has nothing to complete it.
+  const auto size = mixlab::test::run_mixlab("calibrate cores --grain-size-mm 3 --materials " + preset,
+                                             scratch.path());
+  CHECK(size.exit_code == 2);
+  CHECK(size.err.find("--grain-bond-factor") != std::string::npos);
+}
+
 TEST_CASE("calibrate cores with a negative friction is exit 2 naming the option", "[cli]") {
   const mixlab::test::ScratchDir scratch;
   const std::string preset =
