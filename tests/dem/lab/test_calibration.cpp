@@ -267,6 +267,32 @@ TEST_CASE("The 0.5 mm hard limestone preset's cores give the strengths its calib
   CHECK(std::abs(c.tensile / 9735e3 - 1.0) < 0.02);
 }
 
+TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean strengths its calibration "
+          "recorded", "[dem][slow]") {
+  // data/materials/presets/aggregate-soft_limestone-1mm.toml was calibrated on the mean of twelve
+  // core pairs (seeds 1-12, 1 mm, 30.5 / 51 mm/s, 3 mm mineral grains x 1e6); its comments
+  // record UCS 48681.6 kPa and tensile 4692.16 kPa (six digits, hence 1e-5), within 2 % of table
+  // 3.2's 48056 and 4702 kPa. core_strengths builds exactly the cores the search evaluated, so the
+  // same engine gives the same bits (docs/calibration.md "Mineral grains"). About 2 min.
+  const auto m = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-soft_limestone-1mm.toml");
+  REQUIRE(m.mineral_grains.has_value());
+  lab::CoreOptions o;
+  o.pixel_m = 1e-3;
+  o.ucs.velocity = 30.5e-3;
+  o.brazilian.velocity = 51e-3;
+  o.ucs.max_steps = o.brazilian.max_steps = 1000000;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  std::vector<lab::CoreStrengths> cores;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
+  const lab::CoreEnsemble e = lab::summarize_cores(cores);
+  CHECK(e.unfailed == 0);
+  CHECK(e.mean_compressive == Approx(48681.6e3).epsilon(1e-5));
+  CHECK(e.mean_tensile == Approx(4692.16e3).epsilon(1e-5));
+  CHECK(std::abs(e.mean_compressive / 48056e3 - 1.0) < 0.02);
+  CHECK(std::abs(e.mean_tensile / 4702e3 - 1.0) < 0.02);
+}
+
 TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-seed range", "[dem]") {
   // Hand values: means (80 + 40)/2 = 60 and (10 + 2)/2 = 6, ratio of means 10, not the mean
   // ratio (8 + 20)/2 = 14; the second core's UCS did not fail.
