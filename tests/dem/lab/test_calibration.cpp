@@ -293,6 +293,32 @@ TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean str
   CHECK(std::abs(e.mean_tensile / 4702e3 - 1.0) < 0.02);
 }
 
+TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths its calibration recorded",
+          "[dem][slow]") {
+  // data/materials/presets/aggregate-granite-1mm.toml: twelve core pairs (seeds 1-12), 1 mm, 3 mm
+  // mineral grains x 1e6, at half the seed's rates (15.25 / 25.5 mm/s; at 30.5 / 51 mm/s the
+  // ratio stayed at 12.1-12.4 of the 13.2 needed: docs/calibration.md "Mineral grains"). Its
+  // comments record UCS 98588.8 kPa and tensile 7206.36 kPa (six digits, hence 1e-5), within 2 %
+  // of table 3.2's 96761 and 7322 kPa. About 3 min.
+  const auto m = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite-1mm.toml");
+  REQUIRE(m.mineral_grains.has_value());
+  lab::CoreOptions o;
+  o.pixel_m = 1e-3;
+  o.ucs.velocity = 15.25e-3;
+  o.brazilian.velocity = 25.5e-3;
+  o.ucs.max_steps = o.brazilian.max_steps = 2000000;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  std::vector<lab::CoreStrengths> cores;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
+  const lab::CoreEnsemble e = lab::summarize_cores(cores);
+  CHECK(e.unfailed == 0);
+  CHECK(e.mean_compressive == Approx(98588.8e3).epsilon(1e-5));
+  CHECK(e.mean_tensile == Approx(7206.36e3).epsilon(1e-5));
+  CHECK(std::abs(e.mean_compressive / 96761e3 - 1.0) < 0.02);
+  CHECK(std::abs(e.mean_tensile / 7322e3 - 1.0) < 0.02);
+}
+
 TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-seed range", "[dem]") {
   // Hand values: means (80 + 40)/2 = 60 and (10 + 2)/2 = 6, ratio of means 10, not the mean
   // ratio (8 + 20)/2 = 14; the second core's UCS did not fail.
