@@ -563,10 +563,14 @@ void run_calibrate_cores(const CoresArgs& a) {
     throw std::invalid_argument(fmt::format("--friction is {}, but must be >= 0", *a.friction));
   if (a.shear_ratio) positive_option("--shear-ratio", *a.shear_ratio);
   if (a.ks_ratio) positive_option("--ks-ratio", *a.ks_ratio);
-  if (a.grain_size_mm) positive_option("--grain-size-mm", *a.grain_size_mm);
-  if (a.grain_bond_factor && !(*a.grain_bond_factor >= 1.0 && std::isfinite(*a.grain_bond_factor)))
+  // The ranges of the materials file's [mineral_grains] keys (materials.cpp), and at least a pixel.
+  if (a.grain_size_mm && !(*a.grain_size_mm >= a.pixel_mm && *a.grain_size_mm <= 100.0))
+    throw std::invalid_argument(fmt::format(
+        "--grain-size-mm is {}, but must be in [--pixel-mm {}, 100] (a grain of at least one disk)",
+        *a.grain_size_mm, a.pixel_mm));
+  if (a.grain_bond_factor && !(*a.grain_bond_factor >= 1.0 && *a.grain_bond_factor <= 1e9))
     throw std::invalid_argument(
-        fmt::format("--grain-bond-factor is {}, but must be >= 1", *a.grain_bond_factor));
+        fmt::format("--grain-bond-factor is {}, but must be in [1, 1e9]", *a.grain_bond_factor));
 
   const double d = a.pixel_mm * 1e-3, t = a.thickness_mm * 1e-3;
   dem::Materials m = lab::at_resolution(dem::load_materials(a.materials), d, t);

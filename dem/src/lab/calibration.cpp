@@ -30,11 +30,6 @@ void check_tolerance(const char* function, double tol) {
         detail::format("{}: options.tolerance is {}, but must be in (0, 1)", function, tol));
 }
 
-// The next point of a root search on g(x) from evaluated points (x, g): inside a sign change the
-// secant of the bracketing pair, replaced by bisection when it falls in the outer tenths of the
-// bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
-// sign change a step outward from the end of the evaluated range (see below), limited to
-// `max_step_log` in x. Returns the point and whether a bracket exists.
 // Points at one x (a noisy response evaluated again where only the level moved) become one point
 // with their mean residual.
 std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<double, double>> points) {
@@ -54,6 +49,14 @@ std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<doubl
   return merged;
 }
 
+// The next point of a root search on g(x) from evaluated points (x, g): inside a sign change the
+// secant of the bracketing pair, replaced by bisection when it falls in the outer tenths of the
+// bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
+// sign change a step outward from the end of the evaluated range (see below), limited to
+// `max_step_log` in x. Returns the point and whether a bracket exists.
+// Known limit (docs/calibration.md "Mineral grains"): residuals of both signs at one x hide a
+// bracket between that x and its neighbours too, and the search then steps outward past the root;
+// search_strengths corrects this only where it would otherwise give up (below).
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
                                         double default_slope, double max_step_log,
                                         double min_step_log) {
@@ -239,10 +242,12 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
       end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
     // next_root_point looks for a sign change between distinct rho only, so residuals of both
     // signs at one rho (noise) can hide a bracket: the soft limestone search with mineral grains
-    // evaluated s/n 11.376 four times (ratios 9.27-10.38 around its 10.22), then 16 above it, and
-    // was called unreachable (docs/calibration.md "Mineral grains"). With residuals of both signs
-    // the target is not out of reach: search again on the points merged per rho. (Only here, so
-    // that the searches that never met this case keep their paths and the shipped presets.)
+    // evaluated s/n 16 above its 10.22, then s/n 11.376 four times (ratios 9.27-10.38), and was
+    // called unreachable (docs/calibration.md "Mineral grains"). With residuals of both signs the
+    // target is not out of reach: search again on the points merged per rho. Only here, where the
+    // search would give up, so that every search that never gave up this way keeps its path and
+    // the shipped 2 mm and 0.5 mm presets reproduce. The other steps still use the raw points,
+    // which is the known limit above (the granite 1 mm search walked past its root to s/n 16).
     bool both_signs = false;
     for (const auto& [lr, gr] : points) both_signs = both_signs || ((gr < 0.0) != (g < 0.0));
     if (!bracketed && end_evaluated && both_signs) {

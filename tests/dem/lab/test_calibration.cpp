@@ -506,10 +506,17 @@ TEST_CASE("calibrate cores with a grain bond factor below 1 or a grain size alon
   CHECK(factor.exit_code == 2);
   CHECK(mixlab::test::line_count(factor.err) == 1);
   CHECK(factor.err.find("--grain-bond-factor is 0.5") != std::string::npos);
+  // A grain smaller than the cores' disks (2 mm by default) is refused naming the option.
+  const auto fine = mixlab::test::run_mixlab(
+      "calibrate cores --grain-size-mm 1 --grain-bond-factor 10 --materials " + preset, scratch.path());
+  CHECK(fine.exit_code == 2);
+  CHECK(mixlab::test::line_count(fine.err) == 1);
+  CHECK(fine.err.find("--grain-size-mm is 1") != std::string::npos);
   // That file has no [mineral_grains]: a size without a factor has nothing to complete it.
   const auto size = mixlab::test::run_mixlab("calibrate cores --grain-size-mm 3 --materials " + preset,
                                              scratch.path());
   CHECK(size.exit_code == 2);
+  CHECK(mixlab::test::line_count(size.err) == 1);
   CHECK(size.err.find("--grain-bond-factor") != std::string::npos);
 }
 

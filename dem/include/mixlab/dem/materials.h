@@ -18,7 +18,7 @@
 //   thickness_mm = 1000.0
 //   [mineral_grains]             # optional, needs [aggregate]: the rock's mineral grains
 //   size_mm = 3.0                # cell spacing of their Voronoi tessellation (mineral_cells.h)
-//   bond_factor = 1000.0         # AA bonds inside one grain: strengths x this (>= 1)
+//   bond_factor = 1000.0         # AA bonds inside one grain: strengths x this (1 to 1e9)
 //
 // Unknown keys, a key without a unit (e.g. "kn"), a missing required key, a negative or
 // non-finite value, or a stiffness that is not > 0 each throw DemInputError naming the file,

@@ -11,10 +11,13 @@
 // belongs to the cell of its nearest centre (squared Euclidean distance; a tie goes to the lower
 // centre index). Cell ids are the centre indices 0..K-1; a cell may own no pixel. The search runs
 // over square buckets of cell_px pixels in rings around the pixel's bucket and stops once the
-// nearest centre found is closer than any centre of the next ring can be, so it is exact.
+// nearest centre found is closer than any centre of the next ring can be, so it is exact up to
+// the rounding of v / cell_px in the bucket index (a near-tie within about 1e-15 pixels could go
+// the other way; the tests compare every pixel with brute force).
 //
 // Why Poisson and not a jittered grid: on the granite rock cores (docs/calibration.md) a jittered
-// grid's regular cells gave a tensile CoV of 37-48 % over six seeds, Poisson cells 17 %.
+// grid's regular cells gave a tensile CoV of 37-48 % over six seeds, Poisson cells 17 % (both in a
+// throwaway screening program; this code gives 28 % over twelve seeds).
 #include <cstdint>
 #include <vector>
 
