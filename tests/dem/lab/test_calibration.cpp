@@ -267,6 +267,28 @@ TEST_CASE("The 0.5 mm hard limestone preset's cores give the strengths its calib
   CHECK(std::abs(c.tensile / 9735e3 - 1.0) < 0.02);
 }
 
+namespace {
+
+// The twelve core pairs (seeds 1-12, 1 mm) a `--strength-seeds 12` calibration of `preset`
+// evaluated at the given platen velocities (m/s), summarized as the search averaged them.
+lab::CoreEnsemble preset_ensemble_1mm(const std::string& preset, double ucs_velocity,
+                                      double brazilian_velocity, std::size_t max_steps) {
+  const auto m = mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                             "/data/materials/presets/" + preset);
+  REQUIRE(m.mineral_grains.has_value());
+  lab::CoreOptions o;
+  o.pixel_m = 1e-3;
+  o.ucs.velocity = ucs_velocity;
+  o.brazilian.velocity = brazilian_velocity;
+  o.ucs.max_steps = o.brazilian.max_steps = max_steps;
+  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
+  std::vector<lab::CoreStrengths> cores;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
+  return lab::summarize_cores(cores);
+}
+
+}  // namespace
+
 TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean strengths its calibration "
           "recorded", "[dem][slow]") {
   // data/materials/presets/aggregate-soft_limestone-1mm.toml was calibrated on the mean of twelve
@@ -274,18 +296,8 @@ TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean str
   // record UCS 48681.6 kPa and tensile 4692.16 kPa (six digits, hence 1e-5), within 2 % of table
   // 3.2's 48056 and 4702 kPa. core_strengths builds exactly the cores the search evaluated, so the
   // same engine gives the same bits (docs/calibration.md "Mineral grains"). About 2 min.
-  const auto m = mixlab::dem::load_materials(
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-soft_limestone-1mm.toml");
-  REQUIRE(m.mineral_grains.has_value());
-  lab::CoreOptions o;
-  o.pixel_m = 1e-3;
-  o.ucs.velocity = 30.5e-3;
-  o.brazilian.velocity = 51e-3;
-  o.ucs.max_steps = o.brazilian.max_steps = 1000000;
-  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
-  std::vector<lab::CoreStrengths> cores;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
-  const lab::CoreEnsemble e = lab::summarize_cores(cores);
+  const lab::CoreEnsemble e =
+      preset_ensemble_1mm("aggregate-soft_limestone-1mm.toml", 30.5e-3, 51e-3, 1000000);
   CHECK(e.unfailed == 0);
   CHECK(e.mean_compressive == Approx(48681.6e3).epsilon(1e-5));
   CHECK(e.mean_tensile == Approx(4692.16e3).epsilon(1e-5));
@@ -300,18 +312,8 @@ TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths 
   // ratio stayed at 12.1-12.4 of the 13.2 needed: docs/calibration.md "Mineral grains"). Its
   // comments record UCS 98588.8 kPa and tensile 7206.36 kPa (six digits, hence 1e-5), within 2 %
   // of table 3.2's 96761 and 7322 kPa. About 3 min.
-  const auto m = mixlab::dem::load_materials(
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite-1mm.toml");
-  REQUIRE(m.mineral_grains.has_value());
-  lab::CoreOptions o;
-  o.pixel_m = 1e-3;
-  o.ucs.velocity = 15.25e-3;
-  o.brazilian.velocity = 25.5e-3;
-  o.ucs.max_steps = o.brazilian.max_steps = 2000000;
-  o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
-  std::vector<lab::CoreStrengths> cores;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
-  const lab::CoreEnsemble e = lab::summarize_cores(cores);
+  const lab::CoreEnsemble e =
+      preset_ensemble_1mm("aggregate-granite-1mm.toml", 15.25e-3, 25.5e-3, 2000000);
   CHECK(e.unfailed == 0);
   CHECK(e.mean_compressive == Approx(98588.8e3).epsilon(1e-5));
   CHECK(e.mean_tensile == Approx(7206.36e3).epsilon(1e-5));
