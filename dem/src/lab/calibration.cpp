@@ -237,9 +237,12 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0), std::log(1.05));
     // Unreachable: no sign change, the next step leaves the range, and the range's end on that
     // side has been evaluated already (within 1 % in rho) without reaching the ratio.
-    bool end_evaluated = false;
-    for (const auto& [lr, gr] : points)
-      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+    const auto end_evaluated_beyond = [&](double next) {
+      for (const auto& [lr, gr] : points)
+        if ((next > lmax && lr >= lmax - 0.01) || (next < lmin && lr <= lmin + 0.01)) return true;
+      return false;
+    };
+    bool end_evaluated = end_evaluated_beyond(x);
     // next_root_point looks for a sign change between distinct rho only, so residuals of both
     // signs at one rho (noise) can hide a bracket: the soft limestone search with mineral grains
     // evaluated s/n 16 above its 10.22, then s/n 11.376 four times (ratios 9.27-10.38), and was
@@ -253,9 +256,7 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     if (!bracketed && end_evaluated && both_signs) {
       std::tie(x, bracketed) =
           next_root_point(merge_equal_x(points), 1.0, std::log(2.0), std::log(1.05));
-      end_evaluated = false;
-      for (const auto& [lr, gr] : points)
-        end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+      end_evaluated = end_evaluated_beyond(x);
     }
     if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
