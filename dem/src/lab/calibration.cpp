@@ -54,9 +54,7 @@ std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<doubl
 // bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
 // sign change a step outward from the end of the evaluated range (see below), limited to
 // `max_step_log` in x. Returns the point and whether a bracket exists.
-// Known limit (docs/calibration.md "Mineral grains"): residuals of both signs at one x hide a
-// bracket between that x and its neighbours too, and the search then steps outward past the root;
-// search_strengths corrects this only where it would otherwise give up (below).
+// Points must have distinct x (merge_equal_x): a sign change within one x is not a bracket.
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
                                         double default_slope, double max_step_log,
                                         double min_step_log) {
@@ -189,6 +187,7 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
   const double target_ratio = targets.compressive / targets.tensile;
   const double lmin = std::log(options.ratio_min), lmax = std::log(options.ratio_max);
   std::vector<std::pair<double, double>> points;  // (log rho, log(R / R*))
+  std::vector<std::pair<double, double>> levels;  // (log rho, log n*), one per evaluation
   double n = normal_start;
   double lrho = std::log(options.ratio_start);
   double best = std::numeric_limits<double>::infinity();
@@ -225,39 +224,37 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
       return out;
     }
     // Level: the geometric mean of the two corrections (peak loads scale with all the bond
-    // strengths together).
-    n *= std::sqrt(targets.compressive / r.compressive * targets.tensile / r.tensile);
+    // strengths together), so each evaluation estimates the level n* = n * correction at its rho.
+    // At a rho evaluated before, the estimates of all its evaluations are averaged (in log): on a
+    // noisy response (2 mm single cores: UCS +-10 % for a 1 % change in n) the last correction
+    // alone makes the level wander about n* instead of settling on it.
     const double g = std::log(r.compressive / r.tensile / target_ratio);
     points.emplace_back(lrho, g);
+    levels.emplace_back(
+        lrho, std::log(n) + 0.5 * std::log(targets.compressive / r.compressive * targets.tensile /
+                                          r.tensile));
+    double level_sum = 0.0, level_count = 0.0;
+    for (const auto& [lr, ln] : levels)
+      if (lr == lrho) level_sum += ln, level_count += 1.0;
+    n = std::exp(level_sum / level_count);
     // Ratio already right: after the level correction both errors are about |g|/2.
     if (std::abs(g) <= options.tolerance) continue;
     // UCS/tensile is taken to grow with s/n (shear strength carries compression), unless the
     // evaluated points show otherwise; at most a factor 2 in rho per step before a bracket.
     // At least 5 % in rho per step: the ratio saturates and is noisy, a smaller step stalls.
-    auto [x, bracketed] = next_root_point(points, 1.0, std::log(2.0), std::log(1.05));
+    // Points at one rho (re-evaluated after a level correction) are merged into their mean
+    // residual first: next_root_point looks for sign changes between distinct x only, so residuals
+    // of both signs at one rho would hide a bracket with its neighbours (the soft limestone search
+    // with mineral grains evaluated s/n 11.376 four times around its ratio and was called
+    // unreachable; the granite 1 mm search walked past its root to s/n 16; docs/calibration.md
+    // "Mineral grains").
+    const auto [x, bracketed] =
+        next_root_point(merge_equal_x(points), 1.0, std::log(2.0), std::log(1.05));
     // Unreachable: no sign change, the next step leaves the range, and the range's end on that
     // side has been evaluated already (within 1 % in rho) without reaching the ratio.
-    const auto end_evaluated_beyond = [&](double next) {
-      for (const auto& [lr, gr] : points)
-        if ((next > lmax && lr >= lmax - 0.01) || (next < lmin && lr <= lmin + 0.01)) return true;
-      return false;
-    };
-    bool end_evaluated = end_evaluated_beyond(x);
-    // next_root_point looks for a sign change between distinct rho only, so residuals of both
-    // signs at one rho (noise) can hide a bracket: the soft limestone search with mineral grains
-    // evaluated s/n 16 above its 10.22, then s/n 11.376 four times (ratios 9.27-10.38), and was
-    // called unreachable (docs/calibration.md "Mineral grains"). With residuals of both signs the
-    // target is not out of reach: search again on the points merged per rho. Only here, where the
-    // search would give up, so that every search that never gave up this way keeps its path and
-    // the shipped 2 mm and 0.5 mm presets reproduce. The other steps still use the raw points,
-    // which is the known limit above (the granite 1 mm search walked past its root to s/n 16).
-    bool both_signs = false;
-    for (const auto& [lr, gr] : points) both_signs = both_signs || ((gr < 0.0) != (g < 0.0));
-    if (!bracketed && end_evaluated && both_signs) {
-      std::tie(x, bracketed) =
-          next_root_point(merge_equal_x(points), 1.0, std::log(2.0), std::log(1.05));
-      end_evaluated = end_evaluated_beyond(x);
-    }
+    bool end_evaluated = false;
+    for (const auto& [lr, gr] : points)
+      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
     if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
       double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;

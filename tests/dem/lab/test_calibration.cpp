@@ -111,9 +111,12 @@ TEST_CASE("search_strengths does not call a ratio unreachable that it has met on
   // --strength-seeds 6` (the soft limestone best point with 3 mm unbreakable mineral grains;
   // calibration.json of 2026-12-14, 02:20 UTC, values as written there). Evaluations 6-9 are at
   // s/n 11.376 with UCS/tensile 10.13, 10.38, 10.11, 9.27 around the target 48.056 / 4.702 =
-  // 10.22, evaluation 5 at s/n 16 gave 11.90. Before the fix, evaluation 9 ended the search as
-  // `unreachable` (the sign change at one s/n was skipped). Now the search must go on to an s/n
-  // between 11.376 and 16; the replay then answers with the targets themselves, so it converges.
+  // 10.22, evaluation 5 at s/n 16 gave 11.90. Before the fix of 5c63054, evaluation 9 ended the
+  // search as `unreachable` (the sign change at one s/n was skipped). Now the search must go on to
+  // an s/n between 11.376 and 16; the replay then answers with the targets themselves.
+  // The replay answers at the logged s/n with the logged strengths scaled by n / n_logged
+  // (strengths proportional to the level at one s/n, the search's own model): the level of
+  // evaluations 8-9 is now the mean over the evaluations at 11.376, not the logged one.
   struct Logged {
     double n, s, ucs, tensile;
   };
@@ -132,11 +135,12 @@ TEST_CASE("search_strengths does not call a ratio unreachable that it has met on
   const auto replay = [&](double n, double s) {
     const std::size_t k = call++;
     if (k >= log.size()) return lab::StrengthResponse{targets.compressive, targets.tensile, true, true};
-    // The search must take the logged path (same arithmetic, so to the last bits; 1e-12 allows
-    // for the 17 digits of the JSON).
-    CHECK(n == Approx(log[k].n).epsilon(1e-12));
-    CHECK(s == Approx(log[k].s).epsilon(1e-12));
-    return lab::StrengthResponse{log[k].ucs, log[k].tensile, true, true};
+    // The search must take the logged s/n path (1e-12 allows for the 17 digits of the JSON);
+    // the level of the first seven evaluations is the logged one too.
+    CHECK(s / n == Approx(log[k].s / log[k].n).epsilon(1e-12));
+    if (k < 7) CHECK(n == Approx(log[k].n).epsilon(1e-12));
+    const double scale = n / log[k].n;
+    return lab::StrengthResponse{log[k].ucs * scale, log[k].tensile * scale, true, true};
   };
   const auto r = lab::search_strengths(replay, targets, 4702e3 * 1e-3 * 0.05, {});
   REQUIRE(r.steps.size() == 10);
@@ -144,6 +148,65 @@ TEST_CASE("search_strengths does not call a ratio unreachable that it has met on
   const double rho = r.steps.back().bond_shear / r.steps.back().bond_normal;
   CHECK(rho > 11.376);
   CHECK(rho < 16.0);
+}
+
+TEST_CASE("search_strengths steps into the bracket that residuals of both signs at one s/n make with "
+          "a neighbour",
+          "[dem]") {
+  // The granite 1 mm search at half rates (docs/calibration.md "Mineral grains"): two evaluations
+  // at s/n 13.166 gave UCS/tensile 13.48 and 12.39 against the target 96.761 / 7.322 = 13.215, so
+  // their mean residual is below it, and the one at 13.825 gave 13.75 here (above it; log 13.75 /
+  // 13.215 = 0.040 > the 2 % tolerance). The merged points bracket the target in (13.166, 13.825).
+  // On the raw points the sign change at 13.166 hid that bracket, and the search stepped outward
+  // by its 5 % minimum to 13.825 x 1.05 = 14.52 (the real search walked out that way, to 14.52,
+  // 15.24 and 16.0).
+  const lab::StrengthTargets targets{96.761, 7.322};
+  const std::vector<double> ratios{13.48, 12.39, 13.75};
+  std::vector<double> asked;
+  const auto scripted = [&](double n, double s) {
+    asked.push_back(s / n);
+    const std::size_t k = asked.size() - 1;
+    // Tensile on target at every level (n = 1 gives 7.322), so only the ratio moves the search.
+    const double tensile = targets.tensile * n;
+    const double ratio = k < ratios.size() ? ratios[k] : targets.compressive / targets.tensile;
+    return lab::StrengthResponse{ratio * tensile, tensile, true, true};
+  };
+  lab::StrengthSearchOptions o;
+  o.ratio_start = 13.166;
+  o.max_iterations = 4;
+  lab::search_strengths(scripted, targets, 1.0, o);
+  REQUIRE(asked.size() == 4);
+  CHECK(asked[1] == Approx(13.166).epsilon(1e-12));  // |log 13.48/13.215| = 0.0198: same s/n
+  CHECK(asked[2] == Approx(13.166 * 1.05).epsilon(1e-9));  // merged residual -0.022: 5 % up
+  CHECK(asked[3] > 13.166);
+  CHECK(asked[3] < 13.166 * 1.05);
+}
+
+TEST_CASE("search_strengths takes the level at a repeated s/n as the mean of its evaluations' "
+          "estimates",
+          "[dem]") {
+  // Strengths proportional to n with a ratio on target and a level noise of +10 %, -10 %, +10 %
+  // ...: each evaluation estimates n* = n * 60 / UCS = 1 / (1 + e), whatever its n. The third
+  // evaluation's level must be the geometric mean of the first two estimates,
+  // sqrt(1 / 1.1 * 1 / 0.9) = 1.00504 (the last correction alone would give 1 / 0.9 = 1.111);
+  // the errors stay at 10 %, so it never converges.
+  const lab::StrengthTargets targets{60.0, 6.0};
+  std::vector<double> levels;
+  const auto noisy = [&](double n, double) {
+    levels.push_back(n);
+    const double e = levels.size() % 2 == 1 ? 0.1 : -0.1;
+    return lab::StrengthResponse{60.0 * n * (1.0 + e), 6.0 * n * (1.0 + e), true, true};
+  };
+  lab::StrengthSearchOptions o;
+  o.max_iterations = 3;
+  const auto r = lab::search_strengths(noisy, targets, 1.0, o);
+  CHECK(r.status == lab::SearchStatus::max_iterations);
+  REQUIRE(levels.size() == 3);
+  CHECK(levels[1] == Approx(1.0 / 1.1).epsilon(1e-12));
+  CHECK(levels[2] == Approx(std::sqrt(1.0 / 1.1 * (1.0 / 0.9))).epsilon(1e-12));
+  CHECK(levels[2] == Approx(1.00504).epsilon(1e-5));
+  // All at the start s/n: the ratio was right from the first evaluation.
+  CHECK(r.steps.back().bond_shear / r.steps.back().bond_normal == Approx(2.0).epsilon(1e-12));
 }
 
 TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for the same seed", "[dem]") {
@@ -293,14 +356,14 @@ TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean str
           "recorded", "[dem][slow]") {
   // data/materials/presets/aggregate-soft_limestone-1mm.toml was calibrated on the mean of twelve
   // core pairs (seeds 1-12, 1 mm, 30.5 / 51 mm/s, 3 mm mineral grains x 1e6); its comments
-  // record UCS 48681.6 kPa and tensile 4692.16 kPa (six digits, hence 1e-5), within 2 % of table
+  // record UCS 48869.4 kPa and tensile 4757.61 kPa (six digits, hence 1e-5), within 2 % of table
   // 3.2's 48056 and 4702 kPa. core_strengths builds exactly the cores the search evaluated, so the
   // same engine gives the same bits (docs/calibration.md "Mineral grains"). About 2 min.
   const lab::CoreEnsemble e =
       preset_ensemble_1mm("aggregate-soft_limestone-1mm.toml", 30.5e-3, 51e-3, 1000000);
   CHECK(e.unfailed == 0);
-  CHECK(e.mean_compressive == Approx(48681.6e3).epsilon(1e-5));
-  CHECK(e.mean_tensile == Approx(4692.16e3).epsilon(1e-5));
+  CHECK(e.mean_compressive == Approx(48869.4e3).epsilon(1e-5));
+  CHECK(e.mean_tensile == Approx(4757.61e3).epsilon(1e-5));
   CHECK(std::abs(e.mean_compressive / 48056e3 - 1.0) < 0.02);
   CHECK(std::abs(e.mean_tensile / 4702e3 - 1.0) < 0.02);
 }
@@ -310,13 +373,13 @@ TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths 
   // data/materials/presets/aggregate-granite-1mm.toml: twelve core pairs (seeds 1-12), 1 mm, 3 mm
   // mineral grains x 1e6, at half the seed's rates (15.25 / 25.5 mm/s; at 30.5 / 51 mm/s the
   // ratio stayed at 12.1-12.4 of the 13.2 needed: docs/calibration.md "Mineral grains"). Its
-  // comments record UCS 98588.8 kPa and tensile 7206.36 kPa (six digits, hence 1e-5), within 2 %
+  // comments record UCS 95642.5 kPa and tensile 7394.75 kPa (six digits, hence 1e-5), within 2 %
   // of table 3.2's 96761 and 7322 kPa. About 3 min.
   const lab::CoreEnsemble e =
       preset_ensemble_1mm("aggregate-granite-1mm.toml", 15.25e-3, 25.5e-3, 2000000);
   CHECK(e.unfailed == 0);
-  CHECK(e.mean_compressive == Approx(98588.8e3).epsilon(1e-5));
-  CHECK(e.mean_tensile == Approx(7206.36e3).epsilon(1e-5));
+  CHECK(e.mean_compressive == Approx(95642.5e3).epsilon(1e-5));
+  CHECK(e.mean_tensile == Approx(7394.75e3).epsilon(1e-5));
   CHECK(std::abs(e.mean_compressive / 96761e3 - 1.0) < 0.02);
   CHECK(std::abs(e.mean_tensile / 7322e3 - 1.0) < 0.02);
 }

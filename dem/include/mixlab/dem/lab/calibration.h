@@ -15,8 +15,11 @@
 //                      body forces, multiplying every bond strength by a factor multiplies every
 //                      peak load by the same factor, so the strength ratio UCS/tensile depends on
 //                      rho only. Each iteration evaluates (n, rho); rho follows a safeguarded
-//                      secant on (log rho, log(UCS/tensile)), n is rescaled by the geometric mean
-//                      of the two strength ratios target/achieved. A ratio target outside what
+//                      secant on (log rho, log(UCS/tensile)), the evaluations at one rho merged
+//                      into their mean residual. Each evaluation estimates the level n* = n x the
+//                      geometric mean of the two strength ratios target/achieved; the next n is
+//                      the geometric mean of the estimates at the current rho (all of them, so a
+//                      noisy response does not make n wander). A ratio target outside what
 //                      rho in [rho_min, rho_max] can give is reported as unreachable.
 //
 // 2. The DEM wrappers (calibrate_aggregate, calibrate_matrix) that run the virtual lab tests of
