@@ -383,6 +383,31 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
+TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
+          "peak has converged",
+          "[dem][slow]") {
+  // data/materials/presets/mixture-granite-Superpave-C-1mm.toml was calibrated at 3.125 mm/s on
+  // this specimen (seed 7, 1 mm, flat strips); its comments record 814.206 kPa (six digits, hence
+  // 1e-5), within 2 % of table 3.3's 800 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625`
+  // gave 813.9 / 814.2 / 825.8 kPa (docs/calibration.md), so halving the calibration rate moves
+  // the peak by +1.4 %, inside the 2 % the calibration allows. About 3 min.
+  MixtureSetup s = superpave_c(1e-3, "mixture-granite-Superpave-C-1mm.toml");
+  REQUIRE(s.materials.mineral_grains.has_value());
+  lab::LabOptions o;
+  o.max_steps = 3000000;
+  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
+                                   {0.003125, 0.0015625}, o);
+  REQUIRE(pts.size() == 2);
+  for (const auto& p : pts) {
+    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak);
+    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
+    CHECK(p.imbalance_at_peak < 0.05);
+  }
+  CHECK(pts[0].strength == Approx(814.206e3).epsilon(1e-5));
+  CHECK(std::abs(pts[0].strength / 800e3 - 1.0) < 0.02);
+  CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
+}
+
 // The bench's IDT (apps/cmd_lab_bench.cpp): the 0.5 mm specimen of seed 7 with the preset
 // calibrated at 0.5 mm, with its flat strips.
 Model bench_idt_model() {
