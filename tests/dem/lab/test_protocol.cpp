@@ -383,15 +383,11 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
-TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
-          "peak has converged",
-          "[dem][slow]") {
-  // data/materials/presets/mixture-granite-Superpave-C-1mm.toml was calibrated at 3.125 mm/s on
-  // this specimen (seed 7, 1 mm, flat strips); its comments record 814.206 kPa (six digits, hence
-  // 1e-5), within 2 % of table 3.3's 800 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625`
-  // gave 813.9 / 814.2 / 825.8 kPa (docs/calibration.md), so halving the calibration rate moves
-  // the peak by +1.4 %, inside the 2 % the calibration allows. About 3 min.
-  MixtureSetup s = superpave_c(1e-3, "mixture-granite-Superpave-C-1mm.toml");
+// The IDT peaks of a 1 mm mixture preset on the synthetic Superpave-C specimen of seed 7 at its
+// calibration rate, 3.125 mm/s, and at half of it, both past their peak and quasi-static (the two
+// platens within 5 %).
+std::vector<lab::RatePoint> idt_at_half_rate_1mm(const std::string& preset) {
+  MixtureSetup s = superpave_c(1e-3, preset);
   REQUIRE(s.materials.mineral_grains.has_value());
   lab::LabOptions o;
   o.max_steps = 3000000;
@@ -403,9 +399,35 @@ TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength a
     REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
     CHECK(p.imbalance_at_peak < 0.05);
   }
+  return pts;
+}
+
+TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
+          "peak has converged",
+          "[dem][slow]") {
+  // data/materials/presets/mixture-granite-Superpave-C-1mm.toml was calibrated at 3.125 mm/s on
+  // this specimen (seed 7, 1 mm, flat strips); its comments record 814.206 kPa (six digits, hence
+  // 1e-5), within 2 % of table 3.3's 800 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625`
+  // gave 813.9 / 814.2 / 825.8 kPa (docs/calibration.md), so halving the calibration rate moves
+  // the peak by +1.4 %, inside the 2 % the calibration allows. About 3 min.
+  const auto pts = idt_at_half_rate_1mm("mixture-granite-Superpave-C-1mm.toml");
   CHECK(pts[0].strength == Approx(814.206e3).epsilon(1e-5));
   CHECK(std::abs(pts[0].strength / 800e3 - 1.0) < 0.02);
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
+}
+
+TEST_CASE("The 1 mm soft limestone Superpave-C preset gives its recorded IDT strength on seed 7",
+          "[dem][slow]") {
+  // data/materials/presets/mixture-soft_limestone-Superpave-C-1mm.toml was calibrated at
+  // 3.125 mm/s on the mean of specimens 7-9 (851.283 kPa, -1.24 % against table 3.3's 862); its
+  // comments record seed 7's strength as 766.257 kPa (six digits, hence 1e-5). The halving of the
+  // rate is run (past the peak, quasi-static) but not held to 2 %: `mixlab lab idt ...
+  // --rate-study 6.25,3.125,1.5625` gave 844.8 / 766.3 / 784.1 kPa, +2.3 % at the halving, on a
+  // specimen whose peak moved by 7.7 % for a 0.1 % change of the bond factor during the
+  // single-specimen calibration (docs/calibration.md). About 4 min.
+  const auto pts = idt_at_half_rate_1mm("mixture-soft_limestone-Superpave-C-1mm.toml");
+  CHECK(pts[0].strength == Approx(766.257e3).epsilon(1e-5));
+  CHECK(pts[1].strength == Approx(784.141e3).epsilon(1e-5));  // the rate study's 1.5625 mm/s row
 }
 
 // The bench's IDT (apps/cmd_lab_bench.cpp): the 0.5 mm specimen of seed 7 with the preset
