@@ -54,7 +54,8 @@ std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<doubl
 // bracket (a secant step that hugs one end converges slowly on noisy DEM responses); without a
 // sign change a step outward from the end of the evaluated range (see below), limited to
 // `max_step_log` in x. Returns the point and whether a bracket exists.
-// Points must have distinct x (merge_equal_x): a sign change within one x is not a bracket.
+// A sign change between points of one x is not taken as a bracket: where x repeats, pass the
+// points through merge_equal_x first (search_strengths does).
 std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> points,
                                         double default_slope, double max_step_log,
                                         double min_step_log) {
@@ -254,7 +255,8 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     // side has been evaluated already (within 1 % in rho) without reaching the ratio.
     bool end_evaluated = false;
     for (const auto& [lr, gr] : points)
-      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
+      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) ||
+                      (x < lmin && lr <= lmin + 0.01);
     if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
       double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
