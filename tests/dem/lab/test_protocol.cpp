@@ -359,6 +359,30 @@ MixtureSetup superpave_c(double p,
   return {m, lab::specimen_model(syn.raster, m)};
 }
 
+// The IDT peaks of a Superpave-C setup at the mixture presets' calibration rate, 3.125 mm/s, and
+// at half of it, both past their peak and quasi-static (the two platens within 5 % at the peak).
+std::vector<lab::RatePoint> idt_at_calibration_rate_and_half(const MixtureSetup& s,
+                                                             std::size_t max_steps) {
+  lab::LabOptions o;
+  o.max_steps = max_steps;
+  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
+                                   {0.003125, 0.0015625}, o);
+  REQUIRE(pts.size() == 2);
+  for (const auto& p : pts) {
+    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak);
+    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
+    CHECK(p.imbalance_at_peak < 0.05);
+  }
+  return pts;
+}
+
+// The same on seed 7 at 1 mm with a mineral-grain mixture preset.
+std::vector<lab::RatePoint> idt_at_half_rate_1mm(const std::string& preset) {
+  const MixtureSetup s = superpave_c(1e-3, preset);
+  REQUIRE(s.materials.mineral_grains.has_value());
+  return idt_at_calibration_rate_and_half(s, 3000000);
+}
+
 TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "[dem][slow]") {
   // The rate at which the mixture preset is calibrated (docs/calibration.md) must be one at which
   // the peak has converged. Measured with `mixlab lab idt --specimen synthetic:gradation=
@@ -370,36 +394,8 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   // end: the two platens within 5 % of each other at the peak (at 50 mm/s they differ by 15-40 %
   // after the first breaks), and the last halving (3.125 -> 1.5625 mm/s) changes the peak by less
   // than 2 %, the calibration's tolerance.
-  MixtureSetup s = superpave_c(2e-3);
-  lab::LabOptions o;
-  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
-                                   {0.003125, 0.0015625}, o);
-  REQUIRE(pts.size() == 2);
-  for (const auto& p : pts) {
-    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak);
-    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
-    CHECK(p.imbalance_at_peak < 0.05);
-  }
+  const auto pts = idt_at_calibration_rate_and_half(superpave_c(2e-3), 400000);
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
-}
-
-// The IDT peaks of a 1 mm mixture preset on the synthetic Superpave-C specimen of seed 7 at its
-// calibration rate, 3.125 mm/s, and at half of it, both past their peak and quasi-static (the two
-// platens within 5 %).
-std::vector<lab::RatePoint> idt_at_half_rate_1mm(const std::string& preset) {
-  MixtureSetup s = superpave_c(1e-3, preset);
-  REQUIRE(s.materials.mineral_grains.has_value());
-  lab::LabOptions o;
-  o.max_steps = 3000000;
-  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
-                                   {0.003125, 0.0015625}, o);
-  REQUIRE(pts.size() == 2);
-  for (const auto& p : pts) {
-    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak);
-    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
-    CHECK(p.imbalance_at_peak < 0.05);
-  }
-  return pts;
 }
 
 TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
