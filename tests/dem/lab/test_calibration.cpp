@@ -350,6 +350,17 @@ lab::CoreEnsemble preset_ensemble_1mm(const std::string& preset, double ucs_velo
   return lab::summarize_cores(cores);
 }
 
+// Every pair failed, the mean strengths (Pa) equal the preset's record lines (six digits, hence
+// 1e-5), and they lie within the calibration's 2 % of table 3.2's row.
+void check_recorded_means(const lab::CoreEnsemble& e, const lab::StrengthTargets& recorded,
+                          const lab::StrengthTargets& table) {
+  CHECK(e.unfailed == 0);
+  CHECK(e.mean_compressive == Approx(recorded.compressive).epsilon(1e-5));
+  CHECK(e.mean_tensile == Approx(recorded.tensile).epsilon(1e-5));
+  CHECK(std::abs(e.mean_compressive / table.compressive - 1.0) < 0.02);
+  CHECK(std::abs(e.mean_tensile / table.tensile - 1.0) < 0.02);
+}
+
 }  // namespace
 
 TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean strengths its calibration "
@@ -361,11 +372,7 @@ TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean str
   // same engine gives the same bits (docs/calibration.md "Mineral grains"). About 2 min.
   const lab::CoreEnsemble e =
       preset_ensemble_1mm("aggregate-soft_limestone-1mm.toml", 30.5e-3, 51e-3, 1000000);
-  CHECK(e.unfailed == 0);
-  CHECK(e.mean_compressive == Approx(48869.4e3).epsilon(1e-5));
-  CHECK(e.mean_tensile == Approx(4757.61e3).epsilon(1e-5));
-  CHECK(std::abs(e.mean_compressive / 48056e3 - 1.0) < 0.02);
-  CHECK(std::abs(e.mean_tensile / 4702e3 - 1.0) < 0.02);
+  check_recorded_means(e, {48869.4e3, 4757.61e3}, {48056e3, 4702e3});
 }
 
 TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths its calibration recorded",
@@ -377,11 +384,7 @@ TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths 
   // of table 3.2's 96761 and 7322 kPa. About 3 min.
   const lab::CoreEnsemble e =
       preset_ensemble_1mm("aggregate-granite-1mm.toml", 15.25e-3, 25.5e-3, 2000000);
-  CHECK(e.unfailed == 0);
-  CHECK(e.mean_compressive == Approx(95642.5e3).epsilon(1e-5));
-  CHECK(e.mean_tensile == Approx(7394.75e3).epsilon(1e-5));
-  CHECK(std::abs(e.mean_compressive / 96761e3 - 1.0) < 0.02);
-  CHECK(std::abs(e.mean_tensile / 7322e3 - 1.0) < 0.02);
+  check_recorded_means(e, {95642.5e3, 7394.75e3}, {96761e3, 7322e3});
 }
 
 TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-seed range", "[dem]") {
