@@ -71,6 +71,16 @@ double sign_of(double v) {
   return static_cast<double>(static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0));
 }
 
+#if defined(__SSE2__)
+// The widest fast path the options allow and the CPU has.
+Simd simd_level(Simd wanted) {
+  Simd have = Simd::sse2;
+  if (__builtin_cpu_supports("avx")) have = Simd::avx;
+  if (wanted == Simd::best) return have;
+  return static_cast<std::uint8_t>(wanted) < static_cast<std::uint8_t>(have) ? have : wanted;
+}
+#endif
+
 }  // namespace
 
 struct Simulation::State {
@@ -78,6 +88,7 @@ struct Simulation::State {
   SimulationOptions opt;
   int threads = 1;
   bool parallel = false;  // n >= options.min_parallel_disks
+  Simd simd = Simd::none;  // the fast path in use: options.simd capped by the CPU (setup)
 
   // Disks, internal order.
   std::size_t n = 0;
@@ -175,6 +186,9 @@ void Simulation::State::setup() {
   if (opt.threads < 0) bad(detail::format("options.threads is {}, but must be >= 0", opt.threads));
   if (opt.check_every == 0) bad("options.check_every is 0, but must be >= 1");
   threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+#if defined(__SSE2__)
+  simd = simd_level(opt.simd);
+#endif
 
   n = model.disks.size();
   parallel = n >= opt.min_parallel_disks;
@@ -772,10 +786,6 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
     slow(c + 3);
   }
 }
-
-bool cpu_has_avx() {
-  return __builtin_cpu_supports("avx");
-}
 #endif
 
 }  // namespace
@@ -847,24 +857,27 @@ void Simulation::State::contact_forces() {
   };
 #if defined(__SSE2__)
   // Blocks of contacts through the fast path (fast_contacts_*), whose lanes hand anything but an
-  // intact bond that holds to `one`; the widest the CPU has (the choice cannot change the bits).
+  // intact bond that holds to `one`; options.simd capped by the CPU (the choice cannot change the
+  // bits: test_determinism.cpp).
   const ContactSpan span{pi, pj, pd, ptype, pflags, pov, pfs, pnb, psb, pf, table, h};
-  const bool avx = cpu_has_avx();
   constexpr std::ptrdiff_t block = 256;  // contacts per call; a multiple of 4
   const std::ptrdiff_t blocks = count / block, whole = blocks * block;
 #pragma omp for schedule(static) nowait
   for (std::ptrdiff_t q = 0; q < blocks; ++q) {
-    if (avx)
-      fast_contacts_avx(span, q * block, (q + 1) * block, one);
-    else
-      fast_contacts_sse2(span, q * block, (q + 1) * block, one);
+    const std::ptrdiff_t b = q * block, e = b + block;
+    switch (simd) {
+      case Simd::avx: fast_contacts_avx(span, b, e, one); break;
+      case Simd::sse2: fast_contacts_sse2(span, b, e, one); break;
+      default:
+        for (std::ptrdiff_t c = b; c < e; ++c) one(c);
+    }
   }
   // The rest (fewer than a block); the single's barrier is the one the disk loop needs.
 #pragma omp single
   {
-    const std::ptrdiff_t even = whole + (count - whole) / 2 * 2;
+    const std::ptrdiff_t even = simd == Simd::none ? whole : whole + (count - whole) / 2 * 2;
     fast_contacts_sse2(span, whole, even, one);
-    if (even < count) one(count - 1);
+    for (std::ptrdiff_t c = even; c < count; ++c) one(c);
   }
 #else
 #pragma omp for schedule(static)

@@ -81,3 +81,50 @@ TEST_CASE("One and two OpenMP threads give bit-identical results", "[dem]") {
   CHECK(differing_contacts == 0);
   CHECK(e1.breakage > 0.0);  // bonds broke: the run exercised the break path
 }
+
+TEST_CASE("Every SIMD width of the contact loop gives the general contact law's bits", "[dem]") {
+  // simulation.h: the fast paths' lanes do the scalar operations in the scalar order, and a
+  // group that is not all intact bonds goes through the general law. The reference is
+  // Simd::none (every contact through the law). A width the CPU lacks falls back to a narrower
+  // one, so on such a CPU the wider cases repeat a narrower check. Aggregate blocks with stiffer
+  // AA and AM rows make groups of mixed contact types (the per-lane stiffness branch); the
+  // breaking bonds send groups down the slow path part way through.
+  Model model = breaking(40);
+  for (std::size_t k = 0; k < model.disks.size(); ++k)
+    if ((k / 7) % 3 == 0) model.disks[k].phase = Phase::aggregate, model.disks[k].grain = 0;
+  model.contacts[ContactType::aggregate_aggregate].kn *= 2.0;
+  model.contacts[ContactType::aggregate_aggregate].ks *= 2.0;
+  model.contacts[ContactType::aggregate_matrix].kn *= 1.5;
+  model.contacts[ContactType::aggregate_matrix].ks *= 1.5;
+  auto run = [&](Simd simd) {
+    SimulationOptions opt;
+    opt.simd = simd;
+    Simulation sim(model, opt);
+    sim.step(1500);
+    return std::make_pair(sim.snapshot(), sim.energies());
+  };
+  const auto [ref, eref] = run(Simd::none);
+  REQUIRE(eref.breakage > 0.0);  // bonds broke: the slow path ran beside the fast one
+  for (Simd simd : {Simd::sse2, Simd::avx, Simd::best}) {
+    CAPTURE(static_cast<int>(simd));
+    const auto [got, e] = run(simd);
+    REQUIRE(got.disks.size() == ref.disks.size());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < ref.disks.size(); ++k)
+      differing += got.disks[k].position.x != ref.disks[k].position.x ||
+                   got.disks[k].position.y != ref.disks[k].position.y ||
+                   got.disks[k].velocity.x != ref.disks[k].velocity.x ||
+                   got.disks[k].velocity.y != ref.disks[k].velocity.y ||
+                   got.disks[k].spin != ref.disks[k].spin;
+    CHECK(differing == 0);
+    CHECK(e.kinetic == eref.kinetic);
+    CHECK(e.elastic == eref.elastic);
+    CHECK(e.breakage == eref.breakage);
+    REQUIRE(got.contacts.size() == ref.contacts.size());
+    std::size_t differing_contacts = 0;
+    for (std::size_t c = 0; c < ref.contacts.size(); ++c)
+      differing_contacts += got.contacts[c].fn != ref.contacts[c].fn ||
+                            got.contacts[c].fs != ref.contacts[c].fs;
+    CHECK(differing_contacts == 0);
+  }
+}

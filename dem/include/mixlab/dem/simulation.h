@@ -34,6 +34,12 @@
 
 namespace mixlab::dem {
 
+/// The widest SIMD instruction set the engine's fast paths may use (x86-64). Every choice gives
+/// the same bits (test_determinism.cpp): the lanes do the scalar operations in the scalar order.
+/// `best` takes the widest the CPU has, and a wider one than the CPU has falls back to that;
+/// `none` evaluates every contact through the general contact law (the reference for the others).
+enum class Simd : std::uint8_t { best, avx, sse2, none };
+
 struct SimulationOptions {
   double damping = 0.7;    // local damping coefficient alpha in [0, 1)
   double time_step = 0.0;  // s; 0 = the stable time step times `safety`
@@ -47,6 +53,7 @@ struct SimulationOptions {
   std::size_t min_parallel_disks = 4096;
   /// Steps between checks for non-finite state and energy growth (each check is O(N)).
   std::size_t check_every = 100;
+  Simd simd = Simd::best;
 };
 
 /// Where a run stands between two of its steps, so that a paused run (RunOptions::on_progress)
