@@ -5,10 +5,12 @@
 //   mixlab lab brazilian --specimen uniform:pixel_mm=1,phase=aggregate --materials rock.toml
 //   mixlab lab ucs --specimen lattice:nx=50,ny=50,pixel_mm=1 --materials data/materials/lattice.toml
 //   mixlab lab idt ... --rate-study 200,100,50,25
+//   mixlab lab brazilian ... --hold-check 0.95 --hold-steps 50000
 //
 // Everything goes into --out DIR, atomically: force_displacement.csv, force_displacement.svg/png,
 // stage_<case>.vtp and contacts_<case>.csv (the three load stages), final.vtp, result.json,
-// run.json; with --rate-study rate_study.csv and rate_study.svg/png. See docs/lab.md.
+// run.json; with --rate-study rate_study.csv and rate_study.svg/png; with --hold-check F hold.csv
+// (the held platen's records). See docs/lab.md.
 //
 // Checkpoints (issue 8, docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
 // --checkpoint-seconds S write --out DIR/checkpoint-<step>.bin during the loading run (the last two
@@ -253,6 +255,8 @@ struct LabArgs {
   std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
   double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
   std::string resume;                // folder whose newest checkpoint to continue
+  double hold_check = 0.0;           // fraction of the peak to hold at; 0 = no hold check
+  std::size_t hold_steps = 50000;
 };
 
 // The command's model options, stored in each checkpoint so that a resume with another specimen,
@@ -282,10 +286,10 @@ std::vector<double> parse_list(const std::string& option, const std::string& tex
   return out;
 }
 
-std::string curve_csv(const lab::LabResult& r) {
+std::string curve_csv(const std::vector<lab::LoadPoint>& curve) {
   std::string t = "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM,"
       "velocity_mm_s\n";
-  for (const auto& p : r.curve)
+  for (const auto& p : curve)
     t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g}\n", p.step, p.time,
                      p.displacement * 1e3, p.load, p.load_top, p.load_bottom, p.broken[0],
                      p.broken[1], p.broken[2], p.velocity * 1e3);
@@ -450,12 +454,19 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   if (!(a.safety > 0.0 && a.safety <= 1.0))
     throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
   check_quiet_interval_options(a.fast_velocity_mm_s, a.velocity_mm_s, a.quiet_steps);
+  if (!(a.hold_check >= 0.0 && a.hold_check <= 1.0))
+    throw std::invalid_argument(
+        fmt::format("--hold-check is {}, but must be 0 (off) or in (0, 1]", a.hold_check));
+  if (a.hold_check > 0.0 && a.hold_steps == 0)
+    throw std::invalid_argument("--hold-steps is 0, but must be >= 1");
   std::vector<double> rates;
   if (!a.rate_study.empty()) rates = parse_list("--rate-study", a.rate_study);
   if (!(a.checkpoint_seconds >= 0.0) || !std::isfinite(a.checkpoint_seconds))
     throw std::invalid_argument(
         fmt::format("--checkpoint-seconds is {}, but must be >= 0", a.checkpoint_seconds));
   const bool checkpointing = a.checkpoint_every > 0 || a.checkpoint_seconds > 0.0;
+  if (a.hold_check > 0.0 && !rates.empty())
+    throw std::invalid_argument("--hold-check checks one lab test, not a --rate-study");
   if ((checkpointing || !a.resume.empty()) && !rates.empty())
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds/--resume checkpoint one lab test, not a "
@@ -521,6 +532,8 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"strip_width_mm", a.strip_width_mm},
               {"strip_face", a.strip_face},
               {"threads", a.threads},
+              {"hold_check", a.hold_check},
+              {"hold_steps", a.hold_steps},
               {"out", out.string()}};
 
   if (!rates.empty()) {
@@ -599,7 +612,17 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
              {"figure", {"force_displacement.svg", "force_displacement.png"}},
              {"result", "result.json"},
              {"run", "run.json"}};
-  write_file_atomic(out / "force_displacement.csv", curve_csv(r));
+  std::optional<lab::HoldCheck> hold;
+  if (a.hold_check > 0.0) {
+    lab::HoldOptions ho;
+    ho.fraction = a.hold_check;
+    ho.steps = a.hold_steps;
+    hold = lab::hold_check(setup.model, r, o, ho);
+    if (!a.quiet) fmt::print(stderr, "\n");
+    write_file_atomic(out / "hold.csv", curve_csv(hold->curve));
+    files["hold"] = "hold.csv";
+  }
+  write_file_atomic(out / "force_displacement.csv", curve_csv(r.curve));
   render_figure(curve_figure(r), out / "force_displacement");
   json stages = json::array();
   for (const auto& s : r.stages) {
@@ -640,6 +663,18 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
                {"failure_at_end", failure_json(r.failure_at_end)},
                {"stages", stages}};
   if (r.failure_at_peak) summary["failure_at_peak"] = failure_json(*r.failure_at_peak);
+  if (hold)
+    summary["hold_check"] = {{"fraction", hold->fraction},
+                             {"held_steps", hold->end.step - hold->start.step},
+                             {"start_step", hold->start.step},
+                             {"start_load_N", hold->start.load},
+                             {"end_load_N", hold->end.load},
+                             {"min_load_N", hold->min_load},
+                             {"change", hold->change},
+                             {"broken_during", hold->broken_during},
+                             {"tolerance", hold->tolerance},
+                             {"holds", hold->holds},
+                             {"wall_s", hold->seconds}};
   summary["files"] = files;
   write_file_atomic(out / "result.json", to_json_text(summary));
   json run = run_info(config);
@@ -658,6 +693,15 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
                r.failure_at_peak ? "at the peak" : "at the end", f.all.total(), f.all.tension,
                f.all.shear, f.by_type[0].total(), f.by_type[1].total(), f.by_type[2].total(),
                f.near_platens.total(), f.central.total(), f.axial_band.total(), lab::to_string(f.pattern));
+    if (hold)
+      fmt::print("  hold check: platen stopped at {:.0f} % of the peak (step {}, {:.4f} kN) for {} "
+                 "steps: {:.4f} kN ({:+.2f} %), {} bonds broke -> {} (tolerance {:.0f} %), {:.1f} s\n",
+                 100.0 * hold->fraction, hold->start.step, hold->start.load * 1e-3,
+                 hold->end.step - hold->start.step, hold->end.load * 1e-3, 100.0 * hold->change,
+                 hold->broken_during,
+                 hold->holds ? "holds (the peak is quasi-static)"
+                             : "does not hold (the loading outran the specimen; slow it down)",
+                 100.0 * hold->tolerance, hold->seconds);
     fmt::print("written to {}\n", out.string());
   }
 }
@@ -695,6 +739,12 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
                 "T 322 arc; on a pixel specimen it bears on the row's two end disks)")
       ->capture_default_str();
   c->add_option("--rate-study", a->rate_study, "V1,V2,... (mm/s): peak load against platen velocity");
+  c->add_option("--hold-check", a->hold_check,
+                "after the test, replay it to this fraction of the peak, stop the platen and hold: "
+                "a quasi-static peak keeps its load (0 = off; e.g. 0.95)")
+      ->capture_default_str();
+  c->add_option("--hold-steps", a->hold_steps, "steps the platen stands in the hold check")
+      ->capture_default_str();
   c->add_option("--damping", a->damping, "local damping coefficient")->capture_default_str();
   c->add_option("--safety", a->safety, "time step / each disk's critical step (density scaling)")
       ->capture_default_str();

@@ -363,13 +363,18 @@ double median_critical_time_step(const Model& model, double safety) {
   return safety * crit[crit.size() / 2];
 }
 
-LabResult run_lab_test(const Model& model, LabTest test, double size_m, double width_m,
-                       const LabOptions& options) {
-  check_options(options);
+namespace {
+
+void check_loading_model(const Model& model, const char* who) {
   if (model.walls.size() != 2)
     throw DemInputError(detail::format(
-        "run_lab_test: the model has {} walls, but needs the 2 of add_loading_walls",
+        "{}: the model has {} walls, but needs the 2 of add_loading_walls", who,
         model.walls.size()));
+}
+
+// The loading run's simulation: the options' damping, time step and density scaling, the bottom
+// platen fixed, the top one moving down at the loading velocity.
+Simulation loading_simulation(const Model& model, const LabOptions& options) {
   SimulationOptions so;
   so.damping = options.damping;
   so.safety = options.safety;
@@ -378,6 +383,54 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   so.time_step = options.time_step > 0.0 ? options.time_step
                                          : median_critical_time_step(model, options.safety);
   if (!options.density_scaling && options.time_step == 0.0) so.time_step = 0.0;
+  Simulation sim(model, so);
+  sim.set_wall_velocity(0, {0.0, 0.0});
+  sim.set_wall_velocity(1, {0.0, -options.velocity});
+  return sim;
+}
+
+LoadPoint read_point(const Simulation& sim, const std::array<std::size_t, contact_type_count>& init) {
+  const LoadReading b = sim.wall_load(0), t = sim.wall_load(1);
+  LoadPoint p;
+  p.step = sim.step_count();
+  p.time = sim.time();
+  p.displacement = -(t.displacement.y - b.displacement.y);
+  p.load_top = t.force.y;       // the disks push the top platen up
+  p.load_bottom = -b.force.y;   // and the bottom one down
+  p.load = 0.5 * (p.load_top + p.load_bottom);
+  p.broken = broken_bonds(sim, init);
+  return p;
+}
+
+// Steps a fresh loading simulation to `target` with the platen speeds of the recorded `curve`
+// and the loading run's chunks (record_every), so it reaches the recorded states bit for bit.
+// next_point is the record that ends the current interval (start at 1 for a fresh simulation).
+// `after_chunk` runs after every chunk; returning true stops the replay (false is returned).
+bool replay_loading(Simulation& sim, const std::vector<LoadPoint>& curve, std::size_t target,
+                    std::size_t record_every, std::size_t& next_point,
+                    const std::function<bool()>& after_chunk) {
+  while (sim.step_count() < target) {
+    while (curve[next_point].step <= sim.step_count()) ++next_point;
+    sim.set_wall_velocity(1, {0.0, -curve[next_point].velocity});
+    sim.step(std::min(record_every, target - sim.step_count()));
+    if (after_chunk && after_chunk()) return false;
+  }
+  return true;
+}
+
+void check_replayed(const LoadPoint& replayed, const LoadPoint& recorded, const char* who) {
+  if (replayed.load != recorded.load)
+    throw LabError(detail::format(
+        "{}: the re-run is not deterministic (load {} N at step {}, first run {} N)", who,
+        replayed.load, recorded.step, recorded.load));
+}
+
+}  // namespace
+
+LabResult run_lab_test(const Model& model, LabTest test, double size_m, double width_m,
+                       const LabOptions& options) {
+  check_options(options);
+  check_loading_model(model, "run_lab_test");
 
   LabResult result;
   result.test = test;
@@ -389,27 +442,9 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   result.bonds = model.bonds.size();
   result.velocity = options.velocity;
 
-  auto make_sim = [&] {
-    Simulation sim(model, so);
-    sim.set_wall_velocity(0, {0.0, 0.0});
-    sim.set_wall_velocity(1, {0.0, -options.velocity});
-    return sim;
-  };
-  auto read = [&](const Simulation& sim, const std::array<std::size_t, contact_type_count>& init) {
-    const LoadReading b = sim.wall_load(0), t = sim.wall_load(1);
-    LoadPoint p;
-    p.step = sim.step_count();
-    p.time = sim.time();
-    p.displacement = -(t.displacement.y - b.displacement.y);
-    p.load_top = t.force.y;       // the disks push the top platen up
-    p.load_bottom = -b.force.y;   // and the bottom one down
-    p.load = 0.5 * (p.load_top + p.load_bottom);
-    p.broken = broken_bonds(sim, init);
-    return p;
-  };
-
+  const auto read = read_point;
   const auto start = std::chrono::steady_clock::now();
-  Simulation sim = make_sim();
+  Simulation sim = loading_simulation(model, options);
   result.time_step = sim.time_step();
   const auto initial = sim.initial_bonds();
   const LabCheckpoints& ck = options.checkpoints;
@@ -521,33 +556,28 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
                    [&](const Stage& a, const Stage& b) { return a.index < b.index; });
 
   const auto rerun_start = std::chrono::steady_clock::now();
-  Simulation again = make_sim();
+  Simulation again = loading_simulation(model, options);
   std::vector<StageSnapshot> taken;
   std::size_t next_point = 1;  // the record that ends the re-run's current interval
+  const auto after_chunk = [&] {
+    if (options.progress) {
+      Progress pr;
+      pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
+      pr.load = read(again, initial).load, pr.peak = result.peak_load;
+      options.progress(pr);
+    }
+    return checkpointing && ck.stop && ck.stop();
+  };
   for (const Stage& s : by_step) {
     const std::size_t target = result.curve[s.index].step;
-    while (again.step_count() < target) {
-      while (result.curve[next_point].step <= again.step_count()) ++next_point;
-      again.set_wall_velocity(1, {0.0, -result.curve[next_point].velocity});
-      again.step(std::min(options.record_every, target - again.step_count()));
-      if (options.progress) {
-        Progress pr;
-        pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
-        pr.load = read(again, initial).load, pr.peak = result.peak_load;
-        options.progress(pr);
-      }
-      if (checkpointing && ck.stop && ck.stop()) {
-        result.paused = true;  // the loading results are set, the stages are not
-        result.rerun_seconds = seconds_since(rerun_start);
-        return result;
-      }
+    if (!replay_loading(again, result.curve, target, options.record_every, next_point,
+                        after_chunk)) {
+      result.paused = true;  // the loading results are set, the stages are not
+      result.rerun_seconds = seconds_since(rerun_start);
+      return result;
     }
     const LoadPoint check = read(again, initial);
-    if (check.load != result.curve[s.index].load)
-      throw LabError(detail::format(
-          "run_lab_test: the stage re-run is not deterministic (load {} N at step {}, first run {} "
-          "N)",
-          check.load, target, result.curve[s.index].load));
+    check_replayed(check, result.curve[s.index], "run_lab_test: the stage re-run");
     taken.push_back({s.stage, target, check.load, check.displacement,
                      again.snapshot(options.max_force_definition)});
   }
@@ -558,6 +588,61 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   result.stages = std::move(taken);
   result.failure_at_peak = classify_failure(model, result.stages.front().snapshot, regions);
   return result;
+}
+
+HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptions& options,
+                     const HoldOptions& hold) {
+  check_options(options);
+  check_loading_model(model, "hold_check");
+  if (!(hold.fraction > 0.0 && hold.fraction <= 1.0))
+    throw DemInputError(
+        detail::format("hold_check: fraction is {}, but must be in (0, 1]", hold.fraction));
+  if (hold.steps == 0) throw DemInputError("hold_check: steps is 0, but must be >= 1");
+  if (!(hold.tolerance >= 0.0 && hold.tolerance < 1.0))
+    throw DemInputError(
+        detail::format("hold_check: tolerance is {}, but must be in [0, 1)", hold.tolerance));
+  if (result.curve.empty() || result.peak_index >= result.curve.size() || !(result.peak_load > 0.0))
+    throw DemInputError("hold_check: the result has no peak (run_lab_test first)");
+  const std::vector<LoadPoint>& curve = result.curve;
+  std::size_t start = 0;  // the first record on the rising branch at or above the held level
+  while (start < result.peak_index && curve[start].load < hold.fraction * result.peak_load) ++start;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim = loading_simulation(model, options);
+  const auto initial = sim.initial_bonds();
+  std::size_t next_point = 1;
+  replay_loading(sim, curve, curve[start].step, options.record_every, next_point, {});
+  const LoadPoint first = read_point(sim, initial);
+  check_replayed(first, curve[start], "hold_check: the re-run to the held level");
+
+  HoldCheck out;
+  out.fraction = hold.fraction;
+  out.tolerance = hold.tolerance;
+  out.start = first;
+  out.min_load = first.load;
+  out.curve.push_back(first);
+  sim.set_wall_velocity(1, {0.0, 0.0});
+  const std::size_t end = first.step + hold.steps;
+  while (sim.step_count() < end) {
+    sim.step(std::min(options.record_every, end - sim.step_count()));
+    LoadPoint p = read_point(sim, initial);
+    p.velocity = 0.0;
+    out.min_load = std::min(out.min_load, p.load);
+    out.curve.push_back(p);
+    if (options.progress) {
+      Progress pr;
+      pr.step = p.step, pr.load = p.load, pr.peak = result.peak_load;
+      pr.displacement = p.displacement, pr.post_peak = p.load < first.load;
+      options.progress(pr);
+    }
+  }
+  out.end = out.curve.back();
+  const auto total = [](const LoadPoint& p) { return p.broken[0] + p.broken[1] + p.broken[2]; };
+  out.broken_during = total(out.end) - total(first);
+  out.change = first.load > 0.0 ? out.end.load / first.load - 1.0 : 0.0;
+  out.holds = out.change >= -hold.tolerance;
+  out.seconds = seconds_since(t0);
+  return out;
 }
 
 std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materials& materials,

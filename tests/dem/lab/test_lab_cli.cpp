@@ -3,6 +3,7 @@
 // bench's set-up, and the 0.5 mm CMHB-C preset against table 3.3 ([slow]).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -89,6 +90,38 @@ TEST_CASE("Bad lab options are exit 2 naming the option", "[cli]") {
                     " --rate-study 10,abc");
   CHECK(b.code == 2);
   CHECK(b.err.find("--rate-study") != std::string::npos);
+}
+
+TEST_CASE("A hold check fraction outside (0, 1], with a rate study or with no held steps is "
+          "exit 2 naming the option", "[cli]") {
+  const std::string base = "lab brazilian --specimen uniform:pixel_mm=4 --materials " + matrix;
+  for (const std::string bad : {" --hold-check 1.5", " --hold-check -0.1",
+                                " --hold-check 0.9 --hold-steps 0",
+                                " --hold-check 0.9 --rate-study 50,25"}) {
+    CAPTURE(bad);
+    const Run r = run(base + bad);
+    CHECK(r.code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find("--hold-") != std::string::npos);
+  }
+}
+
+TEST_CASE("A Brazilian test with --hold-check writes hold.csv and the hold's keys in --json",
+          "[cli]") {
+  const auto dir = std::filesystem::temp_directory_path() / "mixlab-lab-hold";
+  const std::string cmd = std::string(MIXLAB_EXE) + " lab brazilian --specimen uniform:pixel_mm=4 " +
+                          "--materials " + matrix + " --no-stages --no-vtk --hold-check 0.95 " +
+                          "--hold-steps 200 --quiet --json --out " + dir.string() + " > " +
+                          (dir.string() + ".json");
+  std::filesystem::create_directories(dir);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  // 200 held steps at the default 20 steps a record: the start record and 10 more.
+  const std::string csv = mixlab::test::read_file((dir / "hold.csv").string());
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 1 + 10);
+  const std::string text = mixlab::test::read_file(dir.string() + ".json");
+  for (const char* key : {"\"hold_check\"", "\"holds\"", "\"start_load_N\"", "\"end_load_N\"",
+                          "\"broken_during\"", "\"held_steps\""})
+    CHECK(text.find(key) != std::string::npos);
 }
 
 TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cli]") {

@@ -303,6 +303,84 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   CHECK(last_change < largest_earlier);
 }
 
+namespace {
+
+// The homogeneous 50 mm Brazilian disk at 2 mm of `mixlab lab brazilian --specimen
+// uniform:pixel_mm=2,phase=matrix --materials data/materials/presets/mixture-hard_limestone.toml`
+// (its 0.5 mm forces converted to 2 mm, as the command does), run at v (m/s) without stages.
+struct BrazilianRun {
+  Setup setup;
+  lab::LabOptions options;
+  lab::LabResult result;
+};
+BrazilianRun homogeneous_brazilian(double v) {
+  const double p = 2e-3;
+  Materials m = mixlab::dem::load_materials(data + "materials/presets/mixture-hard_limestone.toml");
+  m = lab::at_resolution(m, p, 0.05);
+  Model model = lab::specimen_model(uniform_disk(sp::Geometry::disk50, p), m, {});
+  lab::add_loading_walls(model, lab::LabTest::brazilian, m);
+  lab::LabOptions o;
+  o.velocity = v;
+  o.stage_snapshots = false;
+  lab::LabResult r = lab::run_lab_test(model, lab::LabTest::brazilian, 0.05, 0.05, o);
+  return {{m, std::move(model)}, o, std::move(r)};
+}
+
+}  // namespace
+
+TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the held disk",
+          "[dem]") {
+  // At 50 mm/s this disk peaks at 13.76 kN, at 12.5 mm/s at 12.86 kN (the CLI command above,
+  // 2026-12-19): the fast run's platen is ahead of the disk. Stopped at 95 % of that peak, the
+  // crack that was running keeps running at the standing platen, and the disk splits (measured:
+  // the load falls to 0, 214 bonds break, within 20 000 steps), while the 12.5 mm/s run's held
+  // disk keeps its load (next test). A split is the unambiguous outcome the check must report.
+  const BrazilianRun b = homogeneous_brazilian(0.05);
+  REQUIRE(b.result.outcome == lab::Outcome::post_peak_drop);
+  lab::HoldOptions h;
+  h.steps = 20000;
+  const lab::HoldCheck c = lab::hold_check(b.setup.model, b.result, b.options, h);
+  CHECK_FALSE(c.holds);
+  CHECK(c.change < -0.5);
+  CHECK(c.broken_during > 0);
+  CHECK(c.min_load <= c.end.load);
+  CHECK(c.end.step - c.start.step == h.steps);
+}
+
+TEST_CASE("A hold check at 95 % of a Brazilian peak loaded slowly keeps the load and starts at "
+          "the loading run's own record", "[dem]") {
+  // 12.5 mm/s, held 20 000 steps: the load changed by -0.01 % with no bond broken (measured with
+  // the CLI command above). The hold tolerance is 2 %; the assertion allows 0.5 %, a quarter of
+  // it, and no break.
+  const BrazilianRun b = homogeneous_brazilian(0.0125);
+  REQUIRE(b.result.outcome == lab::Outcome::post_peak_drop);
+  lab::HoldOptions h;
+  h.steps = 20000;
+  const lab::HoldCheck c = lab::hold_check(b.setup.model, b.result, b.options, h);
+  CHECK(c.holds);
+  CHECK(std::abs(c.change) < 0.005);
+  CHECK(c.broken_during == 0);
+  // The replay reaches the first record at or above 95 % of the peak, with the first run's bits.
+  const auto& curve = b.result.curve;
+  std::size_t k = 0;
+  while (curve[k].load < 0.95 * b.result.peak_load) ++k;
+  CHECK(c.start.step == curve[k].step);
+  CHECK(c.start.load == curve[k].load);
+  CHECK(c.curve.front().step == c.start.step);
+  CHECK(c.curve.size() == 1 + h.steps / b.options.record_every);
+  // Bad hold options are input errors naming the field.
+  for (double f : {0.0, 1.5}) {
+    lab::HoldOptions bad;
+    bad.fraction = f;
+    CHECK_THROWS_WITH(lab::hold_check(b.setup.model, b.result, b.options, bad),
+                      Catch::Contains("fraction"));
+  }
+  lab::HoldOptions none;
+  none.steps = 0;
+  CHECK_THROWS_WITH(lab::hold_check(b.setup.model, b.result, b.options, none),
+                    Catch::Contains("steps"));
+}
+
 TEST_CASE("Bad lab options and geometry are input errors naming the option", "[dem]") {
   Setup s = homogeneous_idt(4e-3, 2.0, 1.0);
   lab::LabOptions o;

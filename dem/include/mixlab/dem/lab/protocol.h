@@ -260,6 +260,41 @@ double platen_imbalance(const LoadPoint& point);
 double strength_from_load(LabTest test, double load_n, double size_m, double width_m,
                           double thickness_m);
 
+/// Hold check: is a test's peak quasi-static? (docs/lab.md "Hold check".) The loading of a
+/// finished run is replayed from step 0, bit for bit with its recorded platen speeds, to the first
+/// record on the rising branch at or above `fraction` x its peak load; there the top platen stops
+/// and the model runs `steps` more steps. A specimen loaded slowly enough is in equilibrium there
+/// and keeps its load. One loaded faster than its cracks can grow keeps breaking bonds at the
+/// held platen and sheds load, down to a complete split (the 1 mm rock cores at 12.75 mm/s held at
+/// 95 %, docs/calibration.md). It is cheaper than a rate study (a replay to the level and the
+/// hold, not a run at half the rate), and it asks the quasi-static question directly. It does not
+/// replace a rate study: a specimen can hold at 95 % while its peak still moves when the rate
+/// halves.
+struct HoldOptions {
+  double fraction = 0.95;      // of the peak load, in (0, 1]
+  std::size_t steps = 50000;   // held steps, >= 1
+  double tolerance = 0.02;     // the held load may fall by this fraction and still hold, [0, 1)
+};
+
+struct HoldCheck {
+  double fraction = 0.0, tolerance = 0.0;  // as asked
+  LoadPoint start;                // the record where the platen stopped (as in the loading run)
+  LoadPoint end;                  // the last held record
+  double min_load = 0.0;          // N, the least load over the hold
+  double change = 0.0;            // end.load / start.load - 1
+  std::size_t broken_during = 0;  // bonds broken while the platen stood
+  bool holds = false;             // change >= -tolerance
+  std::vector<LoadPoint> curve;   // start, then every record_every steps of the hold
+  double seconds = 0.0;           // wall time of the replay and the hold
+};
+
+/// The hold check of `result`, which run_lab_test gave for `model` with `options` (the same
+/// model and options: the replay checks that it meets the recorded load, and throws LabError if
+/// not). Throws DemInputError for bad options or a result without a peak; DemInstabilityError
+/// from the engine.
+HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptions& options,
+                     const HoldOptions& hold = {});
+
 /// The quasi-static time step of a model: safety * the median real critical step (see above).
 double median_critical_time_step(const Model& model, double safety);
 
