@@ -418,11 +418,11 @@ bool replay_loading(Simulation& sim, const std::vector<LoadPoint>& curve, std::s
   return true;
 }
 
-void check_replayed(const LoadPoint& replayed, const LoadPoint& recorded, const char* who) {
+void check_replayed(const LoadPoint& replayed, const LoadPoint& recorded, const char* what) {
   if (replayed.load != recorded.load)
     throw LabError(detail::format(
-        "{}: the re-run is not deterministic (load {} N at step {}, first run {} N)", who,
-        replayed.load, recorded.step, recorded.load));
+        "{} is not deterministic (load {} N at step {}, first run {} N)", what, replayed.load,
+        recorded.step, recorded.load));
 }
 
 }  // namespace
@@ -610,10 +610,21 @@ HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptio
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim = loading_simulation(model, options);
   const auto initial = sim.initial_bonds();
+  const std::size_t end = curve[start].step + hold.steps;
+  const auto report = [&](const LoadPoint& p) {
+    if (!options.progress) return;
+    Progress pr;
+    pr.step = p.step, pr.load = p.load, pr.peak = result.peak_load;
+    pr.displacement = p.displacement, pr.hold = true, pr.target_step = end;
+    options.progress(pr);
+  };
   std::size_t next_point = 1;
-  replay_loading(sim, curve, curve[start].step, options.record_every, next_point, {});
+  replay_loading(sim, curve, curve[start].step, options.record_every, next_point, [&] {
+    report(read_point(sim, initial));
+    return false;
+  });
   const LoadPoint first = read_point(sim, initial);
-  check_replayed(first, curve[start], "hold_check: the re-run to the held level");
+  check_replayed(first, curve[start], "hold_check: the replay to the held level");
 
   HoldCheck out;
   out.fraction = hold.fraction;
@@ -622,19 +633,13 @@ HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptio
   out.min_load = first.load;
   out.curve.push_back(first);
   sim.set_wall_velocity(1, {0.0, 0.0});
-  const std::size_t end = first.step + hold.steps;
   while (sim.step_count() < end) {
     sim.step(std::min(options.record_every, end - sim.step_count()));
     LoadPoint p = read_point(sim, initial);
     p.velocity = 0.0;
     out.min_load = std::min(out.min_load, p.load);
     out.curve.push_back(p);
-    if (options.progress) {
-      Progress pr;
-      pr.step = p.step, pr.load = p.load, pr.peak = result.peak_load;
-      pr.displacement = p.displacement, pr.post_peak = p.load < first.load;
-      options.progress(pr);
-    }
+    report(p);
   }
   out.end = out.curve.back();
   const auto total = [](const LoadPoint& p) { return p.broken[0] + p.broken[1] + p.broken[2]; };

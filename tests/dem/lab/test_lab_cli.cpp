@@ -92,7 +92,7 @@ TEST_CASE("Bad lab options are exit 2 naming the option", "[cli]") {
   CHECK(b.err.find("--rate-study") != std::string::npos);
 }
 
-TEST_CASE("A hold check fraction outside (0, 1], with a rate study or with no held steps is "
+TEST_CASE("A hold check fraction outside 0 to 1, with a rate study or with no held steps is "
           "exit 2 naming the option", "[cli]") {
   const std::string base = "lab brazilian --specimen uniform:pixel_mm=4 --materials " + matrix;
   for (const std::string bad : {" --hold-check 1.5", " --hold-check -0.1",

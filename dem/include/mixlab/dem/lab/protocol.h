@@ -118,7 +118,8 @@ struct Progress {
   double displacement = 0.0;  // m
   bool post_peak = false;   // at least one bond broke and the load is below its peak
   bool rerun = false;       // the stage re-run
-  std::size_t target_step = 0;  // of the re-run
+  bool hold = false;        // the hold check (hold_check): its replay, then the held steps
+  std::size_t target_step = 0;  // of the re-run, or the hold's last step
 };
 
 /// Checkpoints of the loading run (issue 8, docs/reliability.md "Checkpoint and resume"). Each
