@@ -18,6 +18,22 @@ namespace {
 // A lattice with per-bond random strengths, perturbed velocities, pulled until bonds break.
 Model breaking(std::size_t n) { return test::breaking_lattice(n, 17, 23); }
 
+// How many disks (position, velocity or spin) and contacts (fn or fs) of two snapshots of the same
+// model differ in any bit; the snapshots must have the same sizes.
+std::pair<std::size_t, std::size_t> differences(const Snapshot& a, const Snapshot& b) {
+  REQUIRE(a.disks.size() == b.disks.size());
+  REQUIRE(a.contacts.size() == b.contacts.size());
+  std::size_t disks = 0, contacts = 0;
+  for (std::size_t k = 0; k < a.disks.size(); ++k)
+    disks += a.disks[k].position.x != b.disks[k].position.x ||
+             a.disks[k].position.y != b.disks[k].position.y ||
+             a.disks[k].velocity.x != b.disks[k].velocity.x ||
+             a.disks[k].velocity.y != b.disks[k].velocity.y || a.disks[k].spin != b.disks[k].spin;
+  for (std::size_t c = 0; c < a.contacts.size(); ++c)
+    contacts += a.contacts[c].fn != b.contacts[c].fn || a.contacts[c].fs != b.contacts[c].fs;
+  return {disks, contacts};
+}
+
 }  // namespace
 
 TEST_CASE("Renumbering the disks gives bit-identical results", "[dem]") {
@@ -62,22 +78,11 @@ TEST_CASE("One and two OpenMP threads give bit-identical results", "[dem]") {
   const auto [one, e1] = run(1);
   const auto [two, e2] = run(2);
   omp_set_num_threads(omp_get_num_procs());
-  REQUIRE(one.disks.size() == two.disks.size());
-  std::size_t differing = 0;
-  for (std::size_t k = 0; k < one.disks.size(); ++k)
-    differing += one.disks[k].position.x != two.disks[k].position.x ||
-                 one.disks[k].position.y != two.disks[k].position.y ||
-                 one.disks[k].velocity.x != two.disks[k].velocity.x ||
-                 one.disks[k].spin != two.disks[k].spin;
+  const auto [differing, differing_contacts] = differences(one, two);
   CHECK(differing == 0);
   CHECK(e1.kinetic == e2.kinetic);
   CHECK(e1.breakage == e2.breakage);
   CHECK(e1.friction == e2.friction);
-  REQUIRE(one.contacts.size() == two.contacts.size());
-  std::size_t differing_contacts = 0;
-  for (std::size_t c = 0; c < one.contacts.size(); ++c)
-    differing_contacts +=
-        one.contacts[c].fn != two.contacts[c].fn || one.contacts[c].fs != two.contacts[c].fs;
   CHECK(differing_contacts == 0);
   CHECK(e1.breakage > 0.0);  // bonds broke: the run exercised the break path
 }
@@ -108,23 +113,11 @@ TEST_CASE("Every SIMD width of the contact loop gives the general contact law's 
   for (Simd simd : {Simd::sse2, Simd::avx, Simd::best}) {
     CAPTURE(static_cast<int>(simd));
     const auto [got, e] = run(simd);
-    REQUIRE(got.disks.size() == ref.disks.size());
-    std::size_t differing = 0;
-    for (std::size_t k = 0; k < ref.disks.size(); ++k)
-      differing += got.disks[k].position.x != ref.disks[k].position.x ||
-                   got.disks[k].position.y != ref.disks[k].position.y ||
-                   got.disks[k].velocity.x != ref.disks[k].velocity.x ||
-                   got.disks[k].velocity.y != ref.disks[k].velocity.y ||
-                   got.disks[k].spin != ref.disks[k].spin;
+    const auto [differing, differing_contacts] = differences(got, ref);
     CHECK(differing == 0);
     CHECK(e.kinetic == eref.kinetic);
     CHECK(e.elastic == eref.elastic);
     CHECK(e.breakage == eref.breakage);
-    REQUIRE(got.contacts.size() == ref.contacts.size());
-    std::size_t differing_contacts = 0;
-    for (std::size_t c = 0; c < ref.contacts.size(); ++c)
-      differing_contacts += got.contacts[c].fn != ref.contacts[c].fn ||
-                            got.contacts[c].fs != ref.contacts[c].fs;
     CHECK(differing_contacts == 0);
   }
 }

@@ -326,6 +326,21 @@ BrazilianRun homogeneous_brazilian(double v) {
   return {{m, std::move(model)}, o, std::move(r)};
 }
 
+// That run (which must reach its post-peak drop) and its hold check at 95 % for 20 000 steps.
+struct HeldRun {
+  BrazilianRun run;
+  lab::HoldOptions hold;
+  lab::HoldCheck check;
+};
+HeldRun held_at_95(double v) {
+  BrazilianRun b = homogeneous_brazilian(v);
+  REQUIRE(b.result.outcome == lab::Outcome::post_peak_drop);
+  lab::HoldOptions h;
+  h.steps = 20000;
+  lab::HoldCheck c = lab::hold_check(b.setup.model, b.result, b.options, h);
+  return {std::move(b), h, std::move(c)};
+}
+
 }  // namespace
 
 TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the held disk",
@@ -335,16 +350,13 @@ TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the h
   // crack that was running keeps running at the standing platen, and the disk splits (measured:
   // the load falls to 0, 214 bonds break, within 20 000 steps), while the 12.5 mm/s run's held
   // disk keeps its load (next test). A split is the unambiguous outcome the check must report.
-  const BrazilianRun b = homogeneous_brazilian(0.05);
-  REQUIRE(b.result.outcome == lab::Outcome::post_peak_drop);
-  lab::HoldOptions h;
-  h.steps = 20000;
-  const lab::HoldCheck c = lab::hold_check(b.setup.model, b.result, b.options, h);
+  const HeldRun held = held_at_95(0.05);
+  const lab::HoldCheck& c = held.check;
   CHECK_FALSE(c.holds);
   CHECK(c.change < -0.5);
   CHECK(c.broken_during > 0);
   CHECK(c.min_load <= c.end.load);
-  CHECK(c.end.step - c.start.step == h.steps);
+  CHECK(c.end.step - c.start.step == held.hold.steps);
 }
 
 TEST_CASE("A hold check at 95 % of a Brazilian peak loaded slowly keeps the load and starts at "
@@ -352,11 +364,9 @@ TEST_CASE("A hold check at 95 % of a Brazilian peak loaded slowly keeps the load
   // 12.5 mm/s, held 20 000 steps: the load changed by -0.01 % with no bond broken (measured with
   // the CLI command above). The hold tolerance is 2 %; the assertion allows 0.5 %, a quarter of
   // it, and no break.
-  const BrazilianRun b = homogeneous_brazilian(0.0125);
-  REQUIRE(b.result.outcome == lab::Outcome::post_peak_drop);
-  lab::HoldOptions h;
-  h.steps = 20000;
-  const lab::HoldCheck c = lab::hold_check(b.setup.model, b.result, b.options, h);
+  const HeldRun held = held_at_95(0.0125);
+  const BrazilianRun& b = held.run;
+  const lab::HoldCheck& c = held.check;
   CHECK(c.holds);
   CHECK(std::abs(c.change) < 0.005);
   CHECK(c.broken_during == 0);
@@ -367,7 +377,7 @@ TEST_CASE("A hold check at 95 % of a Brazilian peak loaded slowly keeps the load
   CHECK(c.start.step == curve[k].step);
   CHECK(c.start.load == curve[k].load);
   CHECK(c.curve.front().step == c.start.step);
-  CHECK(c.curve.size() == 1 + h.steps / b.options.record_every);
+  CHECK(c.curve.size() == 1 + held.hold.steps / b.options.record_every);
   // Bad hold options are input errors naming the field.
   for (double f : {0.0, 1.5}) {
     lab::HoldOptions bad;
