@@ -442,7 +442,6 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   result.bonds = model.bonds.size();
   result.velocity = options.velocity;
 
-  const auto read = read_point;
   const auto start = std::chrono::steady_clock::now();
   Simulation sim = loading_simulation(model, options);
   result.time_step = sim.time_step();
@@ -453,7 +452,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   if (!ck.resume.empty()) {
     st = resume_loading(ck.resume, sim, options_text, ck.context, result);
   } else {
-    st.curve.push_back(read(sim, initial));
+    st.curve.push_back(read_point(sim, initial));
   }
   std::vector<LoadPoint>& curve = st.curve;
   double& peak = st.peak;
@@ -482,7 +481,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   while (!st.done && sim.step_count() < options.max_steps) {
     sim.set_wall_velocity(1, {0.0, -speed});
     sim.step(std::min(options.record_every, options.max_steps - sim.step_count()));
-    LoadPoint p = read(sim, initial);
+    LoadPoint p = read_point(sim, initial);
     p.velocity = speed;
     speed = schedule.next(p);
     curve.push_back(p);
@@ -563,7 +562,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     if (options.progress) {
       Progress pr;
       pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
-      pr.load = read(again, initial).load, pr.peak = result.peak_load;
+      pr.load = read_point(again, initial).load, pr.peak = result.peak_load;
       options.progress(pr);
     }
     return checkpointing && ck.stop && ck.stop();
@@ -576,7 +575,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       result.rerun_seconds = seconds_since(rerun_start);
       return result;
     }
-    const LoadPoint check = read(again, initial);
+    const LoadPoint check = read_point(again, initial);
     check_replayed(check, result.curve[s.index], "run_lab_test: the stage re-run");
     taken.push_back({s.stage, target, check.load, check.displacement,
                      again.snapshot(options.max_force_definition)});
