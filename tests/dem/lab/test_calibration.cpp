@@ -334,11 +334,13 @@ namespace {
 
 // The twelve core pairs (seeds 1-12, 1 mm) a `--strength-seeds 12` calibration of `preset`
 // evaluated at the given platen velocities (m/s), summarized as the search averaged them.
+// `mineral_grains` says whether the preset must carry a [mineral_grains] table.
 lab::CoreEnsemble preset_ensemble_1mm(const std::string& preset, double ucs_velocity,
-                                      double brazilian_velocity, std::size_t max_steps) {
+                                      double brazilian_velocity, std::size_t max_steps,
+                                      bool mineral_grains = true) {
   const auto m = mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
                                              "/data/materials/presets/" + preset);
-  REQUIRE(m.mineral_grains.has_value());
+  REQUIRE(m.mineral_grains.has_value() == mineral_grains);
   lab::CoreOptions o;
   o.pixel_m = 1e-3;
   o.ucs.velocity = ucs_velocity;
@@ -385,6 +387,19 @@ TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths 
   const lab::CoreEnsemble e =
       preset_ensemble_1mm("aggregate-granite-1mm.toml", 15.25e-3, 25.5e-3, 2000000);
   check_recorded_means(e, {95642.5e3, 7394.75e3}, {96761e3, 7322e3});
+}
+
+TEST_CASE("The 1 mm hard limestone preset gives the mean strengths its calibration recorded",
+          "[dem][slow]") {
+  // data/materials/presets/aggregate-hard_limestone-1mm.toml (session 12): the plain lattice (no
+  // mineral grains), calibrated on the mean of twelve core pairs (seeds 1-12, 1 mm) at half the
+  // seed's rates, 15.25 / 25.5 mm/s, where the next halving moves the means by -1.4 % and -0.6 %
+  // (docs/calibration.md "Presets and pixel size"). Its comments record UCS 71650.8 kPa and
+  // tensile 9698.44 kPa (six digits, hence 1e-5), within 2 % of table 3.2's 71892 and 9735 kPa.
+  // About 2 min.
+  const lab::CoreEnsemble e = preset_ensemble_1mm("aggregate-hard_limestone-1mm.toml", 15.25e-3,
+                                                  25.5e-3, 1000000, false);
+  check_recorded_means(e, {71650.8e3, 9698.44e3}, {71892e3, 9735e3});
 }
 
 TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-seed range", "[dem]") {

@@ -464,10 +464,12 @@ std::vector<lab::RatePoint> idt_at_calibration_rate_and_half(const MixtureSetup&
   return pts;
 }
 
-// The same on seed 7 at 1 mm with a mineral-grain mixture preset.
-std::vector<lab::RatePoint> idt_at_half_rate_1mm(const std::string& preset) {
+// The same on seed 7 at 1 mm with a 1 mm mixture preset; `mineral_grains` says whether its
+// aggregate must carry a [mineral_grains] table.
+std::vector<lab::RatePoint> idt_at_half_rate_1mm(const std::string& preset,
+                                                 bool mineral_grains = true) {
   const MixtureSetup s = superpave_c(1e-3, preset);
-  REQUIRE(s.materials.mineral_grains.has_value());
+  REQUIRE(s.materials.mineral_grains.has_value() == mineral_grains);
   return idt_at_calibration_rate_and_half(s, 3000000);
 }
 
@@ -483,6 +485,21 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   // after the first breaks), and the last halving (3.125 -> 1.5625 mm/s) changes the peak by less
   // than 2 %, the calibration's tolerance.
   const auto pts = idt_at_calibration_rate_and_half(superpave_c(2e-3), 400000);
+  CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
+}
+
+TEST_CASE("The 1 mm hard limestone Superpave-C preset gives its recorded IDT strength at a rate "
+          "where the peak has converged",
+          "[dem][slow]") {
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml (session 12) was calibrated
+  // at 3.125 mm/s on this specimen (seed 7, 1 mm, flat strips, no voids) on the 1 mm hard
+  // limestone aggregate; its comments record 822.099 kPa (six digits, hence 1e-5), within 2 % of
+  // table 3.3's 827 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625` gave 6.4264 /
+  // 6.4568 / 6.4009 kN (docs/calibration.md), so halving the calibration rate moves the peak by
+  // -0.9 %, inside the calibration's 2 %. About 1 min.
+  const auto pts = idt_at_half_rate_1mm("mixture-hard_limestone-Superpave-C-1mm.toml", false);
+  CHECK(pts[0].strength == Approx(822.099e3).epsilon(1e-5));
+  CHECK(std::abs(pts[0].strength / 827e3 - 1.0) < 0.02);
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
