@@ -67,7 +67,9 @@ struct CommonArgs {
   // changes the IDT peak by -1.4 % (Superpave-C) and -2.0 % (CMHB-C); 50 mm/s was 65 % above it
   // (docs/analyses.md "Loading rate", which also gives the mixtures that have not converged).
   double velocity_mm_s = 3.125;
-  std::size_t max_steps = 400000;
+  // With the 1 mm preset (session 12) the CMHB-C of seed 1 with design voids is still at 88 % of
+  // its peak after 400 000 steps; the mixture presets were calibrated with a budget of 1 500 000.
+  std::size_t max_steps = 1500000;
   std::string out;
   bool json = false;
   bool quiet = false;
@@ -90,7 +92,8 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "specimens, or 'none' for void-free specimens at area fraction 0.45 (default "
                "data/gradations/volumetrics.csv)");
   c.add_option("--materials", a.materials,
-               "materials TOML (default data/materials/presets/mixture-hard_limestone.toml)");
+               "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at the "
+               "nearest of 0.5, 1 and 2 mm to --pixel-mm, data/materials/presets/)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")->capture_default_str();
   c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")->capture_default_str();
@@ -111,7 +114,7 @@ void check_common(const CommonArgs& a) {
 
 std::string materials_path(const CommonArgs& a) {
   const std::string p = a.materials.empty()
-                            ? (data_dir() / "materials/presets/mixture-hard_limestone.toml").string()
+                            ? (data_dir() / "materials/presets" / calibrated_superpave_c_preset(a.pixel_mm)).string()
                             : a.materials;
   if (!fs::is_regular_file(p))
     throw std::invalid_argument(fmt::format("--materials: '{}' is not a readable file", p));

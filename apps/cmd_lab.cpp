@@ -343,6 +343,13 @@ json conversion_json(const LabSetup& setup) {
           {"caveat", resolution_caveat(setup)}};
 }
 
+std::string calibrated_superpave_c_preset(double pixel_mm) {
+  // Boundaries at the geometric means of 0.5, 1 and 2 mm.
+  if (pixel_mm < std::sqrt(0.5)) return "mixture-hard_limestone-Superpave-C-0.5mm.toml";
+  if (pixel_mm < std::sqrt(2.0)) return "mixture-hard_limestone-Superpave-C-1mm.toml";
+  return "mixture-hard_limestone-Superpave-C.toml";
+}
+
 std::string resolution_caveat(const LabSetup& setup) {
   const lab::ResolutionConversion& c = setup.conversion;
   const dem::specimen::PhaseCounts n = dem::specimen::count_phases(setup.specimen.raster);

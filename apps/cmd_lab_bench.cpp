@@ -1,7 +1,8 @@
 // mixlab bench lab: the timing of issue 5. The IDT of a synthetic 100 mm Superpave-C specimen at
 // 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the mixture preset calibrated at that
 // pixel size, data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm.toml (at another
-// --pixel-mm, the 2 mm preset converted by at_resolution), run to 70 % of its peak after the peak,
+// --pixel-mm, the preset calibrated at the nearest of 0.5, 1 and 2 mm, converted by at_resolution
+// when it is not that pixel size), run to 70 % of its peak after the peak,
 // without the stage re-run, at the velocity where the rate study of docs/lab.md shows this
 // specimen's peak converged;
 // prints the wall time of the loading run (the issue's target is under 30 s on the 2-core
@@ -37,10 +38,10 @@ struct BenchLabArgs {
 
 void run_bench_lab(const BenchLabArgs& a) {
   namespace lab = mixlab::dem::lab;
-  const char* preset = a.pixel_mm == 0.5 ? "mixture-hard_limestone-Superpave-C-0.5mm.toml"
-                                          : "mixture-hard_limestone-Superpave-C.toml";
   const std::string materials =
-      a.materials.empty() ? (data_dir() / "materials/presets" / preset).string() : a.materials;
+      a.materials.empty()
+          ? (data_dir() / "materials/presets" / calibrated_superpave_c_preset(a.pixel_mm)).string()
+          : a.materials;
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
@@ -125,7 +126,7 @@ void add_bench_lab_command(CLI::App& bench) {
       ->capture_default_str();
   c->add_option("--materials", a->materials,
                 "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at "
-                "0.5 mm, or at 2 mm for another --pixel-mm)");
+                "the nearest of 0.5, 1 and 2 mm to --pixel-mm)");
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_flag("--json", a->json, "print the figures as JSON");
   c->add_flag("--quiet", a->quiet, "no progress bar");

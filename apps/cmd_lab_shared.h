@@ -57,6 +57,11 @@ nlohmann::json conversion_json(const LabSetup& setup);
 // otherwise (the conversion keeps a one-phase lattice's strength).
 std::string resolution_caveat(const LabSetup& setup);
 
+/// The file name (under data/materials/presets/) of the shipped hard limestone Superpave-C preset
+/// calibrated at the pixel size nearest to pixel_mm on a log scale: 0.5, 1 or 2 mm
+/// (docs/calibration.md). The default materials of `bench lab` and of the mixture analyses.
+std::string calibrated_superpave_c_preset(double pixel_mm);
+
 /// mixlab calibrate aggregate|matrix (apps/cmd_lab_calibrate.cpp).
 void add_calibrate_command(CLI::App& app);
 

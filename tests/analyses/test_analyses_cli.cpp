@@ -183,6 +183,11 @@ TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond 
   CHECK(m["ranks"]["strength"] == 1);  // the only mixture
   CHECK(fs::exists(dir.path() / "c" / "cracks_pfc.svg"));
   CHECK(fs::exists(dir.path() / "c" / "crack_rankings.csv"));
+  // No --materials and the default --pixel-mm 1: the Superpave-C preset calibrated at 1 mm
+  // (docs/analyses.md, common options).
+  const json run = json::parse(read_text(dir.path() / "c" / "run.json"));
+  CHECK(run["config"]["materials"].get<std::string>().ends_with(
+      "/mixture-hard_limestone-Superpave-C-1mm.toml"));
 }
 
 TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3", "[cli]") {

@@ -1,6 +1,6 @@
 // `mixlab lab` and `mixlab bench lab` run as a user runs them: bad input (one error line on stderr,
 // exit code 2; DESIGN.md, Command line), the outputs of a coarse IDT, the pixel-size note, the
-// bench's set-up, and the 0.5 mm CMHB-C preset against table 3.3 ([slow]).
+// bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3 ([slow]).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -215,6 +215,50 @@ TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrate
   CHECK(doc.at("materials_resolution").at("calibrated_pixel_mm") == 0.5);
 }
 
+TEST_CASE("At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
+          "[cli]") {
+  // calibrated_superpave_c_preset (apps/cmd_lab.cpp): the shipped presets are calibrated at 0.5, 1
+  // and 2 mm; the boundaries lie at the geometric means (0.707 and 1.414 mm). 1 mm takes the 1 mm
+  // preset unconverted; 4 mm takes the 2 mm preset, converted. 40 steps check the set-up only.
+  struct Case {
+    std::string pixel_mm, preset;
+    bool converted;
+  };
+  const Case c = GENERATE(Case{"1", "/mixture-hard_limestone-Superpave-C-1mm.toml", false},
+                          Case{"1.3", "/mixture-hard_limestone-Superpave-C-1mm.toml", true},
+                          Case{"4", "/mixture-hard_limestone-Superpave-C.toml", true});
+  CAPTURE(c.pixel_mm);
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "bench lab --pixel-mm " + c.pixel_mm + " --max-steps 40 --json --quiet", scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("materials").get<std::string>().ends_with(c.preset));
+  CHECK(doc.at("materials_resolution").at("converted") == c.converted);
+}
+
+namespace {
+
+// `lab idt` on the seed-7 CMHB-C specimen with its design volumetrics (data/gradations/
+// volumetrics.csv) at pixel_mm, with a shipped preset and velocity; the run must go past its peak.
+// Returns the --json strength in Pa.
+double cmhb_c_idt_strength(const std::string& pixel_mm, const std::string& preset,
+                           const std::string& velocity_mm_s) {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab idt --specimen synthetic:gradation=" + data + "gradations/cmhb-c.csv,pixel_mm=" +
+          pixel_mm + ",seed=7,area_fraction=0.605,void_fraction=0.04 --materials " + data +
+          "materials/presets/" + preset + " --velocity-mm-s " + velocity_mm_s +
+          " --max-steps 1500000 --no-stages --no-vtk --json --quiet --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("outcome") == "post_peak_drop");
+  return doc.at("strength_Pa").get<double>();
+}
+
+}  // namespace
+
 TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2 % at 6.25 mm/s",
           "[cli][slow]") {
   // data/materials/presets/mixture-hard_limestone-CMHB-C-0.5mm.toml was calibrated by the command
@@ -222,15 +266,19 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
   // 731 kPa (seed table 3.3) with `calibrate matrix`'s 2 % tolerance; it recorded 722.0 kPa.
   // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
   // the bits the calibration recorded).
-  const mixlab::test::ScratchDir scratch;
-  const auto r = mixlab::test::run_mixlab(
-      "lab idt --specimen synthetic:gradation=" + data +
-          "gradations/cmhb-c.csv,pixel_mm=0.5,seed=7,area_fraction=0.605,void_fraction=0.04 "
-          "--materials " + data + "materials/presets/mixture-hard_limestone-CMHB-C-0.5mm.toml "
-          "--velocity-mm-s 6.25 --max-steps 1500000 --no-stages --no-vtk --json --quiet --out out",
-      scratch.path());
-  REQUIRE(r.exit_code == 0);
-  const auto doc = nlohmann::json::parse(r.out);
-  CHECK(doc.at("outcome") == "post_peak_drop");
-  CHECK(std::abs(doc.at("strength_Pa").get<double>() / 731e3 - 1.0) < 0.02);
+  const double strength =
+      cmhb_c_idt_strength("0.5", "mixture-hard_limestone-CMHB-C-0.5mm.toml", "6.25");
+  CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
+}
+
+TEST_CASE("The 1 mm CMHB-C preset gives the IDT strength its calibration recorded at 3.125 mm/s",
+          "[cli][slow]") {
+  // data/materials/presets/mixture-hard_limestone-CMHB-C-1mm.toml (session 12) was calibrated by
+  // the command in its header on this specimen at 3.125 mm/s, on the 1 mm hard limestone
+  // aggregate; its comments record 744.482 kPa (six digits, hence 1e-5), within 2 % of table
+  // 3.3's 731 kPa. `lab idt ... --rate-study 6.25,3.125,1.5625` gave 5.8929 / 5.8471 / 5.8223 kN
+  // (-0.8 %, -0.4 %; docs/calibration.md "Calibrated at 1 mm"). About 1.5 min (361 960 steps).
+  const double strength = cmhb_c_idt_strength("1", "mixture-hard_limestone-CMHB-C-1mm.toml", "3.125");
+  CHECK(strength == Approx(744.482e3).epsilon(1e-5));
+  CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
 }
