@@ -560,6 +560,33 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.10);
 }
 
+TEST_CASE("The 0.5 mm Superpave-C IDT peak converges as the loading rate falls", "[dem][slow]") {
+  // The issue's rate study on the issue's specimen (the bench's IDT, the 0.5 mm preset, flat
+  // strips). Measured with `mixlab lab idt --specimen synthetic:gradation=data/gradations/
+  // superpave-c.csv,pixel_mm=0.5,seed=7 --materials data/materials/presets/
+  // mixture-hard_limestone-Superpave-C-0.5mm.toml --rate-study 12.5,6.25,3.125,1.5625
+  // --max-steps 3000000` (docs/lab.md "Rate studies", session 13): PEAKS. Asserted: the halving
+  // from 6.25 to 3.125 mm/s moves the peak by less than 2 % (the rate studies' criterion and the
+  // calibration tolerance), and by less than the halving before it does (the curve flattens), and
+  // the two platens are within 5 % of each other at the 3.125 mm/s peak. About 6 min.
+  const MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
+  lab::LabOptions o;
+  o.max_steps = 1500000;
+  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
+                                   {0.0125, 0.00625, 0.003125}, o);
+  REQUIRE(pts.size() == 3);
+  for (const auto& p : pts) {
+    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak, p.steps);
+    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
+  }
+  const double faster = std::abs(pts[1].peak_load / pts[0].peak_load - 1.0);
+  const double slower = std::abs(pts[2].peak_load / pts[1].peak_load - 1.0);
+  CAPTURE(faster, slower);
+  CHECK(slower < 0.02);
+  CHECK(slower < faster);
+  CHECK(pts[2].imbalance_at_peak < 0.05);
+}
+
 TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 % of the "
           "constant-rate peaks in fewer steps",
           "[dem][slow]") {
