@@ -2,8 +2,10 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -39,6 +41,35 @@ void check(const Figure& figure) {
 std::string range(const std::optional<double>& lo, const std::optional<double>& hi) {
   return fmt::format("[{}:{}]", lo ? fmt::format("{:.17g}", *lo) : "*",
                      hi ? fmt::format("{:.17g}", *hi) : "*");
+}
+
+// gnuplot autoscales an axis to the data; when every value is the same (a blend sweep whose
+// strengths all equal the 0 % one) it prints "Warning: empty y range [v:v]" on stderr and widens
+// the axis itself. Such an axis gets an explicit range around the value instead: +-5 % of it
+// (+-1 at 0), or v / 1.1 ... v x 1.1 on a log axis. Given bounds and varying data are left as they are.
+std::string axis_range(const std::optional<double>& lo, const std::optional<double>& hi,
+                       const std::vector<double>& values, bool log) {
+  if (lo || hi) return range(lo, hi);
+  double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+  for (double v : values) {
+    if (!std::isfinite(v) || (log && !(v > 0.0))) continue;
+    mn = std::min(mn, v), mx = std::max(mx, v);
+  }
+  if (!(mn == mx)) return range(lo, hi);  // no value, or values that differ: gnuplot's autoscale
+  if (log) return range(mn / 1.1, mn * 1.1);
+  const double d = mn == 0.0 ? 1.0 : 0.05 * std::abs(mn);
+  return range(mn - d, mn + d);
+}
+
+// The plotted values of each axis: the points whose x and y are both finite (the others are gaps).
+void plotted_values(const Figure& figure, std::vector<double>& xs, std::vector<double>& ys) {
+  for (const Series& s : figure.series)
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      xs.push_back(s.x[k]);
+      ys.push_back(s.y[k]);
+      if (s.style == SeriesStyle::band) ys.push_back(s.y_low[k]);
+    }
 }
 
 }  // namespace
@@ -78,7 +109,9 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal,
   g << "set ylabel " << quoted(figure.y_label) << "\n";
   if (figure.log_x) g << "set logscale x\n";
   if (figure.log_y) g << "set logscale y\n";
-  g << "set xrange " << range(figure.x_min, figure.x_max) << "\n";
+  std::vector<double> xs, ys;
+  plotted_values(figure, xs, ys);
+  g << "set xrange " << axis_range(figure.x_min, figure.x_max, xs, figure.log_x) << "\n";
   if (!figure.x_tic_labels.empty()) {
     g << "set xtics (";
     for (std::size_t i = 0; i < figure.x_tic_labels.size(); ++i)
@@ -86,7 +119,7 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal,
         << figure.x_tic_labels[i].first;
     g << ")\n";
   }
-  g << "set yrange " << range(figure.y_min, figure.y_max) << "\n";
+  g << "set yrange " << axis_range(figure.y_min, figure.y_max, ys, figure.log_y) << "\n";
   g << "set style fill solid 0.35 border -1\n";
 
   // Data blocks first, then one plot command referencing them.

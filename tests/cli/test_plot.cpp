@@ -34,3 +34,27 @@ TEST_CASE("without tic labels the script leaves the x tics to gnuplot", "[cli]")
   const std::string g = gnuplot_script(two_points(), "svg", "out.svg");
   CHECK_THAT(g, !Catch::Contains("set xtics ("));
 }
+
+TEST_CASE("an axis whose values are all the same gets an explicit range around them", "[cli]") {
+  // gnuplot would warn "empty y range [1:1]" on stderr (blend's segregation figure when no blend
+  // changes the strength) and pick a range itself; plot.cpp sets +-5 % of the value, +-1 at 0.
+  Figure f = two_points();
+  f.series[0].y = {1.0, 1.0};
+  std::string g = gnuplot_script(f, "svg", "out.svg");
+  CHECK_THAT(g, Catch::Contains("set yrange [0.94999999999999996:1.05]\n"));
+  CHECK_THAT(g, Catch::Contains("set xrange [*:*]\n"));  // x varies: gnuplot's autoscale
+  f.series[0].y = {0.0, 0.0};
+  g = gnuplot_script(f, "svg", "out.svg");
+  CHECK_THAT(g, Catch::Contains("set yrange [-1:1]\n"));
+  f.log_y = true;
+  f.series[0].y = {10.0, 10.0};
+  g = gnuplot_script(f, "svg", "out.svg");
+  CHECK_THAT(g, Catch::Contains("set yrange [9.0909090909090899:11]\n"));
+  // Bounds the figure gives are kept.
+  f.y_min = 5.0;
+  g = gnuplot_script(f, "svg", "out.svg");
+  CHECK_THAT(g, Catch::Contains("set yrange [5:*]\n"));
+  // Varying values are left to gnuplot.
+  g = gnuplot_script(two_points(), "svg", "out.svg");
+  CHECK_THAT(g, Catch::Contains("set yrange [*:*]\n"));
+}
