@@ -23,13 +23,14 @@ namespace {
 
 struct BenchLabArgs {
   double pixel_mm = 0.5;
-  // docs/lab.md "Seating the strips": on this specimen the peak has converged at 6.25 mm/s with
-  // the 0.5 mm preset (3.125 mm/s: +1.2 %; 12.5 mm/s: -2.8 %, the platens' loads 12.6 % apart at
-  // the peak), as it had with the session-3 2 mm preset converted (3.125 mm/s: +1.6 %).
-  double velocity_mm_s = 6.25;
+  // docs/lab.md "Rate studies" (session 13): on this specimen the peak is quasi-static at
+  // 0.78125 mm/s (it scales with the bond strengths there, as it does not at 1.5625 mm/s), and the
+  // 0.5 mm preset is calibrated there. Until session 13 the bench ran at 6.25 mm/s, where the
+  // halving to 3.125 mm/s moved the peak by +1.2 %, but the next one by -5.5 %: a false plateau.
+  double velocity_mm_s = 0.78125;
   double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
   std::size_t quiet_steps = 1000;
-  std::size_t max_steps = 400000;  // as lab idt; a small value checks the set-up in seconds
+  std::size_t max_steps = 5000000;  // 1 725 020 at the default rate; a small value checks the set-up
   std::string materials;
   int threads = 0;
   bool json = false;

@@ -193,7 +193,7 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
 }
 
 TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrated at 0.5 mm, at "
-          "6.25 mm/s and unconverted", "[cli]") {
+          "0.78125 mm/s and unconverted", "[cli]") {
   // What `mixlab bench lab` times must stay the issue's case (docs/lab.md "Bench"): the synthetic
   // seed-7 specimen of 31 428 disks and 62 456 bonds (the counts docs/lab.md records for it), the
   // preset whose calibration table says 0.5 mm (so nothing is converted), and the rate where the
@@ -208,7 +208,7 @@ TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrate
   CHECK(doc.at("steps") == 40);
   CHECK(doc.at("outcome") == "max_steps");
   CHECK(doc.at("target_met").is_null());
-  CHECK(doc.at("velocity_mm_per_s") == 6.25);
+  CHECK(doc.at("velocity_mm_per_s") == 0.78125);
   const std::string materials = doc.at("materials");
   CHECK(materials.ends_with("/mixture-hard_limestone-Superpave-C-0.5mm.toml"));
   CHECK(doc.at("materials_resolution").at("converted") == false);

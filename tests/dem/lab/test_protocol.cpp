@@ -532,71 +532,62 @@ TEST_CASE("The 1 mm soft limestone Superpave-C preset gives its recorded IDT str
 }
 
 // The bench's IDT (apps/cmd_lab_bench.cpp): the 0.5 mm specimen of seed 7 with the preset
-// calibrated at 0.5 mm, with its flat strips.
-Model bench_idt_model() {
-  MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
+// calibrated at 0.5 mm (or another), with its flat strips.
+Model bench_idt_model(const std::string& preset = "mixture-hard_limestone-Superpave-C-0.5mm.toml") {
+  MixtureSetup s = superpave_c(0.5e-3, preset);
   lab::add_loading_walls(s.model, lab::LabTest::idt, s.materials);
   return s.model;
 }
 
-TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots",
+TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots, at a "
+          "rate where its peak scales with the bond strengths",
           "[dem][slow]") {
-  // The issue's specimen with the preset calibrated at 0.5 mm, at the bench's default velocity
-  // (apps/cmd_lab_bench.cpp), 6.25 mm/s, where this peak has converged (3.125 mm/s: +1.2 %,
-  // docs/lab.md). Quasi-static at the peak: the two platens within 10 % (6.4 % measured; 12.6 %
-  // at 12.5 mm/s). The strength is the calibration's: table 3.3's 827 kPa within the 2 %
-  // tolerance of `calibrate matrix` (docs/calibration.md "Presets and pixel size").
+  // The issue's specimen with the preset for 0.5 mm, at the bench's default velocity
+  // (apps/cmd_lab_bench.cpp), 0.78125 mm/s. The preset's comments record 826.367 kPa there (six
+  // digits, hence 1e-5), within 2 % of table 3.3's 827 kPa; the two platens within 5 % at the peak
+  // (0.5 % measured). The quasi-static check (docs/lab.md "Rate studies", session 13): its MM and
+  // AM bonds are the session-5 preset's x 1.0415667, and at fixed stiffness a quasi-static peak
+  // scales with them. The session-5 preset at this rate: 6236.03 N (`mixlab lab idt ...
+  // --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
+  // --velocity-mm-s 0.78125 --max-steps 5000000`), so the ratio of the peaks, 1.04077, is the
+  // ratio of the bonds within 0.08 %; asserted within 1 % (at 1.5625 mm/s a 1.25 % weaker file
+  // peaked 5.7 % higher: not quasi-static). About 30 min.
   const Model model = bench_idt_model();
   lab::LabOptions o;
-  o.velocity = 0.00625;
+  o.velocity = 0.00078125;
+  o.max_steps = 5000000;
   const lab::LabResult r = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o);
   CHECK(r.outcome == lab::Outcome::post_peak_drop);
   CHECK(r.curve.back().load < 0.7 * r.peak_load);
-  CHECK(r.peak_load > 0.0);
   CHECK(r.strength == Approx(2.0 * r.peak_load / (M_PI * 0.1 * 0.05)));
+  CHECK(r.strength == Approx(826.367e3).epsilon(1e-5));
   CHECK(std::abs(r.strength / 827e3 - 1.0) < 0.02);
   REQUIRE(r.stages.size() == 3);
   CHECK(r.stages[0].load == r.peak_load);
-  CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.10);
-}
-
-TEST_CASE("The 0.5 mm Superpave-C IDT peak converges as the loading rate falls", "[dem][slow]") {
-  // The issue's rate study on the issue's specimen (the bench's IDT, the 0.5 mm preset, flat
-  // strips). Measured with `mixlab lab idt --specimen synthetic:gradation=data/gradations/
-  // superpave-c.csv,pixel_mm=0.5,seed=7 --materials data/materials/presets/
-  // mixture-hard_limestone-Superpave-C-0.5mm.toml --rate-study 12.5,6.25,3.125,1.5625
-  // --max-steps 3000000` (docs/lab.md "Rate studies", session 13): PEAKS. Asserted: the halving
-  // from 6.25 to 3.125 mm/s moves the peak by less than 2 % (the rate studies' criterion and the
-  // calibration tolerance), and by less than the halving before it does (the curve flattens), and
-  // the two platens are within 5 % of each other at the 3.125 mm/s peak. About 6 min.
-  const MixtureSetup s = superpave_c(0.5e-3, "mixture-hard_limestone-Superpave-C-0.5mm.toml");
-  lab::LabOptions o;
-  o.max_steps = 1500000;
-  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
-                                   {0.0125, 0.00625, 0.003125}, o);
-  REQUIRE(pts.size() == 3);
-  for (const auto& p : pts) {
-    CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak, p.steps);
-    REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
-  }
-  const double faster = std::abs(pts[1].peak_load / pts[0].peak_load - 1.0);
-  const double slower = std::abs(pts[2].peak_load / pts[1].peak_load - 1.0);
-  CAPTURE(faster, slower);
-  CHECK(slower < 0.02);
-  CHECK(slower < faster);
-  CHECK(pts[2].imbalance_at_peak < 0.05);
+  CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.05);
+  o.stage_snapshots = false;
+  const lab::LabResult weaker = lab::run_lab_test(
+      bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml"), lab::LabTest::idt,
+      0.1, 0.1, o);
+  CAPTURE(r.peak_load, weaker.peak_load);
+  REQUIRE(weaker.outcome == lab::Outcome::post_peak_drop);
+  CHECK(std::abs((r.peak_load / weaker.peak_load) / 1.0415666966838166 - 1.0) < 0.01);
 }
 
 TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 % of the "
           "constant-rate peaks in fewer steps",
           "[dem][slow]") {
   // docs/lab.md "Quiet-interval loading": 6.25 mm/s after each break for 1000 steps, 25 mm/s
-  // otherwise. Measured: 6583.9 N in 190 660 steps (`mixlab lab idt ... --velocity-mm-s 6.25
+  // otherwise, on the session-5 0.5 mm preset (calibrated at 6.25 mm/s; superseded in session 13,
+  // kept as mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml for these figures).
+  // Measured: 6583.9 N in 190 660 steps (`mixlab lab idt ... --velocity-mm-s 6.25
   // --fast-velocity-mm-s 25 --quiet-steps 1000`). The references are the constant-rate peaks of
   // the same case, 6528.9 N at 6.25 mm/s (319 940 steps) and 6605.3 N at 3.125 mm/s (docs/lab.md,
-  // the rate row of the 0.5 mm preset); 2 % is the rate studies' convergence criterion and the
-  // calibration tolerance. Fewer steps: at most 0.7 x the constant rate's (1.68 x fewer measured).
-  const Model model = bench_idt_model();
+  // the rate row of that preset); 2 % is the rate studies' criterion. Fewer steps: at most 0.7 x
+  // the constant rate's (1.68 x fewer measured). Session 13 found both constant rates above the
+  // quasi-static peak (6236.0 N at 0.78125 mm/s), so this compares two loadings at the same
+  // non-converged rate; it does not show that quiet-interval loading converges.
+  const Model model = bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml");
   lab::LabOptions o;
   o.velocity = 0.00625;
   o.fast_velocity = 0.025;
