@@ -551,7 +551,8 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   // --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --velocity-mm-s 0.78125 --max-steps 5000000`), so the ratio of the peaks, 1.04077, is the
   // ratio of the bonds within 0.08 %; asserted within 1 % (at 1.5625 mm/s a 1.25 % weaker file
-  // peaked 5.7 % higher: not quasi-static). About 30 min.
+  // peaked 5.7 % higher: not quasi-static). The rate halved, 0.390625 mm/s, gave 6476.8 N
+  // (-0.21 %; not run here, 19 min). About 30 min.
   const Model model = bench_idt_model();
   lab::LabOptions o;
   o.velocity = 0.00078125;
