@@ -431,6 +431,12 @@ Figure curve_figure(const lab::LabResult& r) {
   return f;
 }
 
+// The rule of lab::read_rate_study, for the report.
+std::string rate_rule_text(const lab::RateReadingOptions& rule) {
+  return fmt::format("a velocity has converged when every slower one, at least {}, peaks within {:g}% of it",
+                     rule.min_slower, 100.0 * rule.tolerance);
+}
+
 Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test) {
   Figure f = make_figure(fmt::format("{}: peak load against platen velocity (seed figure 3.2)",
                                      lab::to_string(test)),
@@ -568,8 +574,13 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     }
     write_file_atomic(out / "rate_study.csv", csv);
     render_figure(rate_figure(points, test), out / "rate_study");
+    const lab::RateReadingOptions rule;
+    const lab::RateReading reading = lab::read_rate_study(points, rule);
     json summary{{"rate_study", rows}, {"disks", setup.model.disks.size()},
-                 {"bonds", setup.model.bonds.size()}};
+                 {"bonds", setup.model.bonds.size()},
+                 {"converged_velocity_mm_per_s",
+                  reading.converged_velocity > 0.0 ? json(reading.converged_velocity * 1e3) : json(nullptr)},
+                 {"convergence_rule", rate_rule_text(rule)}};
     json run = run_info(config);
     run["summary"] = summary;
     write_file_atomic(out / "run.json", to_json_text(run));
@@ -588,6 +599,13 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
                    p.peak_load * 1e-3, change, 100.0 * p.imbalance_at_peak, p.steps,
                    lab::to_string(p.outcome));
       }
+      if (reading.converged_velocity > 0.0)
+        fmt::print("converged: {:g} mm/s, the fastest whose peak the {} slower ones match within "
+                   "{:.2f}% ({})\n",
+                   reading.converged_velocity * 1e3, reading.slower_points,
+                   100.0 * reading.spread_below, rate_rule_text(rule));
+      else
+        fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));
       fmt::print("written to {}\n", out.string());
     }
     return;

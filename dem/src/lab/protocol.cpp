@@ -668,4 +668,30 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
   return points;
 }
 
+RateReading read_rate_study(const std::vector<RatePoint>& points, const RateReadingOptions& options) {
+  if (!(options.tolerance > 0.0)) throw DemInputError("read_rate_study: tolerance must be > 0");
+  std::vector<RatePoint> usable;
+  for (const RatePoint& p : points) {
+    if (!(p.velocity > 0.0)) throw DemInputError("read_rate_study: velocities must be > 0");
+    if (p.outcome == Outcome::post_peak_drop) usable.push_back(p);
+  }
+  std::stable_sort(usable.begin(), usable.end(),
+                   [](const RatePoint& a, const RatePoint& b) { return a.velocity > b.velocity; });
+  RateReading reading;
+  reading.usable_points = usable.size();
+  for (std::size_t k = 0; k < usable.size(); ++k) {
+    if (usable.size() - 1 - k < options.min_slower) break;
+    double spread = 0.0;
+    for (std::size_t j = k + 1; j < usable.size(); ++j)
+      spread = std::max(spread, std::abs(usable[j].peak_load / usable[k].peak_load - 1.0));
+    if (spread < options.tolerance) {
+      reading.converged_velocity = usable[k].velocity;
+      reading.slower_points = usable.size() - 1 - k;
+      reading.spread_below = spread;
+      break;
+    }
+  }
+  return reading;
+}
+
 }  // namespace mixlab::dem::lab

@@ -215,6 +215,23 @@ TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrate
   CHECK(doc.at("materials_resolution").at("calibrated_pixel_mm") == 0.5);
 }
 
+TEST_CASE("A rate study's JSON names its converged velocity, none with fewer than two slower rates",
+          "[cli]") {
+  // lab::read_rate_study (tested on recorded studies in test_protocol.cpp) behind the CLI: two
+  // velocities leave the faster with one slower point, so nothing is read as converged, and the
+  // rule is printed with the result. The homogeneous 2 mm disk runs each velocity in about a second.
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
+          "materials/presets/matrix.toml --rate-study 400,200 --json --quiet --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("rate_study").size() == 2);
+  CHECK(doc.at("converged_velocity_mm_per_s").is_null());
+  CHECK(doc.at("convergence_rule").get<std::string>().find("at least 2") != std::string::npos);
+}
+
 TEST_CASE("At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
           "[cli]") {
   // calibrated_superpave_c_preset (apps/cmd_lab.cpp): the shipped presets are calibrated at 0.5, 1

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fstream>
 #include <sstream>
@@ -301,6 +303,85 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   }
   CHECK(last_change < 0.03);
   CHECK(last_change < largest_earlier);
+}
+
+namespace {
+
+// A rate study as lab::rate_study returns it, from (mm/s, N) pairs; every point past its peak.
+std::vector<lab::RatePoint> rate_points(const std::vector<std::pair<double, double>>& mm_s_and_peak) {
+  std::vector<lab::RatePoint> pts;
+  for (const auto& [v, peak] : mm_s_and_peak) {
+    lab::RatePoint p;
+    p.velocity = v * 1e-3;
+    p.peak_load = peak;
+    p.outcome = lab::Outcome::post_peak_drop;
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+}  // namespace
+
+TEST_CASE("A rate study that stops one halving below a plateau reports no converged velocity",
+          "[dem]") {
+  // The session-5 0.5 mm Superpave-C preset on the bench's specimen (docs/lab.md "Rate studies";
+  // `mixlab lab idt --specimen synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,
+  // seed=7 --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
+  // --rate-study 12.5,6.25,3.125,1.5625`, then 0.78125): peaks in N.
+  const auto first_three = rate_points({{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}});
+  // 6.25 mm/s is within 1.2 % of 3.125 mm/s, the one halving sessions 5-12 relied on; with one
+  // slower point it is not enough.
+  CHECK(lab::read_rate_study(first_three).converged_velocity == 0.0);
+  lab::RateReadingOptions one;
+  one.min_slower = 1;
+  CHECK(lab::read_rate_study(first_three, one).converged_velocity == Approx(6.25e-3));
+  // With the two slower rates, 6.25 mm/s is 4.4 % above 1.5625 mm/s, and only 1.5625 mm/s agrees
+  // with what is below it (-0.11 %), by one point: still none with two required.
+  const auto all = rate_points(
+      {{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}, {1.5625, 6243.1}, {0.78125, 6236.0}});
+  CHECK(lab::read_rate_study(all).converged_velocity == 0.0);
+  const lab::RateReading r1 = lab::read_rate_study(all, one);
+  CHECK(r1.converged_velocity == Approx(1.5625e-3));
+  CHECK(r1.slower_points == 1);
+  CHECK(r1.spread_below == Approx(1.0 - 6236.0 / 6243.1));
+}
+
+TEST_CASE("A rate study reads the fastest velocity that every slower one matches within 2 %",
+          "[dem]") {
+  // The shipped 2 mm Superpave-C preset on seed 7, flat strips (docs/lab.md rate table, kN at
+  // 50-6.25 mm/s; 6564.2, 6559.6 and, session 14, 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
+  // 6.25 mm/s is 3.0 % below 3.125 mm/s; 3.125 mm/s has two slower points within 0.33 %.
+  auto pts = rate_points({{50, 8630}, {25, 6610}, {12.5, 6550}, {6.25, 6370}, {3.125, 6564.2},
+                          {1.5625, 6559.6}, {0.78125, 6542.8}});
+  const lab::RateReading r = lab::read_rate_study(pts);
+  CHECK(r.converged_velocity == Approx(3.125e-3));
+  CHECK(r.slower_points == 2);
+  CHECK(r.spread_below == Approx(1.0 - 6542.8 / 6564.2));
+  CHECK(r.usable_points == 7);
+  // The order given does not matter.
+  std::reverse(pts.begin(), pts.end());
+  std::swap(pts[1], pts[4]);
+  CHECK(lab::read_rate_study(pts).converged_velocity == Approx(3.125e-3));
+  // A point that stopped at max_steps has no peak: it neither agrees nor disagrees.
+  auto stopped = rate_points({{3.125, 6564.2}, {1.5625, 6559.6}, {0.78125, 1000.0}});
+  stopped[2].outcome = lab::Outcome::max_steps;
+  const lab::RateReading rs = lab::read_rate_study(stopped);
+  CHECK(rs.usable_points == 2);
+  CHECK(rs.converged_velocity == 0.0);
+  // A tighter tolerance than the 0.33 % spread moves the reading to none.
+  lab::RateReadingOptions tight;
+  tight.tolerance = 0.003;
+  CHECK(lab::read_rate_study(rate_points({{3.125, 6564.2}, {1.5625, 6559.6}, {0.78125, 6542.8}}),
+                             tight)
+            .converged_velocity == 0.0);
+}
+
+TEST_CASE("Reading a rate study with a non-positive tolerance or velocity is an input error",
+          "[dem]") {
+  lab::RateReadingOptions zero;
+  zero.tolerance = 0.0;
+  CHECK_THROWS_AS(lab::read_rate_study(rate_points({{1.0, 1.0}}), zero), mixlab::dem::DemInputError);
+  CHECK_THROWS_AS(lab::read_rate_study(rate_points({{0.0, 1.0}})), mixlab::dem::DemInputError);
 }
 
 namespace {

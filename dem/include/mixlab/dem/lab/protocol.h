@@ -316,4 +316,31 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
                                   LabTest test, double size_m, double width_m,
                                   const std::vector<double>& velocities, const LabOptions& options);
 
+/// How a rate study is read (docs/lab.md "Rate studies"). A velocity has converged when its peak
+/// is within `tolerance` (relative) of the peak at every slower velocity of the study, and there
+/// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
+/// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
+/// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s but 4.4 % above 1.5625 mm/s (session
+/// 13), hence two by default.
+struct RateReadingOptions {
+  double tolerance = 0.02;     // relative change of the peak; the rate studies' 2 %
+  std::size_t min_slower = 2;  // slower velocities that must agree
+};
+
+struct RateReading {
+  /// The fastest converged velocity (m/s), or 0 when none has converged by the rule above.
+  double converged_velocity = 0.0;
+  /// Points that ran past their peak, fastest first: the ones the rule looked at.
+  std::size_t usable_points = 0;
+  /// The usable points slower than the converged one, and the largest |peak(slower) /
+  /// peak(converged) - 1| over them (both 0 when none converged).
+  std::size_t slower_points = 0;
+  double spread_below = 0.0;
+};
+
+/// Reads `points` in any order (sorted by velocity inside). Throws DemInputError for a
+/// non-positive tolerance or velocity.
+RateReading read_rate_study(const std::vector<RatePoint>& points,
+                            const RateReadingOptions& options = {});
+
 }  // namespace mixlab::dem::lab
