@@ -282,7 +282,9 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
   // in its header on this specimen (the design volumetrics of data/gradations/volumetrics.csv) to
   // 731 kPa (seed table 3.3) with `calibrate matrix`'s 2 % tolerance; it recorded 722.0 kPa.
   // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
-  // the bits the calibration recorded).
+  // the bits the calibration recorded). This checks the calibration's record at its own rate, not
+  // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa (session 14, docs/lab.md
+  // "CMHB-C at 0.5 mm").
   const double strength =
       cmhb_c_idt_strength("0.5", "mixture-hard_limestone-CMHB-C-0.5mm.toml", "6.25");
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
