@@ -335,7 +335,7 @@ TEST_CASE("A rate study that stops one halving below a plateau reports no conver
   lab::RateReadingOptions one;
   one.min_slower = 1;
   CHECK(lab::read_rate_study(first_three, one).converged_velocity == Approx(6.25e-3));
-  // With the two slower rates, 6.25 mm/s is 4.4 % above 1.5625 mm/s, and only 1.5625 mm/s agrees
+  // With the two slower rates, 1.5625 mm/s is 4.4 % below 6.25 mm/s, and only 1.5625 mm/s agrees
   // with what is below it (-0.11 %), by one point: still none with two required.
   const auto all = rate_points(
       {{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}, {1.5625, 6243.1}, {0.78125, 6236.0}});

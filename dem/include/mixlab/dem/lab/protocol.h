@@ -320,8 +320,8 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
 /// is within `tolerance` (relative) of the peak at every slower velocity of the study, and there
 /// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
 /// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
-/// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s but 4.4 % above 1.5625 mm/s (session
-/// 13), hence two by default.
+/// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s, but 1.5625 mm/s peaked 4.4 % lower
+/// (session 13), hence two by default.
 struct RateReadingOptions {
   double tolerance = 0.02;     // relative change of the peak; the rate studies' 2 %
   std::size_t min_slower = 2;  // slower velocities that must agree
