@@ -305,6 +305,50 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   CHECK(last_change < largest_earlier);
 }
 
+TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds at v/s", "[dem]") {
+  // The force laws are homogeneous of degree 1 in (displacement, force): the linear springs, the
+  // bond strengths, Coulomb friction and local damping (alpha |F|). Scale every bond strength by s
+  // and the run at v is, to first order in the displacements, s times the plain run at v/s, step
+  // for step: "does the peak scale with the bonds at this rate?" is a rate-study point at v/s, not
+  // a separate check (docs/lab.md "Stronger bonds are a slower rate"). Not exactly: the positions
+  // are not scaled, only the displacements, so contact normals and overlaps differ at second order
+  // (displacement / radius), and once bonds break that difference moves the order of the breaks.
+  // Measured on the splitting disk of the rate test above, s = 2 at 0.4 m/s against 0.2 m/s
+  // (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --threads 1` with matrix.toml's MM
+  // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s, 2026-12-20): loads within 0.15 % of
+  // s x at every record from step 400 to the first break (both at step 2400), peaks 18.82 kN against
+  // 2 x 9.627 = 19.25 kN (-2.3 %). The assertions allow 0.3 % and 5 %: twice the measured gaps, and
+  // the peak band still excludes 2 x the 0.4 m/s peak (2 x 10.89 kN, 13 % above), what a peak
+  // that merely scaled with the bonds at one rate would give.
+  const double s = 2.0, v = 0.4;
+  Setup strong = homogeneous_idt(2e-3, split_ratio, s);
+  Setup plain = homogeneous_idt(2e-3, split_ratio, 1.0);
+  lab::LabOptions fast, slow;
+  fast.velocity = v;
+  slow.velocity = v / s;
+  const lab::LabResult a = lab::run_lab_test(strong.model, lab::LabTest::idt, 0.1, 0.1, fast);
+  const lab::LabResult b = lab::run_lab_test(plain.model, lab::LabTest::idt, 0.1, 0.1, slow);
+  REQUIRE(a.outcome == lab::Outcome::post_peak_drop);
+  REQUIRE(b.outcome == lab::Outcome::post_peak_drop);
+  // The same time step: it follows the stiffnesses and masses, not the strengths.
+  REQUIRE(a.time_step == b.time_step);
+  std::size_t elastic_records = 0;
+  for (std::size_t k = 0; k < std::min(a.curve.size(), b.curve.size()); ++k) {
+    const lab::LoadPoint &pa = a.curve[k], &pb = b.curve[k];
+    REQUIRE(pa.step == pb.step);
+    const bool intact = pa.broken[1] == 0 && pb.broken[1] == 0;  // MM, the only type here
+    if (!intact) break;
+    if (pa.step < 400) continue;  // the start-up transient of the platen
+    CAPTURE(pa.step, pa.load, pb.load);
+    CHECK(pa.displacement == Approx(s * pb.displacement).epsilon(1e-9));
+    CHECK(pa.load == Approx(s * pb.load).epsilon(3e-3));
+    ++elastic_records;
+  }
+  CHECK(elastic_records >= 50);
+  CAPTURE(a.peak_load, b.peak_load);
+  CHECK(a.peak_load == Approx(s * b.peak_load).epsilon(0.05));
+}
+
 namespace {
 
 // A rate study as lab::rate_study returns it, from (mm/s, N) pairs; every point past its peak.
