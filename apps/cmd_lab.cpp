@@ -558,17 +558,20 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     std::string csv =
         "velocity_mm_per_s,peak_load_N,strength_Pa,displacement_at_peak_mm,imbalance_at_peak,steps,"
         "outcome,wall_s\n";
-    for (double vel : v) {
+    // Velocities are printed as given, to 12 significant digits: two runs whose velocities differ
+    // in the ninth digit are the same test, repeated to show the path scatter (docs/lab.md).
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double vel = v[k], vel_mm = rates[k];
       auto p = lab::rate_study(setup.model, setup.materials, test, setup.specimen.size_m,
                                setup.specimen.width_m, {vel}, o).front();
-      if (!a.quiet) fmt::print(stderr, "\r  v = {:g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
-                               vel * 1e3, p.peak_load * 1e-3, p.steps, p.seconds, "");
+      if (!a.quiet) fmt::print(stderr, "\r  v = {:.12g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
+                               vel_mm, p.peak_load * 1e-3, p.steps, p.seconds, "");
       points.push_back(p);
-      rows.push_back({{"velocity_mm_per_s", vel * 1e3}, {"peak_load_N", p.peak_load},
+      rows.push_back({{"velocity_mm_per_s", vel_mm}, {"peak_load_N", p.peak_load},
                       {"strength_Pa", p.strength}, {"displacement_at_peak_mm", p.displacement_at_peak * 1e3},
                       {"imbalance_at_peak", p.imbalance_at_peak},
                       {"steps", p.steps}, {"outcome", lab::to_string(p.outcome)}, {"wall_s", p.seconds}});
-      csv += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel * 1e3, p.peak_load,
+      csv += fmt::format("{:.12g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel_mm, p.peak_load,
                          p.strength, p.displacement_at_peak * 1e3, p.imbalance_at_peak, p.steps,
                          lab::to_string(p.outcome), p.seconds);
     }
@@ -576,10 +579,14 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     render_figure(rate_figure(points, test), out / "rate_study");
     const lab::RateReadingOptions rule;
     const lab::RateReading reading = lab::read_rate_study(points, rule);
+    // The converged velocity as the user gave it (it is one of v, exactly).
+    double converged_mm = 0.0;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (v[k] == reading.converged_velocity) converged_mm = rates[k];
     json summary{{"rate_study", rows}, {"disks", setup.model.disks.size()},
                  {"bonds", setup.model.bonds.size()},
                  {"converged_velocity_mm_per_s",
-                  reading.converged_velocity > 0.0 ? json(reading.converged_velocity * 1e3) : json(nullptr)},
+                  reading.converged_velocity > 0.0 ? json(converged_mm) : json(nullptr)},
                  {"convergence_rule", rate_rule_text(rule)}};
     json run = run_info(config);
     run["summary"] = summary;
@@ -595,14 +602,14 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
         const std::string change =
             k == 0 ? std::string("     ")
                    : fmt::format("{:+5.1f}%", 100.0 * (p.peak_load / points[k - 1].peak_load - 1.0));
-        fmt::print("  {:13g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", p.velocity * 1e3,
+        fmt::print("  {:13.12g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", rates[k],
                    p.peak_load * 1e-3, change, 100.0 * p.imbalance_at_peak, p.steps,
                    lab::to_string(p.outcome));
       }
       if (reading.converged_velocity > 0.0)
-        fmt::print("converged: {:g} mm/s, the fastest whose peak the {} slower ones match within "
+        fmt::print("converged: {:.12g} mm/s, the fastest whose peak the {} slower ones match within "
                    "{:.2f}% ({})\n",
-                   reading.converged_velocity * 1e3, reading.slower_points,
+                   converged_mm, reading.slower_points,
                    100.0 * reading.spread_below, rate_rule_text(rule));
       else
         fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));

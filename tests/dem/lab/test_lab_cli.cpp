@@ -232,6 +232,33 @@ TEST_CASE("A rate study's JSON names its converged velocity, none with fewer tha
   CHECK(doc.at("convergence_rule").get<std::string>().find("at least 2") != std::string::npos);
 }
 
+TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in its outputs",
+          "[cli]") {
+  // Repeating a run with the velocity changed in its ninth digit samples the path scatter of the
+  // peak (docs/lab.md "Stronger bonds are a slower rate; the path scatter at one rate"); the CSV,
+  // the JSON and the table must show the velocities as given (before session 15 the table printed
+  // 6 digits and the CSV 9, so both rows read "400"). 400 * (1 + 1e-9) = 400.0000004.
+  const mixlab::test::ScratchDir scratch;
+  const std::string cmd = "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
+                          "materials/presets/matrix.toml --rate-study 400,400.0000004 --quiet --out out";
+  const auto j = mixlab::test::run_mixlab(cmd + " --json", scratch.path());
+  REQUIRE(j.exit_code == 0);
+  const auto doc = nlohmann::json::parse(j.out);
+  REQUIRE(doc.at("rate_study").size() == 2);
+  CHECK(doc.at("rate_study")[0].at("velocity_mm_per_s").get<double>() == 400.0);
+  CHECK(doc.at("rate_study")[1].at("velocity_mm_per_s").get<double>() == 400.0000004);
+  std::ifstream csv(scratch.path() / "out" / "rate_study.csv");
+  std::string header, row1, row2;
+  std::getline(csv, header);
+  std::getline(csv, row1);
+  std::getline(csv, row2);
+  CHECK(row1.rfind("400,", 0) == 0);
+  CHECK(row2.rfind("400.0000004,", 0) == 0);
+  const auto text = mixlab::test::run_mixlab(cmd, scratch.path());
+  REQUIRE(text.exit_code == 0);
+  CHECK(text.out.find("400.0000004") != std::string::npos);
+}
+
 TEST_CASE("At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
           "[cli]") {
   // calibrated_superpave_c_preset (apps/cmd_lab.cpp): the shipped presets are calibrated at 0.5, 1
