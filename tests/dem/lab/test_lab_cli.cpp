@@ -310,8 +310,9 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
   // 731 kPa (seed table 3.3) with `calibrate matrix`'s 2 % tolerance; it recorded 722.0 kPa.
   // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
   // the bits the calibration recorded). This checks the calibration's record at its own rate, not
-  // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa (session 14, docs/lab.md
-  // "CMHB-C at 0.5 mm").
+  // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa (session 14), and 736.2 /
+  // 736.0 kPa with the velocity changed in its ninth digit (session 15; docs/lab.md "Stronger bonds
+  // are a slower rate; the path scatter at one rate").
   const double strength =
       cmhb_c_idt_strength("0.5", "mixture-hard_limestone-CMHB-C-0.5mm.toml", "6.25");
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
