@@ -285,10 +285,16 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   // and the last halving (100 -> 50 mm/s) must change it by less than 3 % and by less than the
   // largest earlier change: the curve flattens at the slow end. (A strictly shrinking change at
   // every halving is not required: one dynamic run's peak carries about a percent of noise.)
+  // The runs stop at a 10 % drop (stop_fraction 0.9), so each peak is the split's: past the split
+  // the strips crush into the halves and that re-rise can pass the split load under a
+  // rounding-level change (100 mm/s x (1 + 1e-9) peaks at 8.75 kN, 22 % platen imbalance, when
+  // run to 70 %; docs/lab.md "the path scatter at one rate"). On these four rates the split is the
+  // maximum of the 70 % run too (the same four peaks, measured).
   Setup s = homogeneous_idt(2e-3, split_ratio, 1.0);
   Model bare = s.model;
   bare.walls.clear();
   lab::LabOptions o;
+  o.stop_fraction = 0.9;
   const auto pts = lab::rate_study(bare, s.materials, lab::LabTest::idt, 0.1, 0.1,
                                    {0.4, 0.2, 0.1, 0.05}, o);
   REQUIRE(pts.size() == 4);
@@ -303,6 +309,32 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   }
   CHECK(last_change < 0.03);
   CHECK(last_change < largest_earlier);
+}
+
+TEST_CASE("A ninth-digit change of the velocity moves the split peak by less than half a percent",
+          "[dem]") {
+  // The same splitting disk at 100 mm/s and 100 x (1 + 1e-9) mm/s, each stopped at a 10 % drop
+  // from its peak (stop_fraction 0.9, confirmed over 10 records), so the peak is the split's.
+  // Measured (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials <matrix.toml
+  // with bond_shear_N = 250> --velocity-mm-s V --stop-fraction 0.9 --threads 1`, 2026-12-22):
+  // 8431.6 and 8436.2 N (+0.05 %). The 0.5 % band is ten times that gap and well inside the
+  // +3.8 % by which the two runs' maxima differ when they run on to 70 % (the second's is then the
+  // crushing re-rise after the split). Both must have dropped past their peaks.
+  const Setup s = homogeneous_idt(2e-3, split_ratio, 1.0);
+  lab::LabOptions a, b;
+  a.velocity = 0.1;
+  b.velocity = 0.1 * (1.0 + 1e-9);
+  a.stop_fraction = b.stop_fraction = 0.9;
+  a.stage_snapshots = b.stage_snapshots = false;
+  const lab::LabResult ra = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, a);
+  const lab::LabResult rb = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, b);
+  REQUIRE(ra.outcome == lab::Outcome::post_peak_drop);
+  REQUIRE(rb.outcome == lab::Outcome::post_peak_drop);
+  CAPTURE(ra.peak_load, rb.peak_load, ra.steps, rb.steps);
+  CHECK(rb.peak_load == Approx(ra.peak_load).epsilon(0.005));
+  // The split itself: 8431.6 N measured; 2 % is the rate test's convergence band (the 50 mm/s
+  // split is 0.9 % lower).
+  CHECK(ra.peak_load == Approx(8431.6).epsilon(0.02));
 }
 
 TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds at v/s", "[dem]") {
