@@ -653,7 +653,9 @@ TEST_CASE("The 1 mm hard limestone Superpave-C preset gives its recorded IDT str
   // limestone aggregate; its comments record 822.099 kPa (six digits, hence 1e-5), within 2 % of
   // table 3.3's 827 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625` gave 6.4264 /
   // 6.4568 / 6.4009 kN (docs/calibration.md), so halving the calibration rate moves the peak by
-  // -0.9 %, inside the calibration's 2 %. About 2 min.
+  // -0.9 %, inside the calibration's 2 %. Slower rates scatter about a mean 1.3 % below 3.125 mm/s's
+  // peak: 6.2913-6.4284 kN over six runs at 0.390625-1.5625 mm/s, three of them velocities changed in
+  // their ninth digit (docs/calibration.md, session 16). About 2 min.
   const auto pts = idt_at_half_rate_1mm("mixture-hard_limestone-Superpave-C-1mm.toml", false);
   CHECK(pts[0].strength == Approx(822.099e3).epsilon(1e-5));
   CHECK(std::abs(pts[0].strength / 827e3 - 1.0) < 0.02);
