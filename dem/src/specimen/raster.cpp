@@ -1,10 +1,10 @@
 #include "mixlab/dem/specimen/raster.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "mixlab/dem/specimen/errors.h"
 #include "message.h"
@@ -45,30 +45,94 @@ void check_raster_arguments(int width, int height, double pixel_size_m, std::siz
 Raster::Raster(int width, int height, double pixel_size_m, std::vector<Phase> phases)
     : width_(width), height_(height), pixel_size_m_(pixel_size_m), phases_(std::move(phases)) {
   check_raster_arguments(width, height, pixel_size_m, phases_.size());
-  cv::Mat mask(height_, width_, CV_8U);
-  for (int row = 0; row < height_; ++row) {
-    auto* line = mask.ptr<std::uint8_t>(row);
-    for (int col = 0; col < width_; ++col) {
-      line[col] = phase(col, row) == Phase::aggregate ? 255 : 0;
-    }
+  std::vector<std::int32_t> labels(phases_.size(), 0);
+  for (std::size_t i = 0; i < phases_.size(); ++i)
+    if (phases_[i] == Phase::aggregate) labels[i] = 1;
+  label_grains(labels);
+}
+
+Raster::Raster(int width, int height, double pixel_size_m, std::vector<Phase> phases,
+               const std::vector<std::int32_t>& labels)
+    : width_(width), height_(height), pixel_size_m_(pixel_size_m), phases_(std::move(phases)) {
+  check_raster_arguments(width, height, pixel_size_m, phases_.size());
+  if (labels.size() != phases_.size())
+    throw SpecimenInputError("Raster: labels has " + std::to_string(labels.size()) +
+                             " entries, but the raster has " + std::to_string(phases_.size()));
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if ((phases_[i] == Phase::aggregate) != (labels[i] > 0))
+      throw SpecimenInputError("Raster: pixel " + std::to_string(i) + " is " +
+                               std::string(to_string(phases_[i])) + " with grain label " +
+                               std::to_string(labels[i]) +
+                               ", but aggregate pixels need a label > 0 and others 0");
   }
-  cv::Mat labels;
-  const int count = cv::connectedComponents(mask, labels, 4, CV_32S);
-  // OpenCV's numbering depends on its algorithm; renumber by first pixel in raster order so that
-  // ids are a property of the raster alone.
-  std::vector<std::int32_t> renumber(static_cast<std::size_t>(count), 0);
+  label_grains(labels);
+}
+
+// Grains = 4-connected runs of equal label, numbered by first pixel in raster order (so ids are a
+// property of the raster alone); a flood fill from each unnumbered labelled pixel in that order.
+void Raster::label_grains(const std::vector<std::int32_t>& labels) {
   grains_.assign(phases_.size(), 0);
   std::int32_t next = 0;
-  for (int row = 0; row < height_; ++row) {
-    const auto* line = labels.ptr<std::int32_t>(row);
-    for (int col = 0; col < width_; ++col) {
-      const auto label = static_cast<std::size_t>(line[col]);
-      if (label == 0) continue;
-      if (renumber[label] == 0) renumber[label] = ++next;
-      grains_[index(col, row)] = renumber[label];
+  std::vector<std::size_t> stack;
+  for (std::size_t start = 0; start < labels.size(); ++start) {
+    if (labels[start] == 0 || grains_[start] != 0) continue;
+    grains_[start] = ++next;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      const int col = static_cast<int>(i % static_cast<std::size_t>(width_));
+      const int row = static_cast<int>(i / static_cast<std::size_t>(width_));
+      const int nb[4][2] = {{col - 1, row}, {col + 1, row}, {col, row - 1}, {col, row + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= width_ || q[1] >= height_) continue;
+        const std::size_t j = index(q[0], q[1]);
+        if (grains_[j] == 0 && labels[j] == labels[start]) {
+          grains_[j] = next;
+          stack.push_back(j);
+        }
+      }
     }
   }
   grain_count_ = next;
+}
+
+GrainContacts grain_contacts(const Raster& raster) {
+  GrainContacts out;
+  out.contacts.assign(static_cast<std::size_t>(raster.grain_count()), 0);
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  const auto edge = [&](std::int32_t a, std::int32_t b) {
+    if (a == 0 || b == 0 || a == b) return;
+    ++out.contact_edges;
+    pairs.emplace_back(std::min(a, b), std::max(a, b));
+  };
+  for (int row = 0; row < raster.height(); ++row) {
+    for (int col = 0; col < raster.width(); ++col) {
+      const std::int32_t g = raster.grain(col, row);
+      if (col + 1 < raster.width()) edge(g, raster.grain(col + 1, row));
+      if (row + 1 < raster.height()) edge(g, raster.grain(col, row + 1));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  out.touching_pairs = pairs.size();
+  for (const auto& [a, b] : pairs) {
+    ++out.contacts[static_cast<std::size_t>(a - 1)];
+    ++out.contacts[static_cast<std::size_t>(b - 1)];
+  }
+  out.contact_length_m = static_cast<double>(out.contact_edges) * raster.pixel_size_m();
+  return out;
+}
+
+double GrainContacts::mean_contacts(const std::vector<bool>& counted) const {
+  std::size_t n = 0;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < contacts.size() && k < counted.size(); ++k) {
+    if (!counted[k]) continue;
+    ++n;
+    sum += contacts[k];
+  }
+  return n == 0 ? 0.0 : sum / static_cast<double>(n);
 }
 
 double PhaseCounts::aggregate_fraction() const {

@@ -141,3 +141,36 @@ TEST_CASE("Geometry names parse back to their enum and unknown names are rejecte
   CHECK_THROWS_AS(geometry_box_pixels(Geometry::full, 1e-3), SpecimenInputError);
   CHECK_THROWS_AS(geometry_box_pixels(Geometry::disk100, 0.0), SpecimenInputError);
 }
+
+TEST_CASE("Grain labels keep two stones that share an edge as two grains", "[dem]") {
+  // Row 0: A A B; row 1: . A B. Without labels the five aggregate pixels are one grain.
+  const Phase a = Phase::aggregate, m = Phase::matrix;
+  const std::vector<Phase> phases{a, a, a, m, a, a};
+  const Raster merged(3, 2, 1e-3, phases);
+  CHECK(merged.grain_count() == 1);
+  const Raster labelled(3, 2, 1e-3, phases, {7, 7, 9, 0, 7, 9});
+  CHECK(labelled.grain_count() == 2);
+  CHECK(labelled.grain(0, 0) == 1);  // renumbered by first pixel, not the label's value
+  CHECK(labelled.grain(2, 0) == 2);
+  CHECK(labelled.grain(1, 1) == 1);
+  const GrainContacts c = grain_contacts(labelled);
+  CHECK(c.touching_pairs == 1);
+  CHECK(c.contact_edges == 2);  // (1,0)-(2,0) and (1,1)-(2,1)
+  CHECK(c.contact_length_m == Approx(2e-3));
+  CHECK(c.contacts == std::vector<int>{1, 1});
+  CHECK(grain_contacts(merged).touching_pairs == 0);
+}
+
+TEST_CASE("A label split into two edge-disconnected parts makes two grains", "[dem]") {
+  const Phase a = Phase::aggregate, m = Phase::matrix;
+  const Raster r(3, 1, 1e-3, {a, m, a}, {4, 0, 4});
+  CHECK(r.grain_count() == 2);
+  CHECK(grain_contacts(r).touching_pairs == 0);
+}
+
+TEST_CASE("Grain labels must be positive on aggregate and zero elsewhere", "[dem]") {
+  const Phase a = Phase::aggregate, m = Phase::matrix;
+  CHECK_THROWS_AS(Raster(2, 1, 1e-3, {a, m}, {0, 0}), SpecimenInputError);
+  CHECK_THROWS_AS(Raster(2, 1, 1e-3, {a, m}, {1, 1}), SpecimenInputError);
+  CHECK_THROWS_AS(Raster(2, 1, 1e-3, {a, m}, {1}), SpecimenInputError);
+}

@@ -8,6 +8,12 @@
 //
 // Grain ids are 1..grain_count, numbered in raster order of each grain's first pixel (scan rows
 // top to bottom, each row left to right); non-aggregate pixels have grain id 0.
+//
+// Touching grains: a raster may also be given grain labels (the synthetic generator's placement
+// order, or a labelled image). Then a grain is a 4-connected set of aggregate pixels with one
+// label, so two stones that share a pixel edge stay two grains (a stone-on-stone contact, which
+// specimen_model leaves unbonded). Without labels every aggregate pixel has the same label, which
+// is the rule above.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -30,6 +36,10 @@ class Raster {
   /// SpecimenInputError if width or height is not positive, pixel_size_m is not finite and > 0,
   /// or phases.size() != width * height.
   Raster(int width, int height, double pixel_size_m, std::vector<Phase> phases);
+  /// The same with grain labels (width * height entries): > 0 on every aggregate pixel, 0 on every
+  /// other pixel, else SpecimenInputError. Each 4-connected run of one label is one grain.
+  Raster(int width, int height, double pixel_size_m, std::vector<Phase> phases,
+         const std::vector<std::int32_t>& labels);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -45,6 +55,7 @@ class Raster {
   const std::vector<std::int32_t>& grains() const { return grains_; }
 
  private:
+  void label_grains(const std::vector<std::int32_t>& labels);
   std::size_t index(int col, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
            static_cast<std::size_t>(col);
@@ -84,6 +95,20 @@ struct GrainSize {
 
 /// Sizes of grains 1..grain_count, in id order.
 std::vector<GrainSize> grain_sizes(const Raster& raster);
+
+/// Stone-on-stone contacts: pixel edges shared by two different grains. touching_pairs counts
+/// the pairs of grains with at least one shared edge; contact_length_m = contact_edges x pixel
+/// size (the contact's trace in the section); contacts[g - 1] = how many grains grain g touches.
+struct GrainContacts {
+  std::size_t touching_pairs = 0;
+  std::size_t contact_edges = 0;
+  double contact_length_m = 0.0;
+  std::vector<int> contacts;
+  /// Mean number of grains touched per grain among the grains with contacts.size() entries whose
+  /// flag in `counted` is set (e.g. the coarse grains); 0 when none is counted.
+  double mean_contacts(const std::vector<bool>& counted) const;
+};
+GrainContacts grain_contacts(const Raster& raster);
 
 /// A disk of the DEM specimen. Coordinates in m, x to the right, y UP (the image's row 0 is the
 /// top), origin at the centre of the raster (the centre of the test geometry). radius_m = pixel
