@@ -177,6 +177,7 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     o.target_area_fraction = number(option, "area_fraction", take("area_fraction", std::string("0.45")));
     o.cutoff_m = 1e-3 * number(option, "cutoff_mm", take("cutoff_mm", std::string("2.36")));
     o.void_fraction = number(option, "void_fraction", take("void_fraction", std::string("0")));
+    o.touch_probability = number(option, "touch", take("touch", std::string("0")));
     o.void_cluster_diameter_m =
         1e-3 * number(option, "void_cluster_mm", take("void_cluster_mm", std::string("3")));
     const std::string placement = take("void_placement", std::string("interstitial"));
@@ -195,6 +196,10 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
                        {"seed", seed}, {"target_area_fraction", o.target_area_fraction},
                        {"achieved_area_fraction", syn.report.achieved_area_fraction},
                        {"grains", syn.report.grains}, {"geometry", sp::to_string(geometry)},
+                       {"touch_probability", o.touch_probability},
+                       {"touching_pairs", syn.report.touching_pairs},
+                       {"contacts_per_grain", syn.report.contacts_per_grain},
+                       {"contact_length_mm", syn.report.contact_length_m * 1e3},
                        {"target_void_fraction", o.void_fraction},
                        {"achieved_void_fraction", syn.report.achieved_void_fraction},
                        {"void_placement", placement},
@@ -222,7 +227,7 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
   }
   throw std::invalid_argument(fmt::format(
       "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
-      "aggregate] | synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V] | "
+      "aggregate] | synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
       "image:FILE,pixel_mm=P",
       option, text));
 }
@@ -319,6 +324,7 @@ json failure_json(const lab::FailureMode& f) {
            {{"AA", counts_json(f.by_type[0])}, {"MM", counts_json(f.by_type[1])},
             {"AM", counts_json(f.by_type[2])}}},
           {"initial_bonds", {{"AA", f.initial_bonds[0]}, {"MM", f.initial_bonds[1]}, {"AM", f.initial_bonds[2]}}},
+          {"stone_contacts", {{"initial_bonds", f.initial_stone_bonds}, {"broken", counts_json(f.stone_contacts)}}},
           {"near_platens", counts_json(f.near_platens)},
           {"central", counts_json(f.central)},
           {"axial_band", counts_json(f.axial_band)},
@@ -743,7 +749,7 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   CLI::App* c = lab_cmd.add_subcommand(std::string(lab::to_string(test)), help);
   c->add_option("--specimen", a->specimen,
                 "lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|aggregate] | "
-                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V] | image:FILE,pixel_mm=P")
+                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | image:FILE,pixel_mm=P")
       ->required();
   c->add_option("--materials", a->materials, "materials TOML (data/materials/presets/)")
       ->required()

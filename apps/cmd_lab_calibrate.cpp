@@ -77,6 +77,7 @@ struct CalibrateArgs {
   std::size_t specimen_seeds = 1;  // IDT specimens per evaluation (seeds specimen_seed, + 1, ...)
   double area_fraction = 0.45;  // of the synthetic specimen (data/gradations/volumetrics.csv)
   double void_fraction = 0.0;   // air voids of the synthetic specimen
+  double touch = 0.0;           // share of grains slid into stone-on-stone contact (synthetic.h)
   std::string out;
   bool json = false;
   bool quiet = false;
@@ -398,6 +399,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
     // Only when asked, so a default calibration names (and rebuilds) the same specimen as before.
     if (a.area_fraction != 0.45 || a.void_fraction != 0.0)
       text += fmt::format(",area_fraction={},void_fraction={}", a.area_fraction, a.void_fraction);
+    if (a.touch != 0.0) text += fmt::format(",touch={}", a.touch);
     return text;
   };
   const std::string specimen_text = text_of_seed(a.specimen_seed);
@@ -487,8 +489,9 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                                       a.idt_fast_velocity_mm_s, a.quiet_steps)
                         : std::string()),
         fmt::format("--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} --thickness-mm {} "
-                    "--tolerance {}{}{}",
+                    "--tolerance {}{}{}{}",
                     gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
+                    a.touch != 0.0 ? fmt::format(" --touch {}", a.touch) : "",
                     a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
                     a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
         fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.", mixture_start,
@@ -719,6 +722,9 @@ void add_calibrate_command(CLI::App& app) {
                 "strength is matched")
       ->capture_default_str();
   m->add_option("--area-fraction", mx->area_fraction, "aggregate area fraction of the synthetic specimen")
+      ->capture_default_str();
+  m->add_option("--touch", mx->touch,
+                "share of the synthetic specimen's grains slid into stone-on-stone contact, in [0, 1]")
       ->capture_default_str();
   m->add_option("--void-fraction", mx->void_fraction,
                 "air voids of the synthetic specimen (share of its area; PFC about 0.20)")

@@ -48,6 +48,7 @@ struct SpecimenArgs {
   double cutoff_mm = 2.36;
   double area_fraction = 0.45;
   double void_fraction = 0.0;
+  double touch = 0.0;
   double void_cluster_mm = 3.0;
   std::string void_placement = "interstitial";
   std::uint64_t seed = 1;
@@ -200,6 +201,7 @@ void run_specimen(const SpecimenArgs& args) {
     options.target_area_fraction = args.area_fraction;
     options.cutoff_m = cutoff_m;
     options.void_fraction = args.void_fraction;
+    options.touch_probability = args.touch;
     options.void_cluster_diameter_m = args.void_cluster_mm * 1e-3;
     options.void_placement = args.void_placement == "clustered" ? sp::VoidPlacement::clustered
                                                                 : sp::VoidPlacement::interstitial;
@@ -247,6 +249,7 @@ void run_specimen(const SpecimenArgs& args) {
                  {"void_placement", args.void_placement},
                  {"void_cluster_mm", args.void_cluster_mm},
                  {"void_clusters", report.void_clusters},
+                 {"touch_probability", options.touch_probability},
                  {"void_pores", report.void_pores}};
     if (!report.target_reached) {
       fmt::print(stderr,
@@ -268,6 +271,15 @@ void run_specimen(const SpecimenArgs& args) {
 
   const sp::PhaseCounts counts = sp::count_phases(*raster);
   const std::vector<sp::GrainSize> grains = sp::grain_sizes(*raster);
+  // Stone-on-stone contacts among the coarse grains (equivalent diameter >= the cut-off sieve).
+  const sp::GrainContacts contacts = sp::grain_contacts(*raster);
+  std::vector<bool> coarse(grains.size(), false);
+  std::size_t coarse_count = 0;
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    coarse[k] = grains[k].equivalent_diameter_m >= cutoff_m * (1.0 - 1e-12);
+    coarse_count += coarse[k] ? 1 : 0;
+  }
+  const double contacts_per_coarse = contacts.mean_contacts(coarse);
   json summary{{"geometry",
                 {{"name", sp::to_string(geometry)},
                  {"size_mm", sp::geometry_size_m(geometry) * 1e3},
@@ -279,6 +291,15 @@ void run_specimen(const SpecimenArgs& args) {
                {"aggregate_area_fraction", counts.aggregate_fraction()},
                {"void_area_fraction", counts.void_fraction()},
                {"grains", grain_summary_json(grains)},
+               {"grain_contacts",
+                {{"touching_pairs", contacts.touching_pairs},
+                 {"contact_edges", contacts.contact_edges},
+                 {"contact_length_mm", contacts.contact_length_m * 1e3},
+                 {"coarse_grains", coarse_count},
+                 {"contacts_per_coarse_grain", contacts_per_coarse},
+                 {"definition",
+                  "pixel edges shared by two grains (stone-on-stone, unbonded in the DEM); coarse = "
+                  "equivalent diameter >= cutoff_mm"}}},
                {"disk_coordinates",
                 "x right, y up, origin at the raster centre; radius = pixel size / 2 (m)"}};
   std::vector<sp::SieveRow> rows;
@@ -338,6 +359,7 @@ void run_specimen(const SpecimenArgs& args) {
               {"geometry", sp::to_string(geometry)},
               {"cutoff_mm", args.cutoff_mm}, {"area_fraction", args.area_fraction},
               {"void_fraction", args.void_fraction}, {"void_placement", args.void_placement},
+              {"touch", args.touch},
               {"void_cluster_mm", args.void_cluster_mm},
               {"seed", args.seed},           {"ct_like", args.ct_like},
               {"out", out.string()}};
@@ -352,7 +374,9 @@ void run_specimen(const SpecimenArgs& args) {
                sp::to_string(geometry), from_image ? "image" : "synthetic", raster->width(),
                raster->height(), args.pixel_mm, counts.aggregate_fraction(), grains.size());
     if (counts.air_void > 0) fmt::print(", void fraction {:.4f}", counts.void_fraction());
-    fmt::print("\n");
+    fmt::print("\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
+               "length {:.1f} mm (red in picture.png)\n",
+               contacts.touching_pairs, contacts_per_coarse, contacts.contact_length_m * 1e3);
     if (!rows.empty()) {
       fmt::print("  sieve_mm  target_%  achieved_%   (coarse part, by area)\n");
       for (const auto& row : rows) {
@@ -407,6 +431,10 @@ void add_specimen_command(CLI::App& app) {
   cmd->add_option("--void-fraction", args->void_fraction,
                   "air voids as a share of the specimen area, grown as clusters in the matrix of "
                   "a synthetic specimen, in [0, 0.5]")
+      ->capture_default_str();
+  cmd->add_option("--touch", args->touch,
+                  "share of the grains of a synthetic specimen slid into stone-on-stone contact "
+                  "with their nearest neighbour, in [0, 1] (synthetic.h)")
       ->capture_default_str();
   cmd->add_option("--void-placement", args->void_placement,
                   "interstitial (matrix farthest from the stones first) or clustered (clusters "

@@ -203,12 +203,17 @@ class Canvas {
   Canvas(int n, std::vector<bool> inside)
       : n_(n), inside_(std::move(inside)), blocked_(inside_.size(), 0), owner_(inside_.size(), 0) {}
 
-  bool try_place(const Shape& shape, int trials, std::int32_t id, std::mt19937_64& engine) {
+  // Places `shape` at a random gap-keeping position; with probability touch_probability (drawn
+  // only when it is > 0) the grain is then slid into contact with the nearest placed grain.
+  bool try_place(const Shape& shape, int trials, std::int32_t id, double touch_probability,
+                 std::mt19937_64& engine) {
     if (shape.w > n_ || shape.h > n_ || shape.pixels.empty()) return false;
     for (int t = 0; t < trials; ++t) {
-      const int col = uniform_int(engine, 0, n_ - shape.w);
-      const int row = uniform_int(engine, 0, n_ - shape.h);
+      int col = uniform_int(engine, 0, n_ - shape.w);
+      int row = uniform_int(engine, 0, n_ - shape.h);
       if (fits(shape, col, row)) {
+        if (touch_probability > 0.0 && uniform01(engine) < touch_probability)
+          slide_to_contact(shape, col, row);
         place(shape, col, row, id);
         return true;
       }
@@ -220,6 +225,11 @@ class Canvas {
   const std::vector<std::int32_t>& owner() const { return owner_; }
 
  private:
+  struct Centre {
+    double x;
+    double y;
+  };
+
   std::size_t at(int col, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(n_) +
            static_cast<std::size_t>(col);
@@ -233,6 +243,77 @@ class Canvas {
     return true;
   }
 
+  // No pixel outside the geometry or on a grain (touching is allowed).
+  bool free_at(const Shape& shape, int col, int row) const {
+    if (col < 0 || row < 0 || col + shape.w > n_ || row + shape.h > n_) return false;
+    for (const auto& [c, r] : shape.pixels) {
+      const std::size_t i = at(col + c, row + r);
+      if (!inside_[i] || owner_[i] != 0) return false;
+    }
+    return true;
+  }
+
+  // A pixel of the shape shares an edge with a placed grain.
+  bool touches(const Shape& shape, int col, int row) const {
+    for (const auto& [c, r] : shape.pixels) {
+      const int x = col + c, y = row + r;
+      const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+      for (const auto& q : nb)
+        if (q[0] >= 0 && q[1] >= 0 && q[0] < n_ && q[1] < n_ && owner_[at(q[0], q[1])] != 0)
+          return true;
+    }
+    return false;
+  }
+
+  // Moves the shape in whole-pixel steps along the line from its centre to the centre of the
+  // nearest placed grain until the next step would overlap a grain or leave the geometry, then, if
+  // it touches only at a corner, by one pixel along x or y into edge contact where that is free.
+  // Deterministic (no draws); a grain with no placed neighbour stays where it is.
+  void slide_to_contact(const Shape& shape, int& col, int& row) const {
+    if (centres_.empty()) return;
+    const Centre self = centre_of(shape, col, row);
+    const Centre* nearest = &centres_.front();
+    double best = 1e300;
+    for (const Centre& c : centres_) {
+      const double d2 = (c.x - self.x) * (c.x - self.x) + (c.y - self.y) * (c.y - self.y);
+      if (d2 < best) {
+        best = d2;
+        nearest = &c;
+      }
+    }
+    const double dist = std::sqrt(best);
+    if (dist == 0.0) return;
+    const double ux = (nearest->x - self.x) / dist, uy = (nearest->y - self.y) / dist;
+    const int col0 = col, row0 = row;
+    for (int k = 1; k <= static_cast<int>(dist) + 1; ++k) {
+      const int c = col0 + static_cast<int>(std::lround(k * ux));
+      const int r = row0 + static_cast<int>(std::lround(k * uy));
+      if (!free_at(shape, c, r)) break;
+      col = c;
+      row = r;
+    }
+    if (touches(shape, col, row)) return;
+    const int moves[4][2] = {{ux >= 0 ? 1 : -1, 0}, {0, uy >= 0 ? 1 : -1},
+                             {ux >= 0 ? -1 : 1, 0}, {0, uy >= 0 ? -1 : 1}};
+    for (const auto& m : moves) {
+      if (free_at(shape, col + m[0], row + m[1]) && touches(shape, col + m[0], row + m[1])) {
+        col += m[0];
+        row += m[1];
+        return;
+      }
+    }
+  }
+
+  static Centre centre_of(const Shape& shape, int col, int row) {
+    double x = 0.0, y = 0.0;
+    for (const auto& [c, r] : shape.pixels) {
+      x += col + c;
+      y += row + r;
+    }
+    const auto n = static_cast<double>(shape.pixels.size());
+    return {x / n, y / n};
+  }
+
   void place(const Shape& shape, int col, int row, std::int32_t id) {
     for (const auto& [c, r] : shape.pixels) {
       owner_[at(col + c, row + r)] = id;
@@ -244,12 +325,14 @@ class Canvas {
         }
       }
     }
+    centres_.push_back(centre_of(shape, col, row));
   }
 
   int n_;
   std::vector<bool> inside_;
   std::vector<std::uint8_t> blocked_;
   std::vector<std::int32_t> owner_;
+  std::vector<Centre> centres_;
 };
 
 // The air voids of synthetic.h, in place in `phases` (n x n, row-major).
@@ -531,6 +614,10 @@ void check_options(const SynthesisOptions& o) {
     throw SpecimenInputError(message("synthesize_specimen: max_elongation is ", o.max_elongation,
                                      ", but must be in [1, 4]"));
   }
+  if (!(o.touch_probability >= 0.0 && o.touch_probability <= 1.0)) {
+    throw SpecimenInputError(message("synthesize_specimen: touch_probability is ",
+                                     o.touch_probability, ", but must be in [0, 1]"));
+  }
   if (!(o.void_fraction >= 0.0 && o.void_fraction <= 0.5)) {
     throw SpecimenInputError(message("synthesize_specimen: void_fraction is ", o.void_fraction,
                                      ", but must be in [0, 0.5]"));
@@ -604,7 +691,8 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
       for (const Shape& shape : batch) {
         const auto a = static_cast<double>(shape.pixels.size());
         if (placed_total + 0.5 * a > cumulative_target) continue;
-        if (canvas.try_place(shape, options.placement_trials, next_id + 1, engine)) {
+        if (canvas.try_place(shape, options.placement_trials, next_id + 1,
+                             options.touch_probability, engine)) {
           ++next_id;
           placed_total += a;
           interval.placed_area_m2 += a * p * p;
@@ -624,6 +712,7 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
     if (!canvas.inside()[i]) continue;
     phases[i] = canvas.owner()[i] > 0 ? Phase::aggregate : Phase::matrix;
   }
+  const std::vector<std::int32_t> labels = canvas.owner();  // void placement touches no grain
   report.target_void_fraction = options.void_fraction;
   if (options.void_fraction > 0.0) {
     const double cluster_px = 0.25 * std::numbers::pi *
@@ -638,9 +727,13 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
       grower.fill_interstices(target, engine);
     }
   }
-  Raster raster(n, n, p, std::move(phases));
+  Raster raster(n, n, p, std::move(phases), labels);
   const PhaseCounts counts = count_phases(raster);
   report.grains = raster.grain_count();
+  const GrainContacts contacts = grain_contacts(raster);
+  report.touching_pairs = contacts.touching_pairs;
+  report.contact_length_m = contacts.contact_length_m;
+  report.contacts_per_grain = contacts.mean_contacts(std::vector<bool>(contacts.contacts.size(), true));
   report.achieved_area_fraction = counts.aggregate_fraction();
   report.target_reached = report.achieved_area_fraction >=
                           options.target_area_fraction - options.area_fraction_tolerance;

@@ -363,3 +363,68 @@ TEST_CASE("Interstitial voids sit farther from the aggregates than the matrix th
   // 5 % of the void pixels touch a stone.
   CHECK(void_touching < voids / 20);
 }
+
+namespace {
+
+SynthesisOptions touching(double p, double pixel_m = 2e-3) {
+  SynthesisOptions o;
+  o.pixel_size_m = pixel_m;
+  o.touch_probability = p;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("With touch_probability 0 a synthetic specimen has the bits it had before contacts",
+          "[dem]") {
+  // The same fingerprints as the void test above (recorded before stones could touch).
+  const auto b = make("pfc", 3, touching(0.0));
+  CHECK(fingerprint(b.raster) == 0x572b09d6c9daca9bull);
+  CHECK(b.report.touching_pairs == 0);
+  CHECK(b.report.contacts_per_grain == 0.0);
+}
+
+TEST_CASE("Grains slid into contact stay separate grains that share pixel edges", "[dem]") {
+  const std::string name = GENERATE("superpave-c", "pfc");
+  CAPTURE(name);
+  const auto s = make(name, 11, touching(1.0));
+  int placed = 0;
+  for (const auto& interval : s.report.intervals) placed += interval.grains;
+  // Every placed polygon is still one grain (labels, not connectivity, separate them) ...
+  CHECK(s.raster.grain_count() == placed);
+  // ... and most of them now touch another: each slide ends in edge contact unless a corner or
+  // the geometry's edge stops it, so at p = 1 the pairs are at least 0.8 x the grains (measured
+  // 168 pairs for 161 grains on superpave-c seed 1 at 2 mm).
+  const GrainContacts c = grain_contacts(s.raster);
+  CHECK(c.touching_pairs == s.report.touching_pairs);
+  CHECK(static_cast<double>(c.touching_pairs) >= 0.8 * placed);
+  CHECK(s.report.contacts_per_grain == Approx(2.0 * c.touching_pairs / placed));
+  CHECK(s.report.contact_length_m == Approx(c.contact_edges * 2e-3));
+}
+
+TEST_CASE("More grains touch as touch_probability rises, at the same area fraction", "[dem]") {
+  const auto none = make("cmhb-c", 5, touching(0.0));
+  const auto half = make("cmhb-c", 5, touching(0.5));
+  const auto all = make("cmhb-c", 5, touching(1.0));
+  CHECK(none.report.touching_pairs == 0);
+  CHECK(half.report.touching_pairs > 0);
+  CHECK(all.report.touching_pairs > half.report.touching_pairs);
+  for (const auto* s : {&none, &half, &all}) CHECK(s->report.target_reached);
+}
+
+TEST_CASE("A synthetic specimen with touching grains is bit-identical for the same seed",
+          "[dem]") {
+  const auto a = make("pfc", 9, touching(0.7));
+  const auto b = make("pfc", 9, touching(0.7));
+  CHECK(a.raster.phases() == b.raster.phases());
+  CHECK(a.raster.grains() == b.raster.grains());
+}
+
+TEST_CASE("touch_probability outside [0, 1] is refused", "[dem]") {
+  std::mt19937_64 engine(1);
+  for (const double p : {-0.1, 1.5, std::nan("")}) {
+    CAPTURE(p);
+    CHECK_THROWS_AS(synthesize_specimen(shipped_gradation("pfc"), touching(p), engine),
+                    SpecimenInputError);
+  }
+}

@@ -23,6 +23,15 @@
 //     position is accepted when every pixel of the polygon is inside the geometry and no pixel is
 //     an 8-neighbour of (or on) an already placed grain, so grains keep at least one pixel of
 //     matrix between them and stay separate grains (and separate DEM clumps).
+//   * Stone-on-stone contacts (touch_probability p > 0): each placed grain is, with probability p,
+//     slid from its gap-keeping position in whole-pixel steps toward the centre of the nearest
+//     grain placed before it until the next step would overlap a grain or leave the geometry
+//     (then, if it touches only at a corner, one pixel along x or y into edge contact where that
+//     is free). The grains stay separate grains (Raster grain labels), and their shared pixel
+//     edges are stone-on-stone contacts (specimen_model leaves them unbonded). p is a packing
+//     parameter of the mixture's design: an open-graded or stone-matrix coarse skeleton touches
+//     throughout (p near 1), a dense-graded mix less (data/gradations/volumetrics.csv). p = 0
+//     draws nothing extra: the specimen has the bits it had before contacts existed.
 //   * If an interval cannot place its polygons (max_failed_polygons in a row fail after
 //     placement_trials positions each), the remaining area passes to the next interval; if the
 //     last interval cannot, the target is not reached and SynthesisReport says by how much.
@@ -90,6 +99,7 @@ struct SynthesisOptions {
   int placement_trials = 400;             // random positions tried per polygon
   int max_failed_polygons = 40;           // consecutive unplaceable polygons that end an interval
   int max_shape_redraws = 20;             // redraws of a shape whose raster size left its interval
+  double touch_probability = 0.0;         // in [0, 1]: share of grains slid into contact
   double void_fraction = 0.0;             // air voids / inside pixels, in [0, 0.5]
   VoidPlacement void_placement = VoidPlacement::interstitial;
   // > 0, clustered only: equivalent diameter of one cluster (m). 3 mm, of the order of the finest
@@ -114,6 +124,9 @@ struct SynthesisReport {
   bool target_reached = false;
   int grains = 0;
   std::vector<IntervalReport> intervals;  // largest first
+  std::size_t touching_pairs = 0;         // pairs of grains sharing a pixel edge (raster.h)
+  double contacts_per_grain = 0.0;        // mean number of grains each grain touches
+  double contact_length_m = 0.0;          // total length of the shared edges
   double target_void_fraction = 0.0;
   double achieved_void_fraction = 0.0;  // void pixels / inside pixels
   bool void_target_reached = true;
