@@ -138,10 +138,10 @@ Materials parse_materials(std::string_view text, const std::string& source) {
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
     if (k != "aggregate" && k != "matrix" && k != "wall" && k != "contact" && k != "calibration" &&
-        k != "mineral_grains")
+        k != "mineral_grains" && k != "stone_contacts")
       rd.fail(k + rd.line_of(node),
               "unknown table (expected aggregate, matrix, wall, contact, calibration, "
-              "mineral_grains)");
+              "mineral_grains, stone_contacts)");
   }
   const std::vector<KeySpec> ball_keys{
       {"density_kg_per_m3", 1.0, true, 100.0, 25000.0},
@@ -235,6 +235,17 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     g.size_mm = rd.required(m, "mineral_grains", "size_mm");
     g.bond_factor = rd.required(m, "mineral_grains", "bond_factor");
     mat.mineral_grains = g;
+  }
+  if (const toml::table* t = rd.table_at(root, "stone_contacts", "stone_contacts")) {
+    if (!agg.present) rd.fail("stone_contacts", "needs an [aggregate] table (they join its grains)");
+    const auto m = rd.read(*t, "stone_contacts",
+                           {{"bond_normal_N", 1.0, true}, {"bond_normal_kN", 1e3, true},
+                            {"bond_shear_N", 1.0, true}, {"bond_shear_kN", 1e3, true}});
+    auto merged = m;
+    Reader::merge(merged, "bond_normal_N", "bond_normal_kN");
+    Reader::merge(merged, "bond_shear_N", "bond_shear_kN");
+    mat.stone_contacts = StoneContacts{rd.required(merged, "stone_contacts", "bond_normal_N"),
+                                       rd.required(merged, "stone_contacts", "bond_shear_N")};
   }
   return mat;
 }

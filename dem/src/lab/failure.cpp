@@ -48,7 +48,11 @@ FailureMode classify_failure(const Model& model, const Snapshot& snapshot,
   for (const Bond& b : model.bonds) {
     const auto type = static_cast<std::size_t>(model.type_of(b.i, b.j));
     if (type >= 3) continue;
-    ++mode.initial_bonds[type];
+    // An AA bond between two grains glues touching stones: counted apart, not as aggregate.
+    const bool stone = type == static_cast<std::size_t>(ContactType::aggregate_aggregate) &&
+                       model.disks[b.i].grain != model.disks[b.j].grain;
+    if (stone) ++mode.initial_stone_bonds;
+    else ++mode.initial_bonds[type];
     const auto it = listed.find({std::min(b.i, b.j), std::max(b.i, b.j)});
     if (it != listed.end() && it->second->bonded) continue;
     const BondOutcome how = it != listed.end() ? it->second->broke : BondOutcome::intact;
@@ -58,7 +62,7 @@ FailureMode classify_failure(const Model& model, const Snapshot& snapshot,
       if (how == BondOutcome::intact) ++k.separated;  // broke, then the disks separated
       else add(k, how);
     };
-    count(mode.by_type[type]);
+    count(stone ? mode.stone_contacts : mode.by_type[type]);
     count(mode.all);
     if (std::abs(mid.y) > regions.half_height - regions.near_platen_depth) count(mode.near_platens);
     if (std::abs(mid.y) < regions.central_half_height) count(mode.central);

@@ -61,6 +61,10 @@ Materials at_resolution(const Materials& materials, double pixel_m, double thick
     row.bond_normal *= c.strength_factor;
     row.bond_shear *= c.strength_factor;
   }
+  if (out.stone_contacts) {
+    out.stone_contacts->bond_normal *= c.strength_factor;
+    out.stone_contacts->bond_shear *= c.strength_factor;
+  }
   if (c.calibrated) {
     out.pixel_mm = pixel_m * 1e3;
     out.thickness_mm = thickness_m * 1e3;
@@ -151,11 +155,25 @@ Model specimen_model(const specimen::Raster& raster, const Materials& materials,
       else
         model.add_bond(i, j);
     };
+    // Two aggregate pixels of different grains are a stone-on-stone contact: bonded with the
+    // [stone_contacts] strengths when the file has them (> 0), else not bonded (the engine's
+    // contact search finds the pair, which then carries compression and Coulomb friction only).
+    const bool glued = materials.stone_contacts && (materials.stone_contacts->bond_normal > 0.0 ||
+                                                    materials.stone_contacts->bond_shear > 0.0);
+    const auto link = [&](int c0, int r0, int c1, int r1) {
+      if (at(c1, r1) == none) return;
+      const std::int32_t g0 = raster.grain(c0, r0), g1 = raster.grain(c1, r1);
+      if (g0 == 0 || g1 == 0 || g0 == g1)
+        bond(c0, r0, c1, r1);
+      else if (glued)
+        model.add_bond(at(c0, r0), at(c1, r1), materials.stone_contacts->bond_normal,
+                       materials.stone_contacts->bond_shear);
+    };
     for (int row = 0; row < h; ++row) {
       for (int col = 0; col < w; ++col) {
         if (at(col, row) == none) continue;
-        if (col + 1 < w && at(col + 1, row) != none) bond(col, row, col + 1, row);
-        if (row + 1 < h && at(col, row + 1) != none) bond(col, row, col, row + 1);
+        if (col + 1 < w) link(col, row, col + 1, row);
+        if (row + 1 < h) link(col, row, col, row + 1);
       }
     }
   }
@@ -196,6 +214,10 @@ std::string materials_toml(const Materials& materials, const std::vector<std::st
   }
   text += "[contact.wall]\nfriction_coefficient = " +
           exact(materials.contacts[ContactType::aggregate_wall].friction) + "\n";
+  if (materials.stone_contacts) {
+    text += "\n[stone_contacts]\nbond_normal_N = " + exact(materials.stone_contacts->bond_normal) +
+            "\nbond_shear_N = " + exact(materials.stone_contacts->bond_shear) + "\n";
+  }
   if (materials.mineral_grains) {
     text += "\n[mineral_grains]\nsize_mm = " + exact(materials.mineral_grains->size_mm) +
             "\nbond_factor = " + exact(materials.mineral_grains->bond_factor) + "\n";

@@ -383,3 +383,56 @@ TEST_CASE("with_aggregate takes the mineral grains of the aggregate file",
   grained.mineral_grains = mixlab::dem::MineralGrains{2.0, 10.0};
   CHECK_FALSE(lab::with_aggregate(grained, rock(false)).mineral_grains.has_value());
 }
+
+namespace {
+
+// Two 2-pixel stones side by side in one row, sharing one pixel edge: labels 1 1 2 2.
+sp::Raster two_touching_stones() {
+  const sp::Phase a = sp::Phase::aggregate;
+  return sp::Raster(4, 1, 0.5e-3, {a, a, a, a}, {1, 1, 2, 2});
+}
+
+}  // namespace
+
+TEST_CASE("A stone-on-stone contact is unbonded unless the materials give [stone_contacts]",
+          "[dem]") {
+  const sp::Raster r = two_touching_stones();
+  REQUIRE(r.grain_count() == 2);
+  const auto plain = lab::specimen_model(r, two_phase());
+  // Bonds inside each stone only: (0,1) and (2,3); the shared edge (1,2) has none.
+  REQUIRE(plain.bonds.size() == 2);
+  for (const auto& b : plain.bonds) CHECK(plain.disks[b.i].grain == plain.disks[b.j].grain);
+
+  Materials glued = mixlab::dem::parse_materials(
+      std::string(two_phase_toml) + "[stone_contacts]\nbond_normal_N = 7.0\nbond_shear_N = 9.0\n",
+      "glued.toml");
+  const auto model = lab::specimen_model(r, glued);
+  REQUIRE(model.bonds.size() == 3);
+  int across = 0;
+  for (const auto& b : model.bonds) {
+    if (model.disks[b.i].grain == model.disks[b.j].grain) {
+      CHECK(b.n_strength == 200.0);  // the AA strengths inside a stone
+    } else {
+      ++across;
+      CHECK(b.n_strength == 7.0);
+      CHECK(b.s_strength == 9.0);
+    }
+  }
+  CHECK(across == 1);
+}
+
+TEST_CASE("Stone-contact strengths convert with the resolution like every bond strength", "[dem]") {
+  Materials glued = mixlab::dem::parse_materials(
+      std::string(two_phase_toml) + "[stone_contacts]\nbond_normal_kN = 0.01\nbond_shear_N = 20.0\n",
+      "glued.toml");
+  // Calibrated at 0.5 mm, 50 mm thick; at 1 mm and 25 mm: x (1 / 0.5) (25 / 50) = 1.
+  // At 2 mm and 50 mm: x 4 (the rule of specimen_model.h).
+  const Materials at2 = lab::at_resolution(glued, 2e-3, 0.05);
+  REQUIRE(at2.stone_contacts);
+  CHECK(at2.stone_contacts->bond_normal == Approx(40.0));
+  CHECK(at2.stone_contacts->bond_shear == Approx(80.0));
+  // The TOML writer keeps the table.
+  const Materials back = mixlab::dem::parse_materials(lab::materials_toml(at2), "back.toml");
+  REQUIRE(back.stone_contacts);
+  CHECK(back.stone_contacts->bond_normal == at2.stone_contacts->bond_normal);
+}

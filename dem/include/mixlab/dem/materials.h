@@ -19,6 +19,9 @@
 //   [mineral_grains]             # optional, needs [aggregate]: the rock's mineral grains
 //   size_mm = 3.0                # cell spacing of their Voronoi tessellation (mineral_cells.h)
 //   bond_factor = 1000.0         # AA bonds inside one grain: strengths x this (1 to 1e9)
+//   [stone_contacts]             # optional, needs [aggregate]: two touching grains (raster.h)
+//   bond_normal_N = 150.0        # the binder film's bond across a stone-on-stone contact; 0 or
+//   bond_shear_N = 300.0         # no table: unbonded (compression and AA friction only)
 //
 // Unknown keys, a key without a unit (e.g. "kn"), a missing required key, a negative or
 // non-finite value, or a stiffness that is not > 0 each throw DemInputError naming the file,
@@ -46,6 +49,13 @@ struct MineralGrains {
   double bond_factor = 1.0;  // AA bonds inside a grain carry bond_factor x the AA strengths
 };
 
+/// The bond across a stone-on-stone contact (specimen_model.h): forces, at the [calibration]
+/// resolution like every bond strength. Both 0: unbonded.
+struct StoneContacts {
+  double bond_normal = 0.0;  // N
+  double bond_shear = 0.0;   // N
+};
+
 struct Materials {
   std::array<PhaseMaterial, 2> phase{};  // indexed by Phase
   double wall_kn = 0.0, wall_ks = 0.0;   // N/m
@@ -53,6 +63,7 @@ struct Materials {
   ContactTable contacts;  // kn, ks as series values; friction; bond strengths
   std::optional<double> pixel_mm, thickness_mm;  // calibration metadata, as written
   std::optional<MineralGrains> mineral_grains;   // none: every AA bond has the AA strengths
+  std::optional<StoneContacts> stone_contacts;   // none: touching grains are not bonded
   std::string source;                            // file name, for messages and run.json
 };
 

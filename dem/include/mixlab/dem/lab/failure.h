@@ -37,6 +37,10 @@ struct BreakCounts {
 struct FailureMode {
   std::array<std::size_t, 3> initial_bonds{};  // AA, MM, AM bonds at the start
   std::array<BreakCounts, 3> by_type{};        // AA, MM, AM (indexed like ContactType)
+  // Bonds across stone-on-stone contacts (materials [stone_contacts]; AA bonds whose disks belong
+  // to two grains): counted here, not in by_type's AA, which is cracking inside a grain.
+  std::size_t initial_stone_bonds = 0;
+  BreakCounts stone_contacts;
   BreakCounts all;
   BreakCounts near_platens;   // contact point within near_platen_depth of the top or bottom
   BreakCounts central;        // |y| < central_half_height

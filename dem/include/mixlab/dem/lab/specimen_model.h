@@ -5,7 +5,11 @@
 // Every aggregate or matrix pixel becomes a disk of diameter d = pixel size at the pixel centre
 // (specimen::disk_seeds: x right, y up, origin at the raster centre); void and outside pixels make
 // none. Each pair of 4-neighbour pixels that are both disks gets a contact bond of the pair's
-// contact type (AA inside or between grains, MM, AM at the interface) with the table's strengths.
+// contact type (AA inside a grain, MM, AM at the interface) with the table's strengths. Two
+// aggregate pixels of different grains (touching stones, raster.h) are a stone-on-stone contact,
+// an AA contact (AA stiffness and friction) where the skeleton concentrates force: bonded with the
+// materials' [stone_contacts] strengths (the binder film between the stones) when the file has
+// them, else unbonded (compression and friction only).
 // Disks keep their grain id (matrix: -1).
 //
 // Mineral grains (materials [mineral_grains], optional): the raster is tessellated into mineral
