@@ -17,7 +17,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Dependencies: Debian 12 packages (see DESIGN.md and scripts/setup.sh).
+# Dependencies: Debian 12 packages (see docs/design.md "Architecture" and scripts/setup.sh).
 find_package(Boost 1.74 REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -12,7 +12,7 @@
 // --max-strain-percent of the height. modulus_Pa is the slope of a least-squares line through the
 // stress-strain points between 10 % and 50 % of the peak load on the rising branch (stress =
 // load / (width * thickness), strain = platen travel / height); for the lattice it should be
-// Kn/t (DESIGN.md), printed as expected_modulus_Pa.
+// Kn/t (docs/design.md "Analytic checks"), printed as expected_modulus_Pa.
 //
 // Checkpoints (issue 8, docs/reliability.md): --checkpoint-every N and/or --checkpoint-seconds S
 // write --out DIR/checkpoint-<step>.bin (the last two are kept); --resume DIR continues the newest

@@ -339,7 +339,7 @@ json conversion_json(const LabSetup& setup) {
           {"specimen_thickness_mm", c.to_thickness_m * 1e3},
           {"bond_strength_factor", c.strength_factor},
           {"stiffness_factor", c.stiffness_factor},
-          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"},
+          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (docs/design.md, Units and conventions)"},
           {"caveat", resolution_caveat(setup)}};
 }
 

@@ -230,7 +230,7 @@ std::string_view default_config_text() {
 [specimen]
 kind = "synthetic"
 gradation = "gradations/superpave-c.csv"
-pixel_mm = 2.0          # 2 mm disks: ~2,000 disks, well under 5 minutes on 2 cores (DESIGN.md: the seed's elements were a few mm)
+pixel_mm = 2.0          # 2 mm disks: ~2,000 disks, well under 5 minutes on 2 cores (docs/design.md: the seed's elements were a few mm)
 geometry = "disk100"
 seed = 7
 area_fraction = 0.45

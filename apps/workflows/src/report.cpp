@@ -328,7 +328,7 @@ fs::path build_report(const fs::path& dir) {
   b += "<ul>"
        "<li>Maximum contact force: <code>" +
        html_escape(inputs.at("analysis").at("max_force").get<std::string>()) +
-       "</code> (DESIGN.md: tension_or_shear = max(max(-Fn, 0), |Fs|); magnitude = max(|Fn|, |Fs|)).</li>"
+       "</code> (docs/design.md: tension_or_shear = max(max(-Fn, 0), |Fs|); magnitude = max(|Fn|, |Fs|)).</li>"
        "<li>Forces for g: every initially bonded AA contact at the three load stages of the unbreakable run "
        "(all bond strengths x" + n3(run1.at("strength_factor")) + ", as the seed did), each stage divided by its "
        "own mean, pooled.</li>"

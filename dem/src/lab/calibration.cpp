@@ -558,7 +558,7 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
     r.tensile /= static_cast<double>(cores.size());
     return r;
   };
-  // The Brazilian centre bond carries about sigma_t d t (DESIGN.md "Known behaviour").
+  // The Brazilian centre bond carries about sigma_t d t (docs/design.md "Known behaviour of pixel lattices").
   out.strengths = search_strengths(strengths_of, {targets.compressive, targets.tensile},
                                    targets.tensile * d * t, options.strengths,
                                    options.on_strength_step);

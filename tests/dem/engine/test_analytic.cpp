@@ -1,4 +1,4 @@
-// Analytic checks of the engine (DESIGN.md "Analytic checks"), each with its formula.
+// Analytic checks of the engine (docs/design.md "Analytic checks"), each with its formula.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -49,7 +49,7 @@ TEST_CASE("Two disks collide for pi*sqrt(m_eff/Kn) without damping", "[dem]") {
 }
 
 TEST_CASE("A square lattice under uniaxial load has E = Kn/t and no lateral strain", "[dem]") {
-  // 10 x 10 disks, d = 1 mm, Kn = 1e8 N/m (series), t = 1 m: E = Kn/t = 1e8 Pa (DESIGN.md).
+  // 10 x 10 disks, d = 1 mm, Kn = 1e8 N/m (series), t = 1 m: E = Kn/t = 1e8 Pa (docs/design.md).
   // Bottom and top rows prescribed; the top row starts displaced by the axial strain, the rest
   // relaxes with damping to static equilibrium. Between the prescribed rows each column is ny-1
   // springs in series, so stress = Kn*delta/((ny-1) d t) exactly = E*strain.

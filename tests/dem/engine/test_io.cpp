@@ -42,7 +42,7 @@ std::string replaced(const std::string& from, const std::string& to) {
 
 TEST_CASE("A materials file converts to series stiffnesses and SI strengths", "[dem]") {
   const Materials m = parse_materials(good, "good.toml");
-  // Series of two equal balls: k/2 (DESIGN.md); kN converted to N.
+  // Series of two equal balls: k/2 (docs/design.md "DEM contact-bond model"); kN converted to N.
   CHECK(m.contacts[ContactType::matrix_matrix].kn == 1.0e8);
   CHECK(m.contacts[ContactType::matrix_matrix].ks == 0.5e8);
   CHECK(m.contacts[ContactType::matrix_matrix].bond_normal == 1500.0);

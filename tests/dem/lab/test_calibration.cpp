@@ -239,7 +239,7 @@ TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and r
 }
 
 TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the modulus", "[dem]") {
-  // Square lattice of equal disks: E = Kn / t with Kn = kn / 2 (DESIGN.md analytic checks), so
+  // Square lattice of equal disks: E = Kn / t with Kn = kn / 2 (docs/design.md "Analytic checks"), so
   // the first evaluation is at kn = 2 E t and must already be close. With platens a column of 25
   // disks has 24 ball-ball contacts (1/Kn each) and two ball-platen contacts (1/kn + 1/1e12 N/m,
   // about 1/(2 Kn) each): 25/Kn over H = 25 d, so E = Kn/t still holds; what remains is the

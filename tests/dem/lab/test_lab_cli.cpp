@@ -1,5 +1,5 @@
 // `mixlab lab` and `mixlab bench lab` run as a user runs them: bad input (one error line on stderr,
-// exit code 2; DESIGN.md, Command line), the outputs of a coarse IDT, the pixel-size note, the
+// exit code 2; docs/design.md "Command line"), the outputs of a coarse IDT, the pixel-size note, the
 // bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3 ([slow]).
 #include <catch2/catch.hpp>
 

@@ -125,7 +125,7 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
   // Hondros' (1959) solution for a disk loaded over an arc of half-angle alpha,
   //   sigma_x(centre) = 2P/(pi D t) * (sin 2 alpha - alpha) / alpha,
   // which is 0.978 * 2P/(pi D t) for the 12.7 mm strip on D = 100 mm. The issue's tolerance is
-  // 10 %: the square lattice is not isotropic (nu = 0, DESIGN.md: YADE gives 95 % of the
+  // 10 %: the square lattice is not isotropic (nu = 0, docs/design.md: YADE gives 95 % of the
   // isotropic value), and the pixel boundary is a staircase.
   const double p = 2e-3;
   Setup s = homogeneous_idt(p, 2.0, 1e6);
@@ -147,7 +147,7 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
 
 // Shear/normal bond strength ratio of the splitting runs. The contact bond's shear strength does
 // not grow with compression, a material's does (Mohr-Coulomb), and under the strips the lattice
-// fails in shear on planes under compression (DESIGN.md "Known behaviour of pixel lattices"). On
+// fails in shear on planes under compression (docs/design.md "Known behaviour of pixel lattices"). On
 // arc strips at 2 mm, s/n = 3 / 5 / 8 crush under the strips (peaks 4.02 / 5.08 / 7.90 kN) and
 // s/n = 10 and 15 split at the same 8.49 kN, i.e. the shear strength no longer matters; the flat
 // strips (the default) split at s/n = 10 too, at 8.43 kN (docs/lab.md "Splitting"). Quasi-brittle
@@ -157,7 +157,7 @@ constexpr double split_ratio = 10.0;
 
 // The tensile strength of a square lattice: across the loaded diameter one horizontal bond per row
 // of height d (the pixel) carries sigma_x * d * t, so the bonds break at sigma_x = n_bond / (d t)
-// (the same per-bond stress as central_horizontal_stress, DESIGN.md "Units"). The IDT's first break
+// (the same per-bond stress as central_horizontal_stress, docs/design.md "Units and conventions"). The IDT's first break
 // is at the centre, where sigma_x = 2P/(pi D t) * (sin 2a - a)/a (Hondros 1959, 0.978 for the
 // 12.7 mm strip), so the reported strength 2P/(pi D t) should be n_bond / (d t) / 0.978.
 double lattice_tensile_strength(const Setup& s, double p) {

@@ -82,7 +82,7 @@ TEST_CASE("Every aggregate or matrix pixel becomes a disk and every 4-neighbour 
   CHECK(model.disks[0].position.x == Approx(-1e-3));
   CHECK(model.disks[0].position.y == Approx(0.5e-3));
   CHECK(model.disks[0].radius == Approx(0.5e-3));
-  // Mass rho*pi*r^2*t with the default thickness 50 mm (DESIGN.md Units).
+  // Mass rho*pi*r^2*t with the default thickness 50 mm (docs/design.md "Units and conventions").
   CHECK(model.disks[0].mass == Approx(2560.0 * M_PI * 0.25e-6 * 0.05));
   CHECK(model.disks[0].grain == 1);
   CHECK(model.disks[2].grain == -1);
@@ -90,7 +90,7 @@ TEST_CASE("Every aggregate or matrix pixel becomes a disk and every 4-neighbour 
 
 TEST_CASE("Bond strengths scale with pixel times thickness and stiffnesses with thickness only",
           "[dem]") {
-  // DESIGN.md Units: force ~ stress * d * t, Kn = E * t on a square lattice.
+  // docs/design.md "Units and conventions": force ~ stress * d * t, Kn = E * t on a square lattice.
   lab::ResolutionConversion c;
   const Materials m = lab::at_resolution(two_phase(), 2e-3, 25e-3, &c);
   CHECK(c.calibrated);

@@ -1,8 +1,8 @@
 #pragma once
 // The square-lattice specimen: nx x ny equal disks of diameter d (the pixel size) on a square grid,
-// each bonded to its 4 neighbours. Elastically it is the engine's analytic check (DESIGN.md):
+// each bonded to its 4 neighbours. Elastically it is the engine's analytic check (docs/design.md "Analytic checks"):
 // under uniaxial load along a lattice axis E = Kn/t and nu = 0 (no diagonal springs couple the
-// axes). Its failure is anisotropic (DESIGN.md "Known behaviour of pixel lattices").
+// axes). Its failure is anisotropic (docs/design.md "Known behaviour of pixel lattices").
 #include <cstddef>
 
 #include "mixlab/dem/materials.h"

@@ -10,14 +10,14 @@
 //      one result per contact, no shared writes);
 //   2. wall contacts (serial, few);
 //   3. per disk, in a fixed order: sum of its contact forces, local damping
-//      Fd = -alpha*|F|*sign(v) per degree of freedom (DESIGN.md), v(n+1/2) = v(n-1/2) +
+//      Fd = -alpha*|F|*sign(v) per degree of freedom (docs/design.md), v(n+1/2) = v(n-1/2) +
 //      dt*(F+Fd)/m, x(n+1) = x(n) + dt*v(n+1/2); prescribed disks move at their velocity;
 //   4. walls move (servo walls from the force just measured); the neighbour list is rebuilt
 //      when a disk or wall has moved more than half the skin since the last build.
 // Measured quantities refer to step n: forces and energies at x(n); kinetic energy is the
 // leapfrog 1/2 m v(n-1/2).v(n+1/2). Positions in snapshots are x(n+1), the state after the step.
 //
-// Stable time step (DESIGN.md): dt = safety * min_i min( sqrt(m_i / sum_c max(Kn_c, Ks_c)),
+// Stable time step (docs/design.md "DEM contact-bond model"): dt = safety * min_i min( sqrt(m_i / sum_c max(Kn_c, Ks_c)),
 // sqrt(I_i / sum_c Ks_c r_i^2) ), over the contacts c of disk i at set-up (touching or bonded),
 // safety 0.8. Density scaling replaces every free disk's mass (and inertia) by the one that makes
 // its own stable step equal to the requested time step, for quasi-static runs.

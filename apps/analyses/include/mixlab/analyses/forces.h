@@ -66,7 +66,7 @@ StageForces stage_forces(const dem::Snapshot& snapshot);
 /// Normalised compression forces (seed section 3.6, figure 3.9): the compression of every
 /// disk-disk contact that touches aggregate (AA and AM), divided by the force the aggregate's
 /// compressive strength sigma_c allows over the contact's area, sigma_c * d * t (d the contact
-/// width = the pixel size, t the thickness; DESIGN.md "Units": a contact carries a stress over
+/// width = the pixel size, t the thickness; docs/design.md "Units and conventions": a contact carries a stress over
 /// d t). Dimensionless; 1 means the contact is at the aggregate's compressive strength. The seed
 /// divides the force by the strength without stating the area; with a fixed d and t the ranking
 /// of aggregates is the same.

@@ -1,6 +1,6 @@
 #pragma once
 // The configuration of `mixlab verify` (issue 7): a TOML file whose numeric keys carry their unit
-// in the name (DESIGN.md "Units": `pixel_mm`, `mean_N`); conversion to SI happens here, once.
+// in the name (docs/design.md "Units and conventions": `pixel_mm`, `mean_N`); conversion to SI happens here, once.
 //
 //   [specimen]   kind = "synthetic" | "image"
 //                gradation = FILE (synthetic) | image = FILE (image), pixel_mm, geometry = "disk100",

@@ -2,8 +2,8 @@
 // `mixlab verify`: the DEM against the analytic fracture probability (issue 7, seed chapter V).
 //
 //   1. specimen (synthetic from a gradation, or an image), IDT through arc strips with EVERY bond
-//      strength x unbreakable_factor (the seed's x10); the maximum contact force (DESIGN.md
-//      definition, tension_or_shear by default) of every initially bonded AA contact at the three
+//      strength x unbreakable_factor (the seed's x10); the maximum contact force (docs/design.md
+//      "Maximum contact force and Fbar", tension_or_shear by default) of every initially bonded AA contact at the three
 //      load stages (Case I peak, II 50 % of the peak, III 2 kN: lab/protocol.h);
 //   2. forces normalised by each stage's mean and pooled; g fitted by NLS (on the density
 //      histogram up to the analysis.force_fit_quantile quantile, a >= 0 as an active bound) and
@@ -13,7 +13,7 @@
 //      truncated to [min, max] (by inversion: phi = H^-1(H(min) + u (H(max) - H(min))), u from a
 //      std::mt19937_64 seeded with strength.seed, top 53 bits), while MM and AM bonds stay
 //      x unbreakable_factor so that only aggregate bonds break. The strengths are applied as
-//      forces at THIS model's resolution (the seed's element size is unknown; DESIGN.md Units).
+//      forces at THIS model's resolution (the seed's element size is unknown; docs/design.md "Units and conventions").
 //      Every snapshot_every steps: broken AA / initial AA, and Fbar = the mean maximum contact
 //      force of the initially bonded AA contacts (broken ones included) at that step. The run
 //      stops when the load has fallen below stop_fraction x peak (for 5 records), at

@@ -26,7 +26,7 @@
 //    protocol.h on specimen models (specimen_model.h) inside those searches.
 //
 // Rock-core specimens (rock_core_raster): a perfect square lattice of equal disks has no Poisson
-// effect (nu = 0, DESIGN.md), so between platens its columns are loaded in pure compression, the
+// effect (nu = 0, docs/design.md "Analytic checks"), so between platens its columns are loaded in pure compression, the
 // bonds between columns carry nothing and the UCS never fails. The cores are therefore square
 // lattices with a seeded fraction of their pixels left vacant (no disk), after Cheng et al. (2003,
 // cited in the seed, chapter V), who deleted elements at random from their crushing-test models.

@@ -20,7 +20,7 @@ namespace mixlab::dem::lab {
 ///   axial_split:     most breaks lie in the band |x| < band_half_width around the loading axis
 ///                    and away from the platens (a splitting crack along the loaded diameter)
 ///   platen_crushing: most breaks lie near the platens (a platen artefact in a Brazilian test;
-///                    see DESIGN.md "Known behaviour of pixel lattices")
+///                    see docs/design.md "Known behaviour of pixel lattices")
 ///   distributed:     neither (shear bands, diffuse damage)
 enum class FailurePattern : std::uint8_t { none, axial_split, platen_crushing, distributed };
 std::string_view to_string(FailurePattern pattern);

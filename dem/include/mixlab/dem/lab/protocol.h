@@ -1,5 +1,5 @@
 #pragma once
-// The virtual lab tests of seed chapter III (DESIGN.md "Virtual lab tests"), on any specimen model
+// The virtual lab tests of seed chapter III (docs/design.md "Virtual lab tests"), on any specimen model
 // (specimen_model.h) centred on the origin:
 //
 //   ucs        rectangle between two flat platens; strength P / (W t), modulus from the linear
@@ -26,7 +26,7 @@
 // strips"): each break's pulse meets the local damping, whose drag on the moving disks makes the
 // two platens' loads differ (platen_imbalance) in proportion to the velocity.
 //
-// Load stages (DESIGN.md "Load stages"): Case III is the first recorded step with P >= 2 kN, Case
+// Load stages (docs/design.md "Load stages"): Case III is the first recorded step with P >= 2 kN, Case
 // II the first with P >= 0.5 * peak, Case I the step of the peak. Their snapshots come from a
 // deterministic re-run of the same model to those steps (same bits as the first run).
 #include <array>

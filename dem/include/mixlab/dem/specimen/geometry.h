@@ -1,5 +1,5 @@
 #pragma once
-// Test geometries of the virtual lab (DESIGN.md, "Virtual lab tests"): the 100 mm IDT disk, the
+// Test geometries of the virtual lab (docs/design.md "Virtual lab tests"): the 100 mm IDT disk, the
 // 50 mm Brazilian disk, the 50 x 50 mm UCS rectangle, or the full image.
 //
 // A geometry of size S at pixel size p occupies a square box of n = round(S / p) pixels. A pixel

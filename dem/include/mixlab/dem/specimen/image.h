@@ -1,7 +1,7 @@
 #pragma once
 // Specimens from images: a CT slice or a photograph of a sawn face becomes a phase raster.
 //
-// Pipeline (seed section 3.3, DESIGN.md "Specimens"):
+// Pipeline (seed section 3.3, docs/design.md "Specimens"):
 //   1. read the image as grey levels (8- or 16-bit; colour is converted to luminance),
 //   2. crop the test geometry's box, centred on the image,
 //   3. threshold the pixels inside the geometry into phases,

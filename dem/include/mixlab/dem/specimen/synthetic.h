@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic specimens from a gradation, for users without an image (DESIGN.md "Specimens").
+// Synthetic specimens from a gradation, for users without an image (docs/design.md "Specimens").
 //
 // Aggregates are random convex polygons, placed without overlap inside the test geometry until
 // the aggregate area fraction reaches a target. The recipe:
