@@ -20,11 +20,11 @@ target_compile_definitions(mixlab_appkit PUBLIC
   MIXLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data" MIXLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt PRIVATE mixlab_warnings)
 
-# workflows: DEM-versus-analytic verification and its report (issue 7); talks to the modules
+# workflows: DEM-versus-analytic verification and its report; talks to the modules
 # through their public headers only.
 add_subdirectory(workflows)
 
-# analyses: internal forces, strength variability, aggregate blending, crack patterns (issue 6);
+# analyses: internal forces, strength variability, aggregate blending, crack patterns;
 # the CLI is cmd_analyses.cpp (forces, variability, blend, cracks; docs/analyses.md).
 add_subdirectory(analyses)
 

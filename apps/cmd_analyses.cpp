@@ -67,7 +67,7 @@ struct CommonArgs {
   // changes the IDT peak by -1.4 % (Superpave-C) and -2.0 % (CMHB-C); 50 mm/s was 65 % above it
   // (docs/analyses.md "Loading rate", which also gives the mixtures that have not converged).
   double velocity_mm_s = 3.125;
-  // With the 1 mm preset (session 12) the CMHB-C of seed 1 with design voids is still at 88 % of
+  // With the 1 mm preset the CMHB-C of seed 1 with design voids is still at 88 % of
   // its peak after 400 000 steps; the mixture presets were calibrated with a budget of 1 500 000.
   std::size_t max_steps = 1500000;
   std::string out;

@@ -1,5 +1,5 @@
 // mixlab dem ucs: the DEM engine's own uniaxial compression of the square lattice between platens
-// (issue 4's "first protocol to exercise it"). `mixlab lab ucs` (apps/cmd_lab.cpp, issue 5) owns
+// (the first protocol that exercised it). `mixlab lab ucs` (apps/cmd_lab.cpp) owns
 // the `lab` command and the full lab protocols on image, gradation and lattice specimens; this one
 // stays minimal and engine-level: lattice, platens, one run, the modulus against Kn/t. Strings from
 // the command line and the specimen spec become dem types here; the engine only sees SI values.
@@ -14,7 +14,7 @@
 // load / (width * thickness), strain = platen travel / height); for the lattice it should be
 // Kn/t (docs/design.md "Analytic checks"), printed as expected_modulus_Pa.
 //
-// Checkpoints (issue 8, docs/reliability.md): --checkpoint-every N and/or --checkpoint-seconds S
+// Checkpoints (docs/reliability.md): --checkpoint-every N and/or --checkpoint-seconds S
 // write --out DIR/checkpoint-<step>.bin (the last two are kept); --resume DIR continues the newest
 // complete one (the same command line plus --resume), and its outputs are the same bytes as an
 // uninterrupted run's (run.json's wall_s and run-info times aside). SIGINT or SIGTERM during a

@@ -1,4 +1,4 @@
-// mixlab bench dem: the issue-4 reference problem (dem/benchmark.h) timed over a number of steps,
+// mixlab bench dem: the DEM reference problem (dem/benchmark.h) timed over a number of steps,
 // to compare with LAMMPS on the same problem (bench/lammps/run_side_by_side.sh).
 //
 //   OMP_NUM_THREADS=1 mixlab bench dem --json
@@ -74,7 +74,7 @@ void run_bench_dem(const BenchDemOptions& o) {
 
 void add_bench_dem_commands(CLI::App& bench) {
   auto o = std::make_shared<BenchDemOptions>();
-  CLI::App* cmd = bench.add_subcommand("dem", "time the DEM engine on the issue-4 lattice problem");
+  CLI::App* cmd = bench.add_subcommand("dem", "time the DEM engine on the 200 x 200 reference lattice");
   cmd->add_option("--size", o->size, "lattice side in disks (default 200: 40 000 disks)");
   cmd->add_option("--steps", o->steps, "steps to time (default 2000)");
   cmd->add_option("--damping", o->damping, "local damping alpha (default 0, as LAMMPS)");

@@ -1,4 +1,4 @@
-// mixlab demo: the main job on the embedded default (issue 7). Runs `mixlab verify` on the
+// mixlab demo: the main job on the embedded default. Runs `mixlab verify` on the
 // embedded config (workflows::default_config_text(): a synthetic Superpave-C specimen at 2 mm
 // pixels, the hard-limestone mixture preset, seed Table 5.5 hard limestone Superpave-C strengths)
 // and prints where the report is. Progress goes to stderr; about 30 s on two cores.

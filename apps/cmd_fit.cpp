@@ -1,5 +1,5 @@
 // mixlab fit DATA.csv --column NAME: fit distributions to a lab CSV column, test their goodness
-// of fit and rank them (issue 2). Strings from the command line become stats enums here.
+// of fit and rank them. Strings from the command line become stats enums here.
 #include <cctype>
 #include <cmath>
 #include <cstdio>

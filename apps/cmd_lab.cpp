@@ -12,7 +12,7 @@
 // run.json; with --rate-study rate_study.csv and rate_study.svg/png; with --hold-check F hold.csv
 // (the held platen's records). See docs/lab.md.
 //
-// Checkpoints (issue 8, docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
+// Checkpoints (docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
 // --checkpoint-seconds S write --out DIR/checkpoint-<step>.bin during the loading run (the last two
 // are kept); the same command plus --resume DIR continues the newest accepted one, with outputs the
 // same bytes as an uninterrupted run's (but the wall times). SIGINT/SIGTERM during a checkpointed

@@ -1,4 +1,4 @@
-// mixlab bench lab: the timing of issue 5. The IDT of a synthetic 100 mm Superpave-C specimen at
+// mixlab bench lab: the timing of the lab's reference IDT. The IDT of a synthetic 100 mm Superpave-C specimen at
 // 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the mixture preset calibrated at that
 // pixel size, data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm.toml (at another
 // --pixel-mm, the preset calibrated at the nearest of 0.5, 1 and 2 mm, converted by at_resolution
@@ -23,9 +23,9 @@ namespace {
 
 struct BenchLabArgs {
   double pixel_mm = 0.5;
-  // docs/lab.md "Rate studies" (session 13): on this specimen the peak is quasi-static at
+  // docs/lab.md "Rate studies": on this specimen the peak is quasi-static at
   // 0.78125 mm/s (it scales with the bond strengths there, as it does not at 1.5625 mm/s), and the
-  // 0.5 mm preset is calibrated there. Until session 13 the bench ran at 6.25 mm/s, where the
+  // 0.5 mm preset is calibrated there. At 6.25 mm/s, which looked converged, the
   // halving to 3.125 mm/s moved the peak by +1.2 %, but the next one by -5.5 %: a false plateau.
   double velocity_mm_s = 0.78125;
   double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
@@ -113,7 +113,7 @@ void run_bench_lab(const BenchLabArgs& a) {
 
 void add_bench_lab_command(CLI::App& bench) {
   auto a = std::make_shared<BenchLabArgs>();
-  CLI::App* c = bench.add_subcommand("lab", "time the 100 mm IDT to 70 % post-peak (issue 5)");
+  CLI::App* c = bench.add_subcommand("lab", "time the 100 mm IDT to 70 % post-peak");
   c->add_option("--pixel-mm", a->pixel_mm, "pixel size")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "platen velocity")->capture_default_str();
   c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,

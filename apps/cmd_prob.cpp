@@ -1,4 +1,4 @@
-// mixlab forcefit / crush / bench crush (issue 3): the force PDF g of the normalised maximum
+// mixlab forcefit / crush / bench crush: the force PDF g of the normalised maximum
 // contact force and the crushing probability P(Fbar) of seed chapter V. Strings from the command
 // line become prob/stats types here; the libraries never print.
 #include <algorithm>

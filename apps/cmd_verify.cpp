@@ -1,4 +1,4 @@
-// mixlab verify / mixlab report: the DEM against the analytic fracture probability (issue 7).
+// mixlab verify / mixlab report: the DEM against the analytic fracture probability.
 //
 //   mixlab verify --config data/examples/verify/hard_limestone_superpave.toml --out out/v
 //   mixlab report out/v        # rebuilds out/v/report.html from report.json and the CSVs

@@ -1,5 +1,5 @@
 #pragma once
-// What `mixlab fit` shows a user: the ranked table, the JSON document of issue 2's schema, and
+// What `mixlab fit` shows a user: the ranked table, the JSON document (fit_report_json), and
 // the --out folder (fit.json, cells.csv, figures). Shared by `fit` and `demo`.
 #include <filesystem>
 #include <string>

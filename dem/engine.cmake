@@ -1,5 +1,5 @@
-# Sources of the DEM engine (issue 4): model, contact laws, simulation loop, measurements, output,
-# the square-lattice specimen, the TOML materials format and checkpoints (issue 8).
+# Sources of the DEM engine: model, contact laws, simulation loop, measurements, output,
+# the square-lattice specimen, the TOML materials format and checkpoints.
 set(MIXLAB_DEM_ENGINE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/types.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/model.cpp

@@ -1,4 +1,4 @@
-# Virtual lab (issue 5): specimen rasters to models, the UCS / Brazilian / IDT protocols, failure
+# Virtual lab: specimen rasters to models, the UCS / Brazilian / IDT protocols, failure
 # modes, and the calibration searches. Built on the engine's public headers only.
 set(MIXLAB_DEM_LAB_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/lab/specimen_model.cpp

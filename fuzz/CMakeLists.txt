@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8, hostile input). Built only with -DMIXLAB_FUZZ=ON and clang; run
+# libFuzzer targets (hostile input). Built only with -DMIXLAB_FUZZ=ON and clang; run
 # them with scripts/fuzz, which configures build/fuzz with the flags below on every target so the
 # libraries under test are instrumented for coverage and checked by ASan and UBSan:
 #   -fsanitize=fuzzer-no-link,address,undefined (libraries), -fsanitize=fuzzer (the targets).

@@ -1,4 +1,4 @@
-# mixlab_analyses: the mixture analyses of issue 6 (internal forces, strength variability, aggregate
+# mixlab_analyses: the mixture analyses (internal forces, strength variability, aggregate
 # blending, crack patterns) as functions of DEM models and snapshots. Talks to dem and stats through
 # their public headers; never prints. The CLI is apps/cmd_analyses.cpp (docs/analyses.md).
 add_library(mixlab_analyses

@@ -35,7 +35,7 @@ std::string trim(std::string_view s) {
 
 // How a cell or a header name appears in an error message: at most kShown bytes, control bytes and
 // invalid UTF-8 as \xNN. A message must stay one readable line even when the cell is a 10 MB run
-// of digits or the "CSV" is a binary file (issue 8).
+// of digits or the "CSV" is a binary file.
 constexpr std::size_t kShown = 60;
 
 // Length of the valid UTF-8 sequence starting at s[i] (RFC 3629), or 0 if it is not one.

@@ -1,4 +1,4 @@
-# mixlab_workflows: verification of the fracture probability, DEM against analytic (issue 7).
+# mixlab_workflows: verification of the fracture probability, DEM against analytic.
 # Talks to stats, prob and dem through their public headers only; never prints (progress goes
 # through a callback), the CLI in apps/cmd_verify.cpp decides what the user sees.
 add_library(mixlab_workflows

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs the issue-4 reference problem in LAMMPS (lattice.in) and in mixlab (`mixlab bench dem`)
+# Runs the DEM reference problem in LAMMPS (lattice.in) and in mixlab (`mixlab bench dem`)
 # one after the other on this machine and prints both throughputs and their ratio.
 #
 #   bench/lammps/run_side_by_side.sh [MIXLAB_EXE] [N] [STEPS]

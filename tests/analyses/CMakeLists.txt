@@ -1,4 +1,4 @@
-# Tests of apps/analyses (issue 6): force statistics, strength fields, crack counts and summaries on
+# Tests of apps/analyses: force statistics, strength fields, crack counts and summaries on
 # hand-made models and snapshots; crack counts against the engine on a coarse synthetic IDT; the
 # CLI (a small blend sweep, resume, bad input). The full 4 x 11 x 9 blend sweep is [slow].
 mixlab_add_test(test_analyses

@@ -1,4 +1,4 @@
-// `mixlab fit` end to end: the JSON contract of issue 2, the --out folder, and one error line
+// `mixlab fit` end to end: the JSON contract (apps/fit_output.h), the --out folder, and one error line
 // with exit code 2 for every kind of bad input.
 #include <catch2/catch.hpp>
 
@@ -29,7 +29,7 @@ const std::string kGlass =
     quoted_path(data_file("reference-datasets/glass_fibre_1p5cm_smith_naylor.csv").string());
 }
 
-TEST_CASE("fit --json prints one document with the schema of issue 2", "[cli][fit]") {
+TEST_CASE("fit --json prints one document with the fit schema", "[cli][fit]") {
   ScratchDir dir;
   const auto r = run_mixlab("fit " + kGlass + " --column strength --dist normal,weibull,gamma,lognormal --json", dir.path());
   REQUIRE(r.exit_code == 0);

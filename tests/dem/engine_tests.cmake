@@ -1,6 +1,6 @@
-# Tests of the DEM engine (issue 4). Analytic checks first (collision, lattice modulus, bond and
+# Tests of the DEM engine. Analytic checks first (collision, lattice modulus, bond and
 # slip thresholds, Newton's third law, energy), then determinism (renumbering, threads), then I/O
-# and checkpoints (issue 8).
+# and checkpoints.
 mixlab_add_test(test_dem_engine
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/engine/helpers.cpp

@@ -1,4 +1,4 @@
-# Tests of the virtual lab (issue 5): specimen models, protocols, failure modes, rate study; the
+# Tests of the virtual lab: specimen models, protocols, failure modes, rate study; the
 # [cli] cases run the built mixlab binary (MIXLAB_EXE) for exit codes and error lines.
 mixlab_add_test(test_dem_lab
   SOURCES

@@ -71,7 +71,7 @@ TEST_CASE("area and mean of the hard limestone Superpave g match mpmath", "[prob
 }
 
 TEST_CASE("the eight Table 5.2 force PDFs have areas 0.05-0.21 and means 0.69-0.86", "[prob]") {
-  // docs/design.md "Probability model" and issue 3 state these ranges for the published coefficients.
+  // docs/design.md "Probability model" states these ranges for the published coefficients.
   const auto rows = table_5_2();
   REQUIRE(rows.size() == 8);
   for (const auto& r : rows) {

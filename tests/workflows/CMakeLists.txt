@@ -1,4 +1,4 @@
-# Tests of apps/workflows (issue 7): comparison arithmetic on hand-made curves, config errors,
+# Tests of apps/workflows: comparison arithmetic on hand-made curves, config errors,
 # the pipeline end to end on a coarse specimen, report rebuild, and the CLI's exit codes.
 mixlab_add_test(test_workflows
   SOURCES

@@ -226,7 +226,7 @@ VerifyConfig load_verify_config(const fs::path& path) {
 }
 
 std::string_view default_config_text() {
-  return R"(# Embedded default of `mixlab demo` (issue 7). Relative names resolve against data/.
+  return R"(# Embedded default of `mixlab demo`. Relative names resolve against data/.
 [specimen]
 kind = "synthetic"
 gradation = "gradations/superpave-c.csv"

@@ -248,7 +248,7 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     // of both signs at one rho would hide a bracket with its neighbours (the soft limestone search
     // with mineral grains evaluated s/n 11.376 four times around its ratio and was called
     // unreachable; the granite 1 mm search walked past its root to s/n 16; docs/calibration.md
-    // "Search fixes of session 10").
+    // "Strength search").
     const auto [x, bracketed] =
         next_root_point(merge_equal_x(points), 1.0, std::log(2.0), std::log(1.05));
     // Unreachable: no sign change, the next step leaves the range, and the range's end on that

@@ -25,7 +25,7 @@ using detail::message;
 
 namespace {
 
-// ---- Checks before decoding (issue 8: hostile images) -------------------------------------------
+// ---- Checks before decoding (hostile images) -------------------------------------------
 // cv::imdecode allocates the full pixel buffer from the header's dimensions before it reads any
 // pixel, and libpng prints "libpng error: ..." on stderr for a truncated or corrupt file. So the
 // encoded bytes are inspected first: the header's dimensions give the memory the pipeline will

@@ -1,4 +1,4 @@
-// Checkpoint and resume (issue 8, dem/include/mixlab/dem/checkpoint.h): a restored state steps on
+// Checkpoint and resume (dem/include/mixlab/dem/checkpoint.h): a restored state steps on
 // with the same bits as an uninterrupted simulation, and a damaged or foreign checkpoint file is
 // refused with a CheckpointError naming the file and the problem. "Same bits" is checked with ==
 // (no tolerance): the promise is bit identity, and the whole state is compared through

@@ -391,7 +391,7 @@ TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths 
 
 TEST_CASE("The 1 mm hard limestone preset gives the mean strengths its calibration recorded",
           "[dem][slow]") {
-  // data/materials/presets/aggregate-hard_limestone-1mm.toml (session 12): the plain lattice (no
+  // data/materials/presets/aggregate-hard_limestone-1mm.toml: the plain lattice (no
   // mineral grains), calibrated on the mean of twelve core pairs (seeds 1-12, 1 mm) at half the
   // seed's rates, 15.25 / 25.5 mm/s, where the next halving moves the means by -1.4 % and -0.6 %
   // (docs/calibration.md "Presets and pixel size"). Its comments record UCS 71650.8 kPa and

@@ -236,8 +236,8 @@ TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in
           "[cli]") {
   // Repeating a run with the velocity changed in its ninth digit samples the path scatter of the
   // peak (docs/lab.md "Stronger bonds are a slower rate; the path scatter at one rate"); the CSV,
-  // the JSON and the table must show the velocities as given (before session 15 the table printed
-  // 6 digits and the CSV 9, so both rows read "400"). 400 * (1 + 1e-9) = 400.0000004.
+  // the JSON and the table must show the velocities as given (a table at 6 digits and a CSV at 9
+  // would print both rows as "400"). 400 * (1 + 1e-9) = 400.0000004.
   const mixlab::test::ScratchDir scratch;
   const std::string cmd = "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
                           "materials/presets/matrix.toml --rate-study 400,400.0000004 --quiet --out out";
@@ -310,8 +310,8 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
   // 731 kPa (seed table 3.3) with `calibrate matrix`'s 2 % tolerance; it recorded 722.0 kPa.
   // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
   // the bits the calibration recorded). This checks the calibration's record at its own rate, not
-  // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa (session 14), and 736.2 /
-  // 736.0 kPa with the velocity changed in its ninth digit (session 15; docs/lab.md "Stronger bonds
+  // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa, and 736.2 /
+  // 736.0 kPa with the velocity changed in its ninth digit (docs/lab.md "Stronger bonds
   // are a slower rate; the path scatter at one rate").
   const double strength =
       cmhb_c_idt_strength("0.5", "mixture-hard_limestone-CMHB-C-0.5mm.toml", "6.25");
@@ -320,7 +320,7 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
 
 TEST_CASE("The 1 mm CMHB-C preset gives the IDT strength its calibration recorded at 3.125 mm/s",
           "[cli][slow]") {
-  // data/materials/presets/mixture-hard_limestone-CMHB-C-1mm.toml (session 12) was calibrated by
+  // data/materials/presets/mixture-hard_limestone-CMHB-C-1mm.toml was calibrated by
   // the command in its header on this specimen at 3.125 mm/s, on the 1 mm hard limestone
   // aggregate; its comments record 744.482 kPa (six digits, hence 1e-5), within 2 % of table
   // 3.3's 731 kPa. `lab idt ... --rate-study 6.25,3.125,1.5625` gave 5.8929 / 5.8471 / 5.8223 kN

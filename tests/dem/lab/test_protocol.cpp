@@ -400,12 +400,12 @@ std::vector<lab::RatePoint> rate_points(const std::vector<std::pair<double, doub
 
 TEST_CASE("A rate study that stops one halving below a plateau reports no converged velocity",
           "[dem]") {
-  // The session-5 0.5 mm Superpave-C preset on the bench's specimen (docs/lab.md "Rate studies";
+  // The 0.5 mm Superpave-C preset calibrated at 6.25 mm/s, on the bench's specimen (docs/lab.md "Rate studies";
   // `mixlab lab idt --specimen synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,
   // seed=7 --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --rate-study 12.5,6.25,3.125,1.5625`, then 0.78125): peaks in N.
   const auto first_three = rate_points({{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}});
-  // 6.25 mm/s is within 1.2 % of 3.125 mm/s, the one halving sessions 5-12 relied on; with one
+  // 6.25 mm/s is within 1.2 % of 3.125 mm/s, which alone made 6.25 mm/s look converged; with one
   // slower point it is not enough.
   CHECK(lab::read_rate_study(first_three).converged_velocity == 0.0);
   lab::RateReadingOptions one;
@@ -425,7 +425,7 @@ TEST_CASE("A rate study that stops one halving below a plateau reports no conver
 TEST_CASE("A rate study reads the fastest velocity that every slower one matches within 2 %",
           "[dem]") {
   // The shipped 2 mm Superpave-C preset on seed 7, flat strips (docs/lab.md rate table, kN at
-  // 50-6.25 mm/s; 6564.2, 6559.6 and, session 14, 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
+  // 50-6.25 mm/s; 6564.2, 6559.6 and 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
   // 6.25 mm/s is 3.0 % below 3.125 mm/s; 3.125 mm/s has two slower points within 0.33 %.
   auto pts = rate_points({{50, 8630}, {25, 6610}, {12.5, 6550}, {6.25, 6370}, {3.125, 6564.2},
                           {1.5625, 6559.6}, {0.78125, 6542.8}});
@@ -648,14 +648,14 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
 TEST_CASE("The 1 mm hard limestone Superpave-C preset gives its recorded IDT strength at a rate "
           "where the peak has converged",
           "[dem][slow]") {
-  // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml (session 12) was calibrated
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml was calibrated
   // at 3.125 mm/s on this specimen (seed 7, 1 mm, flat strips, no voids) on the 1 mm hard
   // limestone aggregate; its comments record 822.099 kPa (six digits, hence 1e-5), within 2 % of
   // table 3.3's 827 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625` gave 6.4264 /
   // 6.4568 / 6.4009 kN (docs/calibration.md), so halving the calibration rate moves the peak by
   // -0.9 %, inside the calibration's 2 %. Slower rates scatter about a mean 1.3 % below 3.125 mm/s's
   // peak: 6.2913-6.4284 kN over six runs at 0.390625-1.5625 mm/s, three of them velocities changed in
-  // their ninth digit (docs/calibration.md, session 16). About 2 min.
+  // their ninth digit (docs/calibration.md). About 2 min.
   const auto pts = idt_at_half_rate_1mm("mixture-hard_limestone-Superpave-C-1mm.toml", false);
   CHECK(pts[0].strength == Approx(822.099e3).epsilon(1e-5));
   CHECK(std::abs(pts[0].strength / 827e3 - 1.0) < 0.02);
@@ -701,12 +701,12 @@ Model bench_idt_model(const std::string& preset = "mixture-hard_limestone-Superp
 TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots, at a "
           "rate where its peak scales with the bond strengths",
           "[dem][slow]") {
-  // The issue's specimen with the preset for 0.5 mm, at the bench's default velocity
+  // The bench's specimen with the preset for 0.5 mm, at the bench's default velocity
   // (apps/cmd_lab_bench.cpp), 0.78125 mm/s. The preset's comments record 826.367 kPa there (six
   // digits, hence 1e-5), within 2 % of table 3.3's 827 kPa; the two platens within 5 % at the peak
-  // (0.5 % measured). The quasi-static check (docs/lab.md "Rate studies", session 13): its MM and
-  // AM bonds are the session-5 preset's x 1.0415667, and at fixed stiffness a quasi-static peak
-  // scales with them. The session-5 preset at this rate: 6236.03 N (`mixlab lab idt ...
+  // (0.5 % measured). The quasi-static check (docs/lab.md "Rate studies"): its MM and
+  // AM bonds are the 6.25 mm/s preset's x 1.0415667, and at fixed stiffness a quasi-static peak
+  // scales with them. The 6.25 mm/s preset at this rate: 6236.03 N (`mixlab lab idt ...
   // --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --velocity-mm-s 0.78125 --max-steps 5000000`), so the ratio of the peaks, 1.04077, is the
   // ratio of the bonds within 0.08 %; asserted within 1 % (at 1.5625 mm/s a 1.25 % weaker file
@@ -738,13 +738,13 @@ TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 %
           "constant-rate peaks in fewer steps",
           "[dem][slow]") {
   // docs/lab.md "Quiet-interval loading": 6.25 mm/s after each break for 1000 steps, 25 mm/s
-  // otherwise, on the session-5 0.5 mm preset (calibrated at 6.25 mm/s; superseded in session 13,
+  // otherwise, on the 0.5 mm preset calibrated at 6.25 mm/s (superseded by the 0.78125 mm/s one,
   // kept as mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml for these figures).
   // Measured: 6583.9 N in 190 660 steps (`mixlab lab idt ... --velocity-mm-s 6.25
   // --fast-velocity-mm-s 25 --quiet-steps 1000`). The references are the constant-rate peaks of
   // the same case, 6528.9 N at 6.25 mm/s (319 940 steps) and 6605.3 N at 3.125 mm/s (docs/lab.md,
   // the rate row of that preset); 2 % is the rate studies' criterion. Fewer steps: at most 0.7 x
-  // the constant rate's (1.68 x fewer measured). Session 13 found both constant rates above the
+  // the constant rate's (1.68 x fewer measured). Both constant rates are above the
   // quasi-static peak (6236.0 N at 0.78125 mm/s), so this compares two loadings at the same
   // non-converged rate; it does not show that quiet-interval loading converges.
   const Model model = bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml");

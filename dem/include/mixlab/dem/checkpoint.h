@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of a DEM run (issue 8, docs/reliability.md "Checkpoint and resume"): the complete
+// Checkpoints of a DEM run (docs/reliability.md "Checkpoint and resume"): the complete
 // state of a Simulation (Simulation::save_state), where its run stands (RunProgress), the time
 // series recorded so far and the application's own context text, in one binary file that a later
 // process restores to continue the run with the same bits as if it had never stopped.

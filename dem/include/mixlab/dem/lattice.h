@@ -29,7 +29,7 @@ inline std::size_t lattice_index(const LatticeSpec& spec, std::size_t ix, std::s
 }
 
 /// Loads by prescribed rows: the bottom row (group "bottom") held fixed and the top row (group
-/// "top") moved at `top_velocity` (m/s). The issue-4 benchmark and the modulus test use this.
+/// "top") moved at `top_velocity` (m/s). The `bench dem` reference problem and the modulus test use this.
 void add_prescribed_rows(Model& model, const LatticeSpec& spec, Vec2 top_velocity);
 
 /// Loads by two segment platens, "bottom" (wall 0, fixed) and "top" (wall 1, moving at

@@ -1,5 +1,5 @@
 #pragma once
-// Comparison of the DEM broken-bond curve with the analytic crushing probability (issue 7 step 6).
+// Comparison of the DEM broken-bond curve with the analytic crushing probability (step 6 of verify.h).
 //
 // Both curves are sampled at the same abscissae, the DEM's recorded Fbar values (N, ascending):
 // dem[i] = broken AA bonds / initial AA bonds, analytic[i] = P(Fbar_i) (prob/crushing.h).

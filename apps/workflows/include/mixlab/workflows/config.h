@@ -1,5 +1,5 @@
 #pragma once
-// The configuration of `mixlab verify` (issue 7): a TOML file whose numeric keys carry their unit
+// The configuration of `mixlab verify`: a TOML file whose numeric keys carry their unit
 // in the name (docs/design.md "Units and conventions": `pixel_mm`, `mean_N`); conversion to SI happens here, once.
 //
 //   [specimen]   kind = "synthetic" | "image"
@@ -97,7 +97,7 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
 /// Reads and parses a config file (base_dir = its folder). Throws ConfigError.
 VerifyConfig load_verify_config(const std::filesystem::path& path);
 
-/// The embedded default of `mixlab demo` (issue 7): synthetic Superpave-C at 2 mm pixels, the
+/// The embedded default of `mixlab demo`: synthetic Superpave-C at 2 mm pixels, the
 /// hard-limestone mixture preset, Table 5.5 hard limestone Superpave-C strengths
 /// (mean 149 N, sd 60 N, range [0, 349] N). Relative names resolve against data/.
 std::string_view default_config_text();

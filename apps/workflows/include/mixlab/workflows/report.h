@@ -1,5 +1,5 @@
 #pragma once
-// The verification's output folder and its report (issue 7):
+// The verification's output folder and its report:
 //   report.json       every number (VerifyData::report plus "inputs" and "provenance")
 //   load_curve.csv, forces.csv, breakage.csv, analytic.csv, strengths.csv, specimen.png
 //   figures/*.svg, figures/*.png (force-displacement, force histogram with g, strength, P(Fbar))

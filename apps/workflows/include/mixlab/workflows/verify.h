@@ -1,5 +1,5 @@
 #pragma once
-// `mixlab verify`: the DEM against the analytic fracture probability (issue 7, seed chapter V).
+// `mixlab verify`: the DEM against the analytic fracture probability (seed chapter V).
 //
 //   1. specimen (synthetic from a gradation, or an image), IDT through arc strips with EVERY bond
 //      strength x unbreakable_factor (the seed's x10); the maximum contact force (docs/design.md

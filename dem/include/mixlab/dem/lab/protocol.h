@@ -122,7 +122,7 @@ struct Progress {
   std::size_t target_step = 0;  // of the re-run, or the hold's last step
 };
 
-/// Checkpoints of the loading run (issue 8, docs/reliability.md "Checkpoint and resume"). Each
+/// Checkpoints of the loading run (docs/reliability.md "Checkpoint and resume"). Each
 /// checkpoint (checkpoint.h: save_checkpoint, the newest two kept) holds the Simulation's state
 /// and, in CheckpointData::context, the protocol's own state: the LoadPoint curve so far, the peak
 /// and its index, the count of records below the stop fraction, the loading options that shape the
@@ -321,7 +321,7 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
 /// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
 /// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
 /// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s, but 1.5625 mm/s peaked 4.4 % lower
-/// (session 13), hence two by default.
+/// (tests/dem/lab/test_protocol.cpp), hence two by default.
 struct RateReadingOptions {
   double tolerance = 0.02;     // relative change of the peak; the rate studies' 2 %
   std::size_t min_slower = 2;  // slower velocities that must agree
