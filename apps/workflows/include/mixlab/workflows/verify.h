@@ -1,7 +1,7 @@
 #pragma once
 // `mixlab verify`: the DEM against the analytic fracture probability (seed chapter V).
 //
-//   1. specimen (synthetic from a gradation, or an image), IDT through arc strips with EVERY bond
+//   1. specimen (synthetic from a gradation, or an image), IDT through flat strips (the lab default) with EVERY bond
 //      strength x unbreakable_factor (the seed's x10); the maximum contact force (docs/design.md
 //      "Maximum contact force and Fbar", tension_or_shear by default) of every initially bonded AA contact at the three
 //      load stages (Case I peak, II 50 % of the peak, III 2 kN: lab/protocol.h);
