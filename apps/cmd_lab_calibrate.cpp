@@ -68,7 +68,7 @@ struct CalibrateArgs {
   std::string gradation;
   std::string idt_table;
   // 3.125 mm/s: where the 2 mm Superpave-C IDT peak has converged on flat strips (docs/lab.md,
-  // "Seating the strips": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
+  // "Rate studies": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
   // rate the shipped mixture preset was calibrated at.
   double idt_velocity_mm_s = 3.125;
   double idt_fast_velocity_mm_s = 0.0;  // quiet-interval loading of the IDT runs; 0 = off
@@ -521,7 +521,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
 // mixlab calibrate cores: the strength cores of one calibration point over several vacancy seeds,
 // with optional changes of the levers the strength search does not move (AA friction, the ks/kn
 // ratio, the pore size), to measure what UCS/tensile ratio the cores can reach
-// (docs/calibration.md, "Levers for the UCS/tensile ratio").
+// (docs/calibration.md "Levers for the UCS/tensile ratio").
 struct CoresArgs {
   std::string materials;
   double pixel_mm = 2.0;

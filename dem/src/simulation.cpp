@@ -1,4 +1,4 @@
-// The DEM engine's time loop. Layout for speed (docs/dem.md "Performance"):
+// The DEM engine's time loop. Layout for speed (docs/dem.md "Determinism and performance"):
 //  - disks and contacts are structures of arrays in an internal order: disks sorted by cell
 //    (row-major) then by position, so neighbours are close in memory and the order does not
 //    depend on the Model's numbering; contacts sorted by their internal (i, j) with i < j;

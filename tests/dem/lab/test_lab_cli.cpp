@@ -194,7 +194,7 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
 
 TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrated at 0.5 mm, at "
           "0.78125 mm/s and unconverted", "[cli]") {
-  // What `mixlab bench lab` times must stay the issue's case (docs/lab.md "Bench"): the synthetic
+  // What `mixlab bench lab` times must stay the reference case (docs/lab.md "Bench"): the synthetic
   // seed-7 specimen of 31 428 disks and 62 456 bonds (the counts docs/lab.md records for it), the
   // preset whose calibration table says 0.5 mm (so nothing is converted), and the rate where the
   // rate study found its peak converged.
@@ -235,7 +235,7 @@ TEST_CASE("A rate study's JSON names its converged velocity, none with fewer tha
 TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in its outputs",
           "[cli]") {
   // Repeating a run with the velocity changed in its ninth digit samples the path scatter of the
-  // peak (docs/lab.md "Stronger bonds are a slower rate; the path scatter at one rate"); the CSV,
+  // peak (docs/lab.md "Path scatter at one rate"); the CSV,
   // the JSON and the table must show the velocities as given (a table at 6 digits and a CSV at 9
   // would print both rows as "400"). 400 * (1 + 1e-9) = 400.0000004.
   const mixlab::test::ScratchDir scratch;
@@ -311,8 +311,8 @@ TEST_CASE("The 0.5 mm CMHB-C preset gives the IDT strength of table 3.3 within 2
   // About 4.5 min (783 820 steps to 70 % post-peak; lab idt with these options gives 721.957 kPa,
   // the bits the calibration recorded). This checks the calibration's record at its own rate, not
   // a quasi-static strength: at 0.78125 mm/s the preset gives 682.5 kPa, and 736.2 /
-  // 736.0 kPa with the velocity changed in its ninth digit (docs/lab.md "Stronger bonds
-  // are a slower rate; the path scatter at one rate").
+  // 736.0 kPa with the velocity changed in its ninth digit (docs/lab.md "Path scatter at
+  // one rate").
   const double strength =
       cmhb_c_idt_strength("0.5", "mixture-hard_limestone-CMHB-C-0.5mm.toml", "6.25");
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
@@ -324,7 +324,7 @@ TEST_CASE("The 1 mm CMHB-C preset gives the IDT strength its calibration recorde
   // the command in its header on this specimen at 3.125 mm/s, on the 1 mm hard limestone
   // aggregate; its comments record 744.482 kPa (six digits, hence 1e-5), within 2 % of table
   // 3.3's 731 kPa. `lab idt ... --rate-study 6.25,3.125,1.5625` gave 5.8929 / 5.8471 / 5.8223 kN
-  // (-0.8 %, -0.4 %; docs/calibration.md "Calibrated at 1 mm"). About 1.5 min (361 960 steps).
+  // (-0.8 %, -0.4 %; docs/calibration.md "Shipped presets"). About 1.5 min (361 960 steps).
   const double strength = cmhb_c_idt_strength("1", "mixture-hard_limestone-CMHB-C-1mm.toml", "3.125");
   CHECK(strength == Approx(744.482e3).epsilon(1e-5));
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);

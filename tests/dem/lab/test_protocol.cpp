@@ -288,7 +288,7 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   // The runs stop at a 10 % drop (stop_fraction 0.9), so each peak is the split's: past the split
   // the strips crush into the halves and that re-rise can pass the split load under a
   // rounding-level change (100 mm/s x (1 + 1e-9) peaks at 8.75 kN, 22 % platen imbalance, when
-  // run to 70 %; docs/lab.md "the path scatter at one rate"). On these four rates the split is the
+  // run to 70 %; docs/lab.md "Path scatter at one rate"). On these four rates the split is the
   // maximum of the 70 % run too (the same four peaks, measured).
   Setup s = homogeneous_idt(2e-3, split_ratio, 1.0);
   Model bare = s.model;
@@ -635,7 +635,7 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   // the peak has converged. Measured with `mixlab lab idt --specimen synthetic:gradation=
   // data/gradations/superpave-c.csv,pixel_mm=2,seed=7 --materials data/materials/presets/
   // mixture-hard_limestone-Superpave-C.toml --rate-study 50,25,12.5,6.25,3.125,1.5625`
-  // (docs/lab.md "Seating the strips"): the peak falls steeply down to 12.5 mm/s, then rises by
+  // (docs/lab.md "Rate studies"): the peak falls steeply down to 12.5 mm/s, then rises by
   // about 7 % to a plateau at 3.125 mm/s. Below 12.5 mm/s the two platens carry the same load
   // (quasi-static) and what is left is which bond starts the final cascade. Asserted on the slow
   // end: the two platens within 5 % of each other at the peak (at 50 mm/s they differ by 15-40 %

@@ -224,7 +224,7 @@ struct LabResult {
 
 /// The platen speed of each record interval (LabOptions::fast_velocity). A bond break is a pulse
 /// that the damped disks need a few wave transits to absorb; a platen moving fast meanwhile drags
-/// the load above its quasi-static value (docs/lab.md "Seating the strips"). Between breaks the
+/// the load above its quasi-static value (docs/lab.md "Loading rate"). Between breaks the
 /// specimen is elastic, and an elastic disk converges at 100 mm/s. So the platen moves at the
 /// converged `velocity` from the record that shows a break until quiet_steps steps have passed
 /// without one, and at fast_velocity otherwise. The speed of the next interval depends only on the
@@ -316,7 +316,7 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
                                   LabTest test, double size_m, double width_m,
                                   const std::vector<double>& velocities, const LabOptions& options);
 
-/// How a rate study is read (docs/lab.md "Rate studies"). A velocity has converged when its peak
+/// How a rate study is read (docs/lab.md "Reading a rate study"). A velocity has converged when its peak
 /// is within `tolerance` (relative) of the peak at every slower velocity of the study, and there
 /// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
 /// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
