@@ -5,7 +5,7 @@
 // when it is not that pixel size), run to 70 % of its peak after the peak,
 // without the stage re-run, at the velocity where the rate study of docs/lab.md shows this
 // specimen's peak converged;
-// prints the wall time of the loading run (the target is under 30 s on the 2-core
+// prints the wall time of the loading run (the target is under 30 s on the 2-core
 // machine), what it computed, and the platen imbalance at the peak (the quasi-static check).
 #include <chrono>
 #include <cmath>
@@ -62,7 +62,7 @@ void run_bench_lab(const BenchLabArgs& a) {
   const lab::LabResult r =
       lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m, setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
-  // The timing is the only when the run reached 70 % post-peak (not --max-steps first).
+  // The timing counts only when the run reached 70 % post-peak (not --max-steps first).
   const bool completed = r.outcome == lab::Outcome::post_peak_drop;
   nlohmann::json doc{{"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
                      {"pixel_mm", a.pixel_mm},

@@ -241,7 +241,7 @@ TEST_CASE("a volumetrics table that is incomplete, out of range or combined with
 
 namespace {
 
-// The issue's blending sweep: the four shipped gradations at 1 mm pixels, 11 soft percentages,
+// The full blending sweep: the four shipped gradations at 1 mm pixels, 11 soft percentages,
 // 9 repeats (0 % and 100 % run once: 4 x (9 x 9 + 2) = 332 distinct runs). At 50 mm/s, like the
 // other runner tests: the identity of the three tables does not depend on the rate, and the
 // default 3.125 mm/s would make this case take about 4 x as long.

@@ -44,7 +44,7 @@ TEST_CASE("P(Fbar) for hard limestone Superpave matches mpmath to 1e-10 with g a
   for (const auto& r : kMpmath) {
     CAPTURE(r.fbar);
     const auto v = p.probability(r.fbar);
-    // The issue's acceptance tolerance: 1e-10 relative (the quadrature's requested tolerance).
+    // The acceptance tolerance: 1e-10 relative (the quadrature's requested tolerance).
     CHECK(v.probability == Approx(r.as_given).epsilon(1e-10));
     CHECK(v.error_estimate <= 1e-10 * v.probability);
   }

@@ -30,7 +30,7 @@ const std::string kCrush =
 
 }  // namespace
 
-TEST_CASE("crush --json prints the issue's schema and exits 0", "[cli]") {
+TEST_CASE("crush --json prints its documented schema and exits 0", "[cli]") {
   const Run r = run(kCrush + "--strength-range 0,349 --fbar 20,40 --json");
   REQUIRE(r.code == 0);
   for (const char* key : {"\"force_pdf\"", "\"area\"", "\"normalized\"", "\"strength\"", "\"mass\"",

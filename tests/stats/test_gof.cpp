@@ -357,7 +357,7 @@ const std::vector<GofstatCase>& gofstat_cases() {
 }  // namespace
 
 TEST_CASE("KS, CvM and AD agree with fitdistrplus gofstat at R's MLE", "[stats]") {
-  // Tolerance: the issue asks for 1e-6 relative. Both sides are double-precision evaluations of
+  // Tolerance: the required agreement is 1e-6 relative. Both sides are double-precision evaluations of
   // the same CDFs (Boost.Math here, R's nmath there, each good to ~1e-15) at the same parameters,
   // and the statistics are well-conditioned sums, so 1e-9 is checked, tighter than required
   // (observed: every value agrees to better than 1e-12).

@@ -81,7 +81,7 @@ TEST_CASE("A square lattice under uniaxial load has E = Kn/t and no lateral stra
   const double lateral =
       (right - left) / static_cast<double>(ny) / (static_cast<double>(nx - 1) * d);
   CAPTURE(stress / strain, lateral);
-  CHECK(stress / strain == Approx(1e8).epsilon(0.005));  // the issue's 0.5 %
+  CHECK(stress / strain == Approx(1e8).epsilon(0.005));  // the required 0.5 %
   CHECK(std::abs(lateral) <= 0.005 * strain);
 }
 
@@ -230,7 +230,7 @@ TEST_CASE("Density scaling gives every free disk the requested stable time step"
   CHECK_THROWS_AS(unstable.step(5000), DemInstabilityError);
 }
 
-TEST_CASE("The benchmark problem is the issue's reference lattice", "[dem]") {
+TEST_CASE("The benchmark problem is the reference lattice", "[dem]") {
   // n x n disks, 2 n (n - 1) lattice pairs, all bonded at 1000 N; m = rho pi r^2 t with
   // r = 0.25 mm, rho = 2560, t = 1 m; dt = 0.2 sqrt(m/Kn) with Kn = 1e8 N/m (the `bench dem` reference problem).
   const BenchmarkProblem p = reference_benchmark(20);

@@ -19,7 +19,7 @@ TEST_CASE("Energy is conserved to 1e-6 without damping and without breakage", "[
   // non-linearity (the normals rotate), integrated by leapfrog with an O(dt^2) error. Measured
   // (docs/dem.md): worst drift over 5000 steps 5.7e-6 at the default step 0.8*sqrt(m/k),
   // 1.8e-7 at half of it, 8.7e-8 at a quarter, and proportional to the amplitude. So the test runs
-  // at half the default step, where the drift is 5x below the issue's 1e-6.
+  // at half the default step, where the drift is 5x below the required 1e-6.
   Materials mat = uniform_materials(2e8, 2500.0, 0.5, 1e12, 1e12);
   Model model = lattice_model(8, 8, 1e-3, mat);
   shake(model, 0.01, 11);

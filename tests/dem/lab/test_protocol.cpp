@@ -124,7 +124,7 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
   // and compare the mean bond tension across x = 0 near the centre, divided by (d t), with
   // Hondros' (1959) solution for a disk loaded over an arc of half-angle alpha,
   //   sigma_x(centre) = 2P/(pi D t) * (sin 2 alpha - alpha) / alpha,
-  // which is 0.978 * 2P/(pi D t) for the 12.7 mm strip on D = 100 mm. The issue's tolerance is
+  // which is 0.978 * 2P/(pi D t) for the 12.7 mm strip on D = 100 mm. The required tolerance is
   // 10 %: the square lattice is not isotropic (nu = 0, docs/design.md: YADE gives 95 % of the
   // isotropic value), and the pixel boundary is a staircase.
   const double p = 2e-3;
@@ -186,7 +186,7 @@ TEST_CASE("A homogeneous IDT disk splits along the loaded diameter", "[dem]") {
   // lists touching contacts only, counts it as separated; a shear break under compression stays
   // listed as shear while the disks touch. None may be shear.
   CHECK(f.all.shear == 0);
-  // Strength: within 10 % of n_bond/(d t)/0.978, the issue's tolerance for the lattice's elastic
+  // Strength: within 10 % of n_bond/(d t)/0.978, the required tolerance for the lattice's elastic
   // centre stress (the elastic test above: the lattice is not isotropic, nu = 0).
   const double expected = lattice_tensile_strength(s, p) / 0.978;
   CHECK(r.strength == Approx(expected).epsilon(0.10));
@@ -575,7 +575,7 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
   CHECK_THROWS_AS(lab::parse_lab_test("triaxial"), mixlab::dem::DemInputError);
 }
 
-// The issue's specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated
+// The reference specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated
 // hard-limestone mixture preset (converted to p by at_resolution when calibrated at another pixel
 // size), flat strips.
 struct MixtureSetup {

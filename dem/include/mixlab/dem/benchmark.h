@@ -16,7 +16,7 @@ struct BenchmarkProblem {
   double time_step = 0.0;  // s
 };
 
-/// The reference problem with n x n disks (n = 200 in the issue: 40 000 disks, 79 600 bonds).
+/// The reference problem with n x n disks (n = 200 for `bench dem`: 40 000 disks, 79 600 bonds).
 BenchmarkProblem reference_benchmark(std::size_t n = 200);
 
 /// Threads OpenMP would use now (OMP_NUM_THREADS or omp_set_num_threads).
