@@ -802,7 +802,7 @@ void add_lab_commands(CLI::App& app) {
   lab_cmd->require_subcommand(1);
   add_lab_test(*lab_cmd, lab::LabTest::ucs, "uniaxial compression and modulus between flat platens");
   add_lab_test(*lab_cmd, lab::LabTest::brazilian, "splitting tensile test on a disk between flat platens");
-  add_lab_test(*lab_cmd, lab::LabTest::idt, "indirect tensile test through 12.7 mm arc strips (AASHTO T 322)");
+  add_lab_test(*lab_cmd, lab::LabTest::idt, "indirect tensile test through 12.7 mm strips (flat faces; --strip-face arc for AASHTO T 322)");
   add_calibrate_command(app);
 }
 
