@@ -107,9 +107,9 @@ TEST_CASE("search_strengths reports a strength ratio outside its ratio range as 
 TEST_CASE("search_strengths does not call a ratio unreachable that it has met on both sides at one s/n",
           "[dem]") {
   // A replay of a real noisy search: the first nine strength evaluations of `mixlab calibrate
-  // aggregate --lab-row soft_limestone --pixel-mm 1 --materials out/s9/softls-g3.toml
-  // --strength-seeds 6` (the soft limestone best point with 3 mm unbreakable mineral grains;
-  // calibration.json of 2026-12-14, 02:20 UTC, values as written there). Evaluations 6-9 are at
+  // aggregate --lab-row soft_limestone --pixel-mm 1 --materials SOFT-G3.toml
+  // --strength-seeds 6`, SOFT-G3.toml being the soft limestone best point with 3 mm unbreakable
+  // mineral grains (its calibration.json, values as written there). Evaluations 6-9 are at
   // s/n 11.376 with UCS/tensile 10.13, 10.38, 10.11, 9.27 around the target 48.056 / 4.702 =
   // 10.22, evaluation 5 at s/n 16 gave 11.90. Before the fix of 5c63054, evaluation 9 ended the
   // search as `unreachable` (the sign change at one s/n was skipped). Now the search must go on to
@@ -500,8 +500,8 @@ TEST_CASE("Unbreakable 3 mm mineral grains lift the granite cores' UCS/tensile r
   // docs/calibration.md "Mineral grains": the granite best point of the plain lattice
   // (aggregate-granite.NOT-CALIBRATED.toml, converted to 1 mm) gives a ratio of means of 7.97
   // over seeds 1-6; with [mineral_grains] size 3 mm, bond factor 1e6 it gives 13.60 over seeds
-  // 1-12 (`mixlab calibrate cores --materials out/s9/granite-g3.toml --pixel-mm 1 --seeds 1,...,12`,
-  // 2026-12-14; seeds 1-6: 13.36, 7-12: 13.85). The run is deterministic, so these are exact for
+  // 1-12 (`mixlab calibrate cores --materials GRANITE-G3.toml --pixel-mm 1 --seeds 1,...,12`, that file
+  // being this best point plus the [mineral_grains] table; seeds 1-6: 13.36, 7-12: 13.85). The run is deterministic, so these are exact for
   // this engine; the bounds (above 12 with grains, below 10 without, the same margins as the
   // friction test above) are what the finding needs, and leave room for engine changes that move
   // single cores (per-seed ratios 7.5-23).

@@ -316,7 +316,7 @@ TEST_CASE("A ninth-digit change of the velocity moves the split peak by less tha
   // The same splitting disk at 100 mm/s and 100 x (1 + 1e-9) mm/s, each stopped at a 10 % drop
   // from its peak (stop_fraction 0.9, confirmed over 10 records), so the peak is the split's.
   // Measured (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials <matrix.toml
-  // with bond_shear_N = 250> --velocity-mm-s V --stop-fraction 0.9 --threads 1`, 2026-12-22):
+  // with bond_shear_N = 250> --velocity-mm-s V --stop-fraction 0.9 --threads 1`):
   // 8431.6 and 8436.2 N (+0.05 %). The 0.5 % band is ten times that gap and well inside the
   // +3.8 % by which the two runs' maxima differ when they run on to 70 % (the second's is then the
   // crushing re-rise after the split). Both must have dropped past their peaks.
@@ -347,7 +347,7 @@ TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds 
   // (displacement / radius), and once bonds break that difference moves the order of the breaks.
   // Measured on the splitting disk of the rate test above, s = 2 at 0.4 m/s against 0.2 m/s
   // (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --threads 1` with matrix.toml's MM
-  // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s, 2026-12-20): loads within 0.15 % of
+  // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s): loads within 0.15 % of
   // s x at every record from step 400 to the first break (both at step 2400), peaks 18.82 kN against
   // 2 x 9.627 = 19.25 kN (-2.3 %). The assertions allow 0.3 % and 5 %: twice the measured gaps, and
   // the peak band still excludes 2 x the 0.4 m/s peak (2 x 10.89 kN, 13 % above), what a peak
@@ -502,8 +502,8 @@ HeldRun held_at_95(double v) {
 
 TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the held disk",
           "[dem]") {
-  // At 50 mm/s this disk peaks at 13.76 kN, at 12.5 mm/s at 12.86 kN (the CLI command above,
-  // 2026-12-19): the fast run's platen is ahead of the disk. Stopped at 95 % of that peak, the
+  // At 50 mm/s this disk peaks at 13.76 kN, at 12.5 mm/s at 12.86 kN (the CLI command above):
+  // the fast run's platen is ahead of the disk. Stopped at 95 % of that peak, the
   // crack that was running keeps running at the standing platen, and the disk splits (measured:
   // the load falls to 0, 214 bonds break, within 20 000 steps), while the 12.5 mm/s run's held
   // disk keeps its load (next test). A split is the unambiguous outcome the check must report.
