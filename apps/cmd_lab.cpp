@@ -12,7 +12,7 @@
 // run.json; with --rate-study rate_study.csv and rate_study.svg/png; with --hold-check F hold.csv
 // (the held platen's records). See docs/lab.md.
 //
-// Checkpoints (issue 8, docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
+// Checkpoints (docs/reliability.md "Checkpoint and resume"): --checkpoint-every N and/or
 // --checkpoint-seconds S write --out DIR/checkpoint-<step>.bin during the loading run (the last two
 // are kept); the same command plus --resume DIR continues the newest accepted one, with outputs the
 // same bytes as an uninterrupted run's (but the wall times). SIGINT/SIGTERM during a checkpointed
@@ -345,7 +345,7 @@ json conversion_json(const LabSetup& setup) {
           {"specimen_thickness_mm", c.to_thickness_m * 1e3},
           {"bond_strength_factor", c.strength_factor},
           {"stiffness_factor", c.stiffness_factor},
-          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (DESIGN.md Units)"},
+          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (docs/design.md, Units and conventions)"},
           {"caveat", resolution_caveat(setup)}};
 }
 
@@ -808,7 +808,7 @@ void add_lab_commands(CLI::App& app) {
   lab_cmd->require_subcommand(1);
   add_lab_test(*lab_cmd, lab::LabTest::ucs, "uniaxial compression and modulus between flat platens");
   add_lab_test(*lab_cmd, lab::LabTest::brazilian, "splitting tensile test on a disk between flat platens");
-  add_lab_test(*lab_cmd, lab::LabTest::idt, "indirect tensile test through 12.7 mm arc strips (AASHTO T 322)");
+  add_lab_test(*lab_cmd, lab::LabTest::idt, "indirect tensile test through 12.7 mm strips (flat faces; --strip-face arc for AASHTO T 322)");
   add_calibrate_command(app);
 }
 

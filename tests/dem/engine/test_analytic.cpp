@@ -1,4 +1,4 @@
-// Analytic checks of the engine (DESIGN.md "Analytic checks"), each with its formula.
+// Analytic checks of the engine (docs/design.md "Analytic checks"), each with its formula.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -49,7 +49,7 @@ TEST_CASE("Two disks collide for pi*sqrt(m_eff/Kn) without damping", "[dem]") {
 }
 
 TEST_CASE("A square lattice under uniaxial load has E = Kn/t and no lateral strain", "[dem]") {
-  // 10 x 10 disks, d = 1 mm, Kn = 1e8 N/m (series), t = 1 m: E = Kn/t = 1e8 Pa (DESIGN.md).
+  // 10 x 10 disks, d = 1 mm, Kn = 1e8 N/m (series), t = 1 m: E = Kn/t = 1e8 Pa (docs/design.md).
   // Bottom and top rows prescribed; the top row starts displaced by the axial strain, the rest
   // relaxes with damping to static equilibrium. Between the prescribed rows each column is ny-1
   // springs in series, so stress = Kn*delta/((ny-1) d t) exactly = E*strain.
@@ -81,7 +81,7 @@ TEST_CASE("A square lattice under uniaxial load has E = Kn/t and no lateral stra
   const double lateral =
       (right - left) / static_cast<double>(ny) / (static_cast<double>(nx - 1) * d);
   CAPTURE(stress / strain, lateral);
-  CHECK(stress / strain == Approx(1e8).epsilon(0.005));  // the issue's 0.5 %
+  CHECK(stress / strain == Approx(1e8).epsilon(0.005));  // the required 0.5 %
   CHECK(std::abs(lateral) <= 0.005 * strain);
 }
 
@@ -230,9 +230,9 @@ TEST_CASE("Density scaling gives every free disk the requested stable time step"
   CHECK_THROWS_AS(unstable.step(5000), DemInstabilityError);
 }
 
-TEST_CASE("The benchmark problem is the issue's reference lattice", "[dem]") {
+TEST_CASE("The benchmark problem is the reference lattice", "[dem]") {
   // n x n disks, 2 n (n - 1) lattice pairs, all bonded at 1000 N; m = rho pi r^2 t with
-  // r = 0.25 mm, rho = 2560, t = 1 m; dt = 0.2 sqrt(m/Kn) with Kn = 1e8 N/m (issue 4).
+  // r = 0.25 mm, rho = 2560, t = 1 m; dt = 0.2 sqrt(m/Kn) with Kn = 1e8 N/m (the `bench dem` reference problem).
   const BenchmarkProblem p = reference_benchmark(20);
   REQUIRE(p.model.disks.size() == 400);
   CHECK(p.model.bonds.size() == 760);

@@ -124,8 +124,8 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
   // and compare the mean bond tension across x = 0 near the centre, divided by (d t), with
   // Hondros' (1959) solution for a disk loaded over an arc of half-angle alpha,
   //   sigma_x(centre) = 2P/(pi D t) * (sin 2 alpha - alpha) / alpha,
-  // which is 0.978 * 2P/(pi D t) for the 12.7 mm strip on D = 100 mm. The issue's tolerance is
-  // 10 %: the square lattice is not isotropic (nu = 0, DESIGN.md: YADE gives 95 % of the
+  // which is 0.978 * 2P/(pi D t) for the 12.7 mm strip on D = 100 mm. The required tolerance is
+  // 10 %: the square lattice is not isotropic (nu = 0, docs/design.md: YADE gives 95 % of the
   // isotropic value), and the pixel boundary is a staircase.
   const double p = 2e-3;
   Setup s = homogeneous_idt(p, 2.0, 1e6);
@@ -147,7 +147,7 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
 
 // Shear/normal bond strength ratio of the splitting runs. The contact bond's shear strength does
 // not grow with compression, a material's does (Mohr-Coulomb), and under the strips the lattice
-// fails in shear on planes under compression (DESIGN.md "Known behaviour of pixel lattices"). On
+// fails in shear on planes under compression (docs/design.md "Known behaviour of pixel lattices"). On
 // arc strips at 2 mm, s/n = 3 / 5 / 8 crush under the strips (peaks 4.02 / 5.08 / 7.90 kN) and
 // s/n = 10 and 15 split at the same 8.49 kN, i.e. the shear strength no longer matters; the flat
 // strips (the default) split at s/n = 10 too, at 8.43 kN (docs/lab.md "Splitting"). Quasi-brittle
@@ -157,7 +157,7 @@ constexpr double split_ratio = 10.0;
 
 // The tensile strength of a square lattice: across the loaded diameter one horizontal bond per row
 // of height d (the pixel) carries sigma_x * d * t, so the bonds break at sigma_x = n_bond / (d t)
-// (the same per-bond stress as central_horizontal_stress, DESIGN.md "Units"). The IDT's first break
+// (the same per-bond stress as central_horizontal_stress, docs/design.md "Units and conventions"). The IDT's first break
 // is at the centre, where sigma_x = 2P/(pi D t) * (sin 2a - a)/a (Hondros 1959, 0.978 for the
 // 12.7 mm strip), so the reported strength 2P/(pi D t) should be n_bond / (d t) / 0.978.
 double lattice_tensile_strength(const Setup& s, double p) {
@@ -186,7 +186,7 @@ TEST_CASE("A homogeneous IDT disk splits along the loaded diameter", "[dem]") {
   // lists touching contacts only, counts it as separated; a shear break under compression stays
   // listed as shear while the disks touch. None may be shear.
   CHECK(f.all.shear == 0);
-  // Strength: within 10 % of n_bond/(d t)/0.978, the issue's tolerance for the lattice's elastic
+  // Strength: within 10 % of n_bond/(d t)/0.978, the required tolerance for the lattice's elastic
   // centre stress (the elastic test above: the lattice is not isotropic, nu = 0).
   const double expected = lattice_tensile_strength(s, p) / 0.978;
   CHECK(r.strength == Approx(expected).epsilon(0.10));
@@ -288,7 +288,7 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   // The runs stop at a 10 % drop (stop_fraction 0.9), so each peak is the split's: past the split
   // the strips crush into the halves and that re-rise can pass the split load under a
   // rounding-level change (100 mm/s x (1 + 1e-9) peaks at 8.75 kN, 22 % platen imbalance, when
-  // run to 70 %; docs/lab.md "the path scatter at one rate"). On these four rates the split is the
+  // run to 70 %; docs/lab.md "Path scatter at one rate"). On these four rates the split is the
   // maximum of the 70 % run too (the same four peaks, measured).
   Setup s = homogeneous_idt(2e-3, split_ratio, 1.0);
   Model bare = s.model;
@@ -316,7 +316,7 @@ TEST_CASE("A ninth-digit change of the velocity moves the split peak by less tha
   // The same splitting disk at 100 mm/s and 100 x (1 + 1e-9) mm/s, each stopped at a 10 % drop
   // from its peak (stop_fraction 0.9, confirmed over 10 records), so the peak is the split's.
   // Measured (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials <matrix.toml
-  // with bond_shear_N = 250> --velocity-mm-s V --stop-fraction 0.9 --threads 1`, 2026-12-22):
+  // with bond_shear_N = 250> --velocity-mm-s V --stop-fraction 0.9 --threads 1`):
   // 8431.6 and 8436.2 N (+0.05 %). The 0.5 % band is ten times that gap and well inside the
   // +3.8 % by which the two runs' maxima differ when they run on to 70 % (the second's is then the
   // crushing re-rise after the split). Both must have dropped past their peaks.
@@ -347,7 +347,7 @@ TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds 
   // (displacement / radius), and once bonds break that difference moves the order of the breaks.
   // Measured on the splitting disk of the rate test above, s = 2 at 0.4 m/s against 0.2 m/s
   // (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --threads 1` with matrix.toml's MM
-  // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s, 2026-12-20): loads within 0.15 % of
+  // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s): loads within 0.15 % of
   // s x at every record from step 400 to the first break (both at step 2400), peaks 18.82 kN against
   // 2 x 9.627 = 19.25 kN (-2.3 %). The assertions allow 0.3 % and 5 %: twice the measured gaps, and
   // the peak band still excludes 2 x the 0.4 m/s peak (2 x 10.89 kN, 13 % above), what a peak
@@ -400,12 +400,12 @@ std::vector<lab::RatePoint> rate_points(const std::vector<std::pair<double, doub
 
 TEST_CASE("A rate study that stops one halving below a plateau reports no converged velocity",
           "[dem]") {
-  // The session-5 0.5 mm Superpave-C preset on the bench's specimen (docs/lab.md "Rate studies";
+  // The 0.5 mm Superpave-C preset calibrated at 6.25 mm/s, on the bench's specimen (docs/lab.md "Rate studies";
   // `mixlab lab idt --specimen synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,
   // seed=7 --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --rate-study 12.5,6.25,3.125,1.5625`, then 0.78125): peaks in N.
   const auto first_three = rate_points({{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}});
-  // 6.25 mm/s is within 1.2 % of 3.125 mm/s, the one halving sessions 5-12 relied on; with one
+  // 6.25 mm/s is within 1.2 % of 3.125 mm/s, which alone made 6.25 mm/s look converged; with one
   // slower point it is not enough.
   CHECK(lab::read_rate_study(first_three).converged_velocity == 0.0);
   lab::RateReadingOptions one;
@@ -425,7 +425,7 @@ TEST_CASE("A rate study that stops one halving below a plateau reports no conver
 TEST_CASE("A rate study reads the fastest velocity that every slower one matches within 2 %",
           "[dem]") {
   // The shipped 2 mm Superpave-C preset on seed 7, flat strips (docs/lab.md rate table, kN at
-  // 50-6.25 mm/s; 6564.2, 6559.6 and, session 14, 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
+  // 50-6.25 mm/s; 6564.2, 6559.6 and 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
   // 6.25 mm/s is 3.0 % below 3.125 mm/s; 3.125 mm/s has two slower points within 0.33 %.
   auto pts = rate_points({{50, 8630}, {25, 6610}, {12.5, 6550}, {6.25, 6370}, {3.125, 6564.2},
                           {1.5625, 6559.6}, {0.78125, 6542.8}});
@@ -502,8 +502,8 @@ HeldRun held_at_95(double v) {
 
 TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the held disk",
           "[dem]") {
-  // At 50 mm/s this disk peaks at 13.76 kN, at 12.5 mm/s at 12.86 kN (the CLI command above,
-  // 2026-12-19): the fast run's platen is ahead of the disk. Stopped at 95 % of that peak, the
+  // At 50 mm/s this disk peaks at 13.76 kN, at 12.5 mm/s at 12.86 kN (the CLI command above):
+  // the fast run's platen is ahead of the disk. Stopped at 95 % of that peak, the
   // crack that was running keeps running at the standing platen, and the disk splits (measured:
   // the load falls to 0, 214 bonds break, within 20 000 steps), while the 12.5 mm/s run's held
   // disk keeps its load (next test). A split is the unambiguous outcome the check must report.
@@ -575,7 +575,7 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
   CHECK_THROWS_AS(lab::parse_lab_test("triaxial"), mixlab::dem::DemInputError);
 }
 
-// The issue's specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated
+// The reference specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated
 // hard-limestone mixture preset (converted to p by at_resolution when calibrated at another pixel
 // size), flat strips.
 struct MixtureSetup {
@@ -635,7 +635,7 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   // the peak has converged. Measured with `mixlab lab idt --specimen synthetic:gradation=
   // data/gradations/superpave-c.csv,pixel_mm=2,seed=7 --materials data/materials/presets/
   // mixture-hard_limestone-Superpave-C.toml --rate-study 50,25,12.5,6.25,3.125,1.5625`
-  // (docs/lab.md "Seating the strips"): the peak falls steeply down to 12.5 mm/s, then rises by
+  // (docs/lab.md "Rate studies"): the peak falls steeply down to 12.5 mm/s, then rises by
   // about 7 % to a plateau at 3.125 mm/s. Below 12.5 mm/s the two platens carry the same load
   // (quasi-static) and what is left is which bond starts the final cascade. Asserted on the slow
   // end: the two platens within 5 % of each other at the peak (at 50 mm/s they differ by 15-40 %
@@ -648,14 +648,14 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
 TEST_CASE("The 1 mm hard limestone Superpave-C preset gives its recorded IDT strength at a rate "
           "where the peak has converged",
           "[dem][slow]") {
-  // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml (session 12) was calibrated
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml was calibrated
   // at 3.125 mm/s on this specimen (seed 7, 1 mm, flat strips, no voids) on the 1 mm hard
   // limestone aggregate; its comments record 822.099 kPa (six digits, hence 1e-5), within 2 % of
   // table 3.3's 827 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625` gave 6.4264 /
   // 6.4568 / 6.4009 kN (docs/calibration.md), so halving the calibration rate moves the peak by
   // -0.9 %, inside the calibration's 2 %. Slower rates scatter about a mean 1.3 % below 3.125 mm/s's
   // peak: 6.2913-6.4284 kN over six runs at 0.390625-1.5625 mm/s, three of them velocities changed in
-  // their ninth digit (docs/calibration.md, session 16). About 2 min.
+  // their ninth digit (docs/calibration.md). About 2 min.
   const auto pts = idt_at_half_rate_1mm("mixture-hard_limestone-Superpave-C-1mm.toml", false);
   CHECK(pts[0].strength == Approx(822.099e3).epsilon(1e-5));
   CHECK(std::abs(pts[0].strength / 827e3 - 1.0) < 0.02);
@@ -701,12 +701,12 @@ Model bench_idt_model(const std::string& preset = "mixture-hard_limestone-Superp
 TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots, at a "
           "rate where its peak scales with the bond strengths",
           "[dem][slow]") {
-  // The issue's specimen with the preset for 0.5 mm, at the bench's default velocity
+  // The bench's specimen with the preset for 0.5 mm, at the bench's default velocity
   // (apps/cmd_lab_bench.cpp), 0.78125 mm/s. The preset's comments record 826.367 kPa there (six
   // digits, hence 1e-5), within 2 % of table 3.3's 827 kPa; the two platens within 5 % at the peak
-  // (0.5 % measured). The quasi-static check (docs/lab.md "Rate studies", session 13): its MM and
-  // AM bonds are the session-5 preset's x 1.0415667, and at fixed stiffness a quasi-static peak
-  // scales with them. The session-5 preset at this rate: 6236.03 N (`mixlab lab idt ...
+  // (0.5 % measured). The quasi-static check (docs/lab.md "Rate studies"): its MM and
+  // AM bonds are the 6.25 mm/s preset's x 1.0415667, and at fixed stiffness a quasi-static peak
+  // scales with them. The 6.25 mm/s preset at this rate: 6236.03 N (`mixlab lab idt ...
   // --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --velocity-mm-s 0.78125 --max-steps 5000000`), so the ratio of the peaks, 1.04077, is the
   // ratio of the bonds within 0.08 %; asserted within 1 % (at 1.5625 mm/s a 1.25 % weaker file
@@ -738,13 +738,13 @@ TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 %
           "constant-rate peaks in fewer steps",
           "[dem][slow]") {
   // docs/lab.md "Quiet-interval loading": 6.25 mm/s after each break for 1000 steps, 25 mm/s
-  // otherwise, on the session-5 0.5 mm preset (calibrated at 6.25 mm/s; superseded in session 13,
+  // otherwise, on the 0.5 mm preset calibrated at 6.25 mm/s (superseded by the 0.78125 mm/s one,
   // kept as mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml for these figures).
   // Measured: 6583.9 N in 190 660 steps (`mixlab lab idt ... --velocity-mm-s 6.25
   // --fast-velocity-mm-s 25 --quiet-steps 1000`). The references are the constant-rate peaks of
   // the same case, 6528.9 N at 6.25 mm/s (319 940 steps) and 6605.3 N at 3.125 mm/s (docs/lab.md,
   // the rate row of that preset); 2 % is the rate studies' criterion. Fewer steps: at most 0.7 x
-  // the constant rate's (1.68 x fewer measured). Session 13 found both constant rates above the
+  // the constant rate's (1.68 x fewer measured). Both constant rates are above the
   // quasi-static peak (6236.0 N at 0.78125 mm/s), so this compares two loadings at the same
   // non-converged rate; it does not show that quiet-interval loading converges.
   const Model model = bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml");

@@ -1,5 +1,5 @@
 #pragma once
-// The virtual lab tests of seed chapter III (DESIGN.md "Virtual lab tests"), on any specimen model
+// The virtual lab tests of seed chapter III (docs/design.md "Virtual lab tests"), on any specimen model
 // (specimen_model.h) centred on the origin:
 //
 //   ucs        rectangle between two flat platens; strength P / (W t), modulus from the linear
@@ -26,7 +26,7 @@
 // strips"): each break's pulse meets the local damping, whose drag on the moving disks makes the
 // two platens' loads differ (platen_imbalance) in proportion to the velocity.
 //
-// Load stages (DESIGN.md "Load stages"): Case III is the first recorded step with P >= 2 kN, Case
+// Load stages (docs/design.md "Load stages"): Case III is the first recorded step with P >= 2 kN, Case
 // II the first with P >= 0.5 * peak, Case I the step of the peak. Their snapshots come from a
 // deterministic re-run of the same model to those steps (same bits as the first run).
 #include <array>
@@ -122,7 +122,7 @@ struct Progress {
   std::size_t target_step = 0;  // of the re-run, or the hold's last step
 };
 
-/// Checkpoints of the loading run (issue 8, docs/reliability.md "Checkpoint and resume"). Each
+/// Checkpoints of the loading run (docs/reliability.md "Checkpoint and resume"). Each
 /// checkpoint (checkpoint.h: save_checkpoint, the newest two kept) holds the Simulation's state
 /// and, in CheckpointData::context, the protocol's own state: the LoadPoint curve so far, the peak
 /// and its index, the count of records below the stop fraction, the loading options that shape the
@@ -224,7 +224,7 @@ struct LabResult {
 
 /// The platen speed of each record interval (LabOptions::fast_velocity). A bond break is a pulse
 /// that the damped disks need a few wave transits to absorb; a platen moving fast meanwhile drags
-/// the load above its quasi-static value (docs/lab.md "Seating the strips"). Between breaks the
+/// the load above its quasi-static value (docs/lab.md "Loading rate"). Between breaks the
 /// specimen is elastic, and an elastic disk converges at 100 mm/s. So the platen moves at the
 /// converged `velocity` from the record that shows a break until quiet_steps steps have passed
 /// without one, and at fast_velocity otherwise. The speed of the next interval depends only on the
@@ -316,12 +316,12 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
                                   LabTest test, double size_m, double width_m,
                                   const std::vector<double>& velocities, const LabOptions& options);
 
-/// How a rate study is read (docs/lab.md "Rate studies"). A velocity has converged when its peak
+/// How a rate study is read (docs/lab.md "Reading a rate study"). A velocity has converged when its peak
 /// is within `tolerance` (relative) of the peak at every slower velocity of the study, and there
 /// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
 /// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
 /// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s, but 1.5625 mm/s peaked 4.4 % lower
-/// (session 13), hence two by default.
+/// (tests/dem/lab/test_protocol.cpp), hence two by default.
 struct RateReadingOptions {
   double tolerance = 0.02;     // relative change of the peak; the rate studies' 2 %
   std::size_t min_slower = 2;  // slower velocities that must agree
