@@ -214,21 +214,25 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     sp::ImageOptions o;
     o.pixel_size_m = pixel();
     o.geometry = geometry;
+    const std::string labels_file = take("labels", std::string());
     finish();
     const sp::GreyImage image = sp::read_grey_image(file);
+    std::optional<sp::GreyImage> labels;
+    if (!labels_file.empty()) labels = sp::read_grey_image(labels_file);
     try {
-      s.raster = sp::raster_from_image(image, o).raster;
+      s.raster = sp::raster_from_image(image, o, labels ? &*labels : nullptr).raster;
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("{} {}: {}", option, text, e.what()));
     }
     s.description = {{"kind", "image"}, {"image", file}, {"pixel_mm", o.pixel_size_m * 1e3},
-                     {"threshold", "otsu"}, {"geometry", sp::to_string(geometry)}};
+                     {"threshold", "otsu"}, {"geometry", sp::to_string(geometry)},
+                     {"grain_labels", labels_file}};
     return s;
   }
   throw std::invalid_argument(fmt::format(
       "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
       "aggregate] | synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
-      "image:FILE,pixel_mm=P",
+      "image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]",
       option, text));
 }
 
@@ -749,7 +753,7 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   CLI::App* c = lab_cmd.add_subcommand(std::string(lab::to_string(test)), help);
   c->add_option("--specimen", a->specimen,
                 "lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|aggregate] | "
-                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | image:FILE,pixel_mm=P")
+                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]")
       ->required();
   c->add_option("--materials", a->materials, "materials TOML (data/materials/presets/)")
       ->required()

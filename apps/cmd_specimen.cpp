@@ -40,6 +40,7 @@ using nlohmann::json;
 
 struct SpecimenArgs {
   std::string image;
+  std::string grain_labels;
   std::string gradation;
   double pixel_mm = 0.0;
   std::string threshold = "otsu";
@@ -149,6 +150,8 @@ void run_specimen(const SpecimenArgs& args) {
         "synthetic specimen)");
   }
   const bool from_image = !args.image.empty();
+  if (!from_image && !args.grain_labels.empty())
+    throw std::invalid_argument("--grain-labels needs --image (the labels of that image's grains)");
   const sp::Geometry geometry = [&] {
     try {
       return sp::parse_geometry(
@@ -168,10 +171,15 @@ void run_specimen(const SpecimenArgs& args) {
   std::optional<sp::GreyImage> ct_like;
   if (from_image) {
     if (args.ct_like) throw std::invalid_argument("--ct-like only applies to synthetic specimens");
+    if (args.touch != 0.0)
+      throw std::invalid_argument(
+          "--touch only applies to synthetic specimens (an image's stones touch where they do)");
     if (args.void_fraction != 0.0)
       throw std::invalid_argument(
           "--void-fraction only applies to synthetic specimens (an image has its own voids)");
     const sp::GreyImage image = sp::read_grey_image(args.image);
+    std::optional<sp::GreyImage> labels;
+    if (!args.grain_labels.empty()) labels = sp::read_grey_image(args.grain_labels);
     sp::ImageOptions options;
     options.pixel_size_m = pixel_m;
     options.geometry = geometry;
@@ -179,7 +187,7 @@ void run_specimen(const SpecimenArgs& args) {
     options.aggregate_dark = args.aggregate_dark;
     sp::ImageSpecimen specimen = [&] {
       try {
-        return sp::raster_from_image(image, options);
+        return sp::raster_from_image(image, options, labels ? &*labels : nullptr);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(fmt::format("image {} (--threshold {}, --geometry {}): {}",
                                                 args.image, args.threshold,
@@ -192,7 +200,8 @@ void run_specimen(const SpecimenArgs& args) {
               {"bit_depth", image.bit_depth},
               {"threshold", {{"method", args.threshold}, {"levels", specimen.levels}}},
               {"aggregate", args.aggregate_dark ? "dark" : "bright"},
-              {"crop_px", {specimen.crop_col, specimen.crop_row}}};
+              {"crop_px", {specimen.crop_col, specimen.crop_row}},
+              {"grain_labels", args.grain_labels}};
     raster = std::move(specimen.raster);
   } else {
     sp::SynthesisOptions options;
@@ -375,7 +384,7 @@ void run_specimen(const SpecimenArgs& args) {
                raster->height(), args.pixel_mm, counts.aggregate_fraction(), grains.size());
     if (counts.air_void > 0) fmt::print(", void fraction {:.4f}", counts.void_fraction());
     fmt::print("\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
-               "length {:.1f} mm (red in picture.png)\n",
+               "length {:.1f} mm (black in picture.png)\n",
                contacts.touching_pairs, contacts_per_coarse, contacts.contact_length_m * 1e3);
     if (!rows.empty()) {
       fmt::print("  sieve_mm  target_%  achieved_%   (coarse part, by area)\n");
@@ -408,6 +417,10 @@ void add_specimen_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "specimen", "a DEM specimen (phases, grains, disks) from an image or a gradation");
   cmd->add_option("--image", args->image, "grey-level image (PNG, TIFF, JPEG); bright = aggregate")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--grain-labels", args->grain_labels,
+                  "grain-label image of the same size as --image (each grain one value > 0, e.g. "
+                  "grains.png of an earlier run): stones that touch stay separate grains")
       ->check(CLI::ExistingFile);
   cmd->add_option("--gradation", args->gradation,
                   "gradation CSV (sieve_mm,percent_passing): synthetic specimen, or the target "

@@ -106,20 +106,20 @@ std::vector<unsigned char> encode_grain_picture_png(const Raster& raster, int sc
       image(cv::Rect(col * scale, row * scale, scale, scale)).setTo(colour);
     }
   }
-  // Stone-on-stone contacts: the pixel edges shared by two grains, in red, a third of a pixel
+  // Stone-on-stone contacts: the pixel edges shared by two grains, in black, a third of a pixel
   // wide (at least one image pixel) on each side of the edge.
   const int half = std::max(1, scale / 3);
-  const cv::Vec3b red{0, 0, 230};
+  const cv::Vec3b black{0, 0, 0};
   for (int row = 0; row < raster.height(); ++row) {
     for (int col = 0; col < raster.width(); ++col) {
       const std::int32_t g = raster.grain(col, row);
       if (g == 0) continue;
       if (col + 1 < raster.width() && raster.grain(col + 1, row) != 0 &&
           raster.grain(col + 1, row) != g)
-        image(cv::Rect((col + 1) * scale - half, row * scale, 2 * half, scale)).setTo(red);
+        image(cv::Rect((col + 1) * scale - half, row * scale, 2 * half, scale)).setTo(black);
       if (row + 1 < raster.height() && raster.grain(col, row + 1) != 0 &&
           raster.grain(col, row + 1) != g)
-        image(cv::Rect(col * scale, (row + 1) * scale - half, scale, 2 * half)).setTo(red);
+        image(cv::Rect(col * scale, (row + 1) * scale - half, scale, 2 * half)).setTo(black);
     }
   }
   return encode_png(image);

@@ -456,7 +456,13 @@ std::vector<int> checked_levels(const std::vector<int>& levels, int bit_depth) {
 
 }  // namespace
 
-ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& options) {
+ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& options,
+                                const GreyImage* grain_labels) {
+  if (grain_labels && (grain_labels->width != image.width || grain_labels->height != image.height))
+    throw SpecimenInputError(message("raster_from_image: the grain-label image is ",
+                                     grain_labels->width, " x ", grain_labels->height,
+                                     " pixels, but the image is ", image.width, " x ",
+                                     image.height));
   const double p = options.pixel_size_m;
   if (!std::isfinite(p) || p <= 0.0) {
     throw SpecimenInputError(message("raster_from_image: pixel size is ", p * 1e3,
@@ -531,8 +537,25 @@ ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& opti
         " matrix pixels; a specimen needs both (the image is all one phase, or the levels "
         "are wrong)"));
   }
-  return ImageSpecimen{Raster(box_w, box_h, p, std::move(phases)), std::move(levels), crop_col,
-                       crop_row, image.bit_depth};
+  if (!grain_labels)
+    return ImageSpecimen{Raster(box_w, box_h, p, std::move(phases)), std::move(levels), crop_col,
+                         crop_row, image.bit_depth};
+  // Labels of the cropped box; unlabelled aggregate pixels share one label past the 16-bit range.
+  constexpr std::int32_t kUnlabelled = 1 << 16;
+  std::vector<std::int32_t> labels(phases.size(), 0);
+  for (int row = 0; row < box_h; ++row) {
+    for (int col = 0; col < box_w; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(box_w) +
+                            static_cast<std::size_t>(col);
+      if (phases[i] != Phase::aggregate) continue;
+      const std::uint16_t v = grain_labels->values[static_cast<std::size_t>(row + crop_row) *
+                                                       static_cast<std::size_t>(image.width) +
+                                                   static_cast<std::size_t>(col + crop_col)];
+      labels[i] = v > 0 ? static_cast<std::int32_t>(v) : kUnlabelled;
+    }
+  }
+  return ImageSpecimen{Raster(box_w, box_h, p, std::move(phases), labels), std::move(levels),
+                       crop_col, crop_row, image.bit_depth};
 }
 
 }  // namespace mixlab::dem::specimen

@@ -264,3 +264,25 @@ TEST_CASE("An image smaller than the geometry and bad levels are rejected", "[de
   o.threshold.levels = {};
   CHECK_THROWS_AS(raster_from_image(image, o), SpecimenInputError);
 }
+
+TEST_CASE("A grain-label image keeps two stones that touch in the image as two grains", "[dem]") {
+  // 6 x 3 image: matrix (50) everywhere, a bright (200) 4 x 1 bar in the middle row that is two
+  // stones side by side, and their labels 3 3 | 8 8 in the label image.
+  GreyImage image{6, 3, 8, std::vector<std::uint16_t>(18, 50)};
+  GreyImage labels{6, 3, 16, std::vector<std::uint16_t>(18, 0)};
+  for (int col = 1; col <= 4; ++col) {
+    image.values[static_cast<std::size_t>(6 + col)] = 200;
+    labels.values[static_cast<std::size_t>(6 + col)] = col <= 2 ? 3 : 8;
+  }
+  const ImageOptions o = options_at(1e-3);
+  CHECK(raster_from_image(image, o).raster.grain_count() == 1);
+  const Raster r = raster_from_image(image, o, &labels).raster;
+  CHECK(r.grain_count() == 2);
+  CHECK(grain_contacts(r).touching_pairs == 1);
+  // Unlabelled aggregate pixels group among themselves.
+  labels.values[10] = 0;
+  CHECK(raster_from_image(image, o, &labels).raster.grain_count() == 3);
+  // A label image of another size is refused.
+  const GreyImage small{5, 3, 16, std::vector<std::uint16_t>(15, 0)};
+  CHECK_THROWS_AS(raster_from_image(image, o, &small), SpecimenInputError);
+}

@@ -398,8 +398,9 @@ TEST_CASE("Grains slid into contact stay separate grains that share pixel edges"
   const GrainContacts c = grain_contacts(s.raster);
   CHECK(c.touching_pairs == s.report.touching_pairs);
   CHECK(static_cast<double>(c.touching_pairs) >= 0.8 * placed);
-  CHECK(s.report.contacts_per_grain == Approx(2.0 * c.touching_pairs / placed));
-  CHECK(s.report.contact_length_m == Approx(c.contact_edges * 2e-3));
+  CHECK(s.report.contacts_per_grain ==
+        Approx(2.0 * static_cast<double>(c.touching_pairs) / placed));
+  CHECK(s.report.contact_length_m == Approx(static_cast<double>(c.contact_edges) * 2e-3));
 }
 
 TEST_CASE("More grains touch as touch_probability rises, at the same area fraction", "[dem]") {

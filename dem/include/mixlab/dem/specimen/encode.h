@@ -20,7 +20,7 @@ std::vector<unsigned char> encode_grain_label_png(const Raster& raster);
 
 /// A picture like the seed's figure 3.4: each grain in its own colour (a fixed function of its
 /// id), matrix grey, voids and outside white; every raster pixel drawn as scale x scale pixels;
-/// stone-on-stone contacts (pixel edges shared by two grains) drawn in red.
+/// stone-on-stone contacts (pixel edges shared by two grains) drawn in black.
 /// Throws SpecimenInputError unless 1 <= scale <= 16.
 std::vector<unsigned char> encode_grain_picture_png(const Raster& raster, int scale);
 

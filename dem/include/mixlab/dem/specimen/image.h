@@ -5,7 +5,12 @@
 //   1. read the image as grey levels (8- or 16-bit; colour is converted to luminance),
 //   2. crop the test geometry's box, centred on the image,
 //   3. threshold the pixels inside the geometry into phases,
-//   4. label the grains (4-connected aggregate components; see raster.h).
+//   4. label the grains (4-connected aggregate components; see raster.h), or, when a grain-label
+//      image is given (the same size as the image: each grain's pixels one value > 0, for example
+//      a segmentation that splits touching stones, or the grains.png that `mixlab specimen`
+//      writes), the 4-connected runs of one label, so stones that touch in the image stay two
+//      grains where the labels separate them. Aggregate pixels labelled 0 form grains among
+//      themselves; labels on matrix and void pixels are ignored.
 // Grey-level convention: in X-ray CT denser material is brighter, so by default bright = aggregate,
 // mid = matrix, dark = air void (`aggregate_dark` flips it for photographs of dark stone).
 #include <cstdint>
@@ -71,6 +76,9 @@ struct ImageSpecimen {
 /// Steps 2-4 above. Throws SpecimenInputError when the pixel size is not finite and > 0, the image
 /// is smaller than the geometry, given levels are not 1 or 2 ascending values inside the image's
 /// range, or the thresholded specimen has no aggregate or no matrix pixel ("all one phase").
-ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& options);
+/// With `grain_labels` (may be null), step 4 uses its labels; SpecimenInputError when its size is
+/// not the image's.
+ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& options,
+                                const GreyImage* grain_labels = nullptr);
 
 }  // namespace mixlab::dem::specimen
