@@ -48,7 +48,7 @@ Raster::Raster(int width, int height, double pixel_size_m, std::vector<Phase> ph
   std::vector<std::int32_t> labels(phases_.size(), 0);
   for (std::size_t i = 0; i < phases_.size(); ++i)
     if (phases_[i] == Phase::aggregate) labels[i] = 1;
-  label_grains(labels);
+  grains_ = label_components(width_, height_, labels, &grain_count_);
 }
 
 Raster::Raster(int width, int height, double pixel_size_m, std::vector<Phase> phases,
@@ -65,36 +65,37 @@ Raster::Raster(int width, int height, double pixel_size_m, std::vector<Phase> ph
                                std::to_string(labels[i]) +
                                ", but aggregate pixels need a label > 0 and others 0");
   }
-  label_grains(labels);
+  grains_ = label_components(width_, height_, labels, &grain_count_);
 }
 
-// Grains = 4-connected runs of equal label, numbered by first pixel in raster order (so ids are a
-// property of the raster alone); a flood fill from each unnumbered labelled pixel in that order.
-void Raster::label_grains(const std::vector<std::int32_t>& labels) {
-  grains_.assign(phases_.size(), 0);
+std::vector<std::int32_t> label_components(int width, int height,
+                                           const std::vector<std::int32_t>& labels, int* count) {
+  std::vector<std::int32_t> ids(labels.size(), 0);
   std::int32_t next = 0;
   std::vector<std::size_t> stack;
+  const auto w = static_cast<std::size_t>(width);
   for (std::size_t start = 0; start < labels.size(); ++start) {
-    if (labels[start] == 0 || grains_[start] != 0) continue;
-    grains_[start] = ++next;
+    if (labels[start] == 0 || ids[start] != 0) continue;
+    ids[start] = ++next;
     stack.assign(1, start);
     while (!stack.empty()) {
       const std::size_t i = stack.back();
       stack.pop_back();
-      const int col = static_cast<int>(i % static_cast<std::size_t>(width_));
-      const int row = static_cast<int>(i / static_cast<std::size_t>(width_));
+      const int col = static_cast<int>(i % w);
+      const int row = static_cast<int>(i / w);
       const int nb[4][2] = {{col - 1, row}, {col + 1, row}, {col, row - 1}, {col, row + 1}};
       for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= width_ || q[1] >= height_) continue;
-        const std::size_t j = index(q[0], q[1]);
-        if (grains_[j] == 0 && labels[j] == labels[start]) {
-          grains_[j] = next;
+        if (q[0] < 0 || q[1] < 0 || q[0] >= width || q[1] >= height) continue;
+        const std::size_t j = static_cast<std::size_t>(q[1]) * w + static_cast<std::size_t>(q[0]);
+        if (ids[j] == 0 && labels[j] == labels[start]) {
+          ids[j] = next;
           stack.push_back(j);
         }
       }
     }
   }
-  grain_count_ = next;
+  if (count) *count = next;
+  return ids;
 }
 
 GrainContacts grain_contacts(const Raster& raster) {

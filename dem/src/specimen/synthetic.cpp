@@ -562,33 +562,10 @@ class VoidGrower {
 
 // 4-connected components of the void phase.
 int count_pores(const Raster& r) {
-  const int w = r.width();
-  const int h = r.height();
-  std::vector<std::uint8_t> seen(r.phases().size(), 0);
-  std::vector<std::size_t> stack;
+  std::vector<std::int32_t> voids(r.phases().size(), 0);
+  for (std::size_t i = 0; i < voids.size(); ++i) voids[i] = r.phases()[i] == Phase::air_void;
   int pores = 0;
-  for (std::size_t start = 0; start < seen.size(); ++start) {
-    if (seen[start] || r.phases()[start] != Phase::air_void) continue;
-    ++pores;
-    seen[start] = 1;
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      const int c = static_cast<int>(i % static_cast<std::size_t>(w));
-      const int rr = static_cast<int>(i / static_cast<std::size_t>(w));
-      const int nb[4][2] = {{c - 1, rr}, {c + 1, rr}, {c, rr - 1}, {c, rr + 1}};
-      for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= w || q[1] >= h) continue;
-        const std::size_t j = static_cast<std::size_t>(q[1]) * static_cast<std::size_t>(w) +
-                              static_cast<std::size_t>(q[0]);
-        if (!seen[j] && r.phases()[j] == Phase::air_void) {
-          seen[j] = 1;
-          stack.push_back(j);
-        }
-      }
-    }
-  }
+  label_components(r.width(), r.height(), voids, &pores);
   return pores;
 }
 

@@ -55,7 +55,6 @@ class Raster {
   const std::vector<std::int32_t>& grains() const { return grains_; }
 
  private:
-  void label_grains(const std::vector<std::int32_t>& labels);
   std::size_t index(int col, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
            static_cast<std::size_t>(col);
@@ -68,6 +67,12 @@ class Raster {
   std::vector<std::int32_t> grains_;
   int grain_count_ = 0;
 };
+
+/// The 4-connected runs of equal nonzero label in a width x height row-major label grid, numbered
+/// 1..count by first pixel in raster order (0 where the label is 0). Raster's grains are this of
+/// its labels; the synthetic generator counts its pores with it.
+std::vector<std::int32_t> label_components(int width, int height,
+                                           const std::vector<std::int32_t>& labels, int* count);
 
 /// Pixel counts per phase. `inside` = all pixels that are not `outside` (the specimen's area).
 struct PhaseCounts {
