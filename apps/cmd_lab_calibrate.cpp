@@ -663,6 +663,71 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.json) fmt::print("{}", to_json_text(summary));
 }
 
+// mixlab calibrate particle: the "particle" convention of a core-calibrated aggregate preset
+// (lab::with_particle_strength, docs/mixture-model.md): its AA bonds scaled so that its tensile
+// strength is F / d^2 of the single-particle crushing test (table 5.4) instead of the cores'.
+struct ParticleArgs {
+  std::string lab_row;
+  std::string aggregate_preset;
+  std::string particle_table;  // default data/seed-tables/table_5_4_single_particle_strength.csv
+  std::string lab_table;       // default data/seed-tables/table_3_2_aggregate_lab.csv
+  // The seed's particles pass the 1/2 in. (12.5 mm) sieve and are retained on the 3/8 in.
+  // (9.5 mm) one; their size is taken as the geometric mean of the two, 10.9 mm.
+  double particle_size_mm = 10.897247358851684;
+  std::string out;
+  bool json = false;
+};
+
+void run_calibrate_particle(const ParticleArgs& a) {
+  const std::string particles =
+      a.particle_table.empty()
+          ? (data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv").string()
+          : a.particle_table;
+  const std::string cores =
+      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
+                          : a.lab_table;
+  const double load_N = lab_value(particles, "aggregate", a.lab_row, "sample_mean", "--lab-row");
+  const double core_tensile = 1e3 * lab_value(cores, "aggregate", a.lab_row, "tensile_strength_kPa", "--lab-row");
+  const dem::Materials core = dem::load_materials(a.aggregate_preset);
+  const double particle_tensile = lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
+  double factor = 1.0;
+  const dem::Materials m = lab::with_particle_strength(core, core_tensile, particle_tensile, &factor);
+  const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
+  const std::vector<std::string> header{
+      fmt::format("Aggregate {} in the particle convention (docs/mixture-model.md): made by `mixlab "
+                  "calibrate particle --lab-row {} --aggregate-preset {} --particle-size-mm {}`.",
+                  a.lab_row, a.lab_row, a.aggregate_preset, a.particle_size_mm),
+      fmt::format("Tensile strength F / d^2 = {} N / ({} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
+                  "crushing load), against the cores' {:.4g} MPa (table 3.2):",
+                  load_N, a.particle_size_mm, particle_tensile * 1e-6, core_tensile * 1e-6),
+      fmt::format("the AA bonds of the core-calibrated preset x {:.6g}; stiffness and everything else "
+                  "as there. The cores' UCS and tensile strength are NOT matched in this convention.",
+                  factor)};
+  const std::filesystem::path out =
+      a.out.empty() ? default_out_dir("calibrate-particle") : std::filesystem::path(a.out);
+  const std::string name = "aggregate-" + a.lab_row + "-particle.toml";
+  write_file_atomic(out / name, preset_text(m, header, {}));
+  json summary{{"aggregate", a.lab_row},
+               {"convention", "particle"},
+               {"crushing_load_N", load_N},
+               {"particle_size_mm", a.particle_size_mm},
+               {"particle_tensile_Pa", particle_tensile},
+               {"core_tensile_Pa", core_tensile},
+               {"factor", factor},
+               {"bond_normal_N", aa.bond_normal},
+               {"bond_shear_N", aa.bond_shear},
+               {"preset", name}};
+  write_file_atomic(out / "calibration.json", to_json_text(summary));
+  if (a.json) {
+    fmt::print("{}", to_json_text(summary));
+  } else {
+    fmt::print("calibrate particle {}: F / d^2 = {:.4g} MPa against the cores' {:.4g} MPa: AA bonds x "
+               "{:.4g} -> n_bond {:.1f} N, s_bond {:.1f} N; written to {}\n",
+               a.lab_row, particle_tensile * 1e-6, core_tensile * 1e-6, factor, aa.bond_normal,
+               aa.bond_shear, (out / name).string());
+  }
+}
+
 void add_common_options(CLI::App* c, CalibrateArgs& a) {
   c->add_option("--pixel-mm", a.pixel_mm, "disk diameter of the specimens")->capture_default_str();
   c->add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness")->capture_default_str();
@@ -702,6 +767,24 @@ void add_calibrate_command(CLI::App& app) {
                 "platen velocity of the Brazilian runs")->capture_default_str();
   add_common_options(c, *ag);
   c->callback([ag] { run_calibrate_aggregate(*ag); });
+
+  auto pa = std::make_shared<ParticleArgs>();
+  CLI::App* pc = cal->add_subcommand(
+      "particle", "an aggregate preset in the particle convention (single-particle strength, table 5.4)");
+  pc->add_option("--lab-row", pa->lab_row, "aggregate row of tables 5.4 and 3.2 (e.g. hard_limestone)")->required();
+  pc->add_option("--aggregate-preset", pa->aggregate_preset, "core-calibrated aggregate TOML")
+      ->required()
+      ->check(CLI::ExistingFile);
+  pc->add_option("--particle-table", pa->particle_table,
+                 "single-particle table (default data/seed-tables/table_5_4_single_particle_strength.csv)")
+      ->check(CLI::ExistingFile);
+  pc->add_option("--lab-table", pa->lab_table, "core table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
+      ->check(CLI::ExistingFile);
+  pc->add_option("--particle-size-mm", pa->particle_size_mm, "size d of the crushed particles")
+      ->capture_default_str();
+  pc->add_option("--out", pa->out, "output folder (default out/calibrate-particle-<timestamp>)");
+  pc->add_flag("--json", pa->json, "print the result as JSON on stdout");
+  pc->callback([pa] { run_calibrate_particle(*pa); });
 
   auto mx = std::make_shared<CalibrateArgs>();
   CLI::App* m = cal->add_subcommand("matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");

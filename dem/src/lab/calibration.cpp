@@ -626,4 +626,30 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
   return out;
 }
 
+double particle_tensile_strength(double crushing_load_N, double particle_size_m) {
+  if (!(std::isfinite(crushing_load_N) && crushing_load_N > 0.0))
+    throw CalibrationInputError(detail::format(
+        "particle_tensile_strength: crushing load is {} N, but must be finite and > 0", crushing_load_N));
+  if (!(std::isfinite(particle_size_m) && particle_size_m > 0.0))
+    throw CalibrationInputError(detail::format(
+        "particle_tensile_strength: particle size is {} m, but must be finite and > 0", particle_size_m));
+  return crushing_load_N / (particle_size_m * particle_size_m);
+}
+
+Materials with_particle_strength(const Materials& core_calibrated, double core_tensile_Pa,
+                                 double particle_tensile_Pa, double* factor) {
+  for (const auto& [name, v] : {std::pair{"core tensile strength", core_tensile_Pa},
+                                std::pair{"particle tensile strength", particle_tensile_Pa}})
+    if (!(std::isfinite(v) && v > 0.0))
+      throw CalibrationInputError(detail::format(
+          "with_particle_strength: {} is {} Pa, but must be finite and > 0", name, v));
+  const double f = particle_tensile_Pa / core_tensile_Pa;
+  Materials out = core_calibrated;
+  ContactParams& aa = out.contacts[ContactType::aggregate_aggregate];
+  aa.bond_normal *= f;
+  aa.bond_shear *= f;
+  if (factor) *factor = f;
+  return out;
+}
+
 }  // namespace mixlab::dem::lab

@@ -731,3 +731,30 @@ TEST_CASE("calibrate matrix --specimen-seeds matches the mean strength of its sp
   const double lab_kpa = number_after(idt.out, "\"strength_Pa\": ") * 1e-3;
   CHECK(std::abs(lab_kpa / second - 1.0) < 1e-5);
 }
+
+TEST_CASE("The particle convention's tensile strength is the crushing load over the size squared",
+          "[dem]") {
+  // McDowell & Bolton (1998): sigma = F / d^2. Hard limestone, seed table 5.4: F = 171 N; the
+  // particles lie between the 9.5 and 12.5 mm sieves, d = sqrt(9.5 x 12.5) mm.
+  const double d = std::sqrt(9.5e-3 * 12.5e-3);
+  CHECK(lab::particle_tensile_strength(171.0, d) == Approx(171.0 / (9.5e-3 * 12.5e-3)).epsilon(1e-15));
+  CHECK(lab::particle_tensile_strength(171.0, d) == Approx(1.44e6).epsilon(1e-3));
+  CHECK_THROWS_AS(lab::particle_tensile_strength(0.0, d), lab::CalibrationInputError);
+  CHECK_THROWS_AS(lab::particle_tensile_strength(171.0, -1.0), lab::CalibrationInputError);
+}
+
+TEST_CASE("The particle convention scales the AA bonds alone by the ratio of the strengths", "[dem]") {
+  mixlab::dem::Materials m;
+  m.contacts[ContactType::aggregate_aggregate].bond_normal = 1000.0;
+  m.contacts[ContactType::aggregate_aggregate].bond_shear = 2000.0;
+  m.contacts[ContactType::matrix_matrix].bond_normal = 100.0;
+  m.contacts[ContactType::aggregate_aggregate].kn = 5e9;
+  double factor = 0.0;
+  const auto p = lab::with_particle_strength(m, 10e6, 1.5e6, &factor);
+  CHECK(factor == Approx(0.15));
+  CHECK(p.contacts[ContactType::aggregate_aggregate].bond_normal == Approx(150.0));
+  CHECK(p.contacts[ContactType::aggregate_aggregate].bond_shear == Approx(300.0));
+  CHECK(p.contacts[ContactType::aggregate_aggregate].kn == 5e9);
+  CHECK(p.contacts[ContactType::matrix_matrix].bond_normal == 100.0);
+  CHECK_THROWS_AS(lab::with_particle_strength(m, 0.0, 1.5e6), lab::CalibrationInputError);
+}

@@ -320,4 +320,20 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
                                    const Materials& start, double target_strength,
                                    const MatrixCalibrationOptions& options);
 
+/// The "particle" aggregate-strength convention (docs/mixture-model.md). The single-particle
+/// crushing test (seed table 5.4: mean load F of particles between the 9.5 and 12.5 mm sieves)
+/// gives the particle's tensile strength sigma_p = F / d^2 (McDowell & Bolton 1998, "On the
+/// micromechanics of crushable aggregates", Geotechnique 48(5)), d the particle size (m). Throws
+/// CalibrationInputError unless both are finite and > 0.
+double particle_tensile_strength(double crushing_load_N, double particle_size_m);
+
+/// Core-calibrated materials (their AA bonds give the rock's tensile strength core_tensile_Pa in
+/// the Brazilian test) with every AA bond strength, normal and shear, multiplied by
+/// particle_tensile_Pa / core_tensile_Pa, so that the aggregate has the particle's tensile
+/// strength (to first order: at a fixed shear/normal ratio the tensile strength is proportional to
+/// the bond strengths). Stiffnesses, other contact types and mineral grains are kept; the factor is
+/// returned in *factor when given. Throws CalibrationInputError for strengths not finite and > 0.
+Materials with_particle_strength(const Materials& core_calibrated, double core_tensile_Pa,
+                                 double particle_tensile_Pa, double* factor = nullptr);
+
 }  // namespace mixlab::dem::lab
