@@ -562,7 +562,9 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     if (options.progress) {
       Progress pr;
       pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
-      pr.load = read_point(again, initial).load, pr.peak = result.peak_load;
+      // The platens' closure as well as the load: the re-run replays the loading's path.
+      const LoadPoint now = read_point(again, initial);
+      pr.load = now.load, pr.displacement = now.displacement, pr.peak = result.peak_load;
       options.progress(pr);
     }
     return checkpointing && ck.stop && ck.stop();

@@ -214,6 +214,25 @@ TEST_CASE("The three load stages are snapshot at their steps by a deterministic 
   CHECK(r.strength == Approx(2.0 * r.peak_load / (M_PI * 0.1 * 0.05)));
 }
 
+TEST_CASE("The stage re-run's progress reports the platen closure of the replayed loading", "[dem]") {
+  Setup s = homogeneous_idt(2e-3, 3.0, 1.0);
+  lab::LabOptions o;
+  o.velocity = 0.1;
+  double rerun_closure = 0.0;
+  std::size_t rerun_reports = 0;
+  o.progress = [&](const lab::Progress& p) {
+    if (!p.rerun) return;
+    ++rerun_reports;
+    rerun_closure = std::max(rerun_closure, p.displacement);
+  };
+  const lab::LabResult r = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o);
+  REQUIRE(r.stages.size() == 3);
+  REQUIRE(rerun_reports > 0);
+  // The re-run ends at the peak's step on the loading run's path, so its last closure is the
+  // loading run's displacement at the peak.
+  CHECK(rerun_closure == Approx(r.displacement_at_peak).epsilon(1e-12));
+}
+
 TEST_CASE("The platen schedule is fast until a break, slow for quiet_steps after each break, then "
           "fast again",
           "[dem]") {
