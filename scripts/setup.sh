@@ -5,12 +5,14 @@
 
 MIXLAB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-# One list, used by both commands. Runtime tools (gnuplot for figures) are here too.
+# One list, used by both commands. Runtime tools (gnuplot for figures) are here too; the Python
+# module (apps/python) needs pybind11, the Python headers and numpy, its tests pytest.
 MIXLAB_PACKAGES=(
   cmake g++ make pkg-config
   libboost-math-dev libgsl-dev libeigen3-dev libopencv-dev libpng-dev
   catch2 libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libfccp-dev
   libsqlite3-dev gnuplot-nox libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 mixlab_log() { echo "mixlab: $*" >&2; }
@@ -47,4 +49,22 @@ mixlab_build() {
   jobs=$(nproc 2>/dev/null || echo 2)
   cmake --build "$dir" --parallel "$jobs" >"$dir.build.log" 2>&1 ||
     { tail -n 60 "$dir.build.log" >&2; mixlab_log "build failed (log: $dir.build.log)"; return 1; }
+}
+
+# The build's inputs in one line: every file's path, modification time and size under the source
+# folders CMake reads (CMakeLists.txt, *.cmake, sources, headers, the Python module's files) and
+# this file (so a changed package list counts), hashed. A touched, added or removed file changes it.
+# Extra arguments name more folders or files (./run-tests adds tests/).
+mixlab_inputs_digest() {
+  (cd "$MIXLAB_ROOT" &&
+    find CMakeLists.txt scripts/setup.sh stats prob dem apps "$@" -type f -not -path '*/__pycache__/*' \
+      -printf '%p %T@ %s\n' | md5sum) | cut -d' ' -f1
+}
+
+# mixlab_stamp_current STAMP [extra inputs...]: true when STAMP holds the digest of now, i.e. the
+# packages were checked and the build succeeded on exactly these inputs.
+mixlab_stamp_current() {
+  local stamp="$1"
+  shift
+  [ -f "$stamp" ] && [ "$(mixlab_inputs_digest "$@")" = "$(<"$stamp")" ]
 }
