@@ -7,6 +7,7 @@ add_library(mixlab_appkit
   appkit/atomic_file.cpp
   appkit/plot.cpp
   appkit/run_info.cpp
+  appkit/presets.cpp
   appkit/html.cpp
   appkit/stop_signals.cpp
 )
@@ -16,9 +17,12 @@ target_compile_definitions(mixlab_appkit PRIVATE CSV_IO_NO_THREAD)
 # fast-cpp-csv-parser's error classes strncpy file names into a fixed buffer by design; GCC 12
 # reports it once inlined into our code even though the header is a system include.
 set_source_files_properties(appkit/csv_column.cpp PROPERTIES COMPILE_OPTIONS -Wno-stringop-truncation)
-target_compile_definitions(mixlab_appkit PUBLIC
-  MIXLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data" MIXLAB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt PRIVATE mixlab_warnings)
+# The source tree's data/ is where a build-tree program finds its data; an installed one finds
+# ../share/mixlab beside its own file first (appkit/run_info.h data_dir()).
+target_compile_definitions(mixlab_appkit PUBLIC MIXLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mixlab_appkit PRIVATE MIXLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} mixlab_warnings)
 
 # workflows: DEM-versus-analytic verification and its report (issue 7); talks to the modules
 # through their public headers only.
@@ -28,8 +32,9 @@ add_subdirectory(workflows)
 # the CLI is cmd_analyses.cpp (forces, variability, blend, cracks; docs/analyses.md).
 add_subdirectory(analyses)
 
-add_executable(mixlab
-  main.cpp
+# mixlab_commands: every subcommand (cmd_*.cpp), a library so that the program (main.cpp) and the
+# Python module (python/) run the same code; documents.h is what the module calls.
+add_library(mixlab_commands STATIC
   # distribution fitting (stats)
   cmd_fit.cpp
   fit_output.cpp
@@ -47,9 +52,19 @@ add_executable(mixlab
   # workflows that combine the modules: verify, report, demo (apps/workflows)
   cmd_verify.cpp
   cmd_demo.cpp
+  cmd_presets.cpp
   # mixture analyses: forces, variability, blend, cracks (apps/analyses, sweeps via apps/sweep)
   cmd_analyses.cpp
 )
-target_link_libraries(mixlab PRIVATE mixlab_appkit mixlab_workflows mixlab::stats mixlab::prob
-                                     mixlab::dem CLI11::CLI11 mixlab_warnings)
-target_link_libraries(mixlab PRIVATE mixlab_analyses mixlab::sweep)
+target_include_directories(mixlab_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mixlab_commands PUBLIC mixlab_appkit mixlab_workflows mixlab::stats mixlab::prob
+                                             mixlab::dem CLI11::CLI11 mixlab_analyses mixlab::sweep
+                                      PRIVATE mixlab_warnings)
+
+add_executable(mixlab main.cpp)
+target_link_libraries(mixlab PRIVATE mixlab_commands mixlab_warnings)
+install(TARGETS mixlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(MIXLAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

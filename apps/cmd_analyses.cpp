@@ -28,6 +28,7 @@
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
 #include "appkit/plot.h"
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
@@ -92,8 +93,8 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "specimens, or 'none' for void-free specimens at area fraction 0.45 (default "
                "data/gradations/volumetrics.csv)");
   c.add_option("--materials", a.materials,
-               "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at the "
-               "nearest of 0.5, 1 and 2 mm to --pixel-mm, data/materials/presets/)");
+               "materials: a TOML file or a preset name resolved at --pixel-mm (default: "
+               "hard_limestone-Superpave-C, the preset calibrated nearest to --pixel-mm)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")->capture_default_str();
   c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")->capture_default_str();
@@ -113,12 +114,8 @@ void check_common(const CommonArgs& a) {
 }
 
 std::string materials_path(const CommonArgs& a) {
-  const std::string p = a.materials.empty()
-                            ? (data_dir() / "materials/presets" / calibrated_superpave_c_preset(a.pixel_mm)).string()
-                            : a.materials;
-  if (!fs::is_regular_file(p))
-    throw std::invalid_argument(fmt::format("--materials: '{}' is not a readable file", p));
-  return p;
+  // A preset name (the default's included) resolves at --pixel-mm, the default specimens' pixel.
+  return resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials, a.pixel_mm).string();
 }
 
 // Design volumetrics of one default mixture (data/gradations/README.md).

@@ -33,6 +33,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/plot.h"
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "appkit/stop_signals.h"
 #include "commands.h"
@@ -195,7 +196,7 @@ void run_ucs(const UcsOptions& o) {
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
   dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
-  const dem::Materials mat = dem::load_materials(o.materials);
+  const dem::Materials mat = dem::load_materials(resolve_materials(o.materials, spec.spacing * 1e3).string());
   const double thickness_mm =
       o.thickness_mm > 0.0 ? o.thickness_mm : mat.thickness_mm.value_or(50.0);
   spec.thickness = thickness_mm * 1e-3;
@@ -374,7 +375,7 @@ void add_dem_commands(CLI::App& app) {
   ucs->add_option("--specimen", o->specimen,
                   "lattice:nx=N,ny=N,pixel_mm=P[,phase=matrix|aggregate]")
       ->required();
-  ucs->add_option("--materials", o->materials, "materials TOML file (see data/materials/)")
+  ucs->add_option("--materials", o->materials, "materials: a TOML file or a preset name (mixlab presets)")
       ->required();
   ucs->add_option("--velocity-mm-s", o->velocity_mm_s, "top platen speed (default 20 mm/s)");
   ucs->add_option("--damping", o->damping, "local damping alpha (default 0.7)");

@@ -13,29 +13,12 @@
 #include "appkit/csv_column.h"
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "documents.h"
 #include "fit_output.h"
 
 namespace mixlab::apps {
 namespace {
 
-struct FitCommandOptions {
-  std::string file;
-  std::string column;
-  std::vector<std::string> dists;
-  std::string method = "mle";
-  std::string binning = "equiprobable";
-  int bins = 0;
-  double alpha = 0.05;
-  std::string rank_by = "aic";
-  int bootstrap = 0;
-  int gof_bootstrap = 0;
-  std::uint64_t seed = 1;
-  std::string group;
-  bool skip_missing = false;
-  bool json = false;
-  bool show_cells = false;
-  std::string out;
-};
 
 // A group label as a folder name: characters other than letters, digits, '.', '-' and '_' become
 // '_' (a label such as "../x" or "a/b" must not write outside --out); "." and ".." are prefixed.
@@ -154,9 +137,23 @@ void run_fit(const FitCommandOptions& o) {
 
 }  // namespace
 
+nlohmann::json fit_document(const std::vector<double>& values, const FitCommandOptions& o,
+                            const std::string& where) {
+  const auto options = report_options(o);
+  check_sample(values, where);
+  return fit_report_json(stats::fit_report(values, options), o.column);
+}
+
 void add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* cmd = app.add_subcommand("fit", "fit distributions to a column of a lab CSV and rank them");
+  add_fit_options(*cmd, *o);
+  cmd->callback([o]() { run_fit(*o); });
+}
+
+void add_fit_options(CLI::App& app, FitCommandOptions& options) {
+  CLI::App* cmd = &app;
+  FitCommandOptions* o = &options;
   cmd->add_option("file", o->file, "CSV file with a header row")->required();
   cmd->add_option("--column", o->column, "name of the numeric column to fit")->required();
   cmd->add_option("--dist", o->dists,
@@ -181,7 +178,6 @@ void add_fit_command(CLI::App& app) {
   cmd->add_flag("--cells", o->show_cells, "also print every chi-square cell");
   cmd->add_flag("--json", o->json, "print one JSON document on stdout");
   cmd->add_option("--out", o->out, "write fit.json, cells.csv, run.json and figures into this folder");
-  cmd->callback([o]() { run_fit(*o); });
 }
 
 }  // namespace mixlab::apps

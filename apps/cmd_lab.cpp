@@ -38,9 +38,11 @@
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
 #include "appkit/plot.h"
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "appkit/stop_signals.h"
 #include "commands.h"
+#include "documents.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lab/protocol.h"
 #include "mixlab/dem/lab/specimen_model.h"
@@ -229,35 +231,6 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
 
 namespace {
 
-struct LabArgs {
-  std::string specimen;
-  std::string materials;
-  double thickness_mm = 50.0;
-  double velocity_mm_s = 50.0;
-  double fast_velocity_mm_s = 0.0;  // 0 = constant velocity
-  std::size_t quiet_steps = 1000;
-  double stop_fraction = 0.7;
-  std::size_t max_steps = 400000;
-  std::size_t record_every = 20;
-  double time_step_s = 0.0;
-  bool no_density_scaling = false;
-  bool no_stages = false;
-  bool no_vtk = false;
-  double strip_width_mm = 12.7;
-  std::string strip_face = "flat";
-  std::string rate_study;
-  int threads = 0;
-  double damping = 0.7;
-  double safety = 0.8;
-  std::string out;
-  bool json = false;
-  bool quiet = false;
-  std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
-  double checkpoint_seconds = 0.0;   // wall-clock seconds; 0 = none by time
-  std::string resume;                // folder whose newest checkpoint to continue
-  double hold_check = 0.0;           // fraction of the peak to hold at; 0 = no hold check
-  std::size_t hold_steps = 50000;
-};
 
 // The command's model options, stored in each checkpoint so that a resume with another specimen,
 // thickness or strip is refused naming them (the model hash would refuse it too, but only as
@@ -343,13 +316,6 @@ json conversion_json(const LabSetup& setup) {
           {"caveat", resolution_caveat(setup)}};
 }
 
-std::string calibrated_superpave_c_preset(double pixel_mm) {
-  // Boundaries at the geometric means of 0.5, 1 and 2 mm.
-  if (pixel_mm < std::sqrt(0.5)) return "mixture-hard_limestone-Superpave-C-0.5mm.toml";
-  if (pixel_mm < std::sqrt(2.0)) return "mixture-hard_limestone-Superpave-C-1mm.toml";
-  return "mixture-hard_limestone-Superpave-C.toml";
-}
-
 std::string resolution_caveat(const LabSetup& setup) {
   const lab::ResolutionConversion& c = setup.conversion;
   const dem::specimen::PhaseCounts n = dem::specimen::count_phases(setup.specimen.raster);
@@ -365,13 +331,14 @@ std::string resolution_caveat(const LabSetup& setup) {
       c.from_pixel_m * 1e3, c.to_pixel_m * 1e3);
 }
 
-LabSetup prepare_lab(const std::string& specimen_text, const std::string& materials_path,
+LabSetup prepare_lab(const std::string& specimen_text, const std::string& materials,
                      lab::LabTest test, double thickness_mm, double strength_scale) {
   if (!(thickness_mm > 0.0) || !std::isfinite(thickness_mm))
     throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", thickness_mm));
   LabSpecimen specimen = make_specimen(specimen_text, test);
-  const dem::Materials raw = dem::load_materials(materials_path);
-  LabSetup setup{std::move(specimen), {}, {}, {}};
+  const std::string file = resolve_materials(materials, specimen.raster.pixel_size_m() * 1e3).string();
+  const dem::Materials raw = dem::load_materials(file);
+  LabSetup setup{std::move(specimen), {}, {}, {}, file};
   setup.materials = lab::at_resolution(raw, setup.specimen.raster.pixel_size_m(),
                                        thickness_mm * 1e-3, &setup.conversion);
   lab::SpecimenModelOptions mo;
@@ -453,7 +420,7 @@ Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test)
   return f;
 }
 
-void run_lab(lab::LabTest test, const LabArgs& a) {
+json run_lab_impl(lab::LabTest test, const LabArgs& a) {
   if (a.specimen.empty()) throw std::invalid_argument("lab needs --specimen SPEC");
   if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
     throw std::invalid_argument(fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
@@ -530,6 +497,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
               {"specimen", a.specimen},
               {"specimen_resolved", setup.specimen.description},
               {"materials", a.materials},
+              {"materials_file", setup.materials_file},
               {"materials_resolution", conversion_json(setup)},
               {"thickness_mm", a.thickness_mm},
               {"velocity_mm_per_s", a.velocity_mm_s},
@@ -591,7 +559,9 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     json run = run_info(config);
     run["summary"] = summary;
     write_file_atomic(out / "run.json", to_json_text(run));
-    if (a.json) {
+    if (!a.print_result) {
+      // the caller has the document
+    } else if (a.json) {
       fmt::print("{}", to_json_text(summary));
     } else {
       fmt::print("rate study ({}), peak load against platen velocity:\n", lab::to_string(test));
@@ -615,7 +585,7 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
         fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));
       fmt::print("written to {}\n", out.string());
     }
-    return;
+    return summary;
   }
 
   lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width, o.strip_face);
@@ -712,7 +682,9 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   json run = run_info(config);
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
-  if (a.json) {
+  if (!a.print_result) {
+    // the caller has the document
+  } else if (a.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
     fmt::print("{} on {} disks: peak {:.4f} kN at u = {:.4f} mm, strength {:.4g} kPa, modulus {:.4g} MPa, "
@@ -736,18 +708,31 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
                  100.0 * hold->tolerance, hold->seconds);
     fmt::print("written to {}\n", out.string());
   }
+  return summary;
 }
 
 void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help) {
   auto a = std::make_shared<LabArgs>();
   CLI::App* c = lab_cmd.add_subcommand(std::string(lab::to_string(test)), help);
+  add_lab_options(*c, *a);
+  c->callback([test, a] { run_lab(test, *a); });
+}
+
+}  // namespace
+
+json run_lab(lab::LabTest test, const LabArgs& a) { return run_lab_impl(test, a); }
+
+void add_lab_options(CLI::App& command, LabArgs& args) {
+  CLI::App* c = &command;
+  LabArgs* a = &args;
   c->add_option("--specimen", a->specimen,
                 "lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|aggregate] | "
                 "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V] | image:FILE,pixel_mm=P")
       ->required();
-  c->add_option("--materials", a->materials, "materials TOML (data/materials/presets/)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  c->add_option("--materials", a->materials,
+                "materials: a TOML file or a preset name resolved at the specimen's pixel size "
+                "(mixlab presets)")
+      ->required();
   c->add_option("--thickness-mm", a->thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c->add_option("--velocity-mm-s", a->velocity_mm_s, "top platen velocity (numerical rate)")->capture_default_str();
   c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
@@ -792,10 +777,7 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
   c->add_option("--resume", a->resume,
                 "continue the loading run from the newest complete checkpoint in this folder (give "
                 "the same options; --out defaults to it)");
-  c->callback([test, a] { run_lab(test, *a); });
 }
-
-}  // namespace
 
 void add_lab_commands(CLI::App& app) {
   CLI::App* lab_cmd = app.add_subcommand("lab", "virtual lab tests on a specimen (seed chapter III)");

@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
@@ -40,9 +41,7 @@ struct BenchLabArgs {
 void run_bench_lab(const BenchLabArgs& a) {
   namespace lab = mixlab::dem::lab;
   const std::string materials =
-      a.materials.empty()
-          ? (data_dir() / "materials/presets" / calibrated_superpave_c_preset(a.pixel_mm)).string()
-          : a.materials;
+      resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials, a.pixel_mm).string();
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
@@ -126,8 +125,8 @@ void add_bench_lab_command(CLI::App& bench) {
                  "give up after this many steps (a small value checks the set-up only)")
       ->capture_default_str();
   c->add_option("--materials", a->materials,
-                "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at "
-                "the nearest of 0.5, 1 and 2 mm to --pixel-mm)");
+                "materials: a TOML file or a preset name (default: hard_limestone-Superpave-C, the "
+                "preset calibrated nearest to --pixel-mm)");
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_flag("--json", a->json, "print the figures as JSON");
   c->add_flag("--quiet", a->quiet, "no progress bar");

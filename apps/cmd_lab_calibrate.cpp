@@ -35,6 +35,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "mixlab/dem/lab/calibration.h"
 #include "mixlab/dem/lab/specimen_model.h"
@@ -202,7 +203,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
 
   const dem::Materials start = a.materials.empty()
                                    ? lab::seed_aggregate_start()
-                                   : dem::load_materials(a.materials);
+                                   : dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string());
   lab::AggregateCalibrationOptions o;
   o.pixel_m = a.pixel_mm * 1e-3;
   o.thickness_m = a.thickness_mm * 1e-3;
@@ -388,7 +389,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
     throw std::invalid_argument(fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
   const std::string mixture_start =
       a.materials.empty() ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
-                          : a.materials;
+                          : resolve_materials(a.materials, a.pixel_mm).string();
   if (a.specimen_seeds < 1 || a.specimen_seeds > 64)
     throw std::invalid_argument(
         fmt::format("--specimen-seeds is {}, but must be in [1, 64]", a.specimen_seeds));
@@ -411,7 +412,8 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                            : specimen_text;
   const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
   const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
-  const dem::Materials aggregate = dem::load_materials(a.aggregate_preset);
+  const dem::Materials aggregate =
+      dem::load_materials(resolve_materials(a.aggregate_preset, a.pixel_mm).string());
   if (!aggregate.pixel_mm)
     throw std::invalid_argument(fmt::format(
         "--aggregate-preset {}: has no [calibration] pixel_mm; give a calibrated aggregate "
@@ -573,7 +575,8 @@ void run_calibrate_cores(const CoresArgs& a) {
         fmt::format("--grain-bond-factor is {}, but must be in [1, 1e9]", *a.grain_bond_factor));
 
   const double d = a.pixel_mm * 1e-3, t = a.thickness_mm * 1e-3;
-  dem::Materials m = lab::at_resolution(dem::load_materials(a.materials), d, t);
+  dem::Materials m =
+      lab::at_resolution(dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string()), d, t);
   if (!m.phase[static_cast<std::size_t>(dem::Phase::aggregate)].present)
     throw std::invalid_argument(fmt::format("--materials {}: has no [aggregate] table", a.materials));
   auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
@@ -682,8 +685,8 @@ void add_calibrate_command(CLI::App& app) {
   c->add_option("--lab-row", ag->lab_row, "aggregate row of the lab table (e.g. hard_limestone)")->required();
   c->add_option("--lab-table", ag->lab_table, "lab table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
       ->check(CLI::ExistingFile);
-  c->add_option("--materials", ag->materials, "start materials (default: built in, seed values)")
-      ->check(CLI::ExistingFile);
+  c->add_option("--materials", ag->materials,
+                "start materials: a TOML file or a preset name (default: built in, seed values)");
   c->add_option("--vacancy-fraction", ag->vacancy_fraction, "vacant pixels of the strength cores")
       ->capture_default_str();
   c->add_option("--seed", ag->seed, "seed of the vacancies")->capture_default_str();
@@ -704,13 +707,14 @@ void add_calibrate_command(CLI::App& app) {
   CLI::App* m = cal->add_subcommand("matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");
   m->add_option("--mixture", mx->mixture, "mixture of table 3.3 (e.g. Superpave-C)")->required();
   m->add_option("--aggregate", mx->aggregate, "aggregate of table 3.3 (e.g. hard_limestone)")->required();
-  m->add_option("--aggregate-preset", mx->aggregate_preset, "calibrated aggregate TOML")
-      ->required()->check(CLI::ExistingFile);
+  m->add_option("--aggregate-preset", mx->aggregate_preset,
+                "calibrated aggregate: a TOML file or a preset name (e.g. aggregate-hard_limestone)")
+      ->required();
   m->add_option("--gradation", mx->gradation, "gradation CSV (default data/gradations/<mixture>.csv)")
       ->check(CLI::ExistingFile);
   m->add_option("--materials", mx->materials,
-                "mixture start (matrix, interface, wall; default presets/mixture-hard_limestone.toml)")
-      ->check(CLI::ExistingFile);
+                "mixture start (matrix, interface, wall): a TOML file or a preset name (default "
+                "presets/mixture-hard_limestone.toml)");
   m->add_option("--idt-table", mx->idt_table, "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
       ->check(CLI::ExistingFile);
   m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")->capture_default_str();
@@ -736,8 +740,8 @@ void add_calibrate_command(CLI::App& app) {
   auto co = std::make_shared<CoresArgs>();
   CLI::App* k = cal->add_subcommand(
       "cores", "UCS/tensile of the strength cores over several vacancy seeds (measure a lever)");
-  k->add_option("--materials", co->materials, "aggregate materials (e.g. a preset)")
-      ->required()->check(CLI::ExistingFile);
+  k->add_option("--materials", co->materials, "aggregate materials: a TOML file or a preset name")
+      ->required();
   k->add_option("--pixel-mm", co->pixel_mm, "disk diameter of the cores")->capture_default_str();
   k->add_option("--thickness-mm", co->thickness_mm, "out-of-plane thickness")->capture_default_str();
   k->add_option("--vacancy-fraction", co->vacancy_fraction, "vacant pixels of the cores")->capture_default_str();

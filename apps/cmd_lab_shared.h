@@ -30,6 +30,7 @@ struct LabSetup {
   dem::Materials materials;  // converted to the specimen's resolution
   dem::lab::ResolutionConversion conversion;
   dem::Model model;          // disks and bonds, no walls yet
+  std::string materials_file;  // the file --materials named or resolved to (appkit/presets.h)
 };
 
 /// The test geometry of each test: rect50, disk50, disk100.
@@ -40,7 +41,8 @@ dem::specimen::Geometry geometry_of(dem::lab::LabTest test);
 LabSpecimen make_specimen(const std::string& text, dem::lab::LabTest test);
 
 /// Specimen + materials (converted to the specimen's pixel and thickness) -> model without walls.
-LabSetup prepare_lab(const std::string& specimen_text, const std::string& materials_path,
+/// `materials` is a TOML file or a preset name, resolved at the specimen's pixel size.
+LabSetup prepare_lab(const std::string& specimen_text, const std::string& materials,
                      dem::lab::LabTest test, double thickness_mm, double strength_scale);
 
 /// A progress line on stderr, at most 5 updates a second; empty when disabled.
@@ -56,11 +58,6 @@ nlohmann::json conversion_json(const LabSetup& setup);
 // or air voids run with materials whose [calibration] pixel size is not the specimen's; empty
 // otherwise (the conversion keeps a one-phase lattice's strength).
 std::string resolution_caveat(const LabSetup& setup);
-
-/// The file name (under data/materials/presets/) of the shipped hard limestone Superpave-C preset
-/// calibrated at the pixel size nearest to pixel_mm on a log scale: 0.5, 1 or 2 mm
-/// (docs/calibration.md). The default materials of `bench lab` and of the mixture analyses.
-std::string calibrated_superpave_c_preset(double pixel_mm);
 
 /// mixlab calibrate aggregate|matrix (apps/cmd_lab_calibrate.cpp).
 void add_calibrate_command(CLI::App& app);

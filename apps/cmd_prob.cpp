@@ -25,6 +25,7 @@
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "documents.h"
 #include "mixlab/prob/crushing.h"
 #include "mixlab/prob/force_fit.h"
 #include "mixlab/prob/uncertainty.h"
@@ -143,13 +144,6 @@ json force_pdf_json(const prob::ForcePdf& g, bool normalized) {
 
 // ---- forcefit ---------------------------------------------------------------------------
 
-struct ForcefitOptions {
-  std::string file, column, stage_column, method = "nls", out;
-  int bins = 0;
-  double fit_quantile = 1.0;
-  bool json_out = false;
-};
-
 json forcefit_json(const prob::ForceFitResult& r, const ForcefitOptions& o, std::size_t stages) {
   const auto& g = r.pdf;
   json fp = force_pdf_json(g, g.is_normalized());
@@ -181,22 +175,25 @@ json forcefit_json(const prob::ForceFitResult& r, const ForcefitOptions& o, std:
                        {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}}}};
 }
 
-void run_forcefit(const ForcefitOptions& o) {
+// The fit of `forcefit` on forces in memory (`where` names them in errors): the result and the
+// number of stages.
+std::pair<prob::ForceFitResult, std::size_t> forcefit_run(const std::vector<double>& values,
+                                                          const std::vector<std::string>& groups,
+                                                          const ForcefitOptions& o, const std::string& where) {
   const prob::ForceFitMethod method = prob::parse_force_fit_method(o.method);
-  CsvColumnOptions copt;
-  if (!o.stage_column.empty()) copt.group_column = o.stage_column;
-  const CsvColumn data = read_csv_column(o.file, o.column, copt);
-  if (data.values.size() < 10)
-    throw std::invalid_argument(fmt::format("{}: column '{}' has {} value(s); at least 10 forces are needed",
-                                            o.file, o.column, data.values.size()));
-  for (std::size_t i = 0; i < data.values.size(); ++i)
-    if (data.values[i] < 0)
-      throw std::invalid_argument(fmt::format("{}: column '{}', value {} is {}: maximum contact forces are >= 0",
-                                              o.file, o.column, i + 1, data.values[i]));
-  const std::vector<double> f = prob::normalize_by_stage_mean(data.values, data.groups);
+  if (!groups.empty() && groups.size() != values.size())
+    throw std::invalid_argument(fmt::format("{}: {} stage labels for {} forces", where, groups.size(), values.size()));
+  if (values.size() < 10)
+    throw std::invalid_argument(
+        fmt::format("{} has {} value(s); at least 10 forces are needed", where, values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (values[i] < 0)
+      throw std::invalid_argument(fmt::format("{}, value {} is {}: maximum contact forces are >= 0",
+                                              where, i + 1, values[i]));
+  const std::vector<double> f = prob::normalize_by_stage_mean(values, groups);
   std::size_t stages = 1;
-  if (!data.groups.empty()) {
-    std::vector<std::string> g = data.groups;
+  if (!groups.empty()) {
+    std::vector<std::string> g = groups;
     std::sort(g.begin(), g.end());
     stages = static_cast<std::size_t>(std::unique(g.begin(), g.end()) - g.begin());
   }
@@ -205,7 +202,16 @@ void run_forcefit(const ForcefitOptions& o) {
   if (o.bins < 0) throw std::invalid_argument(fmt::format("--bins: {} is not >= 2", o.bins));
   fo.bins = static_cast<std::size_t>(o.bins);
   fo.fit_quantile = o.fit_quantile;
-  const prob::ForceFitResult r = prob::fit_force_pdf(f, fo);
+  return {prob::fit_force_pdf(f, fo), stages};
+}
+
+void run_forcefit(const ForcefitOptions& o) {
+  const prob::ForceFitMethod method = prob::parse_force_fit_method(o.method);
+  CsvColumnOptions copt;
+  if (!o.stage_column.empty()) copt.group_column = o.stage_column;
+  const CsvColumn data = read_csv_column(o.file, o.column, copt);
+  const auto [r, stages] =
+      forcefit_run(data.values, data.groups, o, fmt::format("{}: column '{}'", o.file, o.column));
   const json doc = forcefit_json(r, o, stages);
 
   if (!o.out.empty()) {
@@ -253,15 +259,6 @@ void run_forcefit(const ForcefitOptions& o) {
 }
 
 // ---- crush ------------------------------------------------------------------------------
-
-struct CrushOptions {
-  std::string force_pdf, strength = "", range, fbar, levels = "0.01,0.05,0.10", out;
-  std::string covariance, strength_se, cases;
-  bool normalize_force = false, renormalize_strength = false, check_nested = false, json_out = false;
-  int contacts = 0, draws = 200;
-  double tol = 1e-10;
-  std::uint64_t seed = 1;
-};
 
 prob::CrushingOptions crushing_options(double tol) {
   prob::CrushingOptions c;
@@ -431,8 +428,8 @@ Series curve_series(const CrushRun& r, const std::string& title, const std::stri
 
 void run_crush_cases(const CrushOptions& o);
 
-void run_crush(const CrushOptions& o) {
-  if (!o.cases.empty()) return run_crush_cases(o);
+// One curve of `crush` (not --cases), computed.
+CrushRun crush_run(const CrushOptions& o) {
   if (o.force_pdf.empty())
     throw std::invalid_argument("--force-pdf a=..,b=..,c=..,d=.. is required (or --cases FILE)");
   const prob::ForcePdf g = parse_force_pdf(o.force_pdf);
@@ -458,8 +455,16 @@ void run_crush(const CrushOptions& o) {
   } else {
     fbar = parse_fbar(o.fbar);
   }
-  const CrushRun r = compute_crush(model, fbar, o);
+  return compute_crush(model, fbar, o);
+}
+
+void run_crush(const CrushOptions& o) {
+  if (!o.cases.empty()) return run_crush_cases(o);
+  const CrushRun r = crush_run(o);
   const json doc = crush_json(r, o);
+  const prob::CrushingModel& model = r.model;
+  const prob::StrengthModel* sm = &r.model.strength;
+  const prob::ForcePdf& g = r.model.force;
 
   if (!o.out.empty()) {
     const fs::path dir(o.out);
@@ -677,9 +682,20 @@ void run_bench_crush(const BenchOptions& b) {
 
 }  // namespace
 
-void add_prob_commands(CLI::App& app) {
-  auto ff = std::make_shared<ForcefitOptions>();
-  CLI::App* f = app.add_subcommand("forcefit", "fit the force PDF g(f) = (f+a)^b exp(-c f - d) to maximum contact forces");
+nlohmann::json forcefit_document(const std::vector<double>& forces, const std::vector<std::string>& stages,
+                                 const ForcefitOptions& o, const std::string& where) {
+  const auto [r, count] = forcefit_run(forces, stages, o, where);
+  return forcefit_json(r, o, count);
+}
+
+nlohmann::json crush_document(const CrushOptions& o) {
+  if (!o.cases.empty()) throw std::invalid_argument("--cases runs a table of cases; it has no single document here");
+  return crush_json(crush_run(o), o);
+}
+
+void add_forcefit_options(CLI::App& app, ForcefitOptions& options) {
+  CLI::App* f = &app;
+  ForcefitOptions* ff = &options;
   f->add_option("FORCES.csv", ff->file, "CSV file of maximum contact forces (N), one per contact")->required();
   f->add_option("--column", ff->column, "column of forces")->required();
   f->add_option("--stage-column", ff->stage_column, "column of load-stage labels; forces are divided by their stage's mean");
@@ -691,10 +707,11 @@ void add_prob_commands(CLI::App& app) {
       ->check(CLI::Range(0.5, 1.0));
   f->add_flag("--json", ff->json_out, "print one JSON document on stdout");
   f->add_option("--out", ff->out, "write bins.csv, forcefit.svg/png and run.json here");
-  f->callback([ff] { run_forcefit(*ff); });
+}
 
-  auto co = std::make_shared<CrushOptions>();
-  CLI::App* c = app.add_subcommand("crush", "crushing probability P(Fbar) of aggregate bonds (seed eq. 5.8)");
+void add_crush_options(CLI::App& app, CrushOptions& options) {
+  CLI::App* c = &app;
+  CrushOptions* co = &options;
   c->add_option("--force-pdf", co->force_pdf, "a=..,b=..,c=..,d=.. (seed Table 5.2)");
   c->add_option("--strength", co->strength, "bond strength PDF h, FAMILY:NAME=VALUE,... in N (e.g. normal:mean=149,sd=60)");
   c->add_option("--strength-range", co->range, "MIN,MAX (N); default: h's support above 0");
@@ -712,6 +729,17 @@ void add_prob_commands(CLI::App& app) {
   c->add_option("--cases", co->cases, "CSV of cases (data/examples/chapter5-cases.csv): all curves and the seed's groupings");
   c->add_flag("--json", co->json_out, "print one JSON document on stdout");
   c->add_option("--out", co->out, "write curve.csv, crush.svg/png and run.json here");
+}
+
+void add_prob_commands(CLI::App& app) {
+  auto ff = std::make_shared<ForcefitOptions>();
+  CLI::App* f = app.add_subcommand("forcefit", "fit the force PDF g(f) = (f+a)^b exp(-c f - d) to maximum contact forces");
+  add_forcefit_options(*f, *ff);
+  f->callback([ff] { run_forcefit(*ff); });
+
+  auto co = std::make_shared<CrushOptions>();
+  CLI::App* c = app.add_subcommand("crush", "crushing probability P(Fbar) of aggregate bonds (seed eq. 5.8)");
+  add_crush_options(*c, *co);
   c->callback([co] { run_crush(*co); });
 }
 

@@ -25,6 +25,7 @@
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "documents.h"
 #include "gradation_input.h"
 #include "mixlab/dem/specimen/encode.h"
 #include "mixlab/dem/specimen/gradation.h"
@@ -38,23 +39,6 @@ namespace {
 namespace sp = mixlab::dem::specimen;
 using nlohmann::json;
 
-struct SpecimenArgs {
-  std::string image;
-  std::string gradation;
-  double pixel_mm = 0.0;
-  std::string threshold = "otsu";
-  bool aggregate_dark = false;
-  std::string geometry;  // empty: full for an image, disk100 for a synthetic specimen
-  double cutoff_mm = 2.36;
-  double area_fraction = 0.45;
-  double void_fraction = 0.0;
-  double void_cluster_mm = 3.0;
-  std::string void_placement = "interstitial";
-  std::uint64_t seed = 1;
-  bool ct_like = false;
-  std::string out;
-  bool json = false;
-};
 
 // Standard sieves (mm) for the size distribution of an image without a gradation.
 const std::vector<double> kStandardSieves_mm{37.5, 25.0, 19.0, 12.5, 9.5, 4.75,
@@ -137,7 +121,7 @@ Figure gradation_figure(const std::vector<sp::SieveRow>& rows, const std::string
   return figure;
 }
 
-void run_specimen(const SpecimenArgs& args) {
+json run_specimen_impl(const SpecimenArgs& args) {
   if (!(args.pixel_mm > 0.0) || !std::isfinite(args.pixel_mm)) {
     throw std::invalid_argument(
         fmt::format("--pixel-mm is {}, but must be a pixel size in mm > 0", args.pixel_mm));
@@ -345,7 +329,9 @@ void run_specimen(const SpecimenArgs& args) {
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
 
-  if (args.json) {
+  if (!args.print_result) {
+    // the caller has the document
+  } else if (args.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
     fmt::print("specimen {} ({}), {} x {} px at {} mm: aggregate area fraction {:.4f}, {} grains",
@@ -362,9 +348,12 @@ void run_specimen(const SpecimenArgs& args) {
     }
     fmt::print("written to {}\n", out.string());
   }
+  return summary;
 }
 
 }  // namespace
+
+json run_specimen(const SpecimenArgs& args) { return run_specimen_impl(args); }
 
 dem::specimen::Gradation read_gradation(const std::string& path) {
   const CsvColumn sieves = read_csv_column(path, "sieve_mm");
@@ -383,6 +372,13 @@ void add_specimen_command(CLI::App& app) {
   auto args = std::make_shared<SpecimenArgs>();
   CLI::App* cmd = app.add_subcommand(
       "specimen", "a DEM specimen (phases, grains, disks) from an image or a gradation");
+  add_specimen_options(*cmd, *args);
+  cmd->callback([args] { run_specimen(*args); });
+}
+
+void add_specimen_options(CLI::App& command, SpecimenArgs& options) {
+  CLI::App* cmd = &command;
+  SpecimenArgs* args = &options;
   cmd->add_option("--image", args->image, "grey-level image (PNG, TIFF, JPEG); bright = aggregate")
       ->check(CLI::ExistingFile);
   cmd->add_option("--gradation", args->gradation,
@@ -421,7 +417,6 @@ void add_specimen_command(CLI::App& app) {
                 "also write ct_like.png, a noisy CT-like grey slice of the synthetic specimen");
   cmd->add_option("--out", args->out, "output folder (default out/specimen-<timestamp>)");
   cmd->add_flag("--json", args->json, "print the summary (specimen.json) on stdout");
-  cmd->callback([args] { run_specimen(*args); });
 }
 
 }  // namespace mixlab::apps

@@ -22,6 +22,7 @@ void add_bench_lab_command(CLI::App& bench);   // bench lab
 
 void add_verify_commands(CLI::App& app);       // verify, report
 void add_demo_command(CLI::App& app);
+void add_presets_command(CLI::App& app);       // presets
 
 void add_analysis_commands(CLI::App& app);     // forces, variability, blend, cracks
 

@@ -1,15 +1,26 @@
 // mixlab: a virtual testing laboratory for asphalt mixtures. See README.md for one worked example
 // per subcommand. main() owns the exit code; the libraries only throw.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include "appkit/run_info.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // An installed program (P/bin/mixlab) loads the image codec module installed beside it
+  // (P/lib/mixlab), not the build tree's, unless the caller named one.
+  if (const char* codec = std::getenv("MIXLAB_IMAGE_CODEC"); codec == nullptr || *codec == '\0') {
+    const std::filesystem::path installed =
+        mixlab::apps::own_file().parent_path().parent_path() / "lib" / "mixlab" / "libmixlab_image_codec.so";
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(installed, ec)) ::setenv("MIXLAB_IMAGE_CODEC", installed.c_str(), 1);
+  }
   CLI::App app{"mixlab: virtual testing laboratory for asphalt mixtures", "mixlab"};
   app.set_version_flag("--version", std::string("mixlab ") + MIXLAB_VERSION);
   app.require_subcommand(1);
@@ -22,6 +33,7 @@ int main(int argc, char** argv) {
   mixlab::apps::add_lab_commands(app);
   mixlab::apps::add_verify_commands(app);
   mixlab::apps::add_demo_command(app);
+  mixlab::apps::add_presets_command(app);
   mixlab::apps::add_analysis_commands(app);
   CLI::App* bench = app.add_subcommand("bench", "performance benchmarks that print figures");
   bench->require_subcommand(1);

@@ -1,16 +1,56 @@
 #include "appkit/run_info.h"
 
+#include <dlfcn.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 #include <fmt/chrono.h>
 #include <fmt/core.h>
 
 namespace mixlab::apps {
 
-std::filesystem::path data_dir() { return std::filesystem::path(MIXLAB_DATA_DIR); }
+namespace {
+// An address inside this object file, for dladdr().
+const int own_anchor = 0;
+}  // namespace
+
+std::filesystem::path own_file() {
+  namespace fs = std::filesystem;
+  Dl_info info{};
+  if (::dladdr(&own_anchor, &info) != 0 && info.dli_fname != nullptr) {
+    const fs::path p(info.dli_fname);
+    // For the main program glibc reports its argv[0] (or nothing): /proc/self/exe is exact.
+    if (p.is_absolute() && p.filename().string().find(".so") != std::string::npos) return p;
+  }
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe;
+}
+
+std::filesystem::path data_dir() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("MIXLAB_DATA_DIR"); env != nullptr && *env != '\0') {
+    if (!fs::is_directory(env))
+      throw std::runtime_error(fmt::format("MIXLAB_DATA_DIR is '{}', which is not a folder", env));
+    return fs::path(env);
+  }
+  const fs::path self = own_file();
+  fs::path dir = self.parent_path();
+  for (int level = 0; level < 5 && !dir.empty(); ++level, dir = dir.parent_path()) {
+    if (fs::is_directory(dir / "share" / "mixlab" / "materials")) return dir / "share" / "mixlab";
+    if (dir == dir.root_path()) break;
+  }
+  const fs::path source(MIXLAB_SOURCE_DATA_DIR);
+  if (fs::is_directory(source)) return source;
+  throw std::runtime_error(fmt::format(
+      "cannot find mixlab's data folder: no share/mixlab above {} and no {} (set MIXLAB_DATA_DIR)",
+      self.string(), source.string()));
+}
 
 namespace {
 std::string utc_now(const char* format) {

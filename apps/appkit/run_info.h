@@ -8,8 +8,16 @@
 
 namespace mixlab::apps {
 
-/// Root of the shipped data folder (data/ of the source tree the program was built from).
+/// Root of the shipped data folder (presets, gradations, seed tables, examples, reference data):
+///   1. $MIXLAB_DATA_DIR when it is set and not empty;
+///   2. else A/share/mixlab for the nearest ancestor folder A (up to five levels) of this code's own
+///      file, the program (/proc/self/exe) or the Python module that holds it: an installed tree;
+///   3. else data/ of the source tree the code was built from: a build-tree program.
+/// std::runtime_error when none of them is a folder.
 std::filesystem::path data_dir();
+
+/// The file this code was loaded from: the Python module's shared object, else /proc/self/exe.
+std::filesystem::path own_file();
 
 /// "out/<subcommand>-<YYYYmmdd-HHMMSS>" relative to the working directory.
 std::filesystem::path default_out_dir(const std::string& subcommand);
