@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +51,47 @@ TEST_CASE("A materials file with an unknown key is exit 2 with one line naming t
   CHECK(r.code == 2);
   CHECK(lines(r.err) == 1);
   CHECK(r.err.find("colour") != std::string::npos);
+}
+
+TEST_CASE("lab idt takes a preset name for --materials and records the file it resolved to",
+          "[cli]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab idt --specimen uniform:pixel_mm=4 --materials matrix --max-steps 40 --no-stages --no-vtk "
+      "--json --quiet --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(scratch.path() / "out" / "run.json");
+  const auto run_json = nlohmann::json::parse(in);
+  CHECK(run_json.at("config").at("materials") == "matrix");
+  CHECK(run_json.at("config").at("materials_file").get<std::string>().ends_with("/materials/presets/matrix.toml"));
+}
+
+TEST_CASE("An unknown preset name for --materials is exit 2 with one line naming the nearest presets",
+          "[cli]") {
+  const Run r = run("lab idt --specimen uniform:pixel_mm=4 --materials hard_limestone-Superpave");
+  CHECK(r.code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.find("'hard_limestone-Superpave' is neither a file nor a preset name") != std::string::npos);
+  CHECK(r.err.find("nearest presets: hard_limestone-Superpave-C") != std::string::npos);
+}
+
+TEST_CASE("mixlab presets lists the hard limestone Superpave-C preset at each of 0.5, 1 and 2 mm with "
+          "its IDT target",
+          "[cli]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab("presets --json", scratch.path());
+  REQUIRE(r.exit_code == 0);
+  std::vector<double> pixels;
+  for (const auto& p : nlohmann::json::parse(r.out))
+    if (p.at("name") == "hard_limestone-Superpave-C" && p.at("by_name") == true) {
+      pixels.push_back(p.at("pixel_mm").get<double>());
+      // Seed table 3.3: hard limestone Superpave-C, 827 kPa (the presets' [calibration] comments).
+      CHECK(p.at("calibration_target").get<std::string>().rfind("IDT 827 kPa", 0) == 0);
+      CHECK(p.at("kind") == "mixture");
+    }
+  for (const double expected : {0.5, 1.0, 2.0})
+    CHECK(std::count(pixels.begin(), pixels.end(), expected) == 1);
 }
 
 TEST_CASE("A negative stiffness in a materials file is exit 2", "[cli]") {
@@ -261,8 +303,9 @@ TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in
 
 TEST_CASE("At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
           "[cli]") {
-  // calibrated_superpave_c_preset (apps/cmd_lab.cpp): the shipped presets are calibrated at 0.5, 1
-  // and 2 mm; the boundaries lie at the geometric means (0.707 and 1.414 mm). 1 mm takes the 1 mm
+  // resolve_materials("hard_limestone-Superpave-C", pixel) (apps/appkit/presets.h): the shipped
+  // presets are calibrated at 0.5, 1 and 2 mm, and the nearest on a log scale is taken, so the
+  // boundaries lie at the geometric means (0.707 and 1.414 mm). 1 mm takes the 1 mm
   // preset unconverted; 4 mm takes the 2 mm preset, converted. 40 steps check the set-up only.
   struct Case {
     std::string pixel_mm, preset;
