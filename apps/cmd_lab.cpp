@@ -368,8 +368,9 @@ std::function<void(const lab::Progress&)> progress_bar(bool enabled) {
     if (p.rerun || p.hold) {
       const double f = p.target_step ? static_cast<double>(p.step) / static_cast<double>(p.target_step) : 1.0;
       const int filled = static_cast<int>(std::lround(30 * std::min(1.0, f)));
-      fmt::print(stderr, "\r  {}  [{:<30}] step {:>8}/{}  load {:8.3f} kN     ", p.hold ? "hold  " : "stages",
-                 std::string(static_cast<std::size_t>(filled), '#'), p.step, p.target_step, p.load * 1e-3);
+      fmt::print(stderr, "\r  {}  [{:<30}] step {:>8}/{}  u {:7.4f} mm  load {:8.3f} kN     ",
+                 p.hold ? "hold  " : "stages", std::string(static_cast<std::size_t>(filled), '#'), p.step,
+                 p.target_step, p.displacement * 1e3, p.load * 1e-3);
     } else {
       // Before the peak the end is unknown: the bar shows load/peak after it (the stop is at the
       // stop fraction), and a rising ramp before.
