@@ -51,20 +51,13 @@ mixlab_build() {
     { tail -n 60 "$dir.build.log" >&2; mixlab_log "build failed (log: $dir.build.log)"; return 1; }
 }
 
-# The build's inputs in one line: every file's path, modification time and size under the source
-# folders CMake reads (CMakeLists.txt, *.cmake, sources, headers, the Python module's files) and
-# this file (so a changed package list counts), hashed. A touched, added or removed file changes it.
-# Extra arguments name more folders or files (./run-tests adds tests/).
-mixlab_inputs_digest() {
-  (cd "$MIXLAB_ROOT" &&
-    find CMakeLists.txt scripts/setup.sh stats prob dem apps "$@" -type f -not -path '*/__pycache__/*' \
-      -printf '%p %T@ %s\n' | md5sum) | cut -d' ' -f1
-}
-
-# mixlab_stamp_current STAMP [extra inputs...]: true when STAMP holds the digest of now, i.e. the
-# packages were checked and the build succeeded on exactly these inputs.
-mixlab_stamp_current() {
-  local stamp="$1"
-  shift
-  [ -f "$stamp" ] && [ "$(mixlab_inputs_digest "$@")" = "$(<"$stamp")" ]
+# The build's inputs as text, one line a file: path, modification time (ns) and size of every file
+# CMake reads (CMakeLists.txt, *.cmake, sources, headers, the Python module's files) under stats/,
+# prob/, dem/ and apps/, and of this file (so a changed package list counts); hidden files (editor
+# swap files) and __pycache__ left out. A touched, added or removed file changes it. One `find`,
+# no hashing: ./mixlab compares it with its stamp on every call.
+mixlab_inputs_listing() {
+  find "$MIXLAB_ROOT/CMakeLists.txt" "$MIXLAB_ROOT/scripts/setup.sh" "$MIXLAB_ROOT/stats" \
+    "$MIXLAB_ROOT/prob" "$MIXLAB_ROOT/dem" "$MIXLAB_ROOT/apps" -type f -not -name '.*' \
+    -not -path '*/__pycache__/*' -printf '%p %T@ %s\n'
 }
