@@ -299,8 +299,11 @@ std::vector<AggregateSpec> resolve_aggregates(const ForcesArgs& a) {
       throw std::invalid_argument(fmt::format("--aggregate {}: strength '{}' must be a number > 0 (kPa)", s,
                                               s.substr(colon + 1)));
     g.strength_kpa = *v;
-    if (!fs::is_regular_file(g.materials))
-      throw std::invalid_argument(fmt::format("--aggregate {}: '{}' is not a readable file", s, g.materials));
+    try {
+      g.materials = resolve_materials(g.materials, a.common.pixel_mm).string();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("--aggregate {}: {}", s, e.what()));
+    }
     out.push_back(g);
   }
   return out;
@@ -899,7 +902,8 @@ SoftSpec soft_spec(const BlendArgs& a, const std::string& hard_materials, double
   SoftSpec s;
   if (!a.soft_materials.empty()) {
     const dem::Materials hard = dem::load_materials(hard_materials);
-    const dem::Materials soft = dem::load_materials(a.soft_materials);
+    const dem::Materials soft =
+        dem::load_materials(resolve_materials(a.soft_materials, a.common.pixel_mm).string());
     const auto& h = hard.contacts[dem::ContactType::aggregate_aggregate];
     const auto& w = soft.contacts[dem::ContactType::aggregate_aggregate];
     if (!(h.bond_normal > 0.0 && h.bond_shear > 0.0))
@@ -1397,7 +1401,8 @@ void add_analysis_commands(CLI::App& app) {
     CLI::App* c = app.add_subcommand("forces", "internal contact forces at the load stages (seed tables 3.4 to 3.7)");
     add_common_options(*c, a->common);
     c->add_option("--aggregate", a->aggregates,
-                  "LABEL=MATERIALS.toml:STRENGTH_kPa, repeatable: aggregates to rank by normalised compression "
+                  "LABEL=MATERIALS:STRENGTH_kPa (MATERIALS a TOML file or a preset name), repeatable: aggregates "
+                  "to rank by normalised compression "
                   "(default hard_limestone = --materials at 71892 kPa, seed table 3.2)")
         ->take_all();
     c->add_option("--strength-scale", a->strength_scale, "bond strength factor of the force runs (the seed's x10)")
@@ -1429,7 +1434,7 @@ void add_analysis_commands(CLI::App& app) {
     CLI::App* c = app.add_subcommand("blend", "blends of a hard and a soft aggregate (seed chapter IV)");
     add_common_options(*c, a->common);
     add_sweep_options(*c, a->sweep);
-    c->add_option("--soft-materials", a->soft_materials, "materials TOML of the soft aggregate (its AA bond strengths are used)");
+    c->add_option("--soft-materials", a->soft_materials, "materials of the soft aggregate, a TOML file or a preset name (its AA bond strengths are used)");
     c->add_option("--ratio", a->ratio, "hard/soft AA bond strength ratio when no --soft-materials (seed table 4.1: 1.70, 2.13)")
         ->capture_default_str();
     c->add_option("--percents", a->percents, "soft percentages, FROM:TO:STEP or a list")->capture_default_str();
