@@ -84,7 +84,7 @@ def test_bad_input_raises_value_error_with_the_cli_message():
         mixlab.crush(force_pdf=dict(a=2.03, b=64, c=24, e=49), strength=dict(mean=149, sd=60))
     with pytest.raises(ValueError, match="--fbar: -1 N is not > 0"):
         mixlab.crush(force_pdf=dict(a=2.03, b=64, c=24, d=49), strength=dict(mean=149, sd=60), fbar=[-1.0])
-    with pytest.raises(ValueError, match="--rank-by"):
+    with pytest.raises(ValueError, match="unknown ranking .nonsense."):
         mixlab.fit(glass_strengths(), rank_by="nonsense")
     with pytest.raises(ValueError, match="nearest presets: hard_limestone-Superpave-C"):
         mixlab.resolve_materials("hard_limestone-Superpave", 1.0)
