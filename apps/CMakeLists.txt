@@ -20,7 +20,8 @@ set_source_files_properties(appkit/csv_column.cpp PROPERTIES COMPILE_OPTIONS -Wn
 # The source tree's data/ is where a build-tree program finds its data; an installed one finds
 # ../share/mixlab beside its own file first (appkit/run_info.h data_dir()).
 target_compile_definitions(mixlab_appkit PUBLIC MIXLAB_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(mixlab_appkit PRIVATE MIXLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(mixlab_appkit PRIVATE MIXLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                                  MIXLAB_BUILD_TREE="${PROJECT_BINARY_DIR}")
 target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} mixlab_warnings)
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
@@ -36,16 +37,19 @@ std::filesystem::path data_dir() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("MIXLAB_DATA_DIR"); env != nullptr && *env != '\0') {
     if (!fs::is_directory(env))
-      throw std::runtime_error(fmt::format("MIXLAB_DATA_DIR is '{}', which is not a folder", env));
+      throw std::invalid_argument(fmt::format("MIXLAB_DATA_DIR is '{}', which is not a folder", env));
     return fs::path(env);
   }
   const fs::path self = own_file();
+  const fs::path source(MIXLAB_SOURCE_DATA_DIR);
+  const fs::path build_tree(MIXLAB_BUILD_TREE);
+  const auto [end, ignored] = std::mismatch(build_tree.begin(), build_tree.end(), self.begin(), self.end());
+  if (end == build_tree.end() && fs::is_directory(source)) return source;  // a build-tree program
   fs::path dir = self.parent_path();
   for (int level = 0; level < 5 && !dir.empty(); ++level, dir = dir.parent_path()) {
     if (fs::is_directory(dir / "share" / "mixlab" / "materials")) return dir / "share" / "mixlab";
     if (dir == dir.root_path()) break;
   }
-  const fs::path source(MIXLAB_SOURCE_DATA_DIR);
   if (fs::is_directory(source)) return source;
   throw std::runtime_error(fmt::format(
       "cannot find mixlab's data folder: no share/mixlab above {} and no {} (set MIXLAB_DATA_DIR)",

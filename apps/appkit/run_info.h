@@ -10,9 +10,11 @@ namespace mixlab::apps {
 
 /// Root of the shipped data folder (presets, gradations, seed tables, examples, reference data):
 ///   1. $MIXLAB_DATA_DIR when it is set and not empty;
-///   2. else A/share/mixlab for the nearest ancestor folder A (up to five levels) of this code's own
-///      file, the program (/proc/self/exe) or the Python module that holds it: an installed tree;
-///   3. else data/ of the source tree the code was built from: a build-tree program.
+///   2. data/ of the source tree the code was built from, when this code's own file (the program,
+///      /proc/self/exe, or the Python module that holds it) is inside the build tree;
+///   3. else A/share/mixlab for the nearest ancestor folder A (up to five levels) of that file: an
+///      installed tree;
+///   4. else the source tree's data/, if it is still there.
 /// std::runtime_error when none of them is a folder.
 std::filesystem::path data_dir();
 
