@@ -231,7 +231,6 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
 
 namespace {
 
-
 // The command's model options, stored in each checkpoint so that a resume with another specimen,
 // thickness or strip is refused naming them (the model hash would refuse it too, but only as
 // "another model"). The materials' content is covered by the model hash, not their path, so a
