@@ -12,6 +12,9 @@ Keyword options are the command's own options, ``_`` for ``-``: ``fit(x, rank_by
 ``mixlab fit --rank-by bic``; ``True`` gives a flag, ``False`` or ``None`` leaves it out, a list
 gives a comma list. Errors: ``ValueError`` for bad input (the CLI's exit 2), ``RuntimeError`` for a
 failed computation (exit 1), with the CLI's one-line message. See docs/python.md.
+
+Without numpy (Debian: python3-numpy) the module still imports and the documents keep their plain
+lists; tables read from files become dicts of column lists.
 """
 
 import math
@@ -19,7 +22,10 @@ import numbers
 import os
 import tempfile
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:  # an interpreter without numpy: plain lists (see the docstring)
+    np = None
 
 from . import _mixlab
 
@@ -58,6 +64,8 @@ def _records(rows):
 
 def _arrays(doc):
     """Numeric lists of a document as numpy arrays (see the module's docstring)."""
+    if np is None:
+        return doc
     if isinstance(doc, dict):
         return {k: _arrays(v) for k, v in doc.items()}
     if not isinstance(doc, list) or not doc:
@@ -82,7 +90,13 @@ def _table(path):
         import pandas
         return pandas.read_csv(path)
     except ImportError:
+        pass
+    if np is not None:
         return np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    import csv
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    return {name: [row[k] for row in rows[1:]] for k, name in enumerate(rows[0])}
 
 
 # ---- keyword arguments to the command's options ----------------------------------------
@@ -97,9 +111,19 @@ def _text(v):
     return str(v)
 
 
+def _flat(values, what):
+    """A 1-D sequence of numbers as a list of floats."""
+    if np is not None:
+        x = np.asarray(values, dtype=float)
+        if x.ndim != 1:
+            raise ValueError(f"{what}: expected a 1-D sequence, got shape {x.shape}")
+        return x.tolist()
+    return [float(v) for v in values]
+
+
 def _list_text(v):
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return ",".join(_text(x) for x in np.asarray(v).ravel().tolist())
+    if isinstance(v, (list, tuple)) or (np is not None and isinstance(v, np.ndarray)):
+        return ",".join(_text(x) for x in _flat(v, "a list option"))
     return _text(v)
 
 
@@ -143,14 +167,12 @@ def fit(values, dist=None, method="mle", binning="equiprobable", *, column="valu
     Returns {"n", "column", "fits": [...], "skipped", "ranking", "ranked_by", ...}; each fit has
     its "parameters" (by name), log-likelihood, AIC/BIC and goodness-of-fit statistics.
     """
-    x = np.asarray(values, dtype=float)
-    if x.ndim != 1:
-        raise ValueError(f"values: expected a 1-D sequence, got shape {x.shape}")
+    x = _flat(values, "values")
     args = ["values", "--column", str(column), "--method", method, "--binning", binning]
     if dist is not None:
         args += ["--dist", dist if isinstance(dist, str) else ",".join(dist)]
     args += _args(options, refused=("out", "json", "group", "skip_missing", "cells", "file"))
-    return _arrays(_mixlab.fit(x.tolist(), args))
+    return _arrays(_mixlab.fit(x, args))
 
 
 def forcefit(forces, method="nls", *, stages=None, **options):
@@ -165,13 +187,11 @@ def forcefit(forces, method="nls", *, stages=None, **options):
     Returns {"force_pdf": {"a", "b", "c", "d", "std_errors", "covariance": {"matrix": 4x4 array}},
     "r_squared", "bins": structured array (centre, count, density, fitted), ...}.
     """
-    f = np.asarray(forces, dtype=float)
-    if f.ndim != 1:
-        raise ValueError(f"forces: expected a 1-D sequence, got shape {f.shape}")
+    f = _flat(forces, "forces")
     labels = [] if stages is None else [str(s) for s in stages]
     args = ["forces", "--column", "forces", "--method", method]
     args += _args(options, refused=("out", "json", "stage_column", "column", "file"))
-    return _arrays(_mixlab.forcefit(f.tolist(), labels, args))
+    return _arrays(_mixlab.forcefit(f, labels, args))
 
 
 def crush(force_pdf, strength, strength_range=None, fbar=None, **options):
