@@ -28,6 +28,7 @@
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
 #include "appkit/plot.h"
+#include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
@@ -92,8 +93,8 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "specimens, or 'none' for void-free specimens at area fraction 0.45 (default "
                "data/gradations/volumetrics.csv)");
   c.add_option("--materials", a.materials,
-               "materials TOML (default: the hard-limestone Superpave-C mixture calibrated at the "
-               "nearest of 0.5, 1 and 2 mm to --pixel-mm, data/materials/presets/)");
+               "materials: a TOML file or a preset name resolved at --pixel-mm (default: "
+               "hard_limestone-Superpave-C, the preset calibrated nearest to --pixel-mm)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")->capture_default_str();
   c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")->capture_default_str();
@@ -113,12 +114,8 @@ void check_common(const CommonArgs& a) {
 }
 
 std::string materials_path(const CommonArgs& a) {
-  const std::string p = a.materials.empty()
-                            ? (data_dir() / "materials/presets" / calibrated_superpave_c_preset(a.pixel_mm)).string()
-                            : a.materials;
-  if (!fs::is_regular_file(p))
-    throw std::invalid_argument(fmt::format("--materials: '{}' is not a readable file", p));
-  return p;
+  // A preset name (the default's included) resolves at --pixel-mm, the default specimens' pixel.
+  return resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials, a.pixel_mm).string();
 }
 
 // Design volumetrics of one default mixture (data/gradations/README.md).
@@ -302,8 +299,11 @@ std::vector<AggregateSpec> resolve_aggregates(const ForcesArgs& a) {
       throw std::invalid_argument(fmt::format("--aggregate {}: strength '{}' must be a number > 0 (kPa)", s,
                                               s.substr(colon + 1)));
     g.strength_kpa = *v;
-    if (!fs::is_regular_file(g.materials))
-      throw std::invalid_argument(fmt::format("--aggregate {}: '{}' is not a readable file", s, g.materials));
+    try {
+      g.materials = resolve_materials(g.materials, a.common.pixel_mm).string();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("--aggregate {}: {}", s, e.what()));
+    }
     out.push_back(g);
   }
   return out;
@@ -902,7 +902,8 @@ SoftSpec soft_spec(const BlendArgs& a, const std::string& hard_materials, double
   SoftSpec s;
   if (!a.soft_materials.empty()) {
     const dem::Materials hard = dem::load_materials(hard_materials);
-    const dem::Materials soft = dem::load_materials(a.soft_materials);
+    const dem::Materials soft =
+        dem::load_materials(resolve_materials(a.soft_materials, a.common.pixel_mm).string());
     const auto& h = hard.contacts[dem::ContactType::aggregate_aggregate];
     const auto& w = soft.contacts[dem::ContactType::aggregate_aggregate];
     if (!(h.bond_normal > 0.0 && h.bond_shear > 0.0))
@@ -1400,7 +1401,8 @@ void add_analysis_commands(CLI::App& app) {
     CLI::App* c = app.add_subcommand("forces", "internal contact forces at the load stages (seed tables 3.4 to 3.7)");
     add_common_options(*c, a->common);
     c->add_option("--aggregate", a->aggregates,
-                  "LABEL=MATERIALS.toml:STRENGTH_kPa, repeatable: aggregates to rank by normalised compression "
+                  "LABEL=MATERIALS:STRENGTH_kPa (MATERIALS a TOML file or a preset name), repeatable: aggregates "
+                  "to rank by normalised compression "
                   "(default hard_limestone = --materials at 71892 kPa, seed table 3.2)")
         ->take_all();
     c->add_option("--strength-scale", a->strength_scale, "bond strength factor of the force runs (the seed's x10)")
@@ -1432,7 +1434,7 @@ void add_analysis_commands(CLI::App& app) {
     CLI::App* c = app.add_subcommand("blend", "blends of a hard and a soft aggregate (seed chapter IV)");
     add_common_options(*c, a->common);
     add_sweep_options(*c, a->sweep);
-    c->add_option("--soft-materials", a->soft_materials, "materials TOML of the soft aggregate (its AA bond strengths are used)");
+    c->add_option("--soft-materials", a->soft_materials, "materials of the soft aggregate, a TOML file or a preset name (its AA bond strengths are used)");
     c->add_option("--ratio", a->ratio, "hard/soft AA bond strength ratio when no --soft-materials (seed table 4.1: 1.70, 2.13)")
         ->capture_default_str();
     c->add_option("--percents", a->percents, "soft percentages, FROM:TO:STEP or a list")->capture_default_str();

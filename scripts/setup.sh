@@ -5,12 +5,14 @@
 
 MIXLAB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-# One list, used by both commands. Runtime tools (gnuplot for figures) are here too.
+# One list, used by both commands. Runtime tools (gnuplot for figures) are here too; the Python
+# module (apps/python) needs pybind11, the Python headers and numpy, its tests pytest.
 MIXLAB_PACKAGES=(
   cmake g++ make pkg-config
   libboost-math-dev libgsl-dev libeigen3-dev libopencv-dev libpng-dev
   catch2 libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libfccp-dev
   libsqlite3-dev gnuplot-nox libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 mixlab_log() { echo "mixlab: $*" >&2; }
@@ -47,4 +49,15 @@ mixlab_build() {
   jobs=$(nproc 2>/dev/null || echo 2)
   cmake --build "$dir" --parallel "$jobs" >"$dir.build.log" 2>&1 ||
     { tail -n 60 "$dir.build.log" >&2; mixlab_log "build failed (log: $dir.build.log)"; return 1; }
+}
+
+# The build's inputs as text, one line a file: path, modification time (ns) and size of every file
+# CMake reads (CMakeLists.txt, *.cmake, sources, headers, the Python module's files) under stats/,
+# prob/, dem/ and apps/, and of this file (so a changed package list counts); hidden files (editor
+# swap files) and __pycache__ left out. A touched, added or removed file changes it. One `find`,
+# no hashing: ./mixlab compares it with its stamp on every call.
+mixlab_inputs_listing() {
+  find "$MIXLAB_ROOT/CMakeLists.txt" "$MIXLAB_ROOT/scripts/setup.sh" "$MIXLAB_ROOT/stats" \
+    "$MIXLAB_ROOT/prob" "$MIXLAB_ROOT/dem" "$MIXLAB_ROOT/apps" -type f -not -name '.*' \
+    -not -path '*/__pycache__/*' -printf '%p %T@ %s\n'
 }
