@@ -9,6 +9,8 @@ add_library(mixlab_appkit
   appkit/run_info.cpp
   appkit/html.cpp
   appkit/stop_signals.cpp
+  appkit/limits.cpp
+  appkit/output_folder.cpp
 )
 target_include_directories(mixlab_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mixlab_appkit SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
