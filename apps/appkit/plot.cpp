@@ -1,9 +1,15 @@
 #include "appkit/plot.h"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -170,24 +176,128 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal,
   return g.str();
 }
 
+namespace {
+
+// The first line of gnuplot's output that says something (its messages start with blank lines
+// and a caret under the offending column), at most 160 characters.
+std::string first_message(const std::filesystem::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto start = line.find_first_not_of(" \t\r^");
+    if (start == std::string::npos) continue;
+    line = line.substr(start);
+    if (line.size() > 160) line = line.substr(0, 157) + "...";
+    return line;
+  }
+  return "no message";
+}
+
+// Runs `gnuplot SCRIPT` with stdin from /dev/null and stdout and stderr into `log`: nothing of
+// gnuplot's reaches the terminal. Returns its wait status, or -1 if it could not be started.
+int run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::string program = "gnuplot", file = script.string();
+  char* argv[] = {program.data(), file.data(), nullptr};
+  pid_t pid = -1;
+  const int started = ::posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return status;
+}
+
+// gnuplot exits 0 when a write of its output fails (a full disk, a file-size limit) and leaves the
+// file cut short, so the output is checked for its end: an SVG ends with "</svg>" (and white
+// space), a PNG with its IEND chunk (RFC 2083: length 0, "IEND", CRC AE 42 60 82).
+bool output_complete(const std::filesystem::path& file, const std::string& terminal) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 64);
+  std::string end(static_cast<std::size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(end.data(), tail);
+  if (!in) return false;
+  if (terminal == "png") {
+    static const std::string iend("\0\0\0\0IEND\xAE\x42\x60\x82", 12);
+    return end.size() >= iend.size() && end.compare(end.size() - iend.size(), iend.size(), iend) == 0;
+  }
+  const auto last = end.find_last_not_of(" \t\r\n");
+  return last != std::string::npos && last + 1 >= 6 && end.compare(last + 1 - 6, 6, "</svg>") == 0;
+}
+
+// Writes the script with write(2), so that a failure reports its errno (EFBIG, ENOSPC).
+std::string write_script(const std::filesystem::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return std::strerror(errno);
+  std::size_t done = 0;
+  std::string why;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      why = std::strerror(errno);
+      break;
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::close(fd) != 0 && why.empty()) why = std::strerror(errno);
+  return why;
+}
+
+}  // namespace
+
 void render_figure(const Figure& figure, const std::filesystem::path& stem) {
+  const std::string name = figure.title.empty() ? stem.filename().string() : figure.title;
   for (const std::string terminal : {"svg", "png"}) {
     std::filesystem::path target = stem;
     target += "." + terminal;
     std::error_code ec;
     if (!target.parent_path().empty()) std::filesystem::create_directories(target.parent_path(), ec);
     const std::filesystem::path tmp = temporary_sibling(target);
-    const std::string script = gnuplot_script(figure, terminal, tmp);
-    FILE* pipe = ::popen("gnuplot 1>&2", "w");  // gnuplot messages go to our stderr, never stdout
-    if (!pipe) throw std::runtime_error("cannot start gnuplot (is gnuplot-nox installed?)");
-    std::fwrite(script.data(), 1, script.size(), pipe);
-    const int status = ::pclose(pipe);
-    if (status != 0 || !std::filesystem::exists(tmp)) {
+    std::filesystem::path script = tmp, log = tmp;
+    script += ".gp";
+    log += ".log";
+    auto clean = [&] {
       std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(fmt::format(
-          "{}: gnuplot failed (exit status {}); is gnuplot-nox installed?", target.string(),
-          WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+      std::filesystem::remove(script, ec);
+      std::filesystem::remove(log, ec);
+    };
+    if (const std::string why = write_script(script, gnuplot_script(figure, terminal, tmp)); !why.empty()) {
+      clean();
+      throw std::runtime_error(fmt::format("figure '{}' ({}): cannot write its gnuplot script: {}",
+                                           name, target.string(), why));
     }
+    const int status = run_gnuplot(script, log);
+    if (status == -1 || (WIFEXITED(status) && WEXITSTATUS(status) == 127)) {
+      clean();
+      throw std::runtime_error(fmt::format(
+          "figure '{}' ({}): cannot start gnuplot (is gnuplot-nox installed?)", name, target.string()));
+    }
+    if (status != 0 || !std::filesystem::exists(tmp)) {
+      const std::string message = first_message(log);
+      clean();
+      throw std::runtime_error(fmt::format(
+          "figure '{}' ({}): gnuplot failed ({}): {}", name, target.string(),
+          WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
+                            : fmt::format("signal {}", WIFSIGNALED(status) ? WTERMSIG(status) : 0),
+          message));
+    }
+    if (!output_complete(tmp, terminal)) {
+      clean();
+      throw std::runtime_error(fmt::format(
+          "figure '{}' ({}): gnuplot's output is cut short (a full disk or a file-size limit?)", name,
+          target.string()));
+    }
+    std::filesystem::remove(script, ec);
+    std::filesystem::remove(log, ec);
     commit_file(tmp, target);
   }
 }

@@ -50,8 +50,10 @@ struct Figure {
 Series make_series(std::string title, SeriesStyle style);
 Figure make_figure(std::string title, std::string x_label, std::string y_label);
 
-/// Writes STEM.svg and STEM.png (STEM is a path without extension). Throws std::runtime_error if
-/// gnuplot is missing or fails (with its message), std::invalid_argument for an empty figure or a
+/// Writes STEM.svg and STEM.png (STEM is a path without extension). gnuplot reads its script from
+/// a temporary file and writes its messages to a temporary log, so nothing of it reaches stdout
+/// or stderr. Throws std::runtime_error in one line naming the figure, its file and gnuplot's
+/// first message if gnuplot is missing or fails, std::invalid_argument for an empty figure or a
 /// series whose x and y lengths differ.
 void render_figure(const Figure& figure, const std::filesystem::path& stem);
 
