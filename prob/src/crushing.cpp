@@ -1,6 +1,8 @@
 #include "mixlab/prob/crushing.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -25,6 +27,39 @@ double mass_between(const stats::Distribution& h, double lo, double hi) {
   const double from_sf = h.sf(lo) - upper;
   const double from_cdf = (std::isinf(hi) ? 1.0 : h.cdf(hi)) - h.cdf(lo);
   return h.cdf(lo) > 0.5 ? from_sf : from_cdf;
+}
+
+std::string parameters_text(const stats::Distribution& h) {
+  std::string text = std::string(stats::to_string(h.family())) + ":";
+  const auto names = stats::parameter_names(h.family());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i ? "," : "") + std::string(names[i]) + "=" + num(h.parameters()[i]);
+  return text;
+}
+
+// h must be a double on its range: its density at the range's median (where it has mass) finite,
+// and its mean finite, else the outer integral of P has nothing to work with. A density of inf
+// comes from a scale parameter near zero (sd = 1e-320), a NaN mean from parameters near the top
+// of the double range; the parameters are named since no single one is at fault.
+void check_representable(const stats::Distribution& h, double lo, double hi) {
+  double median = 0.0, density = 0.0, mean = 0.0;
+  try {
+    const double h_lo = h.cdf(lo);
+    const double h_hi = std::isinf(hi) ? 1.0 : h.cdf(hi);
+    median = h.quantile(std::min(1.0, std::max(0.0, 0.5 * (h_lo + h_hi))));
+    median = std::min(hi, std::max(lo, median));
+    density = h.pdf(median);
+    mean = h.mean();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ComputationError("StrengthModel (" + parameters_text(h) +
+                           "): the strength density h could not be evaluated: " + e.what());
+  }
+  if (!std::isfinite(density) || !std::isfinite(mean) || !std::isfinite(median))
+    throw InputError("StrengthModel: the strength density " + parameters_text(h) + " has density " +
+                     num(density) + " at its median " + num(median) + " N and mean " + num(mean) +
+                     " N: beyond the double range; a parameter is too small or too large");
 }
 
 void check_fbar(double fbar) {
@@ -54,6 +89,7 @@ StrengthModel::StrengthModel(stats::Distribution h, double min, double max)
   if (!(mass_ > 0.0))
     throw InputError("StrengthModel: the strength distribution has no mass on [" + num(min_) +
                      ", " + num(max_) + "] N");
+  check_representable(h_, min_, max_);
 }
 
 StrengthModel::StrengthModel(stats::Distribution h)

@@ -16,6 +16,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_multimin.h>
 
+#include "boost_reason.h"
 #include "mixlab/prob/errors.h"
 #include "mixlab/prob/quadrature.h"
 
@@ -591,6 +592,13 @@ ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& o
     throw ComputationError(std::string("fit_force_pdf (") + std::string(to_string(options.method)) +
                            "): the iterations left the domain of g (" + e.what() +
                            "); the forces may not have the shape (f + a)^b exp(-c f) can take");
+  } catch (const ComputationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Boost.Math's overflow and evaluation errors (lgamma, gamma_q at an iterate far out).
+    throw ComputationError(std::string("fit_force_pdf (") + std::string(to_string(options.method)) +
+                           "): evaluating g's normalising constant at an iterate failed (" +
+                           detail::boost_reason(e) + ")");
   }
 }
 

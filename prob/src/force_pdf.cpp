@@ -1,11 +1,14 @@
 #include "mixlab/prob/force_pdf.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 
 #include <boost/math/special_functions/gamma.hpp>
 
+#include "boost_reason.h"
 #include "mixlab/prob/errors.h"
 
 namespace mixlab::prob {
@@ -35,6 +38,75 @@ void check_coefficients(const ForcePdfCoefficients& k) {
   if (!std::isfinite(k.b) || k.b <= -1.0) reject("b", k.b, "finite and > -1");
   if (!std::isfinite(k.c) || k.c <= 0.0) reject("c", k.c, "finite and > 0");
   if (!std::isfinite(k.d)) reject("d", k.d, "finite");
+}
+
+// lgamma that returns +inf where the result is beyond double range (b+1 above about 2.5e305)
+// instead of throwing Boost's overflow_error.
+using RangePolicy = boost::math::policies::policy<
+    boost::math::policies::underflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::overflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::promote_double<false>>;
+
+constexpr double kLogMax = 709.0;  // exp(709.78) is the largest double
+
+// Six digits: enough to recognise the coefficients in a message.
+std::string short_num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string coefficients_text(const ForcePdfCoefficients& k) {
+  return "a = " + short_num(k.a) + ", b = " + short_num(k.b) + ", c = " + short_num(k.c) +
+         ", d = " + short_num(k.d);
+}
+
+// g(f) = exp(b log(f + a) - c f - d), its area exp(c a - d - (b+1) log c + lgamma(b+1) + log Q)
+// and its mean must be doubles. The coefficient named is the one whose term dominates.
+void check_representable(const ForcePdfCoefficients& k) {
+  const double s = k.b + 1.0;
+  const double lg = boost::math::lgamma(s, RangePolicy());
+  if (!std::isfinite(lg))
+    throw InputError("ForcePdf: coefficient b is " + num(k.b) +
+                     ": lgamma(b+1) in the normalising constant of g is beyond the double range "
+                     "(b must be below about 2.5e305)");
+  const double t_ca = k.c * k.a, t_d = -k.d, t_c = -s * std::log(k.c);
+  const double log_scale = t_ca + t_d + t_c + lg;
+  double log_q = 0.0;
+  try {
+    log_q = log_gamma_q(s, t_ca);
+  } catch (const std::exception& e) {
+    throw ComputationError("ForcePdf (" + coefficients_text(k) +
+                           "): the incomplete gamma function Q(b+1, c a) of g's area failed: " +
+                           detail::boost_reason(e));
+  }
+  const double log_area = log_scale + log_q;
+  auto dominant = [&] {
+    const double terms[] = {t_ca, t_d, t_c, lg};
+    const char* names[] = {"a", "d", "c", "b"};
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < 4; ++i)
+      if (terms[i] > terms[best]) best = i;
+    return std::string(names[best]);
+  };
+  auto value_of = [&](const std::string& name) {
+    return name == "a" ? k.a : name == "b" ? k.b : name == "c" ? k.c : k.d;
+  };
+  if (std::isnan(log_area) || log_area > kLogMax) {
+    const std::string name = dominant();
+    throw InputError("ForcePdf: coefficient " + name + " is " + num(value_of(name)) + " (with " +
+                     coefficients_text(k) + "): the area of g, its normalising constant, is e^" +
+                     short_num(log_area) + ", beyond the double range (e^709)");
+  }
+  // g's largest value: at its mode f = b/c - a when that is > 0, else at f = 0.
+  const double mode = std::max(0.0, k.b / k.c - k.a);
+  const double log_peak = (mode + k.a > 0.0 ? k.b * std::log(mode + k.a) : 0.0) - k.c * mode - k.d;
+  if (std::isnan(log_peak) || log_peak > kLogMax) {
+    const std::string name = k.b * std::log(mode + k.a) > -k.d ? "b" : "d";
+    throw InputError("ForcePdf: coefficient " + name + " is " + num(value_of(name)) + " (with " +
+                     coefficients_text(k) + "): g's largest value is e^" + short_num(log_peak) +
+                     ", beyond the double range (e^709)");
+  }
 }
 
 // log Gamma(s, x) - lgamma(s) by the Legendre continued fraction, evaluated with the modified
@@ -77,12 +149,24 @@ double log_gamma_q(double s, double x) {
 
 ForcePdf::ForcePdf(ForcePdfCoefficients coefficients) : k_(coefficients) {
   check_coefficients(k_);
+  check_representable(k_);
   const double s = k_.b + 1.0;
-  log_scale_ = k_.c * k_.a - k_.d - s * std::log(k_.c) + boost::math::lgamma(s, QuietPolicy());
-  area_ = std::exp(log_tail(0.0));
-  // mean = (b+1) Q(b+2, ca) / (c Q(b+1, ca)) - a, the ratio taken in log space.
-  const double ca = k_.c * k_.a;
-  mean_ = s / k_.c * std::exp(log_gamma_q(s + 1.0, ca) - log_gamma_q(s, ca)) - k_.a;
+  try {
+    log_scale_ = k_.c * k_.a - k_.d - s * std::log(k_.c) + boost::math::lgamma(s, QuietPolicy());
+    log_area_ = log_tail(0.0);
+    area_ = std::exp(log_area_);
+    // mean = (b+1) Q(b+2, ca) / (c Q(b+1, ca)) - a, the ratio taken in log space.
+    const double ca = k_.c * k_.a;
+    mean_ = s / k_.c * std::exp(log_gamma_q(s + 1.0, ca) - log_gamma_q(s, ca)) - k_.a;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ComputationError("ForcePdf (" + coefficients_text(k_) +
+                           "): the area or mean of g could not be computed: " + detail::boost_reason(e));
+  }
+  if (!std::isfinite(mean_))
+    throw InputError("ForcePdf: with " + coefficients_text(k_) + " the mean of g is " + num(mean_) +
+                     ", beyond the double range (c is " + num(k_.c) + ")");
 }
 
 double ForcePdf::log_pdf(double f) const {
@@ -110,7 +194,8 @@ double ForcePdf::tail(double x) const { return std::exp(log_tail(x)); }
 bool ForcePdf::is_normalized() const { return std::fabs(area_ - 1.0) < 1e-12; }
 
 ForcePdf ForcePdf::normalized() const {
-  return ForcePdf(k_.a, k_.b, k_.c, k_.d + std::log(area_));
+  // log area, not log(area_): an area below the smallest double still normalises.
+  return ForcePdf(k_.a, k_.b, k_.c, k_.d + log_area_);
 }
 
 double ForcePdf::sample(stats::Engine& engine) const {

@@ -144,3 +144,12 @@ TEST_CASE("bad crushing inputs are rejected as InputError", "[prob]") {
   CHECK_THROWS_AS(p.probability(-5.0), InputError);
   CHECK_THROWS_AS(p.breakage_limit(1.0), InputError);
 }
+
+TEST_CASE("a strength density that is not a double on its range is refused with its parameters",
+          "[prob]") {
+  using Catch::Matchers::Contains;
+  // sd = 1e-320 (a denormal): the normal density at its mean is 1 / (sd sqrt(2 pi)) = inf.
+  const Distribution h(Family::normal, {149.0, 1e-320});
+  CHECK_THROWS_AS(StrengthModel(h, 0.0, 349.0), InputError);
+  CHECK_THROWS_WITH(StrengthModel(h, 0.0, 349.0), Contains("normal:mean=149,sd="));
+}

@@ -136,3 +136,32 @@ TEST_CASE("samples from normalized g have its mean", "[prob]") {
   mixlab::stats::Engine again(42);
   CHECK(g.sample(again) == f.front());  // same seed, same bits
 }
+
+// Coefficients for which g, its area or its mean cannot be represented in double are refused
+// before anything is computed, with the coefficient whose term dominates named. The thresholds:
+// lgamma(x) overflows double for x above about 2.5e305 (x log x > 1.8e308), and exp overflows
+// above 709.78 (the largest double is 1.8e308 = e^709.78).
+TEST_CASE("coefficients that put g's normalising constant beyond double range are refused by name",
+          "[prob]") {
+  using Catch::Matchers::Contains;
+  using mixlab::prob::InputError;
+  // b = 1e308: lgamma(b+1) overflows (Boost threw overflow_error here before the check).
+  CHECK_THROWS_WITH(ForcePdf(2.03, 1e308, 24.0, 49.0), Contains("coefficient b is 1e+308"));
+  CHECK_THROWS_AS(ForcePdf(2.03, 1e308, 24.0, 49.0), InputError);
+  // c = 1e-300 with b = 64: -(b+1) log c = 65 x 690.8 = 44,900, so the area is about e^44,900.
+  CHECK_THROWS_WITH(ForcePdf(2.03, 64.0, 1e-300, 49.0), Contains("coefficient c is 1e-300"));
+  // d = -1e6: the area is e^(1e6 + ...).
+  CHECK_THROWS_WITH(ForcePdf(2.03, 64.0, 24.0, -1e6), Contains("coefficient d is -1000000"));
+  // a = 1e308: c a overflows to inf.
+  CHECK_THROWS_WITH(ForcePdf(1e308, 64.0, 24.0, 49.0), Contains("coefficient a is 1e+308"));
+}
+
+TEST_CASE("an area below the smallest double still normalises through its logarithm", "[prob]") {
+  // d = 1000: log area = log(area at d = 49) - 951, far below log(4.9e-324) = -744.4, so the area
+  // itself underflows to 0 but normalized() shifts d by log area, not by log(0).
+  const ForcePdf g(2.03, 64.0, 24.0, 1000.0);
+  CHECK(g.area() == 0.0);
+  const ForcePdf n = g.normalized();
+  CHECK(n.area() == Approx(1.0).epsilon(1e-12));
+  CHECK(n.mean() == Approx(ForcePdf(2.03, 64.0, 24.0, 49.0).mean()).epsilon(1e-12));
+}

@@ -38,8 +38,9 @@ std::string_view to_string(StrengthConvention convention);  // "truncated" | "re
 /// The bond-strength PDF h (N) restricted to [min, max] (N).
 class StrengthModel {
  public:
-  /// Throws InputError when min is negative or not finite, max <= min (max may be +inf), or h
-  /// has no mass on [min, max].
+  /// Throws InputError when min is negative or not finite, max <= min (max may be +inf), h
+  /// has no mass on [min, max], or h cannot be represented in double there (its density at the
+  /// range's median or its mean is not finite; the message lists h's parameters).
   StrengthModel(stats::Distribution h, double min, double max);
   /// The range [max(0, support lower), support upper] of h.
   explicit StrengthModel(stats::Distribution h);

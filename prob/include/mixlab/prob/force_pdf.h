@@ -39,7 +39,11 @@ struct ForcePdfCoefficients {
 class ForcePdf {
  public:
   /// Throws InputError naming the coefficient and its value when a < 0, b <= -1, c <= 0, or any
-  /// coefficient is not finite.
+  /// coefficient is not finite, and when g cannot be represented in double: lgamma(b+1) beyond
+  /// the double range (b above about 2.5e305), the area of g above e^709 (for example c = 1e-300,
+  /// which makes c^-(b+1) overflow), g's largest value above e^709, or a mean that is not finite.
+  /// The coefficient named is the one whose term dominates. Throws ComputationError naming the
+  /// quantity (area, mean, Q(b+1, c a)) if evaluating them fails anyway.
   explicit ForcePdf(ForcePdfCoefficients coefficients);
   ForcePdf(double a, double b, double c, double d) : ForcePdf(ForcePdfCoefficients{a, b, c, d}) {}
 
@@ -76,6 +80,7 @@ class ForcePdf {
  private:
   ForcePdfCoefficients k_;
   double log_scale_ = 0.0;  // c a - d - (b+1) log c + lgamma(b+1)
+  double log_area_ = 0.0;
   double area_ = 0.0;
   double mean_ = 0.0;
 };
