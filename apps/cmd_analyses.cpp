@@ -27,6 +27,8 @@
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
+#include "appkit/limits.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
@@ -110,6 +112,9 @@ void check_common(const CommonArgs& a) {
   if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
     throw std::invalid_argument(fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
   if (a.max_steps == 0) throw std::invalid_argument("--max-steps is 0, but must be >= 1");
+  // The default mixtures are synthetic 100 mm IDT specimens at --pixel-mm.
+  check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::disk100,
+                      a.pixel_mm * 1e-3, true);
 }
 
 std::string materials_path(const CommonArgs& a) {
@@ -359,7 +364,11 @@ void run_forces(const ForcesArgs& a) {
     throw std::invalid_argument(fmt::format("--strength-scale is {}, but must be >= 1", a.strength_scale));
   const auto mixtures = resolve_mixtures(a.common);
   const auto aggregates = resolve_aggregates(a);
-  const fs::path out = out_dir(a.common, "forces");
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "forces"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
   const double t = a.common.thickness_mm * 1e-3;
 
   std::string stats_csv = "mixture,aggregate,stage,load_N,group,component,count,max_N,mean_N,q3_N\n";
@@ -715,8 +724,15 @@ void run_variability(const VariabilityArgs& a) {
                                              ? stats::Distribution(stats::Family::normal, {1.0, std::max(a.cov, 1e-12)})
                                              : parse_multiplier(a.distribution);
   const auto mixtures = resolve_mixtures(a.common);
+  check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)", mixtures.size(), a.repeats),
+              static_cast<double>(mixtures.size()) * (a.repeats + 1.0), kMaxSweepRuns, "runs",
+              "each run is a DEM IDT test");
   const std::string materials = materials_path(a.common);
-  const fs::path out = out_dir(a.common, "variability");
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "variability"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
 
   std::vector<json> configs;
   for (const auto& m : mixtures) {
@@ -1006,8 +1022,17 @@ void run_blend(const BlendArgs& a) {
   if (!a.chart_ratios.empty() && !a.soft_materials.empty())
     throw std::invalid_argument("--chart-ratios sweeps hard/soft ratios, so it cannot be combined with --soft-materials");
   const auto mixtures = resolve_mixtures(a.common);
+  check_count(fmt::format("blend: {} mixtures x {} --percents x {} --repeats (+ {} --chart-ratios x {} --chart-repeats)",
+                          mixtures.size(), percents.size(), a.repeats, chart_ratios.size(), a.chart_repeats),
+              static_cast<double>(percents.size()) *
+                  (static_cast<double>(mixtures.size()) * a.repeats + static_cast<double>(chart_ratios.size()) * a.chart_repeats),
+              kMaxSweepRuns, "runs", "each run is a DEM IDT test");
   const std::string materials = materials_path(a.common);
-  const fs::path out = out_dir(a.common, "blend");
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "blend"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
   const SoftSpec main_soft = soft_spec(a, materials, a.ratio);
   std::string chart_mixture = a.chart_mixture.empty() ? mixtures.front().label : a.chart_mixture;
   const auto chart_m = std::find_if(mixtures.begin(), mixtures.end(), [&](const Mixture& m) { return m.label == chart_mixture; });
@@ -1300,7 +1325,11 @@ void run_cracks(const CracksArgs& a) {
   check_common(a.common);
   const auto mixtures = resolve_mixtures(a.common);
   const std::string materials = materials_path(a.common);
-  const fs::path out = out_dir(a.common, "cracks");
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "cracks"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
   std::string stage_csv = "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
   json rows = json::array();
   std::vector<double> matrix_pct, interface_pct, strength, energy;

@@ -32,6 +32,8 @@
 #include <fmt/core.h>
 
 #include "appkit/atomic_file.h"
+#include "appkit/limits.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "appkit/stop_signals.h"
@@ -195,6 +197,15 @@ void run_ucs(const UcsOptions& o) {
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
   dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
+  check_specimen_size("--specimen " + o.specimen,
+                      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
+  // The output folder is checked before any work; a failed run's files are removed again, but
+  // its checkpoints are kept for --resume (appkit/output_folder.h).
+  std::optional<OutputFolder> folder;
+  if (!out.empty()) {
+    folder.emplace(out);
+    folder->keep_on_failure({"checkpoint-*"});
+  }
   const dem::Materials mat = dem::load_materials(o.materials);
   const double thickness_mm =
       o.thickness_mm > 0.0 ? o.thickness_mm : mat.thickness_mm.value_or(50.0);

@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "appkit/run_info.h"
+#include "appkit/output_folder.h"
 #include "commands.h"
 #include "mixlab/workflows/config.h"
 #include "mixlab/workflows/run.h"
@@ -37,7 +38,9 @@ void add_demo_command(CLI::App& app) {
     workflows::VerifyConfig config =
         workflows::parse_verify_config(workflows::default_config_text(), "embedded default config", data_dir());
     config.loading.threads = a->threads;
-    const std::filesystem::path out = a->out.empty() ? default_out_dir("demo") : std::filesystem::path(a->out);
+    // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+    const OutputFolder folder(a->out.empty() ? default_out_dir("demo") : std::filesystem::path(a->out));
+    const std::filesystem::path& out = folder.path();
     if (!a->quiet)
       fmt::print(stderr,
                  "demo: synthetic Superpave-C specimen (100 mm IDT, 2 mm pixels), hard-limestone presets, "

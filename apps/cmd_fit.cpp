@@ -5,12 +5,16 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 
 #include <fmt/core.h>
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/limits.h"
+#include "appkit/output_folder.h"
 #include "appkit/run_info.h"
 #include "commands.h"
 #include "fit_output.h"
@@ -92,6 +96,10 @@ void write_outputs(const std::filesystem::path& dir, const stats::FitReport& rep
 }
 
 void run_fit(const FitCommandOptions& o) {
+  // The output folder is checked (created, probed) before any work, and what a failed run wrote
+  // into it is removed again (appkit/output_folder.h).
+  std::optional<OutputFolder> folder;
+  if (!o.out.empty()) folder.emplace(o.out);
   const auto options = report_options(o);
   CsvColumnOptions csv_options;
   csv_options.skip_missing = o.skip_missing;
@@ -112,15 +120,24 @@ void run_fit(const FitCommandOptions& o) {
       it->second.push_back(data.values[i]);
     }
   }
-  for (const auto& g : order)
-    check_sample(groups[g], g.empty() ? fmt::format("{}: column '{}'", o.file, o.column)
-                                      : fmt::format("{}: column '{}', group {}='{}'", o.file, o.column, o.group, g));
+  for (const auto& g : order) {
+    const std::string what = g.empty() ? fmt::format("{}: column '{}'", o.file, o.column)
+                                       : fmt::format("{}: column '{}', group {}='{}'", o.file, o.column, o.group, g);
+    check_sample(groups[g], what);
+    const double n = static_cast<double>(groups[g].size());
+    for (const auto& [option, replicates] : {std::pair{"--bootstrap", o.bootstrap}, std::pair{"--gof-bootstrap", o.gof_bootstrap}})
+      check_count(fmt::format("{} {} x {} values of {}", option, replicates, groups[g].size(), what),
+                  replicates * n, kMaxBootstrapValues, "values to refit",
+                  "each replicate refits every distribution to a new sample; docs/reliability.md \"Limits\"");
+  }
 
   // Every group is fitted before any file is written, so a group that fails leaves no output of
   // the others behind that would look like a complete run.
   std::vector<stats::FitReport> reports;
   for (const auto& g : order) reports.push_back(stats::fit_report(groups[g], options));
 
+  // SIGINT/SIGTERM wait until every file is written (appkit/output_folder.h).
+  WritingFiles writing;
   nlohmann::json documents = nlohmann::json::array();
   std::string table;
   for (std::size_t k = 0; k < order.size(); ++k) {

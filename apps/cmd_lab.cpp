@@ -36,7 +36,9 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/limits.h"
 #include "appkit/number_text.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "appkit/stop_signals.h"
@@ -101,6 +103,12 @@ sp::Geometry geometry_of(lab::LabTest test) {
   return sp::Geometry::disk100;
 }
 
+void check_specimen_fits(const std::string& what, sp::Geometry geometry, double pixel_m, bool dem) {
+  const double n = std::round(sp::geometry_size_m(geometry) / pixel_m);
+  const bool disk = geometry == sp::Geometry::disk100 || geometry == sp::Geometry::disk50;
+  check_specimen_size(what, estimate_specimen(n, n, disk ? M_PI / 4.0 : 1.0, dem));
+}
+
 LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
   const std::string option = "--specimen";
   const std::size_t colon = text.find(':');
@@ -132,6 +140,13 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
   };
   const sp::Geometry geometry = geometry_of(test);
   const double size = sp::geometry_size_m(geometry);
+  // Every specimen but the lattice fills the test's geometry box at its pixel size: its size is
+  // known from the text alone, and checked before a file is read or a pixel allocated.
+  if (kind == "uniform" || kind == "synthetic" || kind == "image") {
+    const auto it = kv.find("pixel_mm");
+    const auto mm = it == kv.end() ? std::nullopt : parse_finite_number(it->second);
+    if (mm && *mm > 0.0) check_specimen_fits(option + " " + text, geometry, *mm * 1e-3, true);
+  }
   LabSpecimen s{sp::Raster(1, 1, 1.0, {sp::Phase::matrix}), size, size, {}};
   if (kind == "lattice") {
     const double nx = number(option, "nx", take("nx")), ny = number(option, "ny", take("ny"));
@@ -140,6 +155,7 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     finish();
     if (nx < 1 || ny < 1 || nx != std::floor(nx) || ny != std::floor(ny) || nx > 4000 || ny > 4000)
       throw std::invalid_argument(fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
+    check_specimen_size(option + " " + text, estimate_specimen(nx, ny, 1.0, true));
     if (phase != "matrix" && phase != "aggregate")
       throw std::invalid_argument(fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
     s.raster = lab::uniform_raster(static_cast<int>(nx), static_cast<int>(ny), p,
@@ -488,6 +504,14 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
 
+  const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
+  // The output folder is checked before any work; a failed run's files are removed again, but
+  // its checkpoints are kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(!a.out.empty()      ? std::filesystem::path(a.out)
+                      : !a.resume.empty() ? std::filesystem::path(a.resume)
+                                          : default_out_dir(default_name));
+  folder.keep_on_failure({"checkpoint-*"});
+  const std::filesystem::path& out = folder.path();
   LabSetup setup = prepare_lab(a.specimen, a.materials, test, a.thickness_mm, 1.0);
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
@@ -512,10 +536,6 @@ void run_lab(lab::LabTest test, const LabArgs& a) {
   if (const std::string caveat = resolution_caveat(setup);
       !caveat.empty() && !a.quiet)
     fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
-  const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
-  const std::filesystem::path out = !a.out.empty()      ? std::filesystem::path(a.out)
-                                    : !a.resume.empty() ? std::filesystem::path(a.resume)
-                                                        : default_out_dir(default_name);
   std::optional<StopSignals> signals;
   if (checkpointing || !a.resume.empty()) {
     o.checkpoints.dir = out;

@@ -34,6 +34,7 @@
 #include <nlohmann/json.hpp>
 
 #include "appkit/atomic_file.h"
+#include "appkit/output_folder.h"
 #include "appkit/csv_column.h"
 #include "appkit/run_info.h"
 #include "mixlab/dem/lab/calibration.h"
@@ -100,6 +101,9 @@ void check_common(const CalibrateArgs& a) {
                                 {"--velocity-mm-s", a.idt_velocity_mm_s}})
     if (!(v > 0.0) || !std::isfinite(v))
       throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
+  // The largest specimen a calibration builds is the 100 mm IDT disk of calibrate matrix.
+  check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::disk100,
+                      a.pixel_mm * 1e-3, true);
 }
 
 // The raw line of `table` whose first cell is `key` (for the note of a row without values).
@@ -173,6 +177,8 @@ std::string preset_text(const dem::Materials& m, const std::vector<std::string>&
 
 void run_calibrate_aggregate(const CalibrateArgs& a) {
   check_common(a);
+  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-aggregate") : std::filesystem::path(a.out));
   if (a.lab_row.empty()) throw std::invalid_argument("calibrate aggregate needs --lab-row NAME");
   if (a.strength_seeds < 1 || a.strength_seeds > 64)
     throw std::invalid_argument(
@@ -252,8 +258,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
                100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
   const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
 
-  const std::filesystem::path out =
-      a.out.empty() ? default_out_dir("calibrate-aggregate") : std::filesystem::path(a.out);
+  const std::filesystem::path& out = folder.path();
   const bool ok = c.status == lab::SearchStatus::converged;
   const double err_e = c.modulus / targets.modulus - 1.0;
   const double err_u = c.compressive / targets.compressive - 1.0;
@@ -349,6 +354,8 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
 
 void run_calibrate_matrix(const CalibrateArgs& a) {
   check_common(a);
+  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-matrix") : std::filesystem::path(a.out));
   check_quiet_interval_options(a.idt_fast_velocity_mm_s, a.idt_velocity_mm_s, a.quiet_steps);
   if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
     throw std::invalid_argument("calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
@@ -443,8 +450,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
                              [](auto p) { return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix; }));
   const lab::MatrixCalibration c = lab::calibrate_matrix(rasters, start, target, o);
 
-  const std::filesystem::path out =
-      a.out.empty() ? default_out_dir("calibrate-matrix") : std::filesystem::path(a.out);
+  const std::filesystem::path& out = folder.path();
   const bool ok = c.status == lab::SearchStatus::converged;
   const double err = c.strength / target - 1.0;
   json steps = json::array();
@@ -558,6 +564,11 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.pore_pixels < 1 || a.pore_pixels > 8)
     throw std::invalid_argument(fmt::format("--pore-pixels is {}, but must be in [1, 8]", a.pore_pixels));
   if (a.seeds.empty()) throw std::invalid_argument("--seeds is empty, but needs at least one seed");
+  check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::rect50,
+                      a.pixel_mm * 1e-3, true);
+  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+  std::optional<OutputFolder> folder;
+  if (!a.out.empty()) folder.emplace(a.out);
   // Friction may be 0 (no slip resistance); the two ratios must be > 0.
   if (a.friction && !(*a.friction >= 0.0 && std::isfinite(*a.friction)))
     throw std::invalid_argument(fmt::format("--friction is {}, but must be >= 0", *a.friction));

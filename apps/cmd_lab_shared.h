@@ -35,6 +35,12 @@ struct LabSetup {
 /// The test geometry of each test: rect50, disk50, disk100.
 dem::specimen::Geometry geometry_of(dem::lab::LabTest test);
 
+/// Refuses (std::invalid_argument, exit 2) a specimen of `geometry` at `pixel_m` whose estimated
+/// disks or memory exceed the limits of appkit/limits.h, before anything is allocated; `dem` says
+/// whether a DEM model is built from it. `what` names the options, e.g. "--specimen uniform:...".
+void check_specimen_fits(const std::string& what, dem::specimen::Geometry geometry, double pixel_m,
+                         bool dem);
+
 /// Parses --specimen (lattice:..., uniform:..., synthetic:..., image:...); std::invalid_argument
 /// naming the option and the key on bad input.
 LabSpecimen make_specimen(const std::string& text, dem::lab::LabTest test);

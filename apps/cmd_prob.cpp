@@ -22,6 +22,7 @@
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
@@ -182,6 +183,8 @@ json forcefit_json(const prob::ForceFitResult& r, const ForcefitOptions& o, std:
 }
 
 void run_forcefit(const ForcefitOptions& o) {
+  std::optional<OutputFolder> folder;  // checked before any work (appkit/output_folder.h)
+  if (!o.out.empty()) folder.emplace(o.out);
   const prob::ForceFitMethod method = prob::parse_force_fit_method(o.method);
   CsvColumnOptions copt;
   if (!o.stage_column.empty()) copt.group_column = o.stage_column;
@@ -208,6 +211,7 @@ void run_forcefit(const ForcefitOptions& o) {
   const prob::ForceFitResult r = prob::fit_force_pdf(f, fo);
   const json doc = forcefit_json(r, o, stages);
 
+  WritingFiles writing;
   if (!o.out.empty()) {
     const fs::path dir(o.out);
     std::string csv = "centre,count,density,fitted\n";
@@ -433,6 +437,8 @@ void run_crush_cases(const CrushOptions& o);
 
 void run_crush(const CrushOptions& o) {
   if (!o.cases.empty()) return run_crush_cases(o);
+  std::optional<OutputFolder> folder;  // checked before any work (appkit/output_folder.h)
+  if (!o.out.empty()) folder.emplace(o.out);
   if (o.force_pdf.empty())
     throw std::invalid_argument("--force-pdf a=..,b=..,c=..,d=.. is required (or --cases FILE)");
   const prob::ForcePdf g = parse_force_pdf(o.force_pdf);
@@ -461,6 +467,7 @@ void run_crush(const CrushOptions& o) {
   const CrushRun r = compute_crush(model, fbar, o);
   const json doc = crush_json(r, o);
 
+  WritingFiles writing;
   if (!o.out.empty()) {
     const fs::path dir(o.out);
     write_file_atomic(dir / "curve.csv", curve_csv(r, o));
@@ -527,6 +534,7 @@ void run_crush_cases(const CrushOptions& o) {
   const fs::path groups_file = file.parent_path() / "chapter5-groups.csv";
   std::vector<double> fbar = o.fbar.empty() ? parse_fbar("2:600:2") : parse_fbar(o.fbar);
   const fs::path dir = o.out.empty() ? default_out_dir("crush-cases") : fs::path(o.out);
+  const OutputFolder folder(dir);  // checked before any work (appkit/output_folder.h)
 
   const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   std::vector<CrushRun> runs;

@@ -22,8 +22,10 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
+#include "cmd_lab_shared.h"
 #include "commands.h"
 #include "gradation_input.h"
 #include "mixlab/dem/specimen/encode.h"
@@ -158,6 +160,13 @@ void run_specimen(const SpecimenArgs& args) {
   }();
   const double pixel_m = args.pixel_mm * 1e-3;
   const double cutoff_m = args.cutoff_mm * 1e-3;
+  // The size of a specimen with a geometry of its own is known now, before anything is read or
+  // allocated (an image with geometry full is as large as the image: its decoder's limit holds).
+  if (geometry != sp::Geometry::full)
+    check_specimen_fits(fmt::format("--pixel-mm {} --geometry {}", args.pixel_mm, sp::to_string(geometry)),
+                        geometry, pixel_m, false);
+  // The output folder is checked before any work; a failed run's files are removed again.
+  const OutputFolder folder(args.out.empty() ? default_out_dir("specimen") : std::filesystem::path(args.out));
   std::optional<sp::Gradation> gradation;
   if (!args.gradation.empty()) gradation = read_gradation(args.gradation);
 
@@ -310,8 +319,8 @@ void run_specimen(const SpecimenArgs& args) {
   }
   if (!synthesis.is_null()) summary["synthesis"] = synthesis;
 
-  const std::filesystem::path out =
-      args.out.empty() ? default_out_dir("specimen") : std::filesystem::path(args.out);
+  const std::filesystem::path& out = folder.path();
+  WritingFiles writing;  // SIGINT/SIGTERM wait until the last file is written
   const int scale = std::clamp(800 / std::max(raster->width(), raster->height()), 1, 8);
   json files{{"phase", "phase.png"},     {"grain_labels", "grains.png"},
              {"picture", "picture.png"}, {"disks", "disks.csv"},

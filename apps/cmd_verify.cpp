@@ -11,6 +11,8 @@
 #include <fmt/core.h>
 
 #include "appkit/run_info.h"
+#include "appkit/output_folder.h"
+#include "cmd_lab_shared.h"
 #include "commands.h"
 #include "mixlab/workflows/report.h"
 #include "mixlab/workflows/run.h"
@@ -30,7 +32,11 @@ void add_verify_commands(CLI::App& app) {
   v->add_flag("--quiet", a->quiet, "no progress on stderr");
   v->callback([a] {
     const workflows::VerifyConfig config = workflows::load_verify_config(a->config);
-    const std::filesystem::path out = a->out.empty() ? default_out_dir("verify") : std::filesystem::path(a->out);
+    check_specimen_fits(fmt::format("{}: [specimen] pixel_mm = {}", a->config, config.specimen.pixel_m * 1e3),
+                        dem::specimen::Geometry::disk100, config.specimen.pixel_m, true);
+    // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+    const OutputFolder folder(a->out.empty() ? default_out_dir("verify") : std::filesystem::path(a->out));
+    const std::filesystem::path& out = folder.path();
     nlohmann::json summary;
     std::function<void(const workflows::VerifyProgress&)> progress;
     if (!a->quiet) progress = workflows::progress_printer(stderr);

@@ -1,5 +1,6 @@
 // mixlab: a virtual testing laboratory for asphalt mixtures. See README.md for one worked example
 // per subcommand. main() owns the exit code; the libraries only throw.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -10,6 +11,10 @@
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // A file larger than the process's file-size limit (ulimit -f) must fail its write with EFBIG,
+  // which the writer reports in one line and the output folder cleans up after, rather than
+  // end the process by SIGXFSZ between two files. Ignoring it is inherited by gnuplot too.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"mixlab: virtual testing laboratory for asphalt mixtures", "mixlab"};
   app.set_version_flag("--version", std::string("mixlab ") + MIXLAB_VERSION);
   app.require_subcommand(1);
