@@ -1,8 +1,8 @@
-# libFuzzer targets (issue 8, hostile input). Built only with -DMIXLAB_FUZZ=ON and clang; run
+# libFuzzer targets (hostile input). Built only with -DMIXLAB_FUZZ=ON and clang; run
 # them with scripts/fuzz, which configures build/fuzz with the flags below on every target so the
 # libraries under test are instrumented for coverage and checked by ASan and UBSan:
 #   -fsanitize=fuzzer-no-link,address,undefined (libraries), -fsanitize=fuzzer (the targets).
-# Seed inputs are in fuzz/corpus/<target>/; see docs/reliability.md for how long each ran.
+# Seed inputs are in fuzz/corpus/<target>/; see docs/reliability.md "Fuzzing" for how to run them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MIXLAB_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++ "
                       "or use scripts/fuzz")

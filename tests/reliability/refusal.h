@@ -1,5 +1,5 @@
 #pragma once
-// The contract every bad-input case of issue 8 is held to (DESIGN.md, "Command line"): exit code
+// The contract every bad-input case is held to (docs/reliability.md "The contract"): exit code
 // 2, exactly one short error line on stderr that names what was wrong, nothing on stdout, and no
 // output file left behind that could pass for a complete result.
 #include <filesystem>

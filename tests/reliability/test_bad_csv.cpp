@@ -1,4 +1,4 @@
-// Issue 8, hostile CSV input to `fit` and `forcefit` (both read their column through
+// Hostile CSV input to `fit` and `forcefit` (both read their column through
 // apps/appkit/csv_column.h). Each bad file gets one clear error line and exit code 2 with nothing
 // written; the inputs a spreadsheet produces legitimately (CRLF line ends, a UTF-8 byte-order mark,
 // quoted numbers) are read as numbers.

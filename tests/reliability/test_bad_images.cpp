@@ -1,4 +1,4 @@
-// Issue 8, hostile images for `specimen --image`: truncated, empty, corrupt and huge files are
+// Hostile images for `specimen --image`: truncated, empty, corrupt and huge files are
 // refused with one error line and exit code 2 before anything is written; 16-bit and colour
 // images are legitimate and must give a specimen.
 #include <catch2/catch.hpp>

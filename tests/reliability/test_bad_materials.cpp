@@ -1,7 +1,6 @@
-// Issue 8, hostile TOML for the materials file (dem/include/mixlab/dem/materials.h). The lab
-// commands that read it (`lab ucs --materials`) are not in main yet, so the table is checked on
-// the library: each bad file throws DemInputError (the CLI's exit code 2) with a one-line message
-// that names the file and the key. docs/reliability.md lists the CLI rows as TODO.
+// Hostile TOML for the materials file (dem/include/mixlab/dem/materials.h), checked on the
+// library, which every command that takes --materials calls: each bad file throws DemInputError
+// (the CLI's exit code 2) with a one-line message that names the file and the key.
 #include <catch2/catch.hpp>
 
 #include <fstream>

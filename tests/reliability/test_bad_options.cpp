@@ -1,4 +1,4 @@
-// Issue 8, conflicting and out-of-range options: every one gives one error line, exit code 2,
+// Conflicting and out-of-range options: every one gives one error line, exit code 2,
 // nothing on stdout and no --out folder with files.
 #include <catch2/catch.hpp>
 
@@ -81,7 +81,7 @@ std::vector<BadOptions> bad_options_table() {
       {"specimen --pixel-mm 0.5", "--image"},
       {"specimen --gradation {gradation} --pixel-mm 0.5 --void-fraction 0.9", "--void-fraction"},
       {"specimen --gradation {gradation} --pixel-mm 0.5 --void-fraction -0.1", "--void-fraction"},
-      // lab: the synthetic specimen's void keys (issue 6 added them)
+      // lab: the synthetic specimen's void keys
       {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.9",
        "void_fraction"},
       {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=abc",

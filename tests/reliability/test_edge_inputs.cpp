@@ -1,4 +1,4 @@
-// Inputs that are well-formed but unreasonable (docs/reliability.md "Edges"): a specimen or a
+// Inputs that are well-formed but unreasonable (docs/reliability.md "Edge table"): a specimen or a
 // sweep too large for the machine, an output place that cannot be written, numbers at the edge of
 // double range, and a file-size limit or a signal while the results are written. Each row is held
 // to the contract of the bad-input tables: exit 2 (exit 1 for a computation that fails), at most
@@ -105,8 +105,9 @@ std::vector<EdgeCase> edge_table() {
       {"", "variability --repeats 1000000000", 2, "runs"},
       {"", "blend --percents 0:100:0.02 --repeats 100000", 2, "runs"},
       {"", "calibrate cores --materials {aggregate} --pixel-mm 0.001", 2, "--pixel-mm"},
-      {"", "fit {glass} --column strength --bootstrap 2000000000", 2, "--bootstrap"},
-      {"", "fit {glass} --column strength --gof-bootstrap 2000000000", 2, "--gof-bootstrap"},
+      // 1,000,000 replicates (the options' own maximum) x 200 values = 2e8 refitted values.
+      {"", "fit {scratch}/200.csv --column x --bootstrap 1000000", 2, "--bootstrap 1000000 x 200 values"},
+      {"", "fit {scratch}/200.csv --column x --gof-bootstrap 1000000", 2, "--gof-bootstrap 1000000 x 200 values"},
       // Output places: checked before any work.
       {"", "fit {glass} --column strength --out {scratch}/a_file/out", 2, "a_file"},
       {"", "forcefit {glass} --column strength --out {scratch}/a_file", 2, "a_file"},
@@ -141,13 +142,16 @@ TEST_CASE("every unreasonable input of the edge table is refused within the cont
   const auto& row = table[static_cast<std::size_t>(GENERATE(range(0, static_cast<int>(edge_table().size()))))];
   ScratchDir dir;
   dir.write("a_file", "a regular file where a folder is expected\n");
+  std::string sample = "x\n";
+  for (int i = 1; i <= 200; ++i) sample += std::to_string(100 + (i * 37) % 101) + "\n";
+  dir.write("200.csv", sample);
   const bool has_out = row.args.find("--out") != std::string::npos;
   const std::string args = expand(row.args, dir.path()) + (has_out ? "" : " --out out");
   CAPTURE(row.prefix, args);
   const CliResult r = run_with(row.prefix, args, dir.path());
   require_contract(r, row.code, dir.path() / "out", row.mention);
   // Nothing else appeared in the scratch folder (no folder below the file, no default out/).
-  CHECK(count_files(dir.path()) == 1);
+  CHECK(count_files(dir.path()) == 2);
 }
 
 TEST_CASE("fit --out below a regular file refuses before gnuplot runs and says so in one line",

@@ -1,4 +1,4 @@
-// Kill and resume of `mixlab lab` (issue 8, docs/reliability.md "Checkpoint and resume"): an IDT
+// Kill and resume of `mixlab lab` (docs/reliability.md "Checkpoint and resume"): an IDT
 // on a small uniform matrix disk (4 mm pixels, 489 disks, about 10,000 steps, well under a second
 // uninterrupted) is started with checkpoints as a child process, SIGKILLed at several points just
 // after a fresh checkpoint appeared, resumed each time, and its force_displacement.csv, the

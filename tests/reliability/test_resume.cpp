@@ -1,4 +1,4 @@
-// Kill and resume (issue 8, docs/reliability.md "Checkpoint and resume"): `mixlab dem ucs` with
+// Kill and resume (docs/reliability.md "Checkpoint and resume"): `mixlab dem ucs` with
 // checkpoints is started as a child process and killed with SIGKILL at several points, each just
 // after a checkpoint appeared (so the kill lands somewhere in the steps that follow it), resumed
 // each time, and its final outputs are compared byte for byte with an uninterrupted run's. The
