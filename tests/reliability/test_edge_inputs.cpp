@@ -171,8 +171,9 @@ TEST_CASE("fit --out below a regular file refuses before gnuplot runs and says s
 
 TEST_CASE("a file-size limit hit while fit writes its results fails in one line and leaves no folder",
           "[cli][reliability]") {
-  // ulimit -f counts 512-byte blocks: 24 KiB takes the 4 KiB probe, the tables and the SVG of the
-  // first figure, not its PNG (the shell's own redirections are smaller still).
+  // ulimit -f counts 512-byte blocks in /bin/sh (dash): 24 KiB per file takes the folder's 4 KiB
+  // probe but not the gnuplot script of the first figure (about 65 KB with its data), the first
+  // file fit writes; the shell's own redirections stay smaller.
   ScratchDir dir;
   const std::string args = expand("fit {glass} --column strength --out results", dir.path());
   const CliResult r = run_with("ulimit -f 48;", args, dir.path());
