@@ -22,6 +22,7 @@
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
 #include "appkit/number_text.h"
+#include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
 #include "commands.h"
@@ -206,6 +207,8 @@ std::pair<prob::ForceFitResult, std::size_t> forcefit_run(const std::vector<doub
 }
 
 void run_forcefit(const ForcefitOptions& o) {
+  std::optional<OutputFolder> folder;  // checked before any work (appkit/output_folder.h)
+  if (!o.out.empty()) folder.emplace(o.out);
   const prob::ForceFitMethod method = prob::parse_force_fit_method(o.method);
   CsvColumnOptions copt;
   if (!o.stage_column.empty()) copt.group_column = o.stage_column;
@@ -214,6 +217,7 @@ void run_forcefit(const ForcefitOptions& o) {
       forcefit_run(data.values, data.groups, o, fmt::format("{}: column '{}'", o.file, o.column));
   const json doc = forcefit_json(r, o, stages);
 
+  WritingFiles writing;
   if (!o.out.empty()) {
     const fs::path dir(o.out);
     std::string csv = "centre,count,density,fitted\n";
@@ -460,12 +464,15 @@ CrushRun crush_run(const CrushOptions& o) {
 
 void run_crush(const CrushOptions& o) {
   if (!o.cases.empty()) return run_crush_cases(o);
+  std::optional<OutputFolder> folder;  // checked before any work (appkit/output_folder.h)
+  if (!o.out.empty()) folder.emplace(o.out);
   const CrushRun r = crush_run(o);
   const json doc = crush_json(r, o);
   const prob::CrushingModel& model = r.model;
   const prob::StrengthModel* sm = &r.model.strength;
   const prob::ForcePdf& g = r.model.force;
 
+  WritingFiles writing;
   if (!o.out.empty()) {
     const fs::path dir(o.out);
     write_file_atomic(dir / "curve.csv", curve_csv(r, o));
@@ -532,6 +539,7 @@ void run_crush_cases(const CrushOptions& o) {
   const fs::path groups_file = file.parent_path() / "chapter5-groups.csv";
   std::vector<double> fbar = o.fbar.empty() ? parse_fbar("2:600:2") : parse_fbar(o.fbar);
   const fs::path dir = o.out.empty() ? default_out_dir("crush-cases") : fs::path(o.out);
+  const OutputFolder folder(dir);  // checked before any work (appkit/output_folder.h)
 
   const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   std::vector<CrushRun> runs;

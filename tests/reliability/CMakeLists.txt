@@ -1,13 +1,17 @@
-# Hostile input: the bad-input table of every subcommand, run through the built `mixlab`,
-# and regression tests for what the fuzz targets (fuzz/) found. See docs/reliability.md.
+# Hostile input: the bad-input table of every subcommand and the edge table (sizes, output places,
+# numbers at the edge of double range, file-size limits and signals while writing), run through
+# the built `mixlab`, and regression tests for what the fuzz targets (fuzz/) found. See
+# docs/reliability.md.
 mixlab_add_test(test_reliability
   SOURCES
     ../cli/cli_runner.cpp
+    child_process.cpp
     refusal.cpp
     test_bad_csv.cpp
     test_bad_images.cpp
     test_bad_materials.cpp
     test_bad_options.cpp
+    test_edge_inputs.cpp
     test_fuzz_regressions.cpp
   LIBS mixlab_appkit mixlab::dem nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
 target_include_directories(test_reliability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)
