@@ -677,20 +677,36 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.json) fmt::print("{}", to_json_text(summary));
 }
 
-// mixlab calibrate particle: the "particle" convention of a core-calibrated aggregate preset
-// (lab::with_particle_strength, docs/mixture-model.md): its AA bonds scaled so that its tensile
-// strength is F / d^2 of the single-particle crushing test (table 5.4) instead of the cores'.
+// mixlab calibrate particle: an aggregate preset in the particle convention (docs/mixture-model.md).
+// The lattice law (stiffness per modulus, shear/normal bond ratio, bonds per MPa of tensile
+// strength) is that of a core-calibrated reference aggregate; the row's AA bonds are the reference's
+// x sigma_p(row) / sigma_core(reference) (lab::with_particle_strength, sigma_p = F / d^2 of the
+// row's single-particle crushing load, table 5.4) and its stiffnesses the reference's x
+// E(row) / E(reference) (table 3.2; kept where the row has no modulus, as gravel).
 struct ParticleArgs {
   std::string lab_row;
-  std::string aggregate_preset;
-  std::string particle_table;  // default data/seed-tables/table_5_4_single_particle_strength.csv
-  std::string lab_table;       // default data/seed-tables/table_3_2_aggregate_lab.csv
+  std::string reference_preset = "aggregate-hard_limestone";
+  std::string reference_row = "hard_limestone";
+  double pixel_mm = 2.0;        // resolves a preset name; a file is used at its own resolution
+  std::string particle_table;   // default data/seed-tables/table_5_4_single_particle_strength.csv
+  std::string lab_table;        // default data/seed-tables/table_3_2_aggregate_lab.csv
   // The seed's particles pass the 1/2 in. (12.5 mm) sieve and are retained on the 3/8 in.
   // (9.5 mm) one; their size is taken as the geometric mean of the two, 10.9 mm.
   double particle_size_mm = 10.897247358851684;
   std::string out;
   bool json = false;
 };
+
+// The modulus (Pa) of `row` in table 3.2, or 0 when the table has none.
+double table_modulus(const std::string& table, const std::string& row) {
+  CsvColumnOptions o;
+  o.group_column = "aggregate";
+  o.skip_missing = true;
+  const CsvColumn c = read_csv_column(table, "modulus_MPa", o);
+  for (std::size_t k = 0; k < c.values.size(); ++k)
+    if (c.groups[k] == row) return 1e6 * c.values[k];
+  return 0.0;
+}
 
 void run_calibrate_particle(const ParticleArgs& a) {
   const std::string particles =
@@ -701,44 +717,64 @@ void run_calibrate_particle(const ParticleArgs& a) {
       a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
                           : a.lab_table;
   const double load_N = lab_value(particles, "aggregate", a.lab_row, "sample_mean", "--lab-row");
-  const double core_tensile = 1e3 * lab_value(cores, "aggregate", a.lab_row, "tensile_strength_kPa", "--lab-row");
-  const dem::Materials core = dem::load_materials(a.aggregate_preset);
+  const double core_tensile =
+      1e3 * lab_value(cores, "aggregate", a.reference_row, "tensile_strength_kPa", "--reference-row");
+  const std::string reference_file = resolve_materials(a.reference_preset, a.pixel_mm).string();
+  const dem::Materials reference = dem::load_materials(reference_file);
   const double particle_tensile = lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
   double factor = 1.0;
-  const dem::Materials m = lab::with_particle_strength(core, core_tensile, particle_tensile, &factor);
-  const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
+  dem::Materials m = lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
+  const double e_ref = table_modulus(cores, a.reference_row), e_row = table_modulus(cores, a.lab_row);
+  const double stiffness = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
+  auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
+  agg.kn *= stiffness;
+  agg.ks *= stiffness;
+  auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
+  aa.kn *= stiffness;  // series of two equal balls: the ball value / 2, scaled alike
+  aa.ks *= stiffness;
   const std::vector<std::string> header{
-      fmt::format("Aggregate {} in the particle convention (docs/mixture-model.md): made by `mixlab "
-                  "calibrate particle --lab-row {} --aggregate-preset {} --particle-size-mm {}`.",
-                  a.lab_row, a.lab_row, a.aggregate_preset, a.particle_size_mm),
-      fmt::format("Tensile strength F / d^2 = {} N / ({} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
-                  "crushing load), against the cores' {:.4g} MPa (table 3.2):",
+      fmt::format("Aggregate {} in the particle convention (docs/mixture-model.md), made by `mixlab "
+                  "calibrate particle --lab-row {} --reference-preset {} --reference-row {} "
+                  "--pixel-mm {} --particle-size-mm {}`.",
+                  a.lab_row, a.lab_row, a.reference_preset, a.reference_row, a.pixel_mm,
+                  a.particle_size_mm),
+      fmt::format("Tensile strength F / d^2 = {} N / ({:.4g} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
+                  "crushing load); the reference's cores: {:.4g} MPa (table 3.2).",
                   load_N, a.particle_size_mm, particle_tensile * 1e-6, core_tensile * 1e-6),
-      fmt::format("the AA bonds of the core-calibrated preset x {:.6g}; stiffness and everything else "
-                  "as there. The cores' UCS and tensile strength are NOT matched in this convention.",
-                  factor)};
+      fmt::format("AA bonds = the reference's x {:.6g}; stiffness = the reference's x {:.6g} ({}).",
+                  factor, stiffness,
+                  stiffness != 1.0 || e_row > 0.0 ? "table 3.2 modulus ratio"
+                                                  : "no modulus in table 3.2: the reference's"),
+      "Rock cores of this file are NOT at table 3.2's strengths: this convention matches the "
+      "single-particle test instead."};
   const std::filesystem::path out =
       a.out.empty() ? default_out_dir("calibrate-particle") : std::filesystem::path(a.out);
   const std::string name = "aggregate-" + a.lab_row + "-particle.toml";
-  write_file_atomic(out / name, preset_text(m, header, {}));
+  write_file_atomic(out / name,
+                    preset_text(m, header,
+                                {fmt::format("target_particle_tensile_kPa = {:.6g} (F / d^2, by construction)",
+                                             particle_tensile * 1e-3)}));
   json summary{{"aggregate", a.lab_row},
                {"convention", "particle"},
+               {"reference", {{"preset", reference_file}, {"row", a.reference_row}}},
                {"crushing_load_N", load_N},
                {"particle_size_mm", a.particle_size_mm},
                {"particle_tensile_Pa", particle_tensile},
-               {"core_tensile_Pa", core_tensile},
-               {"factor", factor},
+               {"reference_core_tensile_Pa", core_tensile},
+               {"strength_factor", factor},
+               {"stiffness_factor", stiffness},
                {"bond_normal_N", aa.bond_normal},
                {"bond_shear_N", aa.bond_shear},
+               {"pixel_mm", m.pixel_mm.value_or(0.0)},
                {"preset", name}};
   write_file_atomic(out / "calibration.json", to_json_text(summary));
   if (a.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("calibrate particle {}: F / d^2 = {:.4g} MPa against the cores' {:.4g} MPa: AA bonds x "
-               "{:.4g} -> n_bond {:.1f} N, s_bond {:.1f} N; written to {}\n",
+    fmt::print("calibrate particle {}: F / d^2 = {:.4g} MPa against the reference's cores {:.4g} MPa: "
+               "AA bonds x {:.4g} -> n_bond {:.1f} N, s_bond {:.1f} N; stiffness x {:.4g}; written to {}\n",
                a.lab_row, particle_tensile * 1e-6, core_tensile * 1e-6, factor, aa.bond_normal,
-               aa.bond_shear, (out / name).string());
+               aa.bond_shear, stiffness, (out / name).string());
   }
 }
 
@@ -785,10 +821,13 @@ void add_calibrate_command(CLI::App& app) {
   auto pa = std::make_shared<ParticleArgs>();
   CLI::App* pc = cal->add_subcommand(
       "particle", "an aggregate preset in the particle convention (single-particle strength, table 5.4)");
-  pc->add_option("--lab-row", pa->lab_row, "aggregate row of tables 5.4 and 3.2 (e.g. hard_limestone)")->required();
-  pc->add_option("--aggregate-preset", pa->aggregate_preset, "core-calibrated aggregate TOML")
-      ->required()
-      ->check(CLI::ExistingFile);
+  pc->add_option("--lab-row", pa->lab_row, "aggregate row of table 5.4 (e.g. soft_limestone)")->required();
+  pc->add_option("--reference-preset", pa->reference_preset,
+                 "core-calibrated aggregate preset (name or file) whose lattice law is kept")
+      ->capture_default_str();
+  pc->add_option("--reference-row", pa->reference_row, "its row of table 3.2")->capture_default_str();
+  pc->add_option("--pixel-mm", pa->pixel_mm, "pixel size at which a preset name resolves")
+      ->capture_default_str();
   pc->add_option("--particle-table", pa->particle_table,
                  "single-particle table (default data/seed-tables/table_5_4_single_particle_strength.csv)")
       ->check(CLI::ExistingFile);

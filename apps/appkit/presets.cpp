@@ -60,16 +60,24 @@ PresetInfo describe(const fs::path& file) {
     if (const auto at = base.find(mark); at != std::string::npos) base.erase(at);
   static const std::regex pixel_suffix(R"(-[0-9]+(\.[0-9]+)?mm$)");
   if (!variant) base = std::regex_replace(base, pixel_suffix, "");
+  // The aggregate-strength convention: a "-particle" tag before the pixel suffix, else the cores'.
+  static const std::string particle_tag = "-particle";
+  const bool particle = base.size() > particle_tag.size() &&
+                        base.compare(base.size() - particle_tag.size(), particle_tag.size(), particle_tag) == 0;
+  const std::string untagged = particle ? base.substr(0, base.size() - particle_tag.size()) : base;
   if (starts_with(base, "mixture-")) {
     p.kind = "mixture";
     p.name = base.substr(8);
-    const auto dash = p.name.find('-');
-    p.aggregate = p.name.substr(0, dash);
-    if (dash != std::string::npos) p.mixture = p.name.substr(dash + 1);
+    const std::string body = untagged.substr(8);
+    const auto dash = body.find('-');
+    p.aggregate = body.substr(0, dash);
+    if (dash != std::string::npos) p.mixture = body.substr(dash + 1);
+    p.convention = particle ? "particle" : "cores";
   } else if (starts_with(base, "aggregate-")) {
     p.kind = "aggregate";
     p.name = base;
-    p.aggregate = base.substr(10);
+    p.aggregate = untagged.substr(10);
+    p.convention = particle ? "particle" : "cores";
   } else {
     p.kind = base == "matrix" ? "matrix" : "other";
     p.name = base;
@@ -166,6 +174,7 @@ nlohmann::json presets_json(const std::vector<PresetInfo>& presets) {
                    {"file_name", p.file_name},
                    {"file", p.file.string()},
                    {"kind", p.kind},
+                   {"convention", p.convention},
                    {"pixel_mm", p.pixel_mm > 0.0 ? nlohmann::json(p.pixel_mm) : nlohmann::json(nullptr)},
                    {"aggregate", p.aggregate},
                    {"mixture", p.mixture},

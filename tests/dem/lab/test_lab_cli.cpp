@@ -372,3 +372,58 @@ TEST_CASE("The 1 mm CMHB-C preset gives the IDT strength its calibration recorde
   CHECK(strength == Approx(744.482e3).epsilon(1e-5));
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
 }
+
+namespace {
+
+// `lab idt` at 2 mm on the default specimen of a particle-convention preset (seed 1, the design
+// volumetrics of data/gradations/volumetrics.csv, touch as in the preset's header) at the
+// presets' calibration rate; the --json document.
+nlohmann::json particle_idt(const std::string& gradation, const std::string& volumetrics,
+                            const std::string& preset) {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab idt --specimen synthetic:gradation=" + data + "gradations/" + gradation +
+          ".csv,pixel_mm=2,seed=1," + volumetrics + " --materials " + preset +
+          " --velocity-mm-s 3.125 --max-steps 1500000 --threads 1 --no-vtk --json --quiet --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  return nlohmann::json::parse(r.out);
+}
+
+std::size_t aa_breaks_at_peak(const nlohmann::json& doc) {
+  return doc.at("failure_at_peak").at("by_type").at("AA").at("total").get<std::size_t>();
+}
+
+}  // namespace
+
+TEST_CASE("In the particle convention aggregates crack before the IDT peak, soft limestone most "
+          "and gravel least", "[cli][slow]") {
+  // The presets were calibrated by the commands in their headers to seed table 3.3 within 2 %;
+  // the strengths are those the calibrations recorded (regression pins, 4 digits), the AA counts
+  // measured with these commands (docs/mixture-model.md): hard limestone 17, soft limestone 74,
+  // gravel 1 AA bonds broken at the peak. About 1 min for the three runs.
+  const std::string dense = "area_fraction=0.45,void_fraction=0.04,touch=0.5";
+  const auto hard = particle_idt("superpave-c", dense, "hard_limestone-Superpave-C-particle");
+  const auto soft = particle_idt("superpave-c", dense, "soft_limestone-Superpave-C-particle");
+  const auto gravel = particle_idt("superpave-c", dense, "gravel-Superpave-C-particle");
+  CHECK(hard.at("strength_Pa").get<double>() == Approx(815.1e3).epsilon(1e-4));
+  CHECK(std::abs(hard.at("strength_Pa").get<double>() / 827e3 - 1.0) < 0.02);
+  CHECK(std::abs(soft.at("strength_Pa").get<double>() / 862e3 - 1.0) < 0.02);
+  CHECK(std::abs(gravel.at("strength_Pa").get<double>() / 1262e3 - 1.0) < 0.02);
+  CHECK(aa_breaks_at_peak(hard) > 0);
+  CHECK(aa_breaks_at_peak(soft) > aa_breaks_at_peak(hard));
+  CHECK(aa_breaks_at_peak(gravel) < aa_breaks_at_peak(hard));
+}
+
+TEST_CASE("With the cores' aggregate bonds no aggregate bond breaks before the IDT peak",
+          "[cli][slow]") {
+  // The rock-core preset (AA bonds 1860 N at 2 mm) on the same specimen without and with
+  // stone-on-stone contacts: 0 AA breaks at the peak in both (docs/mixture-model.md), where the
+  // largest AA contact force at the peak is 40 % of the AA strength with contacts.
+  for (const std::string touch : {"0", "1"}) {
+    CAPTURE(touch);
+    const auto doc = particle_idt("superpave-c", "area_fraction=0.45,void_fraction=0.04,touch=" + touch,
+                                  "hard_limestone-Superpave-C");
+    CHECK(aa_breaks_at_peak(doc) == 0);
+  }
+}
