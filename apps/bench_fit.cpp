@@ -49,15 +49,19 @@ nlohmann::json time_in_process(std::size_t n, int repeats, std::uint64_t seed) {
     fitted = report.fits.size();
     skipped = report.skipped.size();
   }
-  return {{"n", n}, {"families_fitted", fitted}, {"families_skipped", skipped},
-          {"best_of", repeats}, {"wall_s", best}};
+  return {{"n", n},
+          {"families_fitted", fitted},
+          {"families_skipped", skipped},
+          {"best_of", repeats},
+          {"wall_s", best}};
 }
 
 nlohmann::json time_process(int repeats, std::uint64_t seed) {
   const auto data = sample(112, seed);
   std::string csv = "strength_N\n";
   for (double v : data) csv += fmt::format("{:.17g}\n", v);
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("mixlab-bench-fit-{}", ::getpid());
+  const auto dir =
+      std::filesystem::temp_directory_path() / fmt::format("mixlab-bench-fit-{}", ::getpid());
   const auto file = dir / "strength.csv";
   write_file_atomic(file, csv);
   char exe[4096];
@@ -81,7 +85,9 @@ nlohmann::json time_process(int repeats, std::uint64_t seed) {
 void run_bench_fit(const BenchFitOptions& o) {
   nlohmann::json result = {
       {"benchmark", "fit: all families, MLE + chi-square (equiprobable) + KS/CvM/AD, no bootstrap"},
-      {"in_process", {time_in_process(112, o.repeats, o.seed), time_in_process(100000, std::max(1, o.repeats / 2), o.seed)}},
+      {"in_process",
+       {time_in_process(112, o.repeats, o.seed),
+        time_in_process(100000, std::max(1, o.repeats / 2), o.seed)}},
       {"whole_process", time_process(o.repeats, o.seed)}};
   if (o.json) {
     fmt::print("{}", to_json_text(result));
@@ -89,10 +95,11 @@ void run_bench_fit(const BenchFitOptions& o) {
   }
   fmt::print("{}\n", result["benchmark"].get<std::string>());
   for (const auto& r : result["in_process"])
-    fmt::print("  in process, n = {:>6}: {:>9.3f} ms  ({} families fitted, {} skipped; best of {})\n",
-               r["n"].get<std::size_t>(), 1e3 * r["wall_s"].get<double>(),
-               r["families_fitted"].get<std::size_t>(), r["families_skipped"].get<std::size_t>(),
-               r["best_of"].get<int>());
+    fmt::print(
+        "  in process, n = {:>6}: {:>9.3f} ms  ({} families fitted, {} skipped; best of {})\n",
+        r["n"].get<std::size_t>(), 1e3 * r["wall_s"].get<double>(),
+        r["families_fitted"].get<std::size_t>(), r["families_skipped"].get<std::size_t>(),
+        r["best_of"].get<int>());
   const auto& p = result["whole_process"];
   fmt::print("  whole `mixlab fit --json` process, n = 112: {:.3f} ms (goal < 50 ms; best of {})\n",
              1e3 * p["wall_s"].get<double>(), p["best_of"].get<int>());

@@ -26,8 +26,8 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
-#include "appkit/number_text.h"
 #include "appkit/limits.h"
+#include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/presets.h"
@@ -84,12 +84,15 @@ struct Mixture {
 };
 
 void add_common_options(CLI::App& c, CommonArgs& a) {
-  c.add_option("--mixture", a.mixtures,
-               "LABEL=SPECIMEN, repeatable (SPECIMEN as in mixlab lab --specimen); default: the four "
-               "shipped gradations as synthetic specimens")
+  c.add_option(
+       "--mixture", a.mixtures,
+       "LABEL=SPECIMEN, repeatable (SPECIMEN as in mixlab lab --specimen); default: the four "
+       "shipped gradations as synthetic specimens")
       ->take_all();
-  c.add_option("--pixel-mm", a.pixel_mm, "pixel size of the default synthetic specimens")->capture_default_str();
-  c.add_option("--specimen-seed", a.specimen_seed, "seed of the default synthetic specimens")->capture_default_str();
+  c.add_option("--pixel-mm", a.pixel_mm, "pixel size of the default synthetic specimens")
+      ->capture_default_str();
+  c.add_option("--specimen-seed", a.specimen_seed, "seed of the default synthetic specimens")
+      ->capture_default_str();
   c.add_option("--volumetrics", a.volumetrics,
                "CSV (mixture,air_voids_percent,aggregate_area_fraction) of the default synthetic "
                "specimens, or 'none' for void-free specimens at area fraction 0.45 (default "
@@ -98,8 +101,10 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "materials: a TOML file or a preset name resolved at --pixel-mm (default: "
                "hard_limestone-Superpave-C, the preset calibrated nearest to --pixel-mm)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
-  c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")->capture_default_str();
-  c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")->capture_default_str();
+  c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")
+      ->capture_default_str();
+  c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")
+      ->capture_default_str();
   c.add_option("--out", a.out, "output folder (default out/<command>-<timestamp>)");
   c.add_flag("--json", a.json, "print the summary as JSON on stdout");
   c.add_flag("--quiet", a.quiet, "no progress on stderr");
@@ -109,9 +114,11 @@ void check_common(const CommonArgs& a) {
   if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
     throw std::invalid_argument(fmt::format("--pixel-mm is {}, but must be > 0", a.pixel_mm));
   if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
-    throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
+    throw std::invalid_argument(
+        fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
   if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
-    throw std::invalid_argument(fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
+    throw std::invalid_argument(
+        fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
   if (a.max_steps == 0) throw std::invalid_argument("--max-steps is 0, but must be >= 1");
   // The default mixtures are synthetic 100 mm IDT specimens at --pixel-mm.
   check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::disk100,
@@ -120,7 +127,9 @@ void check_common(const CommonArgs& a) {
 
 std::string materials_path(const CommonArgs& a) {
   // A preset name (the default's included) resolves at --pixel-mm, the default specimens' pixel.
-  return resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials, a.pixel_mm).string();
+  return resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials,
+                           a.pixel_mm)
+      .string();
 }
 
 // Design volumetrics of one default mixture (data/gradations/README.md).
@@ -158,9 +167,9 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a) {
   if (a.mixtures.empty()) {
     std::map<std::string, Volumetrics> volumetrics;
     if (a.volumetrics != "none") {
-      volumetrics = read_volumetrics(a.volumetrics.empty()
-                                         ? data_dir() / "gradations" / "volumetrics.csv"
-                                         : fs::path(a.volumetrics));
+      volumetrics =
+          read_volumetrics(a.volumetrics.empty() ? data_dir() / "gradations" / "volumetrics.csv"
+                                                 : fs::path(a.volumetrics));
     }
     for (const auto& g : default_gradations) {
       std::string specimen = fmt::format("synthetic:gradation={},pixel_mm={},seed={}",
@@ -186,7 +195,8 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a) {
     for (char ch : label)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'))
         throw std::invalid_argument(fmt::format(
-            "--mixture: label '{}' may hold only letters, digits, '-' and '_' (it names files)", label));
+            "--mixture: label '{}' may hold only letters, digits, '-' and '_' (it names files)",
+            label));
     if (!seen.insert(label).second)
       throw std::invalid_argument(fmt::format("--mixture: label '{}' is given twice", label));
     out.push_back({label, m.substr(eq + 1)});
@@ -202,7 +212,8 @@ fs::path out_dir(const CommonArgs& a, const std::string& command) {
 // strength_scale, the loading strips added.
 LabSetup idt_setup(const std::string& specimen, const std::string& materials, double thickness_mm,
                    double strength_scale) {
-  LabSetup setup = prepare_lab(specimen, materials, lab::LabTest::idt, thickness_mm, strength_scale);
+  LabSetup setup =
+      prepare_lab(specimen, materials, lab::LabTest::idt, thickness_mm, strength_scale);
   lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
   return setup;
 }
@@ -220,7 +231,9 @@ void note(const CommonArgs& a, const std::string& text) {
   if (!a.quiet) fmt::print(stderr, "{}\n", text);
 }
 
-std::string csv_cell(double v) { return fmt::format("{:.9g}", v); }
+std::string csv_cell(double v) {
+  return fmt::format("{:.9g}", v);
+}
 
 // --- small SVG pictures (force chains, blends, cracks), in model coordinates (m, y up) --------
 
@@ -228,7 +241,8 @@ class Svg {
  public:
   Svg(double half_width_m, int size_px) : half_(half_width_m), px_(size_px) {
     text_ = fmt::format(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{0}\" viewBox=\"0 0 {0} {0}\">\n"
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{0}\" viewBox=\"0 0 {0} "
+        "{0}\">\n"
         "<rect width=\"{0}\" height=\"{0}\" fill=\"white\"/>\n",
         size_px);
   }
@@ -236,17 +250,23 @@ class Svg {
   double y(double ym) const { return (half_ - ym) / (2 * half_) * px_; }
   double scale() const { return px_ / (2 * half_); }
   void square(double xm, double ym, double side_m, const std::string& colour) {
-    text_ += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"{}\"/>\n",
-                         x(xm - side_m / 2), y(ym + side_m / 2), side_m * scale(), side_m * scale(), colour);
+    text_ += fmt::format(
+        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"{}\"/>\n",
+        x(xm - side_m / 2), y(ym + side_m / 2), side_m * scale(), side_m * scale(), colour);
   }
-  void line(double x0, double y0, double x1, double y1, double width_px, const std::string& colour) {
-    text_ += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" "
-                         "stroke-width=\"{:.2f}\" stroke-linecap=\"round\"/>\n",
-                         x(x0), y(y0), x(x1), y(y1), colour, width_px);
+  void line(double x0, double y0, double x1, double y1, double width_px,
+            const std::string& colour) {
+    text_ += fmt::format(
+        "<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" "
+        "stroke-width=\"{:.2f}\" stroke-linecap=\"round\"/>\n",
+        x(x0), y(y0), x(x1), y(y1), colour, width_px);
   }
-  void label(double x_px, double y_px, const std::string& text, const std::string& colour = "black") {
-    text_ += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-family=\"sans-serif\" font-size=\"14\" "
-                         "fill=\"{}\">{}</text>\n", x_px, y_px, colour, text);
+  void label(double x_px, double y_px, const std::string& text,
+             const std::string& colour = "black") {
+    text_ += fmt::format(
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-family=\"sans-serif\" font-size=\"14\" "
+        "fill=\"{}\">{}</text>\n",
+        x_px, y_px, colour, text);
   }
   std::string finish() const { return text_ + "</svg>\n"; }
 
@@ -267,7 +287,8 @@ double half_extent(const dem::Model& model) {
 template <class GrainColour>
 void draw_aggregate(Svg& svg, const dem::Model& model, GrainColour colour_of_grain) {
   for (const auto& d : model.disks)
-    if (d.grain >= 0) svg.square(d.position.x, d.position.y, 2 * d.radius, colour_of_grain(d.grain));
+    if (d.grain >= 0)
+      svg.square(d.position.x, d.position.y, 2 * d.radius, colour_of_grain(d.grain));
 }
 
 // --- forces ------------------------------------------------------------------------------------
@@ -297,12 +318,13 @@ std::vector<AggregateSpec> resolve_aggregates(const ForcesArgs& a) {
     const auto eq = s.find('=');
     const auto colon = s.rfind(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw std::invalid_argument(fmt::format("--aggregate: '{}' is not LABEL=MATERIALS.toml:STRENGTH_kPa", s));
+      throw std::invalid_argument(
+          fmt::format("--aggregate: '{}' is not LABEL=MATERIALS.toml:STRENGTH_kPa", s));
     AggregateSpec g{s.substr(0, eq), s.substr(eq + 1, colon - eq - 1), 0.0};
     const auto v = parse_finite_number(s.substr(colon + 1));
     if (!v || !(*v > 0.0))
-      throw std::invalid_argument(fmt::format("--aggregate {}: strength '{}' must be a number > 0 (kPa)", s,
-                                              s.substr(colon + 1)));
+      throw std::invalid_argument(fmt::format(
+          "--aggregate {}: strength '{}' must be a number > 0 (kPa)", s, s.substr(colon + 1)));
     g.strength_kpa = *v;
     try {
       g.materials = resolve_materials(g.materials, a.common.pixel_mm).string();
@@ -329,8 +351,8 @@ StageRun force_stage(const LabSetup& strong, const std::string& stage, double ta
                      std::size_t max_steps, const CommonArgs& a) {
   lab::LabOptions o = lab_options(a.velocity_mm_s, max_steps, true, 0);
   o.case_III_load = target;
-  const lab::LabResult r = lab::run_lab_test(strong.model, lab::LabTest::idt, strong.specimen.size_m,
-                                             strong.specimen.width_m, o);
+  const lab::LabResult r = lab::run_lab_test(strong.model, lab::LabTest::idt,
+                                             strong.specimen.size_m, strong.specimen.width_m, o);
   StageRun s{stage, target, std::nullopt};
   for (const auto& st : r.stages)
     if (st.stage == lab::LoadStage::case_III_2kN) s.snapshot = st;
@@ -349,19 +371,23 @@ void write_force_chain(const fs::path& path, const dem::Model& model, const dem:
       if (c.wall || std::abs(c.fn) < fraction * fmax) continue;
       const auto& p = snap.disks[c.i].position;
       const auto& q = snap.disks[c.j].position;
-      svg.line(p.x, p.y, q.x, q.y, 0.5 + 5.5 * std::abs(c.fn) / fmax, c.fn > 0 ? "#1f3b99" : "#d62728");
+      svg.line(p.x, p.y, q.x, q.y, 0.5 + 5.5 * std::abs(c.fn) / fmax,
+               c.fn > 0 ? "#1f3b99" : "#d62728");
     }
   svg.label(10, 20, title);
-  svg.label(10, 40, fmt::format("compression (blue), tension (red); width by |Fn|, max {:.1f} N", fmax));
+  svg.label(10, 40,
+            fmt::format("compression (blue), tension (red); width by |Fn|, max {:.1f} N", fmax));
   write_file_atomic(path, svg.finish());
 }
 
 void run_forces(const ForcesArgs& a) {
   check_common(a.common);
   if (!(a.case_III_load > 0.0) || !std::isfinite(a.case_III_load))
-    throw std::invalid_argument(fmt::format("--case-III-load-N is {}, but must be > 0", a.case_III_load));
+    throw std::invalid_argument(
+        fmt::format("--case-III-load-N is {}, but must be > 0", a.case_III_load));
   if (!(a.strength_scale >= 1.0))
-    throw std::invalid_argument(fmt::format("--strength-scale is {}, but must be >= 1", a.strength_scale));
+    throw std::invalid_argument(
+        fmt::format("--strength-scale is {}, but must be >= 1", a.strength_scale));
   const auto mixtures = resolve_mixtures(a.common);
   const auto aggregates = resolve_aggregates(a);
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
@@ -371,7 +397,8 @@ void run_forces(const ForcesArgs& a) {
   const fs::path& out = folder.path();
   const double t = a.common.thickness_mm * 1e-3;
 
-  std::string stats_csv = "mixture,aggregate,stage,load_N,group,component,count,max_N,mean_N,q3_N\n";
+  std::string stats_csv =
+      "mixture,aggregate,stage,load_N,group,component,count,max_N,mean_N,q3_N\n";
   std::string dist_csv = "mixture,aggregate,stage,type,fn_N,fs_N\n";
   std::string buildup_csv = "mixture,aggregate,stage,load_N,max_internal_N\n";
   std::string grains_csv = "mixture,aggregate,grain,contacts,max_normalised,mean_normalised\n";
@@ -395,21 +422,25 @@ void run_forces(const ForcesArgs& a) {
       note(a.common, fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k,
                                  mixtures.size() * aggregates.size()));
       const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
-      const lab::LabResult r = lab::run_lab_test(weak.model, lab::LabTest::idt, weak.specimen.size_m,
-                                                 weak.specimen.width_m,
-                                                 lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
+      const lab::LabResult r = lab::run_lab_test(
+          weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
+          lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
       // Step budget of a force run to `target`: the breakable run's peak step scaled by
       // target / peak (the strong model is elastic to a good approximation, so the load grows
       // about linearly with the platen travel) plus 20 % and 1000 steps of margin.
       const auto peak_step = static_cast<double>(r.curve.at(r.peak_index).step);
       auto limit_for = [&](double target) {
-        return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) + 1000;
+        return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) +
+               1000;
       };
-      const LabSetup strong = idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
+      const LabSetup strong =
+          idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
       const double pixel = strong.specimen.raster.pixel_size_m();
       std::vector<StageRun> stages;
       const std::vector<std::pair<std::string, double>> targets{
-          {"case_I_peak", r.peak_load}, {"case_II_half_peak", 0.5 * r.peak_load}, {"case_III_2kN", a.case_III_load}};
+          {"case_I_peak", r.peak_load},
+          {"case_II_half_peak", 0.5 * r.peak_load},
+          {"case_III_2kN", a.case_III_load}};
       std::vector<double> stage_scale;  // the bond strength factor each stage was reached with
       for (const auto& [name, target] : targets) {
         note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
@@ -427,19 +458,27 @@ void run_forces(const ForcesArgs& a) {
         double scale = a.strength_scale;
         for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
           scale *= 10.0;
-          note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds", scale / 10.0, name, scale));
-          stages.back() = force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
-                                      target, 4 * limit_for(target), a.common);
+          note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds",
+                                     scale / 10.0, name, scale));
+          stages.back() =
+              force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
+                          target, 4 * limit_for(target), a.common);
         }
         if (!stages.back().snapshot)
-          fmt::print(stderr, "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) within {} steps\n",
+          fmt::print(stderr,
+                     "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) "
+                     "within {} steps\n",
                      m.label, g.label, scale, name, target, 4 * limit_for(target));
         stage_scale.push_back(scale);
       }
-      json jr{{"mixture", m.label}, {"aggregate", g.label}, {"strength_kPa", r.strength * 1e-3},
-              {"peak_N", r.peak_load}, {"outcome", lab::to_string(r.outcome)},
+      json jr{{"mixture", m.label},
+              {"aggregate", g.label},
+              {"strength_kPa", r.strength * 1e-3},
+              {"peak_N", r.peak_load},
+              {"outcome", lab::to_string(r.outcome)},
               {"aggregate_compressive_strength_kPa", g.strength_kpa}};
-      Series bs = make_series(m.label + (aggregates.size() > 1 ? "/" + g.label : ""), SeriesStyle::line);
+      Series bs =
+          make_series(m.label + (aggregates.size() > 1 ? "/" + g.label : ""), SeriesStyle::line);
       bs.x.push_back(0.0), bs.y.push_back(0.0);
       std::array<double, 3> max_internal{};
       an::StageForces case_III{};
@@ -453,33 +492,41 @@ void run_forces(const ForcesArgs& a) {
         for (auto grp : an::all_contact_groups)
           for (auto comp : an::all_force_components) {
             const auto& v = f.at(grp, comp);
-            stats_csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                                     csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
-                                     v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
+            stats_csv +=
+                fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                            csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
+                            v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
           }
         for (const auto& c : snap.contacts)
           if (!c.wall)
-            dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage, dem::short_name(c.type),
-                                    csv_cell(c.fn), csv_cell(c.fs));
-        buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage, csv_cell(st.snapshot->load),
-                                   csv_cell(f.max_internal));
+            dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                                    dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
+        buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
+                                   csv_cell(st.snapshot->load), csv_cell(f.max_internal));
         bs.x.push_back(st.snapshot->load * 1e-3), bs.y.push_back(f.max_internal);
-        jr[st.stage] = {{"load_N", st.snapshot->load}, {"step", st.snapshot->step},
-                        {"max_internal_N", f.max_internal},
-                        {"mean_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
-                        {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
-                        {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
-                        {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
-                        {"strength_scale", stage_scale[s]}};
+        jr[st.stage] = {
+            {"load_N", st.snapshot->load},
+            {"step", st.snapshot->step},
+            {"max_internal_N", f.max_internal},
+            {"mean_compression_N",
+             f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
+            {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
+            {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
+            {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
+            {"strength_scale", stage_scale[s]}};
         if (st.stage == "case_III_2kN") {
           case_III = f;
           norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3, pixel, t);
           for (const auto& gr : norm_III.grains)
-            grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
-                                      csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
-          jr["normalised_case_III"] = {{"mean", norm_III.summary.mean}, {"q3", norm_III.summary.q3},
-                                       {"max", norm_III.summary.max}, {"contacts", norm_III.summary.count}};
-          auto v = an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
+            grains_csv +=
+                fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
+                            csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
+          jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
+                                       {"q3", norm_III.summary.q3},
+                                       {"max", norm_III.summary.max},
+                                       {"contacts", norm_III.summary.count}};
+          auto v =
+              an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
           std::sort(v.begin(), v.end());
           Series cs = make_series(bs.title, SeriesStyle::steps);
           for (std::size_t q = 0; q < v.size(); q += std::max<std::size_t>(1, v.size() / 400)) {
@@ -488,8 +535,9 @@ void run_forces(const ForcesArgs& a) {
           }
           cdf.series.push_back(cs);
           const std::string chain = fmt::format("force_chain_{}_{}.svg", m.label, g.label);
-          write_force_chain(out / chain, strong.model, snap, a.chain_fraction,
-                            fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
+          write_force_chain(
+              out / chain, strong.model, snap, a.chain_fraction,
+              fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
           files.push_back(chain);
         }
       }
@@ -498,7 +546,8 @@ void run_forces(const ForcesArgs& a) {
         std::vector<std::pair<double, double>> pts;
         for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
         std::sort(pts.begin(), pts.end());
-        for (std::size_t q = 0; q < pts.size(); ++q) bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
+        for (std::size_t q = 0; q < pts.size(); ++q)
+          bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
       }
       buildup.series.push_back(bs);
       summary_csv += fmt::format(
@@ -532,11 +581,14 @@ void run_forces(const ForcesArgs& a) {
     for (const auto& jr : rows) {
       if (jr["aggregate"] != g.label) continue;
       if (!jr.contains("case_III_2kN")) missing.push_back(jr["mixture"]);
-      if (jr.contains("case_III_2kN") && jr["case_III_2kN"]["max_internal_N"].get<double>() > high_v)
+      if (jr.contains("case_III_2kN") &&
+          jr["case_III_2kN"]["max_internal_N"].get<double>() > high_v)
         high_v = jr["case_III_2kN"]["max_internal_N"].get<double>(), high = jr["mixture"];
-      if (jr["strength_kPa"].get<double>() < weak_v) weak_v = jr["strength_kPa"].get<double>(), weak = jr["mixture"];
+      if (jr["strength_kPa"].get<double>() < weak_v)
+        weak_v = jr["strength_kPa"].get<double>(), weak = jr["mixture"];
     }
-    finding[g.label] = {{"highest_max_internal_force_case_III", high}, {"lowest_strength", weak},
+    finding[g.label] = {{"highest_max_internal_force_case_III", high},
+                        {"lowest_strength", weak},
                         {"without_case_III", missing}};
   }
 
@@ -550,44 +602,61 @@ void run_forces(const ForcesArgs& a) {
   render_figure(buildup, out / "force_buildup");
   cdf.y_min = 0.0, cdf.y_max = 1.0;
   if (!cdf.series.empty()) render_figure(cdf, out / "compression_cdf_case_III");
-  json summary{{"mixtures", rows}, {"ranking", ranking}, {"finding", finding},
-               {"definitions",
-                {{"max_internal", "max over disk-disk contacts of max(|Fn|, |Fs|)"},
-                 {"q3", "type-7 quantile (R default)"},
-                 {"normalised", "compression of AA/AM contacts / (aggregate compressive strength * d * t)"},
-                 {"stages", "bonds x strength_scale, loaded to the breakable run's peak, half peak and 2 kN"}}},
-               {"files", {"stage_statistics.csv", "force_distributions.csv", "force_buildup.csv",
-                          "normalised_compression_grains.csv", "aggregate_ranking.csv", "mixtures.csv",
-                          "force_buildup.svg", "compression_cdf_case_III.svg"}}};
+  json summary{
+      {"mixtures", rows},
+      {"ranking", ranking},
+      {"finding", finding},
+      {"definitions",
+       {{"max_internal", "max over disk-disk contacts of max(|Fn|, |Fs|)"},
+        {"q3", "type-7 quantile (R default)"},
+        {"normalised", "compression of AA/AM contacts / (aggregate compressive strength * d * t)"},
+        {"stages",
+         "bonds x strength_scale, loaded to the breakable run's peak, half peak and 2 kN"}}},
+      {"files",
+       {"stage_statistics.csv", "force_distributions.csv", "force_buildup.csv",
+        "normalised_compression_grains.csv", "aggregate_ranking.csv", "mixtures.csv",
+        "force_buildup.svg", "compression_cdf_case_III.svg"}}};
   for (const auto& f : files) summary["files"].push_back(f);
-  json config{{"command", "forces"}, {"mixtures", json::array()}, {"aggregates", json::array()},
-              {"strength_scale", a.strength_scale}, {"thickness_mm", a.common.thickness_mm},
-              {"velocity_mm_per_s", a.common.velocity_mm_s}, {"max_steps", a.common.max_steps},
-              {"chain_fraction", a.chain_fraction}, {"case_III_load_N", a.case_III_load}, {"out", out.string()}};
-  for (const auto& m : mixtures) config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
+  json config{{"command", "forces"},
+              {"mixtures", json::array()},
+              {"aggregates", json::array()},
+              {"strength_scale", a.strength_scale},
+              {"thickness_mm", a.common.thickness_mm},
+              {"velocity_mm_per_s", a.common.velocity_mm_s},
+              {"max_steps", a.common.max_steps},
+              {"chain_fraction", a.chain_fraction},
+              {"case_III_load_N", a.case_III_load},
+              {"out", out.string()}};
+  for (const auto& m : mixtures)
+    config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
   for (const auto& g : aggregates)
-    config["aggregates"].push_back({{"label", g.label}, {"materials", g.materials}, {"strength_kPa", g.strength_kpa}});
+    config["aggregates"].push_back(
+        {{"label", g.label}, {"materials", g.materials}, {"strength_kPa", g.strength_kpa}});
   json run = run_info(config);
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("mixture / aggregate      strength_kPa  max_internal_N (I / II / III)   mean_comp_III_N\n");
+    fmt::print(
+        "mixture / aggregate      strength_kPa  max_internal_N (I / II / III)   mean_comp_III_N\n");
     for (const auto& jr : rows) {
       auto stage_v = [&](const char* s) {
-        return jr.contains(s) ? fmt::format("{:.0f}", jr[s]["max_internal_N"].get<double>()) : std::string("-");
+        return jr.contains(s) ? fmt::format("{:.0f}", jr[s]["max_internal_N"].get<double>())
+                              : std::string("-");
       };
       fmt::print("{:<24} {:12.0f}  {:>8} / {:>8} / {:>8}   {:>8}\n",
                  jr["mixture"].get<std::string>() + " / " + jr["aggregate"].get<std::string>(),
-                 jr["strength_kPa"].get<double>(), stage_v("case_I_peak"), stage_v("case_II_half_peak"),
-                 stage_v("case_III_2kN"),
-                 jr.contains("case_III_2kN") ? fmt::format("{:.1f}", jr["case_III_2kN"]["mean_compression_N"].get<double>())
-                                             : std::string("-"));
+                 jr["strength_kPa"].get<double>(), stage_v("case_I_peak"),
+                 stage_v("case_II_half_peak"), stage_v("case_III_2kN"),
+                 jr.contains("case_III_2kN")
+                     ? fmt::format("{:.1f}", jr["case_III_2kN"]["mean_compression_N"].get<double>())
+                     : std::string("-"));
     }
     for (const auto& [agg, f] : finding.items())
       fmt::print("{}: highest max internal force at 2 kN: {}; lowest strength: {}\n", agg,
-                 f["highest_max_internal_force_case_III"].get<std::string>(), f["lowest_strength"].get<std::string>());
+                 f["highest_max_internal_force_case_III"].get<std::string>(),
+                 f["lowest_strength"].get<std::string>());
     fmt::print("written to {}\n", out.string());
   }
 }
@@ -600,15 +669,16 @@ struct SweepArgs {
 };
 
 void add_sweep_options(CLI::App& c, SweepArgs& s) {
-  c.add_option("--threads", s.threads, "worker threads (0 = hardware threads; under mpirun: rank 0's workers, 0 = 1)")
+  c.add_option("--threads", s.threads,
+               "worker threads (0 = hardware threads; under mpirun: rank 0's workers, 0 = 1)")
       ->capture_default_str();
   c.add_flag("--resume", s.resume, "continue the sweep in --out/sweep.db (finished runs are kept)");
 }
 
 // Runs the sweep on threads, or over MPI ranks when started by mpirun (and built with MPI). Only
 // the coordinator gets results (coordinator false on other ranks: they write nothing).
-sw::SweepResult execute_sweep(const sw::Sweep& sweep, const sw::RunFunction& run, const fs::path& out,
-                              const SweepArgs& s, bool quiet) {
+sw::SweepResult execute_sweep(const sw::Sweep& sweep, const sw::RunFunction& run,
+                              const fs::path& out, const SweepArgs& s, bool quiet) {
   stop_requested.store(false);
   std::signal(SIGINT, [](int) { stop_requested.store(true); });
   std::signal(SIGTERM, [](int) { stop_requested.store(true); });
@@ -632,18 +702,23 @@ sw::SweepResult execute_sweep(const sw::Sweep& sweep, const sw::RunFunction& run
 // `change`, no stage snapshots, one thread (the sweep runs its jobs in parallel).
 template <class Change>
 lab::LabResult sweep_idt(const json& config, Change change) {
-  LabSetup setup = prepare_lab(config.at("specimen").get<std::string>(), config.at("materials").get<std::string>(),
-                               lab::LabTest::idt, config.at("thickness_mm").get<double>(), 1.0);
+  LabSetup setup = prepare_lab(config.at("specimen").get<std::string>(),
+                               config.at("materials").get<std::string>(), lab::LabTest::idt,
+                               config.at("thickness_mm").get<double>(), 1.0);
   change(setup.model);
   lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
-  return lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m, setup.specimen.width_m,
+  return lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
+                           setup.specimen.width_m,
                            lab_options(config.at("velocity_mm_s").get<double>(),
                                        config.at("max_steps").get<std::size_t>(), false, 1));
 }
 
-json base_config(const std::string& analysis, const Mixture& m, const std::string& materials, const CommonArgs& a) {
-  return {{"analysis", analysis}, {"mixture", m.label}, {"specimen", m.specimen}, {"materials", materials},
-          {"thickness_mm", a.thickness_mm}, {"velocity_mm_s", a.velocity_mm_s}, {"max_steps", a.max_steps}};
+json base_config(const std::string& analysis, const Mixture& m, const std::string& materials,
+                 const CommonArgs& a) {
+  return {{"analysis", analysis},           {"mixture", m.label},
+          {"specimen", m.specimen},         {"materials", materials},
+          {"thickness_mm", a.thickness_mm}, {"velocity_mm_s", a.velocity_mm_s},
+          {"max_steps", a.max_steps}};
 }
 
 void stopped_note(const sw::SweepResult& r, const fs::path& out, const std::string& command) {
@@ -672,17 +747,22 @@ struct VariabilityArgs {
 stats::Distribution parse_multiplier(const std::string& text) {
   const auto colon = text.find(':');
   if (colon == std::string::npos)
-    throw std::invalid_argument(fmt::format("--distribution: '{}' is not FAMILY:name=value,...", text));
+    throw std::invalid_argument(
+        fmt::format("--distribution: '{}' is not FAMILY:name=value,...", text));
   const stats::Family family = stats::parse_family(text.substr(0, colon));
   std::map<std::string, double> given;
   std::string rest = text.substr(colon + 1);
   std::size_t start = 0;
   while (start <= rest.size()) {
     const auto comma = rest.find(',', start);
-    const std::string cell = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string cell =
+        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto eq = cell.find('=');
-    const auto v = eq == std::string::npos ? std::nullopt : parse_finite_number(cell.substr(eq + 1));
-    if (!v) throw std::invalid_argument(fmt::format("--distribution {}: '{}' is not name=number", text, cell));
+    const auto v =
+        eq == std::string::npos ? std::nullopt : parse_finite_number(cell.substr(eq + 1));
+    if (!v)
+      throw std::invalid_argument(
+          fmt::format("--distribution {}: '{}' is not name=number", text, cell));
     given[cell.substr(0, eq)] = *v;
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -691,13 +771,14 @@ stats::Distribution parse_multiplier(const std::string& text) {
   for (auto name : stats::parameter_names(family)) {
     auto it = given.find(std::string(name));
     if (it == given.end())
-      throw std::invalid_argument(fmt::format("--distribution {}: parameter {} is missing", text, name));
+      throw std::invalid_argument(
+          fmt::format("--distribution {}: parameter {} is missing", text, name));
     p.push_back(it->second);
     given.erase(it);
   }
   if (!given.empty())
-    throw std::invalid_argument(fmt::format("--distribution {}: unknown parameter '{}' for {}", text,
-                                            given.begin()->first, stats::to_string(family)));
+    throw std::invalid_argument(fmt::format("--distribution {}: unknown parameter '{}' for {}",
+                                            text, given.begin()->first, stats::to_string(family)));
   return stats::Distribution(family, p);
 }
 
@@ -711,20 +792,24 @@ json distribution_json(const stats::Distribution& d) {
 stats::Distribution distribution_from_json(const json& j) {
   const stats::Family f = stats::parse_family(j.at("family").get<std::string>());
   std::vector<double> p;
-  for (auto name : stats::parameter_names(f)) p.push_back(j.at("parameters").at(std::string(name)).get<double>());
+  for (auto name : stats::parameter_names(f))
+    p.push_back(j.at("parameters").at(std::string(name)).get<double>());
   return stats::Distribution(f, p);
 }
 
 void run_variability(const VariabilityArgs& a) {
   check_common(a.common);
-  if (a.repeats < 1) throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
+  if (a.repeats < 1)
+    throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
   if (!(a.cov >= 0.0) || !std::isfinite(a.cov))
     throw std::invalid_argument(fmt::format("--cov is {}, but must be >= 0", a.cov));
-  const stats::Distribution multiplier = a.distribution.empty()
-                                             ? stats::Distribution(stats::Family::normal, {1.0, std::max(a.cov, 1e-12)})
-                                             : parse_multiplier(a.distribution);
+  const stats::Distribution multiplier =
+      a.distribution.empty()
+          ? stats::Distribution(stats::Family::normal, {1.0, std::max(a.cov, 1e-12)})
+          : parse_multiplier(a.distribution);
   const auto mixtures = resolve_mixtures(a.common);
-  check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)", mixtures.size(), a.repeats),
+  check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)",
+                          mixtures.size(), a.repeats),
               static_cast<double>(mixtures.size()) * (a.repeats + 1.0), kMaxSweepRuns, "runs",
               "each run is a DEM IDT test");
   const std::string materials = materials_path(a.common);
@@ -754,30 +839,38 @@ void run_variability(const VariabilityArgs& a) {
     const lab::LabResult r = sweep_idt(config, [&](dem::Model& model) {
       if (config.at("reference").get<bool>()) return;
       stats::Engine engine(config.at("seed").get<std::uint64_t>());
-      changed = an::draw_aggregate_bond_strengths(model, distribution_from_json(config.at("multiplier")),
-                                                  config.at("lower_bound").get<double>(), engine);
+      changed =
+          an::draw_aggregate_bond_strengths(model, distribution_from_json(config.at("multiplier")),
+                                            config.at("lower_bound").get<double>(), engine);
     });
-    return json{{"strength_kPa", r.strength * 1e-3}, {"peak_N", r.peak_load}, {"steps", r.steps},
-                {"outcome", lab::to_string(r.outcome)}, {"aa_bonds_drawn", changed}};
+    return json{{"strength_kPa", r.strength * 1e-3},
+                {"peak_N", r.peak_load},
+                {"steps", r.steps},
+                {"outcome", lab::to_string(r.outcome)},
+                {"aa_bonds_drawn", changed}};
   };
-  json description{{"command", "variability"}, {"repeats", a.repeats}, {"multiplier", distribution_json(multiplier)}};
+  json description{{"command", "variability"},
+                   {"repeats", a.repeats},
+                   {"multiplier", distribution_json(multiplier)}};
   const sw::Sweep sweep("variability", configs, description);
-  note(a.common, fmt::format("variability: {} runs ({} mixtures x ({} repeats + 1 reference))", sweep.size(),
-                             mixtures.size(), a.repeats));
+  note(a.common, fmt::format("variability: {} runs ({} mixtures x ({} repeats + 1 reference))",
+                             sweep.size(), mixtures.size(), a.repeats));
   const sw::SweepResult res = execute_sweep(sweep, run, out, a.sweep, a.common.quiet);
   if (!res.coordinator) return;
   stopped_note(res, out, "variability");
 
   // Lab means (and sd where known): data/lab/idt_strength_hard_limestone.csv (seed table 3.3)
   // unless --lab gives another CSV with columns mixture, mean_kPa, sd_kPa (sd may be empty).
-  const fs::path lab_file = a.lab_csv.empty() ? data_dir() / "lab/idt_strength_hard_limestone.csv" : fs::path(a.lab_csv);
+  const fs::path lab_file =
+      a.lab_csv.empty() ? data_dir() / "lab/idt_strength_hard_limestone.csv" : fs::path(a.lab_csv);
   std::map<std::string, double> lab_mean, lab_sd;
   {
     CsvColumnOptions by_mixture;
     by_mixture.group_column = "mixture";
     by_mixture.skip_missing = true;
     const CsvColumn means = read_csv_column(lab_file, "mean_kPa", by_mixture);
-    for (std::size_t i = 0; i < means.values.size(); ++i) lab_mean[means.groups[i]] = means.values[i];
+    for (std::size_t i = 0; i < means.values.size(); ++i)
+      lab_mean[means.groups[i]] = means.values[i];
     // An sd column whose cells are all empty (the seed tabulates no lab scatter) means "not
     // known"; any other problem with it is bad input as usual.
     try {
@@ -788,14 +881,18 @@ void run_variability(const VariabilityArgs& a) {
     }
   }
   std::string runs_csv = "mixture,reference,repeat,seed,strength_kPa,peak_N,outcome\n";
-  std::string sum_csv = "mixture,reference_strength_kPa,n,mean_kPa,sd_kPa,cov_pct,lab_mean_kPa,lab_sd_kPa\n";
+  std::string sum_csv =
+      "mixture,reference_strength_kPa,n,mean_kPa,sd_kPa,cov_pct,lab_mean_kPa,lab_sd_kPa\n";
   json rows = json::array();
-  Figure fig = make_figure("Mixture strength with variable aggregate bond strength (seed figure 3.10)",
-                           "mixture", "IDT strength (kPa)");
+  Figure fig =
+      make_figure("Mixture strength with variable aggregate bond strength (seed figure 3.10)",
+                  "mixture", "IDT strength (kPa)");
   Series model_pts = make_series("model repeats", SeriesStyle::points);
-  Series model_mean = make_series("model mean (sd in variability_summary.csv)", SeriesStyle::points);
+  Series model_mean =
+      make_series("model mean (sd in variability_summary.csv)", SeriesStyle::points);
   model_mean.color = "#d62728";
-  Series lab_pts = make_series("lab mean (" + lab_file.filename().string() + ")", SeriesStyle::points);
+  Series lab_pts =
+      make_series("lab mean (" + lab_file.filename().string() + ")", SeriesStyle::points);
   lab_pts.color = "#2ca02c";
   for (std::size_t mi = 0; mi < mixtures.size(); ++mi) {
     std::vector<double> s;
@@ -804,8 +901,9 @@ void run_variability(const VariabilityArgs& a) {
       const json c = sweep.config(rec.index);
       if (c["mixture"] != mixtures[mi].label) continue;
       const double v = rec.summary.at("strength_kPa").get<double>();
-      runs_csv += fmt::format("{},{},{},{},{},{},{}\n", mixtures[mi].label, c["reference"].get<bool>() ? 1 : 0,
-                              c.value("repeat", -1), c.value("seed", std::uint64_t{0}), csv_cell(v),
+      runs_csv += fmt::format("{},{},{},{},{},{},{}\n", mixtures[mi].label,
+                              c["reference"].get<bool>() ? 1 : 0, c.value("repeat", -1),
+                              c.value("seed", std::uint64_t{0}), csv_cell(v),
                               csv_cell(rec.summary.at("peak_N").get<double>()),
                               rec.summary.at("outcome").get<std::string>());
       if (c["reference"].get<bool>()) {
@@ -820,11 +918,16 @@ void run_variability(const VariabilityArgs& a) {
     model_mean.x.push_back(static_cast<double>(mi + 1)), model_mean.y.push_back(ms.mean);
     const auto lm = lab_mean.find(mixtures[mi].label);
     const auto ls = lab_sd.find(mixtures[mi].label);
-    sum_csv += fmt::format("{},{},{},{},{},{},{},{}\n", mixtures[mi].label, csv_cell(ref), ms.n, csv_cell(ms.mean),
-                           csv_cell(ms.sd), csv_cell(100.0 * ms.sd / ms.mean),
-                           lm == lab_mean.end() ? "" : csv_cell(lm->second), ls == lab_sd.end() ? "" : csv_cell(ls->second));
-    json row{{"mixture", mixtures[mi].label}, {"reference_strength_kPa", ref}, {"n", ms.n},
-             {"mean_kPa", ms.mean}, {"sd_kPa", ms.sd}, {"cov_pct", 100.0 * ms.sd / ms.mean},
+    sum_csv += fmt::format("{},{},{},{},{},{},{},{}\n", mixtures[mi].label, csv_cell(ref), ms.n,
+                           csv_cell(ms.mean), csv_cell(ms.sd), csv_cell(100.0 * ms.sd / ms.mean),
+                           lm == lab_mean.end() ? "" : csv_cell(lm->second),
+                           ls == lab_sd.end() ? "" : csv_cell(ls->second));
+    json row{{"mixture", mixtures[mi].label},
+             {"reference_strength_kPa", ref},
+             {"n", ms.n},
+             {"mean_kPa", ms.mean},
+             {"sd_kPa", ms.sd},
+             {"cov_pct", 100.0 * ms.sd / ms.mean},
              {"lab_mean_kPa", lm == lab_mean.end() ? json(nullptr) : json(lm->second)},
              {"lab_sd_kPa", ls == lab_sd.end() ? json(nullptr) : json(ls->second)}};
     if (lm != lab_mean.end()) {
@@ -840,9 +943,13 @@ void run_variability(const VariabilityArgs& a) {
   write_file_atomic(out / "variability_runs.csv", runs_csv);
   write_file_atomic(out / "variability_summary.csv", sum_csv);
   render_figure(fig, out / "variability");
-  json summary{{"mixtures", rows}, {"multiplier", distribution_json(multiplier)},
-               {"note", "AA bond strengths (normal and shear) x one draw per bond, truncated below at lower_bound"},
-               {"files", {"variability_runs.csv", "variability_summary.csv", "variability.svg", "sweep.db"}}};
+  json summary{
+      {"mixtures", rows},
+      {"multiplier", distribution_json(multiplier)},
+      {"note",
+       "AA bond strengths (normal and shear) x one draw per bond, truncated below at lower_bound"},
+      {"files",
+       {"variability_runs.csv", "variability_summary.csv", "variability.svg", "sweep.db"}}};
   json run_doc = run_info(description);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
@@ -879,7 +986,9 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
   std::vector<double> out;
   auto num = [&](const std::string& cell) {
     const auto v = parse_finite_number(cell);
-    if (!v) throw std::invalid_argument(fmt::format("{}: '{}' is not a number (in '{}')", option, cell, text));
+    if (!v)
+      throw std::invalid_argument(
+          fmt::format("{}: '{}' is not a number (in '{}')", option, cell, text));
     return *v;
   };
   const auto c1 = text.find(':');
@@ -890,16 +999,20 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
     const double from = num(text.substr(0, c1)), to = num(text.substr(c1 + 1, c2 - c1 - 1)),
                  step = num(text.substr(c2 + 1));
     if (!(step > 0.0) || to < from)
-      throw std::invalid_argument(fmt::format("{}: '{}' needs STEP > 0 and TO >= FROM", option, text));
+      throw std::invalid_argument(
+          fmt::format("{}: '{}' needs STEP > 0 and TO >= FROM", option, text));
     const auto n = static_cast<std::size_t>(std::floor((to - from) / step + 1e-9)) + 1;
-    if (n > 10000) throw std::invalid_argument(fmt::format("{}: '{}' gives {} values (limit 10000)", option, text, n));
+    if (n > 10000)
+      throw std::invalid_argument(
+          fmt::format("{}: '{}' gives {} values (limit 10000)", option, text, n));
     for (std::size_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
     return out;
   }
   std::size_t start = 0;
   while (start <= text.size()) {
     const auto comma = text.find(',', start);
-    out.push_back(num(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    out.push_back(
+        num(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -923,7 +1036,8 @@ SoftSpec soft_spec(const BlendArgs& a, const std::string& hard_materials, double
     const auto& h = hard.contacts[dem::ContactType::aggregate_aggregate];
     const auto& w = soft.contacts[dem::ContactType::aggregate_aggregate];
     if (!(h.bond_normal > 0.0 && h.bond_shear > 0.0))
-      throw std::invalid_argument(fmt::format("--materials {}: contact.AA bond strengths must be > 0", hard_materials));
+      throw std::invalid_argument(
+          fmt::format("--materials {}: contact.AA bond strengths must be > 0", hard_materials));
     s.normal_factor = w.bond_normal / h.bond_normal;
     s.shear_factor = w.bond_shear / h.bond_shear;
     s.description = {{"source", "preset"}, {"soft_materials", a.soft_materials}};
@@ -932,7 +1046,9 @@ SoftSpec soft_spec(const BlendArgs& a, const std::string& hard_materials, double
       throw std::invalid_argument(fmt::format("--ratio is {}, but must be > 0", ratio));
     s.normal_factor = s.shear_factor = 1.0 / ratio;
     s.description = {{"source", "ratio"},
-                     {"note", "soft aggregate = the hard preset's AA bond strengths / ratio (no calibrated soft preset given)"}};
+                     {"note",
+                      "soft aggregate = the hard preset's AA bond strengths / ratio (no calibrated "
+                      "soft preset given)"}};
   }
   s.description["hard_to_soft_ratio_normal"] = 1.0 / s.normal_factor;
   s.description["normal_factor"] = s.normal_factor;
@@ -946,9 +1062,11 @@ struct BlendPick {
 };
 
 BlendPick blend_pick(const json& config) {
-  BlendPick b{prepare_lab(config.at("specimen").get<std::string>(), config.at("materials").get<std::string>(),
-                          lab::LabTest::idt, config.at("thickness_mm").get<double>(), 1.0),
-              {}, {}};
+  BlendPick b{prepare_lab(config.at("specimen").get<std::string>(),
+                          config.at("materials").get<std::string>(), lab::LabTest::idt,
+                          config.at("thickness_mm").get<double>(), 1.0),
+              {},
+              {}};
   b.grains = an::grain_ids(b.setup.model);
   stats::Engine engine(config.at("seed").get<std::uint64_t>());
   b.soft = an::choose_soft_grains(b.grains, config.at("soft_percent").get<double>(), engine);
@@ -957,17 +1075,26 @@ BlendPick blend_pick(const json& config) {
 
 json blend_run(const json& config, const sw::RunContext&) {
   BlendPick b = blend_pick(config);
-  const std::size_t softened = an::soften_grains(b.setup.model, b.soft, config.at("soft_normal_factor").get<double>(),
-                                                 config.at("soft_shear_factor").get<double>());
-  const double central = an::central_soft_share(b.setup.model, b.soft, config.at("central_radius_mm").get<double>() * 1e-3);
+  const std::size_t softened =
+      an::soften_grains(b.setup.model, b.soft, config.at("soft_normal_factor").get<double>(),
+                        config.at("soft_shear_factor").get<double>());
+  const double central = an::central_soft_share(
+      b.setup.model, b.soft, config.at("central_radius_mm").get<double>() * 1e-3);
   const double area = an::soft_area_share(b.setup.model, b.soft);
   lab::add_loading_walls(b.setup.model, lab::LabTest::idt, b.setup.materials);
   const lab::LabResult r = lab::run_lab_test(
       b.setup.model, lab::LabTest::idt, b.setup.specimen.size_m, b.setup.specimen.width_m,
-      lab_options(config.at("velocity_mm_s").get<double>(), config.at("max_steps").get<std::size_t>(), false, 1));
-  return json{{"strength_kPa", r.strength * 1e-3}, {"peak_N", r.peak_load}, {"steps", r.steps},
-              {"outcome", lab::to_string(r.outcome)}, {"grains", b.grains.size()}, {"soft_grains", b.soft.size()},
-              {"soft_area_share", area}, {"central_soft_share", central}, {"aa_bonds_softened", softened}};
+      lab_options(config.at("velocity_mm_s").get<double>(),
+                  config.at("max_steps").get<std::size_t>(), false, 1));
+  return json{{"strength_kPa", r.strength * 1e-3},
+              {"peak_N", r.peak_load},
+              {"steps", r.steps},
+              {"outcome", lab::to_string(r.outcome)},
+              {"grains", b.grains.size()},
+              {"soft_grains", b.soft.size()},
+              {"soft_area_share", area},
+              {"central_soft_share", central},
+              {"aa_bonds_softened", softened}};
 }
 
 void write_blend_picture(const fs::path& path, const json& config, const std::string& title) {
@@ -977,7 +1104,8 @@ void write_blend_picture(const fs::path& path, const json& config, const std::st
   for (const auto& d : b.setup.model.disks)
     if (d.grain < 0) svg.square(d.position.x, d.position.y, 2 * d.radius, "#f2f2f2");
   draw_aggregate(svg, b.setup.model, [&](std::int32_t g) {
-    return std::binary_search(b.soft.begin(), b.soft.end(), g) ? std::string("#e6891f") : std::string("#5a5a5a");
+    return std::binary_search(b.soft.begin(), b.soft.end(), g) ? std::string("#e6891f")
+                                                               : std::string("#5a5a5a");
   });
   svg.label(10, 20, title);
   svg.label(10, 40, "hard aggregate (dark grey), soft aggregate (orange), matrix (light)");
@@ -989,7 +1117,8 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
   const auto mx = an::mean_sd(x).mean, my = an::mean_sd(y).mean;
   double sxy = 0, sxx = 0, syy = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
-    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx), syy += (y[i] - my) * (y[i] - my);
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx),
+        syy += (y[i] - my) * (y[i] - my);
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
@@ -999,34 +1128,47 @@ std::string lower(std::string s) {
 }
 
 // Linear interpolation of y(x) at xq (x ascending), or nullopt outside [x0, xn].
-std::optional<double> interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+std::optional<double> interpolate(const std::vector<double>& x, const std::vector<double>& y,
+                                  double xq) {
   for (std::size_t k = 0; k + 1 < x.size(); ++k)
-    if (xq >= x[k] && xq <= x[k + 1]) return y[k] + (xq - x[k]) / (x[k + 1] - x[k]) * (y[k + 1] - y[k]);
+    if (xq >= x[k] && xq <= x[k + 1])
+      return y[k] + (xq - x[k]) / (x[k + 1] - x[k]) * (y[k + 1] - y[k]);
   if (x.size() == 1 && xq == x[0]) return y[0];
   return std::nullopt;
 }
 
 void run_blend(const BlendArgs& a) {
   check_common(a.common);
-  if (a.repeats < 1) throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
+  if (a.repeats < 1)
+    throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
   if (a.chart_repeats < 1)
-    throw std::invalid_argument(fmt::format("--chart-repeats is {}, but must be >= 1", a.chart_repeats));
+    throw std::invalid_argument(
+        fmt::format("--chart-repeats is {}, but must be >= 1", a.chart_repeats));
   if (!(a.central_radius_mm > 0.0))
-    throw std::invalid_argument(fmt::format("--central-radius-mm is {}, but must be > 0", a.central_radius_mm));
+    throw std::invalid_argument(
+        fmt::format("--central-radius-mm is {}, but must be > 0", a.central_radius_mm));
   std::vector<double> percents = parse_numbers("--percents", a.percents);
   std::sort(percents.begin(), percents.end());
   percents.erase(std::unique(percents.begin(), percents.end()), percents.end());
   for (double p : percents)
-    if (!(p >= 0.0 && p <= 100.0)) throw std::invalid_argument(fmt::format("--percents: {} is not in [0, 100]", p));
-  if (percents.front() != 0.0) percents.insert(percents.begin(), 0.0);  // the reference of every reduction
-  const std::vector<double> chart_ratios = a.chart_ratios.empty() ? std::vector<double>{} : parse_numbers("--chart-ratios", a.chart_ratios);
+    if (!(p >= 0.0 && p <= 100.0))
+      throw std::invalid_argument(fmt::format("--percents: {} is not in [0, 100]", p));
+  if (percents.front() != 0.0)
+    percents.insert(percents.begin(), 0.0);  // the reference of every reduction
+  const std::vector<double> chart_ratios = a.chart_ratios.empty()
+                                               ? std::vector<double>{}
+                                               : parse_numbers("--chart-ratios", a.chart_ratios);
   if (!a.chart_ratios.empty() && !a.soft_materials.empty())
-    throw std::invalid_argument("--chart-ratios sweeps hard/soft ratios, so it cannot be combined with --soft-materials");
+    throw std::invalid_argument(
+        "--chart-ratios sweeps hard/soft ratios, so it cannot be combined with --soft-materials");
   const auto mixtures = resolve_mixtures(a.common);
-  check_count(fmt::format("blend: {} mixtures x {} --percents x {} --repeats (+ {} --chart-ratios x {} --chart-repeats)",
-                          mixtures.size(), percents.size(), a.repeats, chart_ratios.size(), a.chart_repeats),
+  check_count(fmt::format("blend: {} mixtures x {} --percents x {} --repeats (+ {} --chart-ratios "
+                          "x {} --chart-repeats)",
+                          mixtures.size(), percents.size(), a.repeats, chart_ratios.size(),
+                          a.chart_repeats),
               static_cast<double>(percents.size()) *
-                  (static_cast<double>(mixtures.size()) * a.repeats + static_cast<double>(chart_ratios.size()) * a.chart_repeats),
+                  (static_cast<double>(mixtures.size()) * a.repeats +
+                   static_cast<double>(chart_ratios.size()) * a.chart_repeats),
               kMaxSweepRuns, "runs", "each run is a DEM IDT test");
   const std::string materials = materials_path(a.common);
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
@@ -1036,16 +1178,19 @@ void run_blend(const BlendArgs& a) {
   const fs::path& out = folder.path();
   const SoftSpec main_soft = soft_spec(a, materials, a.ratio);
   std::string chart_mixture = a.chart_mixture.empty() ? mixtures.front().label : a.chart_mixture;
-  const auto chart_m = std::find_if(mixtures.begin(), mixtures.end(), [&](const Mixture& m) { return m.label == chart_mixture; });
+  const auto chart_m = std::find_if(mixtures.begin(), mixtures.end(),
+                                    [&](const Mixture& m) { return m.label == chart_mixture; });
   if (!chart_ratios.empty() && chart_m == mixtures.end())
-    throw std::invalid_argument(fmt::format("--chart-mixture '{}' is not one of the mixtures", chart_mixture));
+    throw std::invalid_argument(
+        fmt::format("--chart-mixture '{}' is not one of the mixtures", chart_mixture));
 
   // Jobs. Repeat r draws its soft grains with seed + r: a partial Fisher-Yates shuffle whose first
   // s picks are the soft grains, so with the same seed the soft set at a lower percentage is a
   // subset of the one at a higher percentage (common random numbers: the curve of one repeat is
   // smooth). 0 % and 100 % have a single possible blend, so they run once.
   std::vector<json> configs;
-  auto add_jobs = [&](const std::string& study, const Mixture& m, const SoftSpec& soft, int repeats, bool with_zero) {
+  auto add_jobs = [&](const std::string& study, const Mixture& m, const SoftSpec& soft, int repeats,
+                      bool with_zero) {
     for (double p : percents) {
       if (p == 0.0 && !with_zero) continue;
       const int n = (p == 0.0 || p == 100.0) ? 1 : repeats;
@@ -1067,13 +1212,23 @@ void run_blend(const BlendArgs& a) {
     if (std::abs(ratio * main_soft.normal_factor - 1.0) < 1e-12) continue;  // the main study has it
     add_jobs("chart", *chart_m, soft_spec(a, materials, ratio), a.chart_repeats, false);
   }
-  json description{{"command", "blend"}, {"percents", percents}, {"repeats", a.repeats}, {"seed", a.seed},
-                   {"soft", main_soft.description}, {"chart_ratios", chart_ratios},
-                   {"chart_mixture", chart_mixture}, {"chart_repeats", a.chart_repeats}};
+  json description{{"command", "blend"},
+                   {"percents", percents},
+                   {"repeats", a.repeats},
+                   {"seed", a.seed},
+                   {"soft", main_soft.description},
+                   {"chart_ratios", chart_ratios},
+                   {"chart_mixture", chart_mixture},
+                   {"chart_repeats", a.chart_repeats}};
   const sw::Sweep sweep("blend", configs, description);
-  note(a.common, fmt::format("blend: {} runs ({} mixtures x {} percentages, {} repeats; {} chart runs)", sweep.size(),
-                             mixtures.size(), percents.size(), a.repeats,
-                             sweep.size() - mixtures.size() * (percents.size() > 2 ? (percents.size() - 2) * static_cast<std::size_t>(a.repeats) + 2 : percents.size())));
+  note(a.common,
+       fmt::format(
+           "blend: {} runs ({} mixtures x {} percentages, {} repeats; {} chart runs)", sweep.size(),
+           mixtures.size(), percents.size(), a.repeats,
+           sweep.size() - mixtures.size() *
+                              (percents.size() > 2
+                                   ? (percents.size() - 2) * static_cast<std::size_t>(a.repeats) + 2
+                                   : percents.size())));
   const sw::SweepResult res = execute_sweep(sweep, blend_run, out, a.sweep, a.common.quiet);
   if (!res.coordinator) return;
   stopped_note(res, out, "blend");
@@ -1083,27 +1238,32 @@ void run_blend(const BlendArgs& a) {
     std::string study, mixture;
     double factor, percent;
     bool operator<(const Key& o) const {
-      return std::tie(study, mixture, factor, percent) < std::tie(o.study, o.mixture, o.factor, o.percent);
+      return std::tie(study, mixture, factor, percent) <
+             std::tie(o.study, o.mixture, o.factor, o.percent);
     }
   };
   std::map<Key, std::vector<double>> strengths;
-  std::map<Key, std::vector<std::pair<double, double>>> segregation;  // (central - area share, strength)
+  std::map<Key, std::vector<std::pair<double, double>>>
+      segregation;  // (central - area share, strength)
   std::string runs_csv =
-      "study,mixture,hard_to_soft_ratio,soft_pct,repeat,seed,strength_kPa,peak_N,grains,soft_grains,"
+      "study,mixture,hard_to_soft_ratio,soft_pct,repeat,seed,strength_kPa,peak_N,grains,soft_"
+      "grains,"
       "soft_area_share,central_soft_share,outcome\n";
   for (const auto& rec : res.runs) {
     const json& c = sweep.config(rec.index);
     const json& s = rec.summary;
     const Key k{c["study"], c["mixture"], c["soft_normal_factor"], c["soft_percent"]};
     strengths[k].push_back(s["strength_kPa"].get<double>());
-    segregation[k].emplace_back(s["central_soft_share"].get<double>() - s["soft_area_share"].get<double>(),
-                                s["strength_kPa"].get<double>());
-    runs_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", k.study, k.mixture, csv_cell(1.0 / k.factor),
-                            csv_cell(k.percent), c["repeat"].get<int>(), c["seed"].get<std::uint64_t>(),
-                            csv_cell(s["strength_kPa"].get<double>()), csv_cell(s["peak_N"].get<double>()),
-                            s["grains"].get<std::size_t>(), s["soft_grains"].get<std::size_t>(),
-                            csv_cell(s["soft_area_share"].get<double>()), csv_cell(s["central_soft_share"].get<double>()),
-                            s["outcome"].get<std::string>());
+    segregation[k].emplace_back(
+        s["central_soft_share"].get<double>() - s["soft_area_share"].get<double>(),
+        s["strength_kPa"].get<double>());
+    runs_csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", k.study, k.mixture, csv_cell(1.0 / k.factor),
+        csv_cell(k.percent), c["repeat"].get<int>(), c["seed"].get<std::uint64_t>(),
+        csv_cell(s["strength_kPa"].get<double>()), csv_cell(s["peak_N"].get<double>()),
+        s["grains"].get<std::size_t>(), s["soft_grains"].get<std::size_t>(),
+        csv_cell(s["soft_area_share"].get<double>()),
+        csv_cell(s["central_soft_share"].get<double>()), s["outcome"].get<std::string>());
   }
   auto reference = [&](const std::string& mixture) {
     return an::mean_sd(strengths.at(Key{"main", mixture, main_soft.normal_factor, 0.0})).mean;
@@ -1111,13 +1271,17 @@ void run_blend(const BlendArgs& a) {
 
   // Mean / sd / reduction per percentage (table 4.1, figures 4.5 to 4.8).
   std::string sum_csv = "mixture,soft_pct,n,mean_kPa,sd_kPa,reduction_pct\n";
-  Figure fig = make_figure(fmt::format("Blend strength against soft aggregate (hard/soft ratio {:.3g})", 1.0 / main_soft.normal_factor),
-                           "soft aggregate (% of grains)", "IDT strength (kPa)");
-  Figure seg_fig = make_figure("Segregation: strength against soft aggregate near the centre (seed figure 4.9)",
-                               "central soft share - overall soft share", "strength / mean at its percentage");
+  Figure fig =
+      make_figure(fmt::format("Blend strength against soft aggregate (hard/soft ratio {:.3g})",
+                              1.0 / main_soft.normal_factor),
+                  "soft aggregate (% of grains)", "IDT strength (kPa)");
+  Figure seg_fig =
+      make_figure("Segregation: strength against soft aggregate near the centre (seed figure 4.9)",
+                  "central soft share - overall soft share", "strength / mean at its percentage");
   json rows = json::object();
   json seg_json = json::object();
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> curve;  // mixture: p, mean
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>>
+      curve;  // mixture: p, mean
   std::string seg_csv = "mixture,soft_pct,central_minus_overall_soft_share,strength_over_mean\n";
   for (const auto& m : mixtures) {
     const double ref = reference(m.label);
@@ -1129,15 +1293,21 @@ void run_blend(const BlendArgs& a) {
       const Key k{"main", m.label, main_soft.normal_factor, p};
       const an::MeanSd ms = an::mean_sd(strengths.at(k));
       const double red = an::reduction_percent(ms.mean, ref);
-      sum_csv += fmt::format("{},{},{},{},{},{}\n", m.label, csv_cell(p), ms.n, csv_cell(ms.mean), csv_cell(ms.sd), csv_cell(red));
-      rows[m.label].push_back({{"soft_pct", p}, {"n", ms.n}, {"mean_kPa", ms.mean}, {"sd_kPa", ms.sd}, {"reduction_pct", red}});
+      sum_csv += fmt::format("{},{},{},{},{},{}\n", m.label, csv_cell(p), ms.n, csv_cell(ms.mean),
+                             csv_cell(ms.sd), csv_cell(red));
+      rows[m.label].push_back({{"soft_pct", p},
+                               {"n", ms.n},
+                               {"mean_kPa", ms.mean},
+                               {"sd_kPa", ms.sd},
+                               {"reduction_pct", red}});
       s.x.push_back(p), s.y.push_back(ms.mean);
       lo.x.push_back(p), lo.y.push_back(ms.mean + ms.sd), lo.y_low.push_back(ms.mean - ms.sd);
       curve[m.label].first.push_back(p), curve[m.label].second.push_back(ms.mean);
       if (p > 0.0 && p < 100.0)
         for (const auto& [dx, v] : segregation.at(k)) {
           sx.push_back(dx), sy.push_back(v / ms.mean);
-          seg_csv += fmt::format("{},{},{},{}\n", m.label, csv_cell(p), csv_cell(dx), csv_cell(v / ms.mean));
+          seg_csv += fmt::format("{},{},{},{}\n", m.label, csv_cell(p), csv_cell(dx),
+                                 csv_cell(v / ms.mean));
         }
     }
     fig.series.push_back(lo);
@@ -1156,17 +1326,22 @@ void run_blend(const BlendArgs& a) {
     if (p == 0.0) continue;
     t41 += fmt::format("{},{}", csv_cell(p), csv_cell(1.0 / main_soft.normal_factor));
     for (const auto& m : mixtures)
-      t41 += "," + csv_cell(an::reduction_percent(an::mean_sd(strengths.at(Key{"main", m.label, main_soft.normal_factor, p})).mean,
-                                                  reference(m.label)));
+      t41 += "," +
+             csv_cell(an::reduction_percent(
+                 an::mean_sd(strengths.at(Key{"main", m.label, main_soft.normal_factor, p})).mean,
+                 reference(m.label)));
     t41 += "\n";
   }
 
   // Lab comparison (table 4.2): percent change against the 0 % blend, model interpolated to the
   // lab's percentages.
-  const fs::path lab_file = a.lab_csv.empty() ? data_dir() / "seed-tables/table_4_2_lab_blend_idt_psi.csv" : fs::path(a.lab_csv);
+  const fs::path lab_file = a.lab_csv.empty()
+                                ? data_dir() / "seed-tables/table_4_2_lab_blend_idt_psi.csv"
+                                : fs::path(a.lab_csv);
   std::string cmp_csv = "mixture,soft_pct,lab_change_pct,model_change_pct\n";
-  Figure cmp_fig = make_figure("Change in IDT strength against the 0 % blend: lab (table 4.2) and model",
-                               "soft aggregate (%)", "change (%)");
+  Figure cmp_fig =
+      make_figure("Change in IDT strength against the 0 % blend: lab (table 4.2) and model",
+                  "soft aggregate (%)", "change (%)");
   json cmp_json = json::object();
   {
     const auto header = read_csv_header(lab_file);
@@ -1187,11 +1362,15 @@ void run_blend(const BlendArgs& a) {
         const double lab_change = an::percent_change(val.values[i], lab0);
         const auto model = interpolate(curve[m.label].first, curve[m.label].second, pct.values[i]);
         const std::optional<double> model_change =
-            model ? std::optional<double>(an::percent_change(*model, reference(m.label))) : std::nullopt;
-        cmp_csv += fmt::format("{},{},{},{}\n", m.label, csv_cell(pct.values[i]), csv_cell(lab_change),
-                               model_change ? csv_cell(*model_change) : std::string());
-        cmp_json[m.label].push_back({{"soft_pct", pct.values[i]}, {"lab_change_pct", lab_change},
-                                     {"model_change_pct", model_change ? json(*model_change) : json(nullptr)}});
+            model ? std::optional<double>(an::percent_change(*model, reference(m.label)))
+                  : std::nullopt;
+        cmp_csv +=
+            fmt::format("{},{},{},{}\n", m.label, csv_cell(pct.values[i]), csv_cell(lab_change),
+                        model_change ? csv_cell(*model_change) : std::string());
+        cmp_json[m.label].push_back(
+            {{"soft_pct", pct.values[i]},
+             {"lab_change_pct", lab_change},
+             {"model_change_pct", model_change ? json(*model_change) : json(nullptr)}});
         ls.x.push_back(pct.values[i]), ls.y.push_back(lab_change);
         if (model_change) ms.x.push_back(pct.values[i]), ms.y.push_back(*model_change);
       }
@@ -1208,32 +1387,39 @@ void run_blend(const BlendArgs& a) {
   if (!chart_ratios.empty()) {
     std::vector<double> factors;
     for (const auto& [k, v] : strengths)
-      if (k.mixture == chart_mixture && (k.study == "chart" || k.study == "main")) factors.push_back(k.factor);
+      if (k.mixture == chart_mixture && (k.study == "chart" || k.study == "main"))
+        factors.push_back(k.factor);
     std::sort(factors.begin(), factors.end());
     factors.erase(std::unique(factors.begin(), factors.end()), factors.end());
     std::sort(factors.begin(), factors.end(), [](double x, double y) { return 1 / x < 1 / y; });
     const double ref = reference(chart_mixture);
-    std::map<double, std::pair<std::vector<double>, std::vector<double>>> by_ratio;  // ratio: p, reduction
+    std::map<double, std::pair<std::vector<double>, std::vector<double>>>
+        by_ratio;  // ratio: p, reduction
     for (double f : factors) {
       const std::string study = f == main_soft.normal_factor ? "main" : "chart";
       for (double p : percents) {
-        std::vector<double> v = p == 0.0 ? strengths.at(Key{"main", chart_mixture, main_soft.normal_factor, 0.0})
-                                         : strengths.at(Key{study, chart_mixture, f, p});
+        std::vector<double> v =
+            p == 0.0 ? strengths.at(Key{"main", chart_mixture, main_soft.normal_factor, 0.0})
+                     : strengths.at(Key{study, chart_mixture, f, p});
         const an::MeanSd ms = an::mean_sd(v);
         const double red = an::reduction_percent(ms.mean, ref);
-        chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n, csv_cell(ms.mean), csv_cell(red));
+        chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n,
+                                 csv_cell(ms.mean), csv_cell(red));
         by_ratio[1.0 / f].first.push_back(p), by_ratio[1.0 / f].second.push_back(red);
       }
     }
-    Figure chart = make_figure(fmt::format("Blending chart ({}): iso-lines of strength reduction (seed figure 4.21)", chart_mixture),
-                               "soft aggregate (%)", "hard/soft strength ratio");
+    Figure chart = make_figure(
+        fmt::format("Blending chart ({}): iso-lines of strength reduction (seed figure 4.21)",
+                    chart_mixture),
+        "soft aggregate (%)", "hard/soft strength ratio");
     chart_json = json::object();
     for (double level : {5.0, 10.0, 20.0, 30.0, 40.0, 50.0}) {
       Series iso = make_series(fmt::format("{:g} % reduction", level), SeriesStyle::line);
       for (const auto& [ratio, pr] : by_ratio) {
         const auto p = an::first_crossing(pr.first, pr.second, level);
         if (p) iso.x.push_back(*p), iso.y.push_back(ratio);
-        chart_json[fmt::format("{:g}", level)].push_back({{"ratio", ratio}, {"soft_pct", p ? json(*p) : json(nullptr)}});
+        chart_json[fmt::format("{:g}", level)].push_back(
+            {{"ratio", ratio}, {"soft_pct", p ? json(*p) : json(nullptr)}});
       }
       if (iso.x.size() >= 1) chart.series.push_back(iso);
     }
@@ -1246,8 +1432,9 @@ void run_blend(const BlendArgs& a) {
     json c = base_config("blend", m, materials, a.common);
     c["soft_percent"] = a.picture_percent;
     c["seed"] = a.seed;
-    write_blend_picture(out / fmt::format("blend_{}_{:g}pct.svg", m.label, a.picture_percent), c,
-                        fmt::format("{}: {:g} % soft grains (seed {})", m.label, a.picture_percent, a.seed));
+    write_blend_picture(
+        out / fmt::format("blend_{}_{:g}pct.svg", m.label, a.picture_percent), c,
+        fmt::format("{}: {:g} % soft grains (seed {})", m.label, a.picture_percent, a.seed));
   }
   write_file_atomic(out / "blend_runs.csv", runs_csv);
   write_file_atomic(out / "blend_summary.csv", sum_csv);
@@ -1256,8 +1443,13 @@ void run_blend(const BlendArgs& a) {
   write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp_csv);
   render_figure(fig, out / "blend_strength");
   // A figure without a point is not drawn (gnuplot refuses an empty range) and not listed.
-  json files{"blend_runs.csv", "blend_summary.csv", "strength_reduction_table_4_1.csv", "segregation.csv",
-             "lab_comparison_table_4_2.csv", "blend_strength.svg", "sweep.db"};
+  json files{"blend_runs.csv",
+             "blend_summary.csv",
+             "strength_reduction_table_4_1.csv",
+             "segregation.csv",
+             "lab_comparison_table_4_2.csv",
+             "blend_strength.svg",
+             "sweep.db"};
   if (!seg_fig.series.empty()) {
     render_figure(seg_fig, out / "segregation");
     files.push_back("segregation.svg");
@@ -1266,9 +1458,15 @@ void run_blend(const BlendArgs& a) {
     render_figure(cmp_fig, out / "lab_comparison");
     files.push_back("lab_comparison.svg");
   }
-  json summary{{"soft", main_soft.description}, {"runs", sweep.size()}, {"earlier_runs", res.earlier},
-               {"mixtures", rows}, {"segregation", seg_json}, {"lab_comparison", cmp_json},
-               {"lab_file", lab_file.string()}, {"blend_chart", chart_json}, {"files", files}};
+  json summary{{"soft", main_soft.description},
+               {"runs", sweep.size()},
+               {"earlier_runs", res.earlier},
+               {"mixtures", rows},
+               {"segregation", seg_json},
+               {"lab_comparison", cmp_json},
+               {"lab_file", lab_file.string()},
+               {"blend_chart", chart_json},
+               {"files", files}};
   json run_doc = run_info(description);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
@@ -1282,7 +1480,8 @@ void run_blend(const BlendArgs& a) {
     fmt::print("\n");
     for (std::size_t i = 0; i < percents.size(); ++i) {
       fmt::print("{:8g}", percents[i]);
-      for (const auto& m : mixtures) fmt::print(" {:12.1f}", rows[m.label][i]["reduction_pct"].get<double>());
+      for (const auto& m : mixtures)
+        fmt::print(" {:12.1f}", rows[m.label][i]["reduction_pct"].get<double>());
       fmt::print("\n");
     }
     fmt::print("written to {}\n", out.string());
@@ -1305,7 +1504,9 @@ void write_crack_picture(const fs::path& path, const dem::Model& model, const de
   std::sort(intact.begin(), intact.end());
   const std::array<std::string, 3> colour{"#d62728", "#1f77b4", "#2ca02c"};  // AA, MM, AM
   for (const auto& b : model.bonds) {
-    if (std::binary_search(intact.begin(), intact.end(), std::pair{std::min(b.i, b.j), std::max(b.i, b.j)})) continue;
+    if (std::binary_search(intact.begin(), intact.end(),
+                           std::pair{std::min(b.i, b.j), std::max(b.i, b.j)}))
+      continue;
     const auto t = static_cast<std::size_t>(model.type_of(b.i, b.j));
     if (t >= 3) continue;
     // a crack segment across the broken bond: perpendicular to the line between the disks
@@ -1315,7 +1516,8 @@ void write_crack_picture(const fs::path& path, const dem::Model& model, const de
     const double dx = q.x - p.x, dy = q.y - p.y, len = std::hypot(dx, dy);
     if (!(len > 0)) continue;
     const double h = 0.5 * (snap.disks[b.i].radius + snap.disks[b.j].radius);
-    svg.line(mx - dy / len * h, my + dx / len * h, mx + dy / len * h, my - dx / len * h, 2.0, colour[t]);
+    svg.line(mx - dy / len * h, my + dx / len * h, mx + dy / len * h, my - dx / len * h, 2.0,
+             colour[t]);
   }
   svg.label(10, 20, title);
   svg.label(10, 40, "broken bonds: aggregate (red), matrix (blue), interface (green)");
@@ -1331,7 +1533,8 @@ void run_cracks(const CracksArgs& a) {
   OutputFolder folder(out_dir(a.common, "cracks"));
   folder.keep_on_failure({"sweep.db*"});
   const fs::path& out = folder.path();
-  std::string stage_csv = "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
+  std::string stage_csv =
+      "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
   json rows = json::array();
   std::vector<double> matrix_pct, interface_pct, strength, energy;
   std::vector<std::string> files;
@@ -1341,80 +1544,107 @@ void run_cracks(const CracksArgs& a) {
     const LabSetup setup = idt_setup(m.specimen, materials, a.common.thickness_mm, 1.0);
     lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
     o.progress = progress_bar(!a.common.quiet);
-    const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
-                                               setup.specimen.width_m, o);
+    const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt,
+                                               setup.specimen.size_m, setup.specimen.width_m, o);
     if (!a.common.quiet) fmt::print(stderr, "\n");
-    json jr{{"mixture", m.label}, {"strength_kPa", r.strength * 1e-3}, {"peak_N", r.peak_load},
+    json jr{{"mixture", m.label},
+            {"strength_kPa", r.strength * 1e-3},
+            {"peak_N", r.peak_load},
             {"outcome", lab::to_string(r.outcome)}};
     auto add_stage = [&](const std::string& name, double load, const dem::Snapshot& snap) {
       const an::CrackCounts c = an::count_cracks(setup.model, snap);
-      stage_csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, name, csv_cell(load), c.broken[0],
-                               c.broken[1], c.broken[2], c.total_broken, csv_cell(c.percent[0]),
-                               csv_cell(c.percent[1]), csv_cell(c.percent[2]));
-      jr["stages"][name] = {{"load_N", load}, {"broken", {{"AA", c.broken[0]}, {"MM", c.broken[1]}, {"AM", c.broken[2]}}},
-                            {"total", c.total_broken},
-                            {"percent", {{"AA", c.percent[0]}, {"MM", c.percent[1]}, {"AM", c.percent[2]}}},
-                            {"percent_of_initial", {{"AA", c.percent_of_initial[0]}, {"MM", c.percent_of_initial[1]},
-                                                    {"AM", c.percent_of_initial[2]}}}};
+      stage_csv +=
+          fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, name, csv_cell(load), c.broken[0],
+                      c.broken[1], c.broken[2], c.total_broken, csv_cell(c.percent[0]),
+                      csv_cell(c.percent[1]), csv_cell(c.percent[2]));
+      jr["stages"][name] = {
+          {"load_N", load},
+          {"broken", {{"AA", c.broken[0]}, {"MM", c.broken[1]}, {"AM", c.broken[2]}}},
+          {"total", c.total_broken},
+          {"percent", {{"AA", c.percent[0]}, {"MM", c.percent[1]}, {"AM", c.percent[2]}}},
+          {"percent_of_initial",
+           {{"AA", c.percent_of_initial[0]},
+            {"MM", c.percent_of_initial[1]},
+            {"AM", c.percent_of_initial[2]}}}};
       return c;
     };
-    for (const auto& st : r.stages) add_stage(std::string(lab::to_string(st.stage)), st.load, st.snapshot);
-    const an::CrackCounts end = add_stage("end", r.curve.empty() ? 0.0 : r.curve.back().load, r.final_snapshot);
-    const double e = an::energy_to_peak(r.curve, r.peak_index, lab::LabTest::idt, setup.specimen.size_m,
-                                        setup.specimen.width_m, setup.model.thickness);
+    for (const auto& st : r.stages)
+      add_stage(std::string(lab::to_string(st.stage)), st.load, st.snapshot);
+    const an::CrackCounts end =
+        add_stage("end", r.curve.empty() ? 0.0 : r.curve.back().load, r.final_snapshot);
+    const double e =
+        an::energy_to_peak(r.curve, r.peak_index, lab::LabTest::idt, setup.specimen.size_m,
+                           setup.specimen.width_m, setup.model.thickness);
     jr["energy_to_peak_kJ_per_m3"] = e * 1e-3;
     jr["engine_broken_at_end"] = r.curve.empty() ? json(nullptr)
-                                                 : json{{"AA", r.curve.back().broken[0]}, {"MM", r.curve.back().broken[1]},
+                                                 : json{{"AA", r.curve.back().broken[0]},
+                                                        {"MM", r.curve.back().broken[1]},
                                                         {"AM", r.curve.back().broken[2]}};
     matrix_pct.push_back(end.percent[1]);
     interface_pct.push_back(end.percent[2]);
     strength.push_back(r.strength);
     energy.push_back(e);
     const std::string pic = "cracks_" + m.label + ".svg";
-    write_crack_picture(out / pic, setup.model, r.final_snapshot,
-                        fmt::format("{}: cracks at the end ({} broken bonds)", m.label, end.total_broken));
+    write_crack_picture(
+        out / pic, setup.model, r.final_snapshot,
+        fmt::format("{}: cracks at the end ({} broken bonds)", m.label, end.total_broken));
     files.push_back(pic);
     rows.push_back(jr);
   }
   // Rankings (tables 6.2 and 6.3): 1 = the highest matrix share, interface share, strength, energy.
-  const auto r_matrix = an::competition_rank(matrix_pct, false), r_interface = an::competition_rank(interface_pct, false),
-             r_strength = an::competition_rank(strength, false), r_energy = an::competition_rank(energy, false);
+  const auto r_matrix = an::competition_rank(matrix_pct, false),
+             r_interface = an::competition_rank(interface_pct, false),
+             r_strength = an::competition_rank(strength, false),
+             r_energy = an::competition_rank(energy, false);
   std::string rank_csv =
-      "mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,energy_to_peak_kJ_per_m3,rank_matrix_cracking,"
+      "mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,energy_to_peak_kJ_per_m3,rank_"
+      "matrix_cracking,"
       "rank_interface_cracking,rank_strength,rank_energy\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const double aa = rows[i]["stages"]["end"]["percent"]["AA"].get<double>();
-    rank_csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", rows[i]["mixture"].get<std::string>(),
-                            csv_cell(matrix_pct[i]), csv_cell(interface_pct[i]), csv_cell(aa), csv_cell(strength[i] * 1e-3),
-                            csv_cell(energy[i] * 1e-3), r_matrix[i], r_interface[i], r_strength[i], r_energy[i]);
-    rows[i]["ranks"] = {{"matrix_cracking", r_matrix[i]}, {"interface_cracking", r_interface[i]},
-                        {"strength", r_strength[i]}, {"energy", r_energy[i]}};
+    rank_csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", rows[i]["mixture"].get<std::string>(),
+                    csv_cell(matrix_pct[i]), csv_cell(interface_pct[i]), csv_cell(aa),
+                    csv_cell(strength[i] * 1e-3), csv_cell(energy[i] * 1e-3), r_matrix[i],
+                    r_interface[i], r_strength[i], r_energy[i]);
+    rows[i]["ranks"] = {{"matrix_cracking", r_matrix[i]},
+                        {"interface_cracking", r_interface[i]},
+                        {"strength", r_strength[i]},
+                        {"energy", r_energy[i]}};
   }
   write_file_atomic(out / "cracks_by_stage.csv", stage_csv);
   write_file_atomic(out / "crack_rankings.csv", rank_csv);
   json summary{{"mixtures", rows},
-               {"definitions", {{"percent", "broken bonds of a type / all broken bonds x 100 (adds to 100)"},
-                                {"energy", "area under 2P/(pi D t) against u/D up to the peak (Case I)"},
-                                {"ranks", "1 = highest"}}},
+               {"definitions",
+                {{"percent", "broken bonds of a type / all broken bonds x 100 (adds to 100)"},
+                 {"energy", "area under 2P/(pi D t) against u/D up to the peak (Case I)"},
+                 {"ranks", "1 = highest"}}},
                {"files", {"cracks_by_stage.csv", "crack_rankings.csv"}}};
   for (const auto& f : files) summary["files"].push_back(f);
-  json config{{"command", "cracks"}, {"mixtures", json::array()}, {"materials", materials},
-              {"thickness_mm", a.common.thickness_mm}, {"velocity_mm_per_s", a.common.velocity_mm_s},
-              {"max_steps", a.common.max_steps}, {"out", out.string()}};
-  for (const auto& m : mixtures) config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
+  json config{{"command", "cracks"},
+              {"mixtures", json::array()},
+              {"materials", materials},
+              {"thickness_mm", a.common.thickness_mm},
+              {"velocity_mm_per_s", a.common.velocity_mm_s},
+              {"max_steps", a.common.max_steps},
+              {"out", out.string()}};
+  for (const auto& m : mixtures)
+    config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
   json run_doc = run_info(config);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("{:<14} {:>8} {:>8} {:>8} {:>12} {:>12}  ranks(matrix,interface,strength,energy)\n", "mixture", "AA_%",
-               "MM_%", "AM_%", "strength_kPa", "energy_kJ/m3");
+    fmt::print("{:<14} {:>8} {:>8} {:>8} {:>12} {:>12}  ranks(matrix,interface,strength,energy)\n",
+               "mixture", "AA_%", "MM_%", "AM_%", "strength_kPa", "energy_kJ/m3");
     for (const auto& r : rows) {
       const auto& p = r["stages"]["end"]["percent"];
-      fmt::print("{:<14} {:8.1f} {:8.1f} {:8.1f} {:12.1f} {:12.4f}  {},{},{},{}\n", r["mixture"].get<std::string>(),
-                 p["AA"].get<double>(), p["MM"].get<double>(), p["AM"].get<double>(), r["strength_kPa"].get<double>(),
-                 r["energy_to_peak_kJ_per_m3"].get<double>(), r["ranks"]["matrix_cracking"].get<int>(),
+      fmt::print("{:<14} {:8.1f} {:8.1f} {:8.1f} {:12.1f} {:12.4f}  {},{},{},{}\n",
+                 r["mixture"].get<std::string>(), p["AA"].get<double>(), p["MM"].get<double>(),
+                 p["AM"].get<double>(), r["strength_kPa"].get<double>(),
+                 r["energy_to_peak_kJ_per_m3"].get<double>(),
+                 r["ranks"]["matrix_cracking"].get<int>(),
                  r["ranks"]["interface_cracking"].get<int>(), r["ranks"]["strength"].get<int>(),
                  r["ranks"]["energy"].get<int>());
     }
@@ -1427,60 +1657,88 @@ void run_cracks(const CracksArgs& a) {
 void add_analysis_commands(CLI::App& app) {
   {
     auto a = std::make_shared<ForcesArgs>();
-    CLI::App* c = app.add_subcommand("forces", "internal contact forces at the load stages (seed tables 3.4 to 3.7)");
+    CLI::App* c = app.add_subcommand(
+        "forces", "internal contact forces at the load stages (seed tables 3.4 to 3.7)");
     add_common_options(*c, a->common);
     c->add_option("--aggregate", a->aggregates,
-                  "LABEL=MATERIALS:STRENGTH_kPa (MATERIALS a TOML file or a preset name), repeatable: aggregates "
+                  "LABEL=MATERIALS:STRENGTH_kPa (MATERIALS a TOML file or a preset name), "
+                  "repeatable: aggregates "
                   "to rank by normalised compression "
                   "(default hard_limestone = --materials at 71892 kPa, seed table 3.2)")
         ->take_all();
-    c->add_option("--strength-scale", a->strength_scale, "bond strength factor of the force runs (the seed's x10)")
+    c->add_option("--strength-scale", a->strength_scale,
+                  "bond strength factor of the force runs (the seed's x10)")
         ->capture_default_str();
     c->add_option("--case-III-load-N", a->case_III_load, "the equal load of Case III (seed: 2 kN)")
         ->capture_default_str();
-    c->add_option("--chain-fraction", a->chain_fraction, "force-chain picture: draw contacts with |Fn| >= this x max")
+    c->add_option("--chain-fraction", a->chain_fraction,
+                  "force-chain picture: draw contacts with |Fn| >= this x max")
         ->capture_default_str();
     c->callback([a] { run_forces(*a); });
   }
   {
     auto a = std::make_shared<VariabilityArgs>();
-    CLI::App* c = app.add_subcommand("variability", "mixture strength with aggregate bond strengths drawn per contact (seed figure 3.10)");
+    CLI::App* c = app.add_subcommand(
+        "variability",
+        "mixture strength with aggregate bond strengths drawn per contact (seed figure 3.10)");
     add_common_options(*c, a->common);
     add_sweep_options(*c, a->sweep);
-    c->add_option("--repeats", a->repeats, "runs per mixture, each with its own seed")->capture_default_str();
-    c->add_option("--cov", a->cov, "coefficient of variation of the normal multiplier (mean 1); "
-                                   "default: hard limestone tensile CoV 20 % (seed table 3.2)")
+    c->add_option("--repeats", a->repeats, "runs per mixture, each with its own seed")
         ->capture_default_str();
-    c->add_option("--distribution", a->distribution,
-                  "FAMILY:name=value,... multiplier of the AA bond strengths instead of normal(1, cov)");
-    c->add_option("--lower-bound", a->lower_bound, "truncate the multiplier below here")->capture_default_str();
-    c->add_option("--seed", a->seed, "seed of repeat 0 (repeat r uses seed + r)")->capture_default_str();
-    c->add_option("--lab", a->lab_csv, "CSV with mixture,mean_kPa,sd_kPa (default data/lab/idt_strength_hard_limestone.csv)");
+    c->add_option("--cov", a->cov,
+                  "coefficient of variation of the normal multiplier (mean 1); "
+                  "default: hard limestone tensile CoV 20 % (seed table 3.2)")
+        ->capture_default_str();
+    c->add_option(
+        "--distribution", a->distribution,
+        "FAMILY:name=value,... multiplier of the AA bond strengths instead of normal(1, cov)");
+    c->add_option("--lower-bound", a->lower_bound, "truncate the multiplier below here")
+        ->capture_default_str();
+    c->add_option("--seed", a->seed, "seed of repeat 0 (repeat r uses seed + r)")
+        ->capture_default_str();
+    c->add_option(
+        "--lab", a->lab_csv,
+        "CSV with mixture,mean_kPa,sd_kPa (default data/lab/idt_strength_hard_limestone.csv)");
     c->callback([a] { run_variability(*a); });
   }
   {
     auto a = std::make_shared<BlendArgs>();
-    CLI::App* c = app.add_subcommand("blend", "blends of a hard and a soft aggregate (seed chapter IV)");
+    CLI::App* c =
+        app.add_subcommand("blend", "blends of a hard and a soft aggregate (seed chapter IV)");
     add_common_options(*c, a->common);
     add_sweep_options(*c, a->sweep);
-    c->add_option("--soft-materials", a->soft_materials, "materials of the soft aggregate, a TOML file or a preset name (its AA bond strengths are used)");
-    c->add_option("--ratio", a->ratio, "hard/soft AA bond strength ratio when no --soft-materials (seed table 4.1: 1.70, 2.13)")
+    c->add_option("--soft-materials", a->soft_materials,
+                  "materials of the soft aggregate, a TOML file or a preset name (its AA bond "
+                  "strengths are used)");
+    c->add_option(
+         "--ratio", a->ratio,
+         "hard/soft AA bond strength ratio when no --soft-materials (seed table 4.1: 1.70, 2.13)")
         ->capture_default_str();
-    c->add_option("--percents", a->percents, "soft percentages, FROM:TO:STEP or a list")->capture_default_str();
+    c->add_option("--percents", a->percents, "soft percentages, FROM:TO:STEP or a list")
+        ->capture_default_str();
     c->add_option("--repeats", a->repeats, "random blends per percentage")->capture_default_str();
-    c->add_option("--seed", a->seed, "seed of repeat 0 (repeat r uses seed + r)")->capture_default_str();
-    c->add_option("--central-radius-mm", a->central_radius_mm, "radius of the centre for the segregation measure")
+    c->add_option("--seed", a->seed, "seed of repeat 0 (repeat r uses seed + r)")
         ->capture_default_str();
-    c->add_option("--picture-percent", a->picture_percent, "soft percentage of the blend pictures")->capture_default_str();
-    c->add_option("--chart-ratios", a->chart_ratios, "hard/soft ratios of the blending chart (figure 4.21), e.g. 1.5,2.13,3,5");
-    c->add_option("--chart-mixture", a->chart_mixture, "mixture of the blending chart (default the first)");
-    c->add_option("--chart-repeats", a->chart_repeats, "random blends per percentage and ratio in the chart")->capture_default_str();
-    c->add_option("--lab", a->lab_csv, "lab blend CSV (default data/seed-tables/table_4_2_lab_blend_idt_psi.csv)");
+    c->add_option("--central-radius-mm", a->central_radius_mm,
+                  "radius of the centre for the segregation measure")
+        ->capture_default_str();
+    c->add_option("--picture-percent", a->picture_percent, "soft percentage of the blend pictures")
+        ->capture_default_str();
+    c->add_option("--chart-ratios", a->chart_ratios,
+                  "hard/soft ratios of the blending chart (figure 4.21), e.g. 1.5,2.13,3,5");
+    c->add_option("--chart-mixture", a->chart_mixture,
+                  "mixture of the blending chart (default the first)");
+    c->add_option("--chart-repeats", a->chart_repeats,
+                  "random blends per percentage and ratio in the chart")
+        ->capture_default_str();
+    c->add_option("--lab", a->lab_csv,
+                  "lab blend CSV (default data/seed-tables/table_4_2_lab_blend_idt_psi.csv)");
     c->callback([a] { run_blend(*a); });
   }
   {
     auto a = std::make_shared<CracksArgs>();
-    CLI::App* c = app.add_subcommand("cracks", "broken bonds by type, energy to peak and rankings (seed chapter VI)");
+    CLI::App* c = app.add_subcommand(
+        "cracks", "broken bonds by type, energy to peak and rankings (seed chapter VI)");
     add_common_options(*c, a->common);
     c->callback([a] { run_cracks(*a); });
   }

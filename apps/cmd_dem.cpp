@@ -70,8 +70,7 @@ std::string run_context(const UcsOptions& o) {
   return fmt::format(
       "dem ucs: specimen={} velocity_mm_s={} damping={} max_strain_percent={} thickness_mm={} "
       "record_every={}",
-      o.specimen, o.velocity_mm_s, o.damping, o.max_strain_percent, o.thickness_mm,
-      o.record_every);
+      o.specimen, o.velocity_mm_s, o.damping, o.max_strain_percent, o.thickness_mm, o.record_every);
 }
 
 // Restores the newest checkpoint of `dir` that is accepted into sim. A refused newer one (say a
@@ -190,16 +189,17 @@ void run_ucs(const UcsOptions& o) {
     throw std::invalid_argument(
         fmt::format("--thickness-mm is {}, but must be > 0", o.thickness_mm));
   if (!(o.checkpoint_seconds >= 0.0) || !std::isfinite(o.checkpoint_seconds))
-    throw std::invalid_argument(fmt::format("--checkpoint-seconds is {}, but must be >= 0",
-                                            o.checkpoint_seconds));
+    throw std::invalid_argument(
+        fmt::format("--checkpoint-seconds is {}, but must be >= 0", o.checkpoint_seconds));
   const std::string out = o.out.empty() ? o.resume : o.out;
   const bool checkpointing = o.checkpoint_every > 0 || o.checkpoint_seconds > 0.0;
   if (checkpointing && out.empty())
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
   dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
-  check_specimen_size("--specimen " + o.specimen,
-                      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
+  check_specimen_size(
+      "--specimen " + o.specimen,
+      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
   // The output folder is checked before any work; a failed run's files are removed again, but
   // its checkpoints are kept for --resume (appkit/output_folder.h).
   std::optional<OutputFolder> folder;
@@ -207,7 +207,8 @@ void run_ucs(const UcsOptions& o) {
     folder.emplace(out);
     folder->keep_on_failure({"checkpoint-*"});
   }
-  const dem::Materials mat = dem::load_materials(resolve_materials(o.materials, spec.spacing * 1e3).string());
+  const dem::Materials mat =
+      dem::load_materials(resolve_materials(o.materials, spec.spacing * 1e3).string());
   const double thickness_mm =
       o.thickness_mm > 0.0 ? o.thickness_mm : mat.thickness_mm.value_or(50.0);
   spec.thickness = thickness_mm * 1e-3;
@@ -386,7 +387,8 @@ void add_dem_commands(CLI::App& app) {
   ucs->add_option("--specimen", o->specimen,
                   "lattice:nx=N,ny=N,pixel_mm=P[,phase=matrix|aggregate]")
       ->required();
-  ucs->add_option("--materials", o->materials, "materials: a TOML file or a preset name (mixlab presets)")
+  ucs->add_option("--materials", o->materials,
+                  "materials: a TOML file or a preset name (mixlab presets)")
       ->required();
   ucs->add_option("--velocity-mm-s", o->velocity_mm_s, "top platen speed (default 20 mm/s)");
   ucs->add_option("--damping", o->damping, "local damping alpha (default 0.7)");

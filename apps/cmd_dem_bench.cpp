@@ -74,7 +74,8 @@ void run_bench_dem(const BenchDemOptions& o) {
 
 void add_bench_dem_commands(CLI::App& bench) {
   auto o = std::make_shared<BenchDemOptions>();
-  CLI::App* cmd = bench.add_subcommand("dem", "time the DEM engine on the 200 x 200 reference lattice");
+  CLI::App* cmd =
+      bench.add_subcommand("dem", "time the DEM engine on the 200 x 200 reference lattice");
   cmd->add_option("--size", o->size, "lattice side in disks (default 200: 40 000 disks)");
   cmd->add_option("--steps", o->steps, "steps to time (default 2000)");
   cmd->add_option("--damping", o->damping, "local damping alpha (default 0, as LAMMPS)");

@@ -8,8 +8,8 @@
 
 #include <fmt/core.h>
 
-#include "appkit/run_info.h"
 #include "appkit/output_folder.h"
+#include "appkit/run_info.h"
 #include "commands.h"
 #include "mixlab/workflows/config.h"
 #include "mixlab/workflows/run.h"
@@ -24,10 +24,12 @@ void add_demo_command(CLI::App& app) {
     bool print_config = false;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "demo", "DEM against analytic fracture probability on the embedded default mixture (writes a report)");
+  CLI::App* cmd = app.add_subcommand("demo",
+                                     "DEM against analytic fracture probability on the embedded "
+                                     "default mixture (writes a report)");
   cmd->add_option("--out", a->out, "output folder (default out/demo-<timestamp>)");
-  cmd->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->check(CLI::Range(0, 256));
+  cmd->add_option("--threads", a->threads, "OpenMP threads (0 = default)")
+      ->check(CLI::Range(0, 256));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--print-config", a->print_config, "print the embedded config (TOML) and exit");
   cmd->callback([a] {
@@ -35,16 +37,18 @@ void add_demo_command(CLI::App& app) {
       fmt::print("{}", workflows::default_config_text());
       return;
     }
-    workflows::VerifyConfig config =
-        workflows::parse_verify_config(workflows::default_config_text(), "embedded default config", data_dir());
+    workflows::VerifyConfig config = workflows::parse_verify_config(
+        workflows::default_config_text(), "embedded default config", data_dir());
     config.loading.threads = a->threads;
     // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-    const OutputFolder folder(a->out.empty() ? default_out_dir("demo") : std::filesystem::path(a->out));
+    const OutputFolder folder(a->out.empty() ? default_out_dir("demo")
+                                             : std::filesystem::path(a->out));
     const std::filesystem::path& out = folder.path();
     if (!a->quiet)
-      fmt::print(stderr,
-                 "demo: synthetic Superpave-C specimen (100 mm IDT, 2 mm pixels), hard-limestone presets, "
-                 "Table 5.5 strengths (mean 149 N, sd 60 N, [0, 349] N)\n");
+      fmt::print(
+          stderr,
+          "demo: synthetic Superpave-C specimen (100 mm IDT, 2 mm pixels), hard-limestone presets, "
+          "Table 5.5 strengths (mean 149 N, sd 60 N, [0, 349] N)\n");
     std::function<void(const workflows::VerifyProgress&)> progress;
     if (!a->quiet) progress = workflows::progress_printer(stderr);
     nlohmann::json summary;
@@ -53,11 +57,16 @@ void add_demo_command(CLI::App& app) {
     const nlohmann::json& cmp = summary.at("comparison");
     const std::string used = cmp.contains("as_given") ? "fitted g" : "empirical force distribution";
     const nlohmann::json& c = cmp.at(cmp.contains("as_given") ? "as_given" : "empirical");
-    auto num = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a"; };
-    fmt::print("DEM vs analytic ({}): at low force (Fbar <= {} N) DEM - P is at most {}; within {} up to Fbar = {} N; "
-               "the curves part at Fbar = {} N\n",
-               used, num(c["low_force_upto_fbar_N"]), num(c["low_force_largest_difference_signed"]),
-               num(c["largest_agreement_difference"]), num(c["agreement_upto_fbar_N"]), num(c["parting_fbar_N"]));
+    auto num = [](const nlohmann::json& v) {
+      return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a";
+    };
+    fmt::print(
+        "DEM vs analytic ({}): at low force (Fbar <= {} N) DEM - P is at most {}; within {} up to "
+        "Fbar = {} N; "
+        "the curves part at Fbar = {} N\n",
+        used, num(c["low_force_upto_fbar_N"]), num(c["low_force_largest_difference_signed"]),
+        num(c["largest_agreement_difference"]), num(c["agreement_upto_fbar_N"]),
+        num(c["parting_fbar_N"]));
     fmt::print("report: {}\n", html.string());
   });
 }

@@ -1,11 +1,12 @@
 // mixlab lab ucs|brazilian|idt: the virtual lab tests of seed chapter III on a specimen.
 //
-//   mixlab lab idt --specimen synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,seed=7
+//   mixlab lab idt --specimen
+//   synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,seed=7
 //                  --materials data/materials/presets/mixture-hard_limestone.toml
 //   mixlab lab brazilian --specimen uniform:pixel_mm=1,phase=aggregate --materials rock.toml
-//   mixlab lab ucs --specimen lattice:nx=50,ny=50,pixel_mm=1 --materials data/materials/lattice.toml
-//   mixlab lab idt ... --rate-study 200,100,50,25
-//   mixlab lab brazilian ... --hold-check 0.95 --hold-steps 50000
+//   mixlab lab ucs --specimen lattice:nx=50,ny=50,pixel_mm=1 --materials
+//   data/materials/lattice.toml mixlab lab idt ... --rate-study 200,100,50,25 mixlab lab brazilian
+//   ... --hold-check 0.95 --hold-steps 50000
 //
 // Everything goes into --out DIR, atomically: force_displacement.csv, force_displacement.svg/png,
 // stage_<case>.vtp and contacts_<case>.csv (the three load stages), final.vtp, result.json,
@@ -61,14 +62,15 @@ using nlohmann::json;
 
 namespace {
 
-std::map<std::string, std::string> parse_keyvalues(const std::string& option, const std::string& text,
+std::map<std::string, std::string> parse_keyvalues(const std::string& option,
+                                                   const std::string& text,
                                                    std::string* positional) {
   std::map<std::string, std::string> out;
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = text.find(',', start);
-    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                           : comma - start);
+    const std::string cell =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const std::size_t eq = cell.find('=');
     if (eq == std::string::npos) {
       if (positional && positional->empty() && !cell.empty()) {
@@ -89,18 +91,21 @@ std::map<std::string, std::string> parse_keyvalues(const std::string& option, co
 double number(const std::string& option, const std::string& key, const std::string& text) {
   const auto v = parse_finite_number(text);
   if (!v)
-    throw std::invalid_argument(fmt::format("{}: {} is '{}', but must be a number", option, key, text));
+    throw std::invalid_argument(
+        fmt::format("{}: {} is '{}', but must be a number", option, key, text));
   return *v;
 }
-
 
 }  // namespace
 
 sp::Geometry geometry_of(lab::LabTest test) {
   switch (test) {
-    case lab::LabTest::ucs: return sp::Geometry::rect50;
-    case lab::LabTest::brazilian: return sp::Geometry::disk50;
-    case lab::LabTest::idt: return sp::Geometry::disk100;
+    case lab::LabTest::ucs:
+      return sp::Geometry::rect50;
+    case lab::LabTest::brazilian:
+      return sp::Geometry::disk50;
+    case lab::LabTest::idt:
+      return sp::Geometry::disk100;
   }
   return sp::Geometry::disk100;
 }
@@ -122,8 +127,8 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     auto it = kv.find(key);
     if (it == kv.end()) {
       if (fallback) return *fallback;
-      throw std::invalid_argument(fmt::format("{} {}: {} is missing ({}={}...)", option, text, key,
-                                              kind, key));
+      throw std::invalid_argument(
+          fmt::format("{} {}: {} is missing ({}={}...)", option, text, key, kind, key));
     }
     std::string v = it->second;
     kv.erase(it);
@@ -131,8 +136,8 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
   };
   auto finish = [&] {
     if (!kv.empty())
-      throw std::invalid_argument(
-          fmt::format("{} {}: unknown key '{}' for a {} specimen", option, text, kv.begin()->first, kind));
+      throw std::invalid_argument(fmt::format("{} {}: unknown key '{}' for a {} specimen", option,
+                                              text, kv.begin()->first, kind));
   };
   auto pixel = [&] {
     const double mm = number(option, "pixel_mm", take("pixel_mm"));
@@ -156,17 +161,21 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     const std::string phase = take("phase", std::string("matrix"));
     finish();
     if (nx < 1 || ny < 1 || nx != std::floor(nx) || ny != std::floor(ny) || nx > 4000 || ny > 4000)
-      throw std::invalid_argument(fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
+      throw std::invalid_argument(
+          fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
     check_specimen_size(option + " " + text, estimate_specimen(nx, ny, 1.0, true));
     if (phase != "matrix" && phase != "aggregate")
-      throw std::invalid_argument(fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
+      throw std::invalid_argument(
+          fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
     s.raster = lab::uniform_raster(static_cast<int>(nx), static_cast<int>(ny), p,
                                    phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
     s.size_m = ny * p;
     s.width_m = nx * p;
-    s.description = {{"kind", "lattice"}, {"nx", nx}, {"ny", ny}, {"pixel_mm", p * 1e3}, {"phase", phase}};
+    s.description = {
+        {"kind", "lattice"}, {"nx", nx}, {"ny", ny}, {"pixel_mm", p * 1e3}, {"phase", phase}};
     if (test != lab::LabTest::ucs)
-      throw std::invalid_argument(fmt::format("{}: a lattice specimen is a rectangle, for lab ucs only", option));
+      throw std::invalid_argument(
+          fmt::format("{}: a lattice specimen is a rectangle, for lab ucs only", option));
     return s;
   }
   if (kind == "uniform") {
@@ -174,7 +183,8 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     const std::string phase = take("phase", std::string("matrix"));
     finish();
     if (phase != "matrix" && phase != "aggregate")
-      throw std::invalid_argument(fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
+      throw std::invalid_argument(
+          fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
     const int n = sp::geometry_box_pixels(geometry, p);
     const auto mask = sp::geometry_mask(geometry, n, n);
     std::vector<sp::Phase> phases(mask.size());
@@ -182,7 +192,9 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
       phases[k] = !mask[k] ? sp::Phase::outside
                            : (phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
     s.raster = sp::Raster(n, n, p, std::move(phases));
-    s.description = {{"kind", "uniform"}, {"pixel_mm", p * 1e3}, {"phase", phase},
+    s.description = {{"kind", "uniform"},
+                     {"pixel_mm", p * 1e3},
+                     {"phase", phase},
                      {"geometry", sp::to_string(geometry)}};
     return s;
   }
@@ -192,7 +204,8 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     o.geometry = geometry;
     o.pixel_size_m = pixel();
     const double seed = number(option, "seed", take("seed", std::string("1")));
-    o.target_area_fraction = number(option, "area_fraction", take("area_fraction", std::string("0.45")));
+    o.target_area_fraction =
+        number(option, "area_fraction", take("area_fraction", std::string("0.45")));
     o.cutoff_m = 1e-3 * number(option, "cutoff_mm", take("cutoff_mm", std::string("2.36")));
     o.void_fraction = number(option, "void_fraction", take("void_fraction", std::string("0")));
     o.touch_probability = number(option, "touch", take("touch", std::string("0")));
@@ -202,18 +215,22 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     if (placement != "interstitial" && placement != "clustered")
       throw std::invalid_argument(fmt::format(
           "{}: void_placement is '{}', but must be interstitial or clustered", option, placement));
-    o.void_placement = placement == "clustered" ? sp::VoidPlacement::clustered
-                                                : sp::VoidPlacement::interstitial;
+    o.void_placement =
+        placement == "clustered" ? sp::VoidPlacement::clustered : sp::VoidPlacement::interstitial;
     finish();
     const sp::Gradation g = read_gradation(file);
     std::mt19937_64 engine(static_cast<std::uint64_t>(seed));
     try {
       sp::SyntheticSpecimen syn = sp::synthesize_specimen(g, o, engine);
       s.raster = std::move(syn.raster);
-      s.description = {{"kind", "synthetic"}, {"gradation", file}, {"pixel_mm", o.pixel_size_m * 1e3},
-                       {"seed", seed}, {"target_area_fraction", o.target_area_fraction},
+      s.description = {{"kind", "synthetic"},
+                       {"gradation", file},
+                       {"pixel_mm", o.pixel_size_m * 1e3},
+                       {"seed", seed},
+                       {"target_area_fraction", o.target_area_fraction},
                        {"achieved_area_fraction", syn.report.achieved_area_fraction},
-                       {"grains", syn.report.grains}, {"geometry", sp::to_string(geometry)},
+                       {"grains", syn.report.grains},
+                       {"geometry", sp::to_string(geometry)},
                        {"touch_probability", o.touch_probability},
                        {"touching_pairs", syn.report.touching_pairs},
                        {"contacts_per_grain", syn.report.contacts_per_grain},
@@ -242,14 +259,18 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("{} {}: {}", option, text, e.what()));
     }
-    s.description = {{"kind", "image"}, {"image", file}, {"pixel_mm", o.pixel_size_m * 1e3},
-                     {"threshold", "otsu"}, {"geometry", sp::to_string(geometry)},
+    s.description = {{"kind", "image"},
+                     {"image", file},
+                     {"pixel_mm", o.pixel_size_m * 1e3},
+                     {"threshold", "otsu"},
+                     {"geometry", sp::to_string(geometry)},
                      {"grain_labels", labels_file}};
     return s;
   }
   throw std::invalid_argument(fmt::format(
       "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
-      "aggregate] | synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
+      "aggregate] | "
+      "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
       "image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]",
       option, text));
 }
@@ -272,10 +293,10 @@ std::vector<double> parse_list(const std::string& option, const std::string& tex
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string cell =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const double v = number(option, "value", cell);
-    if (!(v > 0.0))
-      throw std::invalid_argument(fmt::format("{}: {} is not > 0", option, cell));
+    if (!(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {} is not > 0", option, cell));
     out.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -284,7 +305,8 @@ std::vector<double> parse_list(const std::string& option, const std::string& tex
 }
 
 std::string curve_csv(const std::vector<lab::LoadPoint>& curve) {
-  std::string t = "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM,"
+  std::string t =
+      "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM,"
       "velocity_mm_s\n";
   for (const auto& p : curve)
     t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g}\n", p.step, p.time,
@@ -304,7 +326,8 @@ std::string contacts_csv(const dem::Snapshot& s) {
 }
 
 json counts_json(const lab::BreakCounts& c) {
-  return {{"tension", c.tension}, {"shear", c.shear}, {"separated", c.separated}, {"total", c.total()}};
+  return {
+      {"tension", c.tension}, {"shear", c.shear}, {"separated", c.separated}, {"total", c.total()}};
 }
 
 }  // namespace
@@ -313,10 +336,13 @@ json failure_json(const lab::FailureMode& f) {
   return {{"pattern", lab::to_string(f.pattern)},
           {"broken", counts_json(f.all)},
           {"by_type",
-           {{"AA", counts_json(f.by_type[0])}, {"MM", counts_json(f.by_type[1])},
+           {{"AA", counts_json(f.by_type[0])},
+            {"MM", counts_json(f.by_type[1])},
             {"AM", counts_json(f.by_type[2])}}},
-          {"initial_bonds", {{"AA", f.initial_bonds[0]}, {"MM", f.initial_bonds[1]}, {"AM", f.initial_bonds[2]}}},
-          {"stone_contacts", {{"initial_bonds", f.initial_stone_bonds}, {"broken", counts_json(f.stone_contacts)}}},
+          {"initial_bonds",
+           {{"AA", f.initial_bonds[0]}, {"MM", f.initial_bonds[1]}, {"AM", f.initial_bonds[2]}}},
+          {"stone_contacts",
+           {{"initial_bonds", f.initial_stone_bonds}, {"broken", counts_json(f.stone_contacts)}}},
           {"near_platens", counts_json(f.near_platens)},
           {"central", counts_json(f.central)},
           {"axial_band", counts_json(f.axial_band)},
@@ -328,17 +354,20 @@ json failure_json(const lab::FailureMode& f) {
 json conversion_json(const LabSetup& setup) {
   const lab::ResolutionConversion& c = setup.conversion;
   if (!c.calibrated)
-    return {{"converted", false},
-            {"note", "the materials file has no [calibration]: forces and stiffnesses used as given"}};
-  return {{"converted", c.strength_factor != 1.0 || c.stiffness_factor != 1.0},
-          {"calibrated_pixel_mm", c.from_pixel_m * 1e3},
-          {"calibrated_thickness_mm", c.from_thickness_m * 1e3},
-          {"specimen_pixel_mm", c.to_pixel_m * 1e3},
-          {"specimen_thickness_mm", c.to_thickness_m * 1e3},
-          {"bond_strength_factor", c.strength_factor},
-          {"stiffness_factor", c.stiffness_factor},
-          {"rule", "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (docs/design.md, Units and conventions)"},
-          {"caveat", resolution_caveat(setup)}};
+    return {
+        {"converted", false},
+        {"note", "the materials file has no [calibration]: forces and stiffnesses used as given"}};
+  return {
+      {"converted", c.strength_factor != 1.0 || c.stiffness_factor != 1.0},
+      {"calibrated_pixel_mm", c.from_pixel_m * 1e3},
+      {"calibrated_thickness_mm", c.from_thickness_m * 1e3},
+      {"specimen_pixel_mm", c.to_pixel_m * 1e3},
+      {"specimen_thickness_mm", c.to_thickness_m * 1e3},
+      {"bond_strength_factor", c.strength_factor},
+      {"stiffness_factor", c.stiffness_factor},
+      {"rule",
+       "strengths x (d/d0)(t/t0), stiffnesses x (t/t0) (docs/design.md, Units and conventions)"},
+      {"caveat", resolution_caveat(setup)}};
 }
 
 std::string resolution_caveat(const LabSetup& setup) {
@@ -361,7 +390,8 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
   if (!(thickness_mm > 0.0) || !std::isfinite(thickness_mm))
     throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", thickness_mm));
   LabSpecimen specimen = make_specimen(specimen_text, test);
-  const std::string file = resolve_materials(materials, specimen.raster.pixel_size_m() * 1e3).string();
+  const std::string file =
+      resolve_materials(materials, specimen.raster.pixel_size_m() * 1e3).string();
   const dem::Materials raw = dem::load_materials(file);
   LabSetup setup{std::move(specimen), {}, {}, {}, file};
   setup.materials = lab::at_resolution(raw, setup.specimen.raster.pixel_size_m(),
@@ -377,9 +407,9 @@ void check_quiet_interval_options(double fast_velocity_mm_s, double velocity_mm_
                                   std::size_t quiet_steps) {
   if (!(fast_velocity_mm_s == 0.0 ||
         (std::isfinite(fast_velocity_mm_s) && fast_velocity_mm_s > velocity_mm_s)))
-    throw std::invalid_argument(fmt::format(
-        "--fast-velocity-mm-s is {}, but must be 0 (off) or above --velocity-mm-s ({})",
-        fast_velocity_mm_s, velocity_mm_s));
+    throw std::invalid_argument(
+        fmt::format("--fast-velocity-mm-s is {}, but must be 0 (off) or above --velocity-mm-s ({})",
+                    fast_velocity_mm_s, velocity_mm_s));
   if (quiet_steps == 0) throw std::invalid_argument("--quiet-steps is 0, but must be >= 1");
 }
 
@@ -391,19 +421,23 @@ std::function<void(const lab::Progress&)> progress_bar(bool enabled) {
     if (now - *last < std::chrono::milliseconds(200)) return;
     *last = now;
     if (p.rerun || p.hold) {
-      const double f = p.target_step ? static_cast<double>(p.step) / static_cast<double>(p.target_step) : 1.0;
+      const double f =
+          p.target_step ? static_cast<double>(p.step) / static_cast<double>(p.target_step) : 1.0;
       const int filled = static_cast<int>(std::lround(30 * std::min(1.0, f)));
       fmt::print(stderr, "\r  {}  [{:<30}] step {:>8}/{}  u {:7.4f} mm  load {:8.3f} kN     ",
-                 p.hold ? "hold  " : "stages", std::string(static_cast<std::size_t>(filled), '#'), p.step,
-                 p.target_step, p.displacement * 1e3, p.load * 1e-3);
+                 p.hold ? "hold  " : "stages", std::string(static_cast<std::size_t>(filled), '#'),
+                 p.step, p.target_step, p.displacement * 1e3, p.load * 1e-3);
     } else {
       // Before the peak the end is unknown: the bar shows load/peak after it (the stop is at the
       // stop fraction), and a rising ramp before.
       const double f = p.peak > 0 ? p.load / p.peak : 0.0;
       const int filled = static_cast<int>(std::lround(30 * std::clamp(f, 0.0, 1.0)));
-      fmt::print(stderr, "\r  loading [{:<30}] step {:>8}  u {:7.4f} mm  load {:8.3f} kN  peak {:8.3f} kN {}",
-                 std::string(static_cast<std::size_t>(filled), p.post_peak ? '-' : '#'), p.step,
-                 p.displacement * 1e3, p.load * 1e-3, p.peak * 1e-3, p.post_peak ? "post-peak" : "         ");
+      fmt::print(
+          stderr,
+          "\r  loading [{:<30}] step {:>8}  u {:7.4f} mm  load {:8.3f} kN  peak {:8.3f} kN {}",
+          std::string(static_cast<std::size_t>(filled), p.post_peak ? '-' : '#'), p.step,
+          p.displacement * 1e3, p.load * 1e-3, p.peak * 1e-3,
+          p.post_peak ? "post-peak" : "         ");
     }
     std::fflush(stderr);
   };
@@ -412,8 +446,9 @@ std::function<void(const lab::Progress&)> progress_bar(bool enabled) {
 namespace {
 
 Figure curve_figure(const lab::LabResult& r) {
-  Figure f = make_figure(fmt::format("{}: load against platen displacement", lab::to_string(r.test)),
-                         "platen displacement (mm)", "load (kN)");
+  Figure f =
+      make_figure(fmt::format("{}: load against platen displacement", lab::to_string(r.test)),
+                  "platen displacement (mm)", "load (kN)");
   Series s = make_series("simulated", SeriesStyle::line);
   for (const auto& p : r.curve) s.x.push_back(p.displacement * 1e3), s.y.push_back(p.load * 1e-3);
   Series peak = make_series("peak", SeriesStyle::points);
@@ -426,14 +461,15 @@ Figure curve_figure(const lab::LabResult& r) {
 
 // The rule of lab::read_rate_study, for the report.
 std::string rate_rule_text(const lab::RateReadingOptions& rule) {
-  return fmt::format("a velocity has converged when every slower one, at least {}, peaks within {:g}% of it",
-                     rule.min_slower, 100.0 * rule.tolerance);
+  return fmt::format(
+      "a velocity has converged when every slower one, at least {}, peaks within {:g}% of it",
+      rule.min_slower, 100.0 * rule.tolerance);
 }
 
 Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test) {
-  Figure f = make_figure(fmt::format("{}: peak load against platen velocity (seed figure 3.2)",
-                                     lab::to_string(test)),
-                         "platen velocity (mm/s)", "peak load (kN)");
+  Figure f = make_figure(
+      fmt::format("{}: peak load against platen velocity (seed figure 3.2)", lab::to_string(test)),
+      "platen velocity (mm/s)", "peak load (kN)");
   f.log_x = true;
   Series s = make_series("simulated peak", SeriesStyle::line);
   std::vector<lab::RatePoint> sorted = points;
@@ -449,11 +485,14 @@ Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test)
 json run_lab_impl(lab::LabTest test, const LabArgs& a) {
   if (a.specimen.empty()) throw std::invalid_argument("lab needs --specimen SPEC");
   if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
-    throw std::invalid_argument(fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
+    throw std::invalid_argument(
+        fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
   if (!(a.stop_fraction > 0.0 && a.stop_fraction < 1.0))
-    throw std::invalid_argument(fmt::format("--stop-fraction is {}, but must be in (0, 1)", a.stop_fraction));
+    throw std::invalid_argument(
+        fmt::format("--stop-fraction is {}, but must be in (0, 1)", a.stop_fraction));
   if (!(a.strip_width_mm > 0.0))
-    throw std::invalid_argument(fmt::format("--strip-width-mm is {}, but must be > 0", a.strip_width_mm));
+    throw std::invalid_argument(
+        fmt::format("--strip-width-mm is {}, but must be > 0", a.strip_width_mm));
   if (a.record_every == 0) throw std::invalid_argument("--record-every is 0, but must be >= 1");
   if (!(a.damping >= 0.0 && a.damping < 1.0))
     throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", a.damping));
@@ -510,8 +549,7 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
-  if (const std::string caveat = resolution_caveat(setup);
-      !caveat.empty() && !a.quiet)
+  if (const std::string caveat = resolution_caveat(setup); !caveat.empty() && !a.quiet)
     fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
   std::optional<StopSignals> signals;
   if (checkpointing || !a.resume.empty()) {
@@ -561,14 +599,20 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     for (std::size_t k = 0; k < v.size(); ++k) {
       const double vel = v[k], vel_mm = rates[k];
       auto p = lab::rate_study(setup.model, setup.materials, test, setup.specimen.size_m,
-                               setup.specimen.width_m, {vel}, o).front();
-      if (!a.quiet) fmt::print(stderr, "\r  v = {:.12g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
-                               vel_mm, p.peak_load * 1e-3, p.steps, p.seconds, "");
+                               setup.specimen.width_m, {vel}, o)
+                   .front();
+      if (!a.quiet)
+        fmt::print(stderr, "\r  v = {:.12g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
+                   vel_mm, p.peak_load * 1e-3, p.steps, p.seconds, "");
       points.push_back(p);
-      rows.push_back({{"velocity_mm_per_s", vel_mm}, {"peak_load_N", p.peak_load},
-                      {"strength_Pa", p.strength}, {"displacement_at_peak_mm", p.displacement_at_peak * 1e3},
+      rows.push_back({{"velocity_mm_per_s", vel_mm},
+                      {"peak_load_N", p.peak_load},
+                      {"strength_Pa", p.strength},
+                      {"displacement_at_peak_mm", p.displacement_at_peak * 1e3},
                       {"imbalance_at_peak", p.imbalance_at_peak},
-                      {"steps", p.steps}, {"outcome", lab::to_string(p.outcome)}, {"wall_s", p.seconds}});
+                      {"steps", p.steps},
+                      {"outcome", lab::to_string(p.outcome)},
+                      {"wall_s", p.seconds}});
       csv += fmt::format("{:.12g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel_mm, p.peak_load,
                          p.strength, p.displacement_at_peak * 1e3, p.imbalance_at_peak, p.steps,
                          lab::to_string(p.outcome), p.seconds);
@@ -581,7 +625,8 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     double converged_mm = 0.0;
     for (std::size_t k = 0; k < v.size(); ++k)
       if (v[k] == reading.converged_velocity) converged_mm = rates[k];
-    json summary{{"rate_study", rows}, {"disks", setup.model.disks.size()},
+    json summary{{"rate_study", rows},
+                 {"disks", setup.model.disks.size()},
                  {"bonds", setup.model.bonds.size()},
                  {"converged_velocity_mm_per_s",
                   reading.converged_velocity > 0.0 ? json(converged_mm) : json(nullptr)},
@@ -600,17 +645,18 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
       for (std::size_t k = 0; k < points.size(); ++k) {
         const auto& p = points[k];
         const std::string change =
-            k == 0 ? std::string("     ")
-                   : fmt::format("{:+5.1f}%", 100.0 * (p.peak_load / points[k - 1].peak_load - 1.0));
-        fmt::print("  {:13.12g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", rates[k],
-                   p.peak_load * 1e-3, change, 100.0 * p.imbalance_at_peak, p.steps,
-                   lab::to_string(p.outcome));
+            k == 0
+                ? std::string("     ")
+                : fmt::format("{:+5.1f}%", 100.0 * (p.peak_load / points[k - 1].peak_load - 1.0));
+        fmt::print("  {:13.12g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", rates[k], p.peak_load * 1e-3,
+                   change, 100.0 * p.imbalance_at_peak, p.steps, lab::to_string(p.outcome));
       }
       if (reading.converged_velocity > 0.0)
-        fmt::print("converged: {:.12g} mm/s, the fastest whose peak the {} slower ones match within "
-                   "{:.2f}% ({})\n",
-                   converged_mm, reading.slower_points,
-                   100.0 * reading.spread_below, rate_rule_text(rule));
+        fmt::print(
+            "converged: {:.12g} mm/s, the fastest whose peak the {} slower ones match within "
+            "{:.2f}% ({})\n",
+            converged_mm, reading.slower_points, 100.0 * reading.spread_below,
+            rate_rule_text(rule));
       else
         fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));
       fmt::print("written to {}\n", out.string());
@@ -625,14 +671,13 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
       lab::run_lab_test(setup.model, test, setup.specimen.size_m, setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
   if (!r.resume_note.empty())
-    fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
-               r.resume_note, r.resumed_from.string());
+    fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n", r.resume_note,
+               r.resumed_from.string());
   if (r.paused)
     throw std::runtime_error(fmt::format(
         "lab {}: stopped by signal {} at step {} after writing {}; continue with the same command "
         "and --resume {}",
-        lab::to_string(test), stop_signal(), r.steps,
-        r.last_checkpoint.string(), out.string()));
+        lab::to_string(test), stop_signal(), r.steps, r.last_checkpoint.string(), out.string()));
   signals.reset();
   if (r.outcome == lab::Outcome::max_steps)
     fmt::print(stderr,
@@ -661,7 +706,9 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     const std::string name(lab::to_string(s.stage));
     write_file_atomic(out / ("contacts_" + name + ".csv"), contacts_csv(s.snapshot));
     if (!a.no_vtk) dem::write_vtp(s.snapshot, out / ("stage_" + name + ".vtp"));
-    stages.push_back({{"stage", name}, {"step", s.step}, {"load_N", s.load},
+    stages.push_back({{"stage", name},
+                      {"step", s.step},
+                      {"load_N", s.load},
                       {"displacement_mm", s.displacement * 1e3},
                       {"contacts", "contacts_" + name + ".csv"},
                       {"vtk", a.no_vtk ? "" : "stage_" + name + ".vtp"}});
@@ -671,42 +718,39 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     files["final_vtk"] = "final.vtp";
   }
   const double wall_s = r.run_seconds + r.rerun_seconds;
-  json summary{{"test", lab::to_string(test)},
-               {"peak_load_N", r.peak_load},
-               {"strength_Pa", r.strength},
-               {"modulus_Pa", r.modulus},
-               {"stiffness_N_per_m", r.stiffness},
-               {"displacement_at_peak_mm", r.displacement_at_peak * 1e3},
-               {"platen_imbalance_at_peak", lab::platen_imbalance(r.curve[r.peak_index])},
-               {"steps", r.steps},
-               {"outcome", lab::to_string(r.outcome)},
-               {"wall_s", wall_s},
-               {"loading_wall_s", r.run_seconds},
-               {"stage_rerun_wall_s", r.rerun_seconds},
-               {"time_step_s", r.time_step},
-               {"disks", r.disks},
-               {"bonds", r.bonds},
-               {"size_mm", r.size * 1e3},
-               {"width_mm", r.width * 1e3},
-               {"strength_formula", test == lab::LabTest::ucs ? "P/(W t)" : "2P/(pi D t)"},
-               {"modulus_note", test == lab::LabTest::ucs
-                                    ? "slope of P/(W t) against u/H between 10 and 50 % of the peak"
-                                    : "apparent: stiffness * D/(D t); the stiffness is the IDT result"},
-               {"failure_at_end", failure_json(r.failure_at_end)},
-               {"stages", stages}};
+  json summary{
+      {"test", lab::to_string(test)},
+      {"peak_load_N", r.peak_load},
+      {"strength_Pa", r.strength},
+      {"modulus_Pa", r.modulus},
+      {"stiffness_N_per_m", r.stiffness},
+      {"displacement_at_peak_mm", r.displacement_at_peak * 1e3},
+      {"platen_imbalance_at_peak", lab::platen_imbalance(r.curve[r.peak_index])},
+      {"steps", r.steps},
+      {"outcome", lab::to_string(r.outcome)},
+      {"wall_s", wall_s},
+      {"loading_wall_s", r.run_seconds},
+      {"stage_rerun_wall_s", r.rerun_seconds},
+      {"time_step_s", r.time_step},
+      {"disks", r.disks},
+      {"bonds", r.bonds},
+      {"size_mm", r.size * 1e3},
+      {"width_mm", r.width * 1e3},
+      {"strength_formula", test == lab::LabTest::ucs ? "P/(W t)" : "2P/(pi D t)"},
+      {"modulus_note", test == lab::LabTest::ucs
+                           ? "slope of P/(W t) against u/H between 10 and 50 % of the peak"
+                           : "apparent: stiffness * D/(D t); the stiffness is the IDT result"},
+      {"failure_at_end", failure_json(r.failure_at_end)},
+      {"stages", stages}};
   if (r.failure_at_peak) summary["failure_at_peak"] = failure_json(*r.failure_at_peak);
   if (hold)
-    summary["hold_check"] = {{"fraction", hold->fraction},
-                             {"held_steps", hold->end.step - hold->start.step},
-                             {"start_step", hold->start.step},
-                             {"start_load_N", hold->start.load},
-                             {"end_load_N", hold->end.load},
-                             {"min_load_N", hold->min_load},
-                             {"change", hold->change},
-                             {"broken_during", hold->broken_during},
-                             {"tolerance", hold->tolerance},
-                             {"holds", hold->holds},
-                             {"wall_s", hold->seconds}};
+    summary["hold_check"] = {
+        {"fraction", hold->fraction},     {"held_steps", hold->end.step - hold->start.step},
+        {"start_step", hold->start.step}, {"start_load_N", hold->start.load},
+        {"end_load_N", hold->end.load},   {"min_load_N", hold->min_load},
+        {"change", hold->change},         {"broken_during", hold->broken_during},
+        {"tolerance", hold->tolerance},   {"holds", hold->holds},
+        {"wall_s", hold->seconds}};
   summary["files"] = files;
   write_file_atomic(out / "result.json", to_json_text(summary));
   json run = run_info(config);
@@ -717,25 +761,28 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
   } else if (a.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("{} on {} disks: peak {:.4f} kN at u = {:.4f} mm, strength {:.4g} kPa, modulus {:.4g} MPa, "
-               "{} steps ({}), {:.1f} s\n",
-               lab::to_string(test), r.disks, r.peak_load * 1e-3, r.displacement_at_peak * 1e3,
-               r.strength * 1e-3, r.modulus * 1e-6, r.steps, lab::to_string(r.outcome), wall_s);
+    fmt::print(
+        "{} on {} disks: peak {:.4f} kN at u = {:.4f} mm, strength {:.4g} kPa, modulus {:.4g} MPa, "
+        "{} steps ({}), {:.1f} s\n",
+        lab::to_string(test), r.disks, r.peak_load * 1e-3, r.displacement_at_peak * 1e3,
+        r.strength * 1e-3, r.modulus * 1e-6, r.steps, lab::to_string(r.outcome), wall_s);
     const auto& f = r.failure_at_peak ? *r.failure_at_peak : r.failure_at_end;
-    fmt::print("  failure ({}): {} broken bonds ({} tension, {} shear; AA {}, MM {}, AM {}); "
-               "near platens {}, central {}, axial band {} -> {}\n",
-               r.failure_at_peak ? "at the peak" : "at the end", f.all.total(), f.all.tension,
-               f.all.shear, f.by_type[0].total(), f.by_type[1].total(), f.by_type[2].total(),
-               f.near_platens.total(), f.central.total(), f.axial_band.total(), lab::to_string(f.pattern));
+    fmt::print(
+        "  failure ({}): {} broken bonds ({} tension, {} shear; AA {}, MM {}, AM {}); "
+        "near platens {}, central {}, axial band {} -> {}\n",
+        r.failure_at_peak ? "at the peak" : "at the end", f.all.total(), f.all.tension, f.all.shear,
+        f.by_type[0].total(), f.by_type[1].total(), f.by_type[2].total(), f.near_platens.total(),
+        f.central.total(), f.axial_band.total(), lab::to_string(f.pattern));
     if (hold)
-      fmt::print("  hold check: platen stopped at {:.0f} % of the peak (step {}, {:.4f} kN) for {} "
-                 "steps: {:.4f} kN ({:+.2f} %), {} bonds broke -> {} (tolerance {:.0f} %), {:.1f} s\n",
-                 100.0 * hold->fraction, hold->start.step, hold->start.load * 1e-3,
-                 hold->end.step - hold->start.step, hold->end.load * 1e-3, 100.0 * hold->change,
-                 hold->broken_during,
-                 hold->holds ? "holds (the peak is quasi-static)"
-                             : "does not hold (the loading outran the specimen; slow it down)",
-                 100.0 * hold->tolerance, hold->seconds);
+      fmt::print(
+          "  hold check: platen stopped at {:.0f} % of the peak (step {}, {:.4f} kN) for {} "
+          "steps: {:.4f} kN ({:+.2f} %), {} bonds broke -> {} (tolerance {:.0f} %), {:.1f} s\n",
+          100.0 * hold->fraction, hold->start.step, hold->start.load * 1e-3,
+          hold->end.step - hold->start.step, hold->end.load * 1e-3, 100.0 * hold->change,
+          hold->broken_during,
+          hold->holds ? "holds (the peak is quasi-static)"
+                      : "does not hold (the loading outran the specimen; slow it down)",
+          100.0 * hold->tolerance, hold->seconds);
     fmt::print("written to {}\n", out.string());
   }
   return summary;
@@ -750,21 +797,26 @@ void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help)
 
 }  // namespace
 
-json run_lab(lab::LabTest test, const LabArgs& a) { return run_lab_impl(test, a); }
+json run_lab(lab::LabTest test, const LabArgs& a) {
+  return run_lab_impl(test, a);
+}
 
 void add_lab_options(CLI::App& command, LabArgs& args) {
   CLI::App* c = &command;
   LabArgs* a = &args;
   c->add_option("--specimen", a->specimen,
                 "lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|aggregate] | "
-                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]")
+                "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch="
+                "T] | image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]")
       ->required();
   c->add_option("--materials", a->materials,
                 "materials: a TOML file or a preset name resolved at the specimen's pixel size "
                 "(mixlab presets)")
       ->required();
-  c->add_option("--thickness-mm", a->thickness_mm, "out-of-plane thickness t")->capture_default_str();
-  c->add_option("--velocity-mm-s", a->velocity_mm_s, "top platen velocity (numerical rate)")->capture_default_str();
+  c->add_option("--thickness-mm", a->thickness_mm, "out-of-plane thickness t")
+      ->capture_default_str();
+  c->add_option("--velocity-mm-s", a->velocity_mm_s, "top platen velocity (numerical rate)")
+      ->capture_default_str();
   c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
                 "quiet-interval loading: this velocity while no bond has broken for --quiet-steps "
                 "steps, --velocity-mm-s after a break (0 = off)")
@@ -772,20 +824,27 @@ void add_lab_options(CLI::App& command, LabArgs& args) {
   c->add_option("--quiet-steps", a->quiet_steps,
                 "steps at --velocity-mm-s after each bond break (with --fast-velocity-mm-s)")
       ->capture_default_str();
-  c->add_option("--stop-fraction", a->stop_fraction, "stop when the load falls below this fraction of the peak")
+  c->add_option("--stop-fraction", a->stop_fraction,
+                "stop when the load falls below this fraction of the peak")
       ->capture_default_str();
-  c->add_option("--max-steps", a->max_steps, "give up after this many steps")->capture_default_str();
-  c->add_option("--record-every", a->record_every, "steps between recorded points")->capture_default_str();
-  c->add_option("--time-step-s", a->time_step_s, "time step (0 = 0.8 x median critical step)")->capture_default_str();
-  c->add_flag("--no-density-scaling", a->no_density_scaling, "real masses (the time step is then the stable one)");
+  c->add_option("--max-steps", a->max_steps, "give up after this many steps")
+      ->capture_default_str();
+  c->add_option("--record-every", a->record_every, "steps between recorded points")
+      ->capture_default_str();
+  c->add_option("--time-step-s", a->time_step_s, "time step (0 = 0.8 x median critical step)")
+      ->capture_default_str();
+  c->add_flag("--no-density-scaling", a->no_density_scaling,
+              "real masses (the time step is then the stable one)");
   c->add_flag("--no-stages", a->no_stages, "skip the stage re-run (Case I/II/III snapshots)");
   c->add_flag("--no-vtk", a->no_vtk, "do not write .vtp snapshots");
-  c->add_option("--strip-width-mm", a->strip_width_mm, "IDT loading strip width")->capture_default_str();
+  c->add_option("--strip-width-mm", a->strip_width_mm, "IDT loading strip width")
+      ->capture_default_str();
   c->add_option("--strip-face", a->strip_face,
                 "IDT strip face: flat (seats on the pixel row under the strip) or arc (the AASHTO "
                 "T 322 arc; on a pixel specimen it bears on the row's two end disks)")
       ->capture_default_str();
-  c->add_option("--rate-study", a->rate_study, "V1,V2,... (mm/s): peak load against platen velocity");
+  c->add_option("--rate-study", a->rate_study,
+                "V1,V2,... (mm/s): peak load against platen velocity");
   c->add_option("--hold-check", a->hold_check,
                 "after the test, replay it to this fraction of the peak, stop the platen and hold: "
                 "a quasi-static peak keeps its load (0 = off; e.g. 0.95)")
@@ -810,11 +869,16 @@ void add_lab_options(CLI::App& command, LabArgs& args) {
 }
 
 void add_lab_commands(CLI::App& app) {
-  CLI::App* lab_cmd = app.add_subcommand("lab", "virtual lab tests on a specimen (seed chapter III)");
+  CLI::App* lab_cmd =
+      app.add_subcommand("lab", "virtual lab tests on a specimen (seed chapter III)");
   lab_cmd->require_subcommand(1);
-  add_lab_test(*lab_cmd, lab::LabTest::ucs, "uniaxial compression and modulus between flat platens");
-  add_lab_test(*lab_cmd, lab::LabTest::brazilian, "splitting tensile test on a disk between flat platens");
-  add_lab_test(*lab_cmd, lab::LabTest::idt, "indirect tensile test through 12.7 mm strips (flat faces; --strip-face arc for AASHTO T 322)");
+  add_lab_test(*lab_cmd, lab::LabTest::ucs,
+               "uniaxial compression and modulus between flat platens");
+  add_lab_test(*lab_cmd, lab::LabTest::brazilian,
+               "splitting tensile test on a disk between flat platens");
+  add_lab_test(*lab_cmd, lab::LabTest::idt,
+               "indirect tensile test through 12.7 mm strips (flat faces; --strip-face arc for "
+               "AASHTO T 322)");
   add_calibrate_command(app);
 }
 

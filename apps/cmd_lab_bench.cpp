@@ -1,6 +1,7 @@
-// mixlab bench lab: the timing of the lab's reference IDT. The IDT of a synthetic 100 mm Superpave-C specimen at
-// 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the mixture preset calibrated at that
-// pixel size, data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm.toml (at another
+// mixlab bench lab: the timing of the lab's reference IDT. The IDT of a synthetic 100 mm
+// Superpave-C specimen at 0.5 mm pixels (seed 7, 50 mm thick, flat strip faces) with the mixture
+// preset calibrated at that pixel size,
+// data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm.toml (at another
 // --pixel-mm, the preset calibrated at the nearest of 0.5, 1 and 2 mm, converted by at_resolution
 // when it is not that pixel size), run to 70 % of its peak after the peak,
 // without the stage re-run, at the velocity where the rate study of docs/lab.md shows this
@@ -31,7 +32,8 @@ struct BenchLabArgs {
   double velocity_mm_s = 0.78125;
   double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
   std::size_t quiet_steps = 1000;
-  std::size_t max_steps = 5000000;  // 1 725 020 at the default rate; a small value checks the set-up
+  std::size_t max_steps =
+      5000000;  // 1 725 020 at the default rate; a small value checks the set-up
   std::string materials;
   int threads = 0;
   bool json = false;
@@ -41,7 +43,9 @@ struct BenchLabArgs {
 void run_bench_lab(const BenchLabArgs& a) {
   namespace lab = mixlab::dem::lab;
   const std::string materials =
-      resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials, a.pixel_mm).string();
+      resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials,
+                        a.pixel_mm)
+          .string();
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
@@ -49,7 +53,8 @@ void run_bench_lab(const BenchLabArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   LabSetup setup = prepare_lab(specimen, materials, lab::LabTest::idt, 50.0, 1.0);
   lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
-  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
   o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
@@ -58,54 +63,57 @@ void run_bench_lab(const BenchLabArgs& a) {
   o.stage_snapshots = false;
   o.threads = a.threads;
   o.progress = progress_bar(!a.quiet);
-  const lab::LabResult r =
-      lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m, setup.specimen.width_m, o);
+  const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
+                                             setup.specimen.width_m, o);
   if (!a.quiet) fmt::print(stderr, "\n");
   // The timing counts only when the run reached 70 % post-peak (not --max-steps first).
   const bool completed = r.outcome == lab::Outcome::post_peak_drop;
-  nlohmann::json doc{{"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
-                     {"pixel_mm", a.pixel_mm},
-                     {"velocity_mm_per_s", a.velocity_mm_s},
-                     {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
-                     {"quiet_steps", a.quiet_steps},
-                     {"materials", materials},
-                     {"materials_resolution", conversion_json(setup)},
-                     {"strip_face", lab::to_string(o.strip_face)},
-                     {"disks", r.disks},
-                     {"bonds", r.bonds},
-                     {"steps", r.steps},
-                     {"outcome", lab::to_string(r.outcome)},
-                     {"peak_load_N", r.peak_load},
-                     {"strength_Pa", r.strength},
-                     {"platen_imbalance_at_peak", lab::platen_imbalance(r.curve[r.peak_index])},
-                     {"specimen_build_s", build_s},
-                     {"wall_s", r.run_seconds},
-                     {"steps_per_s", static_cast<double>(r.steps) / r.run_seconds},
-                     {"target_s", 30.0},
-                     {"target_met", completed ? nlohmann::json(r.run_seconds < 30.0)
-                                              : nlohmann::json(nullptr)}};
+  nlohmann::json doc{
+      {"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
+      {"pixel_mm", a.pixel_mm},
+      {"velocity_mm_per_s", a.velocity_mm_s},
+      {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
+      {"quiet_steps", a.quiet_steps},
+      {"materials", materials},
+      {"materials_resolution", conversion_json(setup)},
+      {"strip_face", lab::to_string(o.strip_face)},
+      {"disks", r.disks},
+      {"bonds", r.bonds},
+      {"steps", r.steps},
+      {"outcome", lab::to_string(r.outcome)},
+      {"peak_load_N", r.peak_load},
+      {"strength_Pa", r.strength},
+      {"platen_imbalance_at_peak", lab::platen_imbalance(r.curve[r.peak_index])},
+      {"specimen_build_s", build_s},
+      {"wall_s", r.run_seconds},
+      {"steps_per_s", static_cast<double>(r.steps) / r.run_seconds},
+      {"target_s", 30.0},
+      {"target_met", completed ? nlohmann::json(r.run_seconds < 30.0) : nlohmann::json(nullptr)}};
   if (a.json) {
     fmt::print("{}", to_json_text(doc));
     return;
   }
-  fmt::print("bench lab: IDT of a synthetic Superpave-C 100 mm specimen at {} mm ({} disks, {} bonds)\n",
-             a.pixel_mm, r.disks, r.bonds);
+  fmt::print(
+      "bench lab: IDT of a synthetic Superpave-C 100 mm specimen at {} mm ({} disks, {} bonds)\n",
+      a.pixel_mm, r.disks, r.bonds);
   if (a.fast_velocity_mm_s > 0.0)
-    fmt::print("  platen at {} mm/s for {} steps after each bond break, {} mm/s otherwise "
-               "(quiet-interval loading)\n",
-               a.velocity_mm_s, a.quiet_steps, a.fast_velocity_mm_s);
+    fmt::print(
+        "  platen at {} mm/s for {} steps after each bond break, {} mm/s otherwise "
+        "(quiet-interval loading)\n",
+        a.velocity_mm_s, a.quiet_steps, a.fast_velocity_mm_s);
   else
     fmt::print("  platen at {} mm/s\n", a.velocity_mm_s);
-  fmt::print("  {} steps to {} of the peak ({}): {:.2f} s ({:.0f} steps/s); specimen build {:.2f} s\n",
-             r.steps, o.stop_fraction, lab::to_string(r.outcome), r.run_seconds,
-             static_cast<double>(r.steps) / r.run_seconds, build_s);
-  fmt::print("  peak {:.4f} kN, strength {:.1f} kPa, platen imbalance at the peak {:.1f} %; target "
-             "under 30 s: {}\n",
-             r.peak_load * 1e-3, r.strength * 1e-3,
-             100.0 * lab::platen_imbalance(r.curve[r.peak_index]),
-             !completed              ? "not judged (stopped at --max-steps)"
-             : r.run_seconds < 30.0 ? "met"
-                                    : "NOT met");
+  fmt::print(
+      "  {} steps to {} of the peak ({}): {:.2f} s ({:.0f} steps/s); specimen build {:.2f} s\n",
+      r.steps, o.stop_fraction, lab::to_string(r.outcome), r.run_seconds,
+      static_cast<double>(r.steps) / r.run_seconds, build_s);
+  fmt::print(
+      "  peak {:.4f} kN, strength {:.1f} kPa, platen imbalance at the peak {:.1f} %; target "
+      "under 30 s: {}\n",
+      r.peak_load * 1e-3, r.strength * 1e-3, 100.0 * lab::platen_imbalance(r.curve[r.peak_index]),
+      !completed             ? "not judged (stopped at --max-steps)"
+      : r.run_seconds < 30.0 ? "met"
+                             : "NOT met");
 }
 
 }  // namespace
@@ -122,7 +130,7 @@ void add_bench_lab_command(CLI::App& bench) {
   c->add_option("--quiet-steps", a->quiet_steps, "steps at --velocity-mm-s after each bond break")
       ->capture_default_str();
   c->add_option("--max-steps", a->max_steps,
-                 "give up after this many steps (a small value checks the set-up only)")
+                "give up after this many steps (a small value checks the set-up only)")
       ->capture_default_str();
   c->add_option("--materials", a->materials,
                 "materials: a TOML file or a preset name (default: hard_limestone-Superpave-C, the "

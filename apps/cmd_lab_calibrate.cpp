@@ -34,8 +34,8 @@
 #include <nlohmann/json.hpp>
 
 #include "appkit/atomic_file.h"
-#include "appkit/output_folder.h"
 #include "appkit/csv_column.h"
+#include "appkit/output_folder.h"
 #include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "mixlab/dem/lab/calibration.h"
@@ -77,9 +77,9 @@ struct CalibrateArgs {
   std::size_t quiet_steps = 1000;
   std::uint64_t specimen_seed = 7;
   std::size_t specimen_seeds = 1;  // IDT specimens per evaluation (seeds specimen_seed, + 1, ...)
-  double area_fraction = 0.45;  // of the synthetic specimen (data/gradations/volumetrics.csv)
-  double void_fraction = 0.0;   // air voids of the synthetic specimen
-  double touch = 0.0;           // share of grains slid into stone-on-stone contact (synthetic.h)
+  double area_fraction = 0.45;     // of the synthetic specimen (data/gradations/volumetrics.csv)
+  double void_fraction = 0.0;      // air voids of the synthetic specimen
+  double touch = 0.0;              // share of grains slid into stone-on-stone contact (synthetic.h)
   std::string out;
   bool json = false;
   bool quiet = false;
@@ -94,13 +94,16 @@ void check_common(const CalibrateArgs& a) {
   if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
     throw std::invalid_argument(fmt::format("--pixel-mm is {}, but must be > 0", a.pixel_mm));
   if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
-    throw std::invalid_argument(fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
+    throw std::invalid_argument(
+        fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
   if (!(a.tolerance > 0.0 && a.tolerance < 0.5))
-    throw std::invalid_argument(fmt::format("--tolerance is {}, but must be in (0, 0.5)", a.tolerance));
+    throw std::invalid_argument(
+        fmt::format("--tolerance is {}, but must be in (0, 0.5)", a.tolerance));
   if (a.max_iterations < 1) throw std::invalid_argument("--max-iterations is 0, but must be >= 1");
-  for (const auto& [name, v] : {std::pair<const char*, double>{"--ucs-velocity-mm-s", a.ucs_velocity_mm_s},
-                                {"--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s},
-                                {"--velocity-mm-s", a.idt_velocity_mm_s}})
+  for (const auto& [name, v] :
+       {std::pair<const char*, double>{"--ucs-velocity-mm-s", a.ucs_velocity_mm_s},
+        {"--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s},
+        {"--velocity-mm-s", a.idt_velocity_mm_s}})
     if (!(v > 0.0) || !std::isfinite(v))
       throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
   // The largest specimen a calibration builds is the 100 mm IDT disk of calibrate matrix.
@@ -133,13 +136,15 @@ double lab_value(const std::string& table, const std::string& key_column, const 
   std::string listed;
   for (const auto& g : rows) listed += (listed.empty() ? "" : ", ") + g;
   const std::string note = row_note(table, row);
-  throw std::invalid_argument(fmt::format(
-      "{} {}: {} has no {} for '{}'{} (rows with values: {})", option, row, table, column, row,
-      note.empty() ? "" : " (the table's note: " + note + ")", listed));
+  throw std::invalid_argument(
+      fmt::format("{} {}: {} has no {} for '{}'{} (rows with values: {})", option, row, table,
+                  column, row, note.empty() ? "" : " (the table's note: " + note + ")", listed));
 }
 
 json scale_step_json(const lab::ScaleStep& s) {
-  return {{"iteration", s.iteration}, {"parameter", s.parameter}, {"response", s.response},
+  return {{"iteration", s.iteration},
+          {"parameter", s.parameter},
+          {"response", s.response},
           {"relative_error", s.relative_error}};
 }
 
@@ -155,9 +160,13 @@ json strength_step_json(const lab::StrengthStep& s) {
           {"tensile_relative_error", s.tensile_error}};
 }
 
-std::FILE* log_stream(const CalibrateArgs& a) { return a.json ? stderr : stdout; }
+std::FILE* log_stream(const CalibrateArgs& a) {
+  return a.json ? stderr : stdout;
+}
 
-std::string pct(double e) { return fmt::format("{:+.2f} %", 100.0 * e); }
+std::string pct(double e) {
+  return fmt::format("{:+.2f} %", 100.0 * e);
+}
 
 lab::LabOptions lab_options(const CalibrateArgs& a, double velocity_mm_s) {
   lab::LabOptions o;
@@ -180,7 +189,8 @@ std::string preset_text(const dem::Materials& m, const std::vector<std::string>&
 void run_calibrate_aggregate(const CalibrateArgs& a) {
   check_common(a);
   // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-aggregate") : std::filesystem::path(a.out));
+  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-aggregate")
+                                          : std::filesystem::path(a.out));
   if (a.lab_row.empty()) throw std::invalid_argument("calibrate aggregate needs --lab-row NAME");
   if (a.strength_seeds < 1 || a.strength_seeds > 64)
     throw std::invalid_argument(
@@ -188,12 +198,12 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   // Named in the outputs only when > 1, so a one-pair run writes the files it always wrote.
   const std::string ensemble_option =
       (a.strength_seeds > 1 ? fmt::format(" --strength-seeds {}", a.strength_seeds) : "") +
-      (a.start_shear_ratio != 2.0 ? fmt::format(" --start-shear-ratio {}", a.start_shear_ratio) : "");
+      (a.start_shear_ratio != 2.0 ? fmt::format(" --start-shear-ratio {}", a.start_shear_ratio)
+                                  : "");
   const std::string ensemble_note =
-      a.strength_seeds > 1
-          ? fmt::format(", strengths the mean over {} core pairs (seeds {} to {})", a.strength_seeds,
-                        a.seed, a.seed + a.strength_seeds - 1)
-          : "";
+      a.strength_seeds > 1 ? fmt::format(", strengths the mean over {} core pairs (seeds {} to {})",
+                                         a.strength_seeds, a.seed, a.seed + a.strength_seeds - 1)
+                           : "";
   if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
     throw std::invalid_argument(fmt::format(
         "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
@@ -205,12 +215,14 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   const std::string opt = "--lab-row";
   lab::AggregateTargets targets;
   targets.modulus = 1e6 * lab_value(table, "aggregate", a.lab_row, "modulus_MPa", opt);
-  targets.compressive = 1e3 * lab_value(table, "aggregate", a.lab_row, "compressive_strength_kPa", opt);
+  targets.compressive =
+      1e3 * lab_value(table, "aggregate", a.lab_row, "compressive_strength_kPa", opt);
   targets.tensile = 1e3 * lab_value(table, "aggregate", a.lab_row, "tensile_strength_kPa", opt);
 
-  const dem::Materials start = a.materials.empty()
-                                   ? lab::seed_aggregate_start()
-                                   : dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string());
+  const dem::Materials start =
+      a.materials.empty()
+          ? lab::seed_aggregate_start()
+          : dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string());
   lab::AggregateCalibrationOptions o;
   o.pixel_m = a.pixel_mm * 1e-3;
   o.thickness_m = a.thickness_mm * 1e-3;
@@ -222,7 +234,8 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   o.stiffness.max_iterations = std::max<std::size_t>(a.max_iterations, 2);
   o.strengths.tolerance = a.tolerance;
   o.strengths.max_iterations = a.max_iterations;
-  if (!(a.start_shear_ratio >= o.strengths.ratio_min && a.start_shear_ratio <= o.strengths.ratio_max))
+  if (!(a.start_shear_ratio >= o.strengths.ratio_min &&
+        a.start_shear_ratio <= o.strengths.ratio_max))
     throw std::invalid_argument(fmt::format("--start-shear-ratio is {}, but must be in [{}, {}]",
                                             a.start_shear_ratio, o.strengths.ratio_min,
                                             o.strengths.ratio_max));
@@ -231,19 +244,22 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   const double E = targets.modulus;
   o.on_stiffness_step = [&](const lab::ScaleStep& s) {
     if (!a.quiet)
-      fmt::print(log, "stiffness {:2}: kn = ks = {:.5e} N/m -> modulus {:.4g} GPa (target {:.4g}, {})\n",
+      fmt::print(log,
+                 "stiffness {:2}: kn = ks = {:.5e} N/m -> modulus {:.4g} GPa (target {:.4g}, {})\n",
                  s.iteration, s.parameter, s.response * 1e-9, E * 1e-9, pct(s.relative_error));
     std::fflush(log);
   };
   o.on_strength_step = [&](const lab::StrengthStep& s) {
     if (!a.quiet) {
       const auto& r = s.response;
-      fmt::print(log,
-                 "strength  {:2}: n_bond = {:.5g} N, s_bond = {:.5g} N (s/n {:.3f}) -> UCS {:.4g} MPa{} "
-                 "({}), tensile {:.4g} MPa{} ({})\n",
-                 s.iteration, s.bond_normal, s.bond_shear, s.bond_shear / s.bond_normal,
-                 r.compressive * 1e-6, r.compressive_failed ? "" : " [no failure]", pct(s.compressive_error),
-                 r.tensile * 1e-6, r.tensile_failed ? "" : " [no failure]", pct(s.tensile_error));
+      fmt::print(
+          log,
+          "strength  {:2}: n_bond = {:.5g} N, s_bond = {:.5g} N (s/n {:.3f}) -> UCS {:.4g} MPa{} "
+          "({}), tensile {:.4g} MPa{} ({})\n",
+          s.iteration, s.bond_normal, s.bond_shear, s.bond_shear / s.bond_normal,
+          r.compressive * 1e-6, r.compressive_failed ? "" : " [no failure]",
+          pct(s.compressive_error), r.tensile * 1e-6, r.tensile_failed ? "" : " [no failure]",
+          pct(s.tensile_error));
     }
     std::fflush(log);
   };
@@ -254,10 +270,12 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
                         start.mineral_grains->size_mm, start.mineral_grains->bond_factor)
           : "";
   if (!a.quiet)
-    fmt::print(log, "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
-               "(tolerance {} %), {} mm pixels, vacancy fraction {}{}{}\n",
-               a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
-               100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
+    fmt::print(
+        log,
+        "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
+        "(tolerance {} %), {} mm pixels, vacancy fraction {}{}{}\n",
+        a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
+        100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
   const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
 
   const std::filesystem::path& out = folder.path();
@@ -269,61 +287,82 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
   for (const auto& s : c.stiffness.steps) stiff.push_back(scale_step_json(s));
   for (const auto& s : c.strengths.steps) str.push_back(strength_step_json(s));
   const std::string preset_name = "aggregate-" + a.lab_row + ".toml";
-  json summary{{"aggregate", a.lab_row},
-               {"status", lab::to_string(c.status)},
-               {"reason", c.reason},
-               {"targets", {{"modulus_Pa", targets.modulus}, {"ucs_Pa", targets.compressive},
-                            {"tensile_Pa", targets.tensile}, {"source", table}}},
-               {"achieved", {{"modulus_Pa", c.modulus}, {"ucs_Pa", c.compressive},
-                             {"tensile_Pa", c.tensile}}},
-               {"relative_error", {{"modulus", err_e}, {"ucs", err_u}, {"tensile", err_t}}},
-               {"parameters",
-                {{"kn_N_per_m", c.materials.phase[0].kn}, {"ks_N_per_m", c.materials.phase[0].ks},
-                 {"bond_normal_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_normal},
-                 {"bond_shear_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_shear},
-                 {"mineral_grain_size_mm",
-                  c.materials.mineral_grains ? json(c.materials.mineral_grains->size_mm) : json()},
-                 {"mineral_grain_bond_factor",
-                  c.materials.mineral_grains ? json(c.materials.mineral_grains->bond_factor) : json()}}},
-               {"stiffness_iterations", stiff},
-               {"strength_iterations", str},
-               {"specimens",
-                {{"modulus", "full square lattice 50 x 50 mm, bonds unbreakable"},
-                 {"strengths", fmt::format("square lattice with vacancy fraction {}, seed {} (ucs) and {} "
-                                           "(brazilian){}", a.vacancy_fraction, a.seed, a.seed + 1,
-                                           ensemble_note)}}},
-               {"preset", ok ? json(preset_name) : json(nullptr)}};
-  json config{{"command", "calibrate aggregate"}, {"lab_row", a.lab_row}, {"lab_table", table},
+  json summary{
+      {"aggregate", a.lab_row},
+      {"status", lab::to_string(c.status)},
+      {"reason", c.reason},
+      {"targets",
+       {{"modulus_Pa", targets.modulus},
+        {"ucs_Pa", targets.compressive},
+        {"tensile_Pa", targets.tensile},
+        {"source", table}}},
+      {"achieved",
+       {{"modulus_Pa", c.modulus}, {"ucs_Pa", c.compressive}, {"tensile_Pa", c.tensile}}},
+      {"relative_error", {{"modulus", err_e}, {"ucs", err_u}, {"tensile", err_t}}},
+      {"parameters",
+       {{"kn_N_per_m", c.materials.phase[0].kn},
+        {"ks_N_per_m", c.materials.phase[0].ks},
+        {"bond_normal_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_normal},
+        {"bond_shear_N", c.materials.contacts[dem::ContactType::aggregate_aggregate].bond_shear},
+        {"mineral_grain_size_mm",
+         c.materials.mineral_grains ? json(c.materials.mineral_grains->size_mm) : json()},
+        {"mineral_grain_bond_factor",
+         c.materials.mineral_grains ? json(c.materials.mineral_grains->bond_factor) : json()}}},
+      {"stiffness_iterations", stiff},
+      {"strength_iterations", str},
+      {"specimens",
+       {{"modulus", "full square lattice 50 x 50 mm, bonds unbreakable"},
+        {"strengths", fmt::format("square lattice with vacancy fraction {}, seed {} (ucs) and {} "
+                                  "(brazilian){}",
+                                  a.vacancy_fraction, a.seed, a.seed + 1, ensemble_note)}}},
+      {"preset", ok ? json(preset_name) : json(nullptr)}};
+  json config{{"command", "calibrate aggregate"},
+              {"lab_row", a.lab_row},
+              {"lab_table", table},
               {"materials", a.materials.empty() ? "built-in aggregate start" : a.materials},
-              {"pixel_mm", a.pixel_mm}, {"thickness_mm", a.thickness_mm},
-              {"vacancy_fraction", a.vacancy_fraction}, {"seed", a.seed},
-              {"strength_seeds", a.strength_seeds}, {"start_shear_ratio", a.start_shear_ratio},
+              {"pixel_mm", a.pixel_mm},
+              {"thickness_mm", a.thickness_mm},
+              {"vacancy_fraction", a.vacancy_fraction},
+              {"seed", a.seed},
+              {"strength_seeds", a.strength_seeds},
+              {"start_shear_ratio", a.start_shear_ratio},
               {"tolerance", a.tolerance},
-              {"max_iterations", a.max_iterations}, {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
-              {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s}, {"max_steps", a.max_steps},
+              {"max_iterations", a.max_iterations},
+              {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
+              {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
+              {"max_steps", a.max_steps},
               {"out", out.string()}};
   if (ok) {
     std::vector<std::string> header{
-        fmt::format("Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
-                    "--vacancy-fraction {} --seed {}{}",
-                    a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
+        fmt::format(
+            "Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
+            "--vacancy-fraction {} --seed {}{}",
+            a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
         fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {} --max-steps {}{}`",
                     a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.max_steps,
                     a.materials.empty() ? "" : " --materials " + a.materials),
-        "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the [calibration]",
+        "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the "
+        "[calibration]",
         "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
         "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
-        "square lattices with the vacancy fraction above (a perfect lattice cannot fail in compression)."};
+        "square lattices with the vacancy fraction above (a perfect lattice cannot fail in "
+        "compression)."};
     if (start.mineral_grains)
-      header.push_back(fmt::format(
-          "Mineral grains from the start file ([mineral_grains], kept by the search): {} mm, the AA bonds "
-          "inside a grain x {}.", start.mineral_grains->size_mm, start.mineral_grains->bond_factor));
+      header.push_back(
+          fmt::format("Mineral grains from the start file ([mineral_grains], kept by the search): "
+                      "{} mm, the AA bonds "
+                      "inside a grain x {}.",
+                      start.mineral_grains->size_mm, start.mineral_grains->bond_factor));
     const std::vector<std::string> record{
-        fmt::format("vacancy_fraction = {}, seed = {}{}", a.vacancy_fraction, a.seed,
-                    a.strength_seeds > 1 ? fmt::format(", strength_seeds = {}", a.strength_seeds) : ""),
-        fmt::format("target_modulus_MPa = {:.6g}, achieved {:.6g} ({})", targets.modulus * 1e-6, c.modulus * 1e-6, pct(err_e)),
-        fmt::format("target_ucs_kPa = {:.6g}, achieved {:.6g} ({})", targets.compressive * 1e-3, c.compressive * 1e-3, pct(err_u)),
-        fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3, c.tensile * 1e-3, pct(err_t))};
+        fmt::format(
+            "vacancy_fraction = {}, seed = {}{}", a.vacancy_fraction, a.seed,
+            a.strength_seeds > 1 ? fmt::format(", strength_seeds = {}", a.strength_seeds) : ""),
+        fmt::format("target_modulus_MPa = {:.6g}, achieved {:.6g} ({})", targets.modulus * 1e-6,
+                    c.modulus * 1e-6, pct(err_e)),
+        fmt::format("target_ucs_kPa = {:.6g}, achieved {:.6g} ({})", targets.compressive * 1e-3,
+                    c.compressive * 1e-3, pct(err_u)),
+        fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3,
+                    c.tensile * 1e-3, pct(err_t))};
     write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
   }
   const std::string line = fmt::format(
@@ -334,10 +373,11 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
     const std::string best_name = "aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml";
     summary["best_point_file"] = best_name;
     std::vector<std::string> header{
-        fmt::format("NOT CALIBRATED: aggregate {} ({}): {}", a.lab_row, lab::to_string(c.status), c.reason),
+        fmt::format("NOT CALIBRATED: aggregate {} ({}): {}", a.lab_row, lab::to_string(c.status),
+                    c.reason),
         "Best point of `mixlab calibrate aggregate`: " + line + ".",
-        fmt::format("Cores: {} mm pixels, vacancy fraction {}, seed {}{} (docs/calibration.md).", a.pixel_mm,
-                    a.vacancy_fraction, a.seed, ensemble_note)};
+        fmt::format("Cores: {} mm pixels, vacancy fraction {}, seed {}{} (docs/calibration.md).",
+                    a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_note)};
     write_file_atomic(out / best_name, preset_text(c.materials, header, {}));
   }
   write_file_atomic(out / "calibration.json", to_json_text(summary));
@@ -357,10 +397,12 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
 void run_calibrate_matrix(const CalibrateArgs& a) {
   check_common(a);
   // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-matrix") : std::filesystem::path(a.out));
+  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-matrix")
+                                          : std::filesystem::path(a.out));
   check_quiet_interval_options(a.idt_fast_velocity_mm_s, a.idt_velocity_mm_s, a.quiet_steps);
   if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
-    throw std::invalid_argument("calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
+    throw std::invalid_argument(
+        "calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
   const std::string table =
       a.idt_table.empty() ? (data_dir() / "seed-tables" / "table_3_3_mixture_idt.csv").string()
                           : a.idt_table;
@@ -384,20 +426,25 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   double target = 0.0;
   std::string available;
   for (std::size_t k = 0; k < strengths.values.size() && k < mixtures.size(); ++k) {
-    if (strengths.groups[k] == a.aggregate && mixtures[k] == a.mixture) target = strengths.values[k] * 1e3;
-    if (strengths.groups[k] == a.aggregate) available += (available.empty() ? "" : ", ") + mixtures[k];
+    if (strengths.groups[k] == a.aggregate && mixtures[k] == a.mixture)
+      target = strengths.values[k] * 1e3;
+    if (strengths.groups[k] == a.aggregate)
+      available += (available.empty() ? "" : ", ") + mixtures[k];
   }
   if (!(target > 0.0))
     throw std::invalid_argument(fmt::format(
         "--mixture {} --aggregate {}: {} has no such row (mixtures for {}: {})", a.mixture,
         a.aggregate, table, a.aggregate, available.empty() ? "none" : available));
   const std::string gradation =
-      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string() : a.gradation;
+      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string()
+                          : a.gradation;
   if (!std::filesystem::exists(gradation))
-    throw std::invalid_argument(fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
+    throw std::invalid_argument(
+        fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
   const std::string mixture_start =
-      a.materials.empty() ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
-                          : resolve_materials(a.materials, a.pixel_mm).string();
+      a.materials.empty()
+          ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
+          : resolve_materials(a.materials, a.pixel_mm).string();
   if (a.specimen_seeds < 1 || a.specimen_seeds > 64)
     throw std::invalid_argument(
         fmt::format("--specimen-seeds is {}, but must be in [1, 64]", a.specimen_seeds));
@@ -416,9 +463,10 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   for (std::uint64_t k = 1; k < a.specimen_seeds; ++k)
     rasters.push_back(make_specimen(text_of_seed(a.specimen_seed + k), lab::LabTest::idt).raster);
   const std::string specimens_text =
-      a.specimen_seeds > 1 ? fmt::format("{} and seeds {} to {} (the mean strength)", specimen_text,
-                                         a.specimen_seed + 1, a.specimen_seed + a.specimen_seeds - 1)
-                           : specimen_text;
+      a.specimen_seeds > 1
+          ? fmt::format("{} and seeds {} to {} (the mean strength)", specimen_text,
+                        a.specimen_seed + 1, a.specimen_seed + a.specimen_seeds - 1)
+          : specimen_text;
   const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
   const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
   const dem::Materials aggregate =
@@ -426,7 +474,8 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   if (!aggregate.pixel_mm)
     throw std::invalid_argument(fmt::format(
         "--aggregate-preset {}: has no [calibration] pixel_mm; give a calibrated aggregate "
-        "(mixlab calibrate aggregate)", a.aggregate_preset));
+        "(mixlab calibrate aggregate)",
+        a.aggregate_preset));
   const dem::Materials start = lab::with_aggregate(mixture, aggregate);
 
   lab::MatrixCalibrationOptions o;
@@ -440,18 +489,24 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   const auto& mm0 = start.contacts[dem::ContactType::matrix_matrix];
   o.on_step = [&](const lab::ScaleStep& s) {
     if (!a.quiet)
-      fmt::print(log, "matrix {:2}: factor {:.5g} (MM n_bond {:.5g} N, s_bond {:.5g} N) -> IDT strength {:.4g} kPa "
+      fmt::print(log,
+                 "matrix {:2}: factor {:.5g} (MM n_bond {:.5g} N, s_bond {:.5g} N) -> IDT strength "
+                 "{:.4g} kPa "
                  "(target {:.4g}, {})\n",
-                 s.iteration, s.parameter, mm0.bond_normal * s.parameter, mm0.bond_shear * s.parameter,
-                 s.response * 1e-3, target * 1e-3, pct(s.relative_error));
+                 s.iteration, s.parameter, mm0.bond_normal * s.parameter,
+                 mm0.bond_shear * s.parameter, s.response * 1e-3, target * 1e-3,
+                 pct(s.relative_error));
     std::fflush(log);
   };
   if (!a.quiet)
-    fmt::print(log, "calibrate matrix {} {}: target IDT strength {:.4g} kPa (table 3.3), specimen {}, "
-               "{} disks; the matrix stiffness is not matched (table 3.3 gives no mixture stiffness)\n",
-               a.aggregate, a.mixture, target * 1e-3, specimens_text,
-               std::count_if(specimen.raster.phases().begin(), specimen.raster.phases().end(),
-                             [](auto p) { return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix; }));
+    fmt::print(
+        log,
+        "calibrate matrix {} {}: target IDT strength {:.4g} kPa (table 3.3), specimen {}, "
+        "{} disks; the matrix stiffness is not matched (table 3.3 gives no mixture stiffness)\n",
+        a.aggregate, a.mixture, target * 1e-3, specimens_text,
+        std::count_if(specimen.raster.phases().begin(), specimen.raster.phases().end(), [](auto p) {
+          return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix;
+        }));
   const lab::MatrixCalibration c = lab::calibrate_matrix(rasters, start, target, o);
 
   const std::filesystem::path& out = folder.path();
@@ -462,55 +517,78 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   const std::string preset_name = "mixture-" + a.aggregate + "-" + a.mixture + ".toml";
   const auto& mm = c.materials.contacts[dem::ContactType::matrix_matrix];
   const auto& am = c.materials.contacts[dem::ContactType::aggregate_matrix];
-  json summary{{"aggregate", a.aggregate}, {"mixture", a.mixture},
-               {"status", lab::to_string(c.status)}, {"reason", c.reason},
-               {"target", {{"idt_strength_Pa", target}, {"source", table}}},
-               {"achieved", {{"idt_strength_Pa", c.strength}, {"idt_stiffness_N_per_m", c.stiffness}}},
-               {"relative_error", err},
-               {"stiffness_note", "not matched: table 3.3 gives no mixture stiffness; matrix stiffness as in the start file"},
-               {"parameters", {{"factor", c.search.parameter},
-                               {"MM_bond_normal_N", mm.bond_normal}, {"MM_bond_shear_N", mm.bond_shear},
-                               {"AM_bond_normal_N", am.bond_normal}, {"AM_bond_shear_N", am.bond_shear}}},
-               {"iterations", steps},
-               {"specimen", specimen.description},
-               {"specimen_seeds", a.specimen_seeds},
-               {"specimen_strengths_Pa", c.specimen_strengths},
-               {"preset", ok ? json(preset_name) : json(nullptr)}};
-  json config{{"command", "calibrate matrix"}, {"mixture", a.mixture}, {"aggregate", a.aggregate},
-              {"aggregate_preset", a.aggregate_preset}, {"materials", mixture_start},
-              {"gradation", gradation}, {"specimen", specimen_text}, {"specimen_seeds", a.specimen_seeds},
+  json summary{
+      {"aggregate", a.aggregate},
+      {"mixture", a.mixture},
+      {"status", lab::to_string(c.status)},
+      {"reason", c.reason},
+      {"target", {{"idt_strength_Pa", target}, {"source", table}}},
+      {"achieved", {{"idt_strength_Pa", c.strength}, {"idt_stiffness_N_per_m", c.stiffness}}},
+      {"relative_error", err},
+      {"stiffness_note",
+       "not matched: table 3.3 gives no mixture stiffness; matrix stiffness as in the start file"},
+      {"parameters",
+       {{"factor", c.search.parameter},
+        {"MM_bond_normal_N", mm.bond_normal},
+        {"MM_bond_shear_N", mm.bond_shear},
+        {"AM_bond_normal_N", am.bond_normal},
+        {"AM_bond_shear_N", am.bond_shear}}},
+      {"iterations", steps},
+      {"specimen", specimen.description},
+      {"specimen_seeds", a.specimen_seeds},
+      {"specimen_strengths_Pa", c.specimen_strengths},
+      {"preset", ok ? json(preset_name) : json(nullptr)}};
+  json config{{"command", "calibrate matrix"},
+              {"mixture", a.mixture},
+              {"aggregate", a.aggregate},
+              {"aggregate_preset", a.aggregate_preset},
+              {"materials", mixture_start},
+              {"gradation", gradation},
+              {"specimen", specimen_text},
+              {"specimen_seeds", a.specimen_seeds},
               {"pixel_mm", a.pixel_mm},
-              {"thickness_mm", a.thickness_mm}, {"tolerance", a.tolerance},
+              {"thickness_mm", a.thickness_mm},
+              {"tolerance", a.tolerance},
               {"velocity_mm_per_s", a.idt_velocity_mm_s},
-              {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s}, {"quiet_steps", a.quiet_steps},
-              {"max_steps", a.max_steps}, {"out", out.string()}};
+              {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s},
+              {"quiet_steps", a.quiet_steps},
+              {"max_steps", a.max_steps},
+              {"out", out.string()}};
   if (ok) {
     std::vector<std::string> header{
-        fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture, a.aggregate,
-                    a.aggregate_preset),
-        fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate matrix --mixture {}",
+        fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture,
+                    a.aggregate, a.aggregate_preset),
+        fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate "
+                    "matrix --mixture {}",
                     a.mixture),
-        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} --max-steps {}{}",
+        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} "
+                    "--max-steps {}{}",
                     a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps,
                     a.idt_fast_velocity_mm_s > 0.0
                         ? fmt::format(" --fast-velocity-mm-s {} --quiet-steps {}",
                                       a.idt_fast_velocity_mm_s, a.quiet_steps)
                         : std::string()),
-        fmt::format("--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} --thickness-mm {} "
-                    "--tolerance {}{}{}{}",
-                    gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
-                    a.touch != 0.0 ? fmt::format(" --touch {}", a.touch) : "",
-                    a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
-                    a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
-        fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.", mixture_start,
-                    specimens_text),
-        "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};
+        fmt::format(
+            "--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} "
+            "--thickness-mm {} "
+            "--tolerance {}{}{}{}",
+            gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm,
+            a.tolerance, a.touch != 0.0 ? fmt::format(" --touch {}", a.touch) : "",
+            a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
+            a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
+        fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.",
+                    mixture_start, specimens_text),
+        "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start +
+            "."};
     std::vector<std::string> record{
-        fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3, c.strength * 1e-3, pct(err)),
-        fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)", c.stiffness)};
+        fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3,
+                    c.strength * 1e-3, pct(err)),
+        fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)",
+                    c.stiffness)};
     if (c.specimen_strengths.size() > 1) {
       std::string each;
-      for (double v : c.specimen_strengths) each += fmt::format("{}{:.6g}", each.empty() ? "" : ", ", v * 1e-3);
+      for (double v : c.specimen_strengths)
+        each += fmt::format("{}{:.6g}", each.empty() ? "" : ", ", v * 1e-3);
       record.push_back(fmt::format("idt_strength_kPa of each specimen = {}", each));
     }
     write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
@@ -541,9 +619,9 @@ struct CoresArgs {
   int pore_pixels = 1;
   std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5, 6};
   // Each lever is changed only when its option was given (else as in the materials file).
-  std::optional<double> friction;     // AA Coulomb coefficient
-  std::optional<double> shear_ratio;  // s_bond/n_bond, n_bond kept
-  std::optional<double> ks_ratio;     // ks/kn of the aggregate balls, kn kept
+  std::optional<double> friction;           // AA Coulomb coefficient
+  std::optional<double> shear_ratio;        // s_bond/n_bond, n_bond kept
+  std::optional<double> ks_ratio;           // ks/kn of the aggregate balls, kn kept
   std::optional<double> grain_size_mm;      // [mineral_grains] size_mm (adds the table if absent)
   std::optional<double> grain_bond_factor;  // [mineral_grains] bond_factor
   double ucs_velocity_mm_s = 30.5;
@@ -565,9 +643,11 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
     throw std::invalid_argument(fmt::format(
         "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
-        "compression)", a.vacancy_fraction));
+        "compression)",
+        a.vacancy_fraction));
   if (a.pore_pixels < 1 || a.pore_pixels > 8)
-    throw std::invalid_argument(fmt::format("--pore-pixels is {}, but must be in [1, 8]", a.pore_pixels));
+    throw std::invalid_argument(
+        fmt::format("--pore-pixels is {}, but must be in [1, 8]", a.pore_pixels));
   if (a.seeds.empty()) throw std::invalid_argument("--seeds is empty, but needs at least one seed");
   check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::rect50,
                       a.pixel_mm * 1e-3, true);
@@ -589,10 +669,11 @@ void run_calibrate_cores(const CoresArgs& a) {
         fmt::format("--grain-bond-factor is {}, but must be in [1, 1e9]", *a.grain_bond_factor));
 
   const double d = a.pixel_mm * 1e-3, t = a.thickness_mm * 1e-3;
-  dem::Materials m =
-      lab::at_resolution(dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string()), d, t);
+  dem::Materials m = lab::at_resolution(
+      dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string()), d, t);
   if (!m.phase[static_cast<std::size_t>(dem::Phase::aggregate)].present)
-    throw std::invalid_argument(fmt::format("--materials {}: has no [aggregate] table", a.materials));
+    throw std::invalid_argument(
+        fmt::format("--materials {}: has no [aggregate] table", a.materials));
   auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
   if (a.friction) aa.friction = *a.friction;
   if (a.shear_ratio) aa.bond_shear = *a.shear_ratio * aa.bond_normal;
@@ -602,16 +683,18 @@ void run_calibrate_cores(const CoresArgs& a) {
   }
   if (a.grain_size_mm || a.grain_bond_factor) {
     if (!m.mineral_grains && !(a.grain_size_mm && a.grain_bond_factor))
-      throw std::invalid_argument(fmt::format(
-          "--materials {} has no [mineral_grains] table: give both --grain-size-mm and "
-          "--grain-bond-factor", a.materials));
+      throw std::invalid_argument(
+          fmt::format("--materials {} has no [mineral_grains] table: give both --grain-size-mm and "
+                      "--grain-bond-factor",
+                      a.materials));
     dem::MineralGrains g = m.mineral_grains.value_or(dem::MineralGrains{});
     if (a.grain_size_mm) g.size_mm = *a.grain_size_mm;
     if (a.grain_bond_factor) g.bond_factor = *a.grain_bond_factor;
     m.mineral_grains = g;
   }
   lab::CoreOptions o;
-  o.pixel_m = d, o.thickness_m = t, o.vacancy_fraction = a.vacancy_fraction, o.pore_pixels = a.pore_pixels;
+  o.pixel_m = d, o.thickness_m = t, o.vacancy_fraction = a.vacancy_fraction,
+  o.pore_pixels = a.pore_pixels;
   CalibrateArgs la;
   la.max_steps = a.max_steps;
   o.ucs = lab_options(la, a.ucs_velocity_mm_s);
@@ -623,52 +706,76 @@ void run_calibrate_cores(const CoresArgs& a) {
       m.mineral_grains ? fmt::format(", mineral grains {} mm (bonds inside x {})",
                                      m.mineral_grains->size_mm, m.mineral_grains->bond_factor)
                        : std::string();
-  fmt::print(log, "cores of {}: AA friction {}, n_bond {:.5g} N, s_bond {:.5g} N (s/n {:.3g}), ks/kn {:.3g}, "
-             "{} mm pixels, vacancy fraction {}, pores {} x {}{}\n",
-             a.materials, aa.friction, aa.bond_normal, aa.bond_shear, aa.bond_shear / aa.bond_normal,
-             pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels, grains);
+  fmt::print(
+      log,
+      "cores of {}: AA friction {}, n_bond {:.5g} N, s_bond {:.5g} N (s/n {:.3g}), ks/kn {:.3g}, "
+      "{} mm pixels, vacancy fraction {}, pores {} x {}{}\n",
+      a.materials, aa.friction, aa.bond_normal, aa.bond_shear, aa.bond_shear / aa.bond_normal,
+      pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels, grains);
   std::vector<lab::CoreStrengths> cores;
   json rows = json::array();
   for (const std::uint64_t seed : a.seeds) {
     const lab::CoreStrengths c = lab::core_strengths(m, o, seed);
-    fmt::print(log, "seed {:3}: UCS {:.4g} MPa{} (core modulus {:.3g} GPa), tensile {:.4g} MPa{}, ratio {:.3f}\n",
+    fmt::print(log,
+               "seed {:3}: UCS {:.4g} MPa{} (core modulus {:.3g} GPa), tensile {:.4g} MPa{}, ratio "
+               "{:.3f}\n",
                seed, c.compressive * 1e-6, c.compressive_failed ? "" : " [no failure]",
                c.core_modulus * 1e-9, c.tensile * 1e-6, c.tensile_failed ? "" : " [no failure]",
                c.compressive / c.tensile);
     std::fflush(log);
-    rows.push_back({{"seed", seed}, {"ucs_Pa", c.compressive}, {"tensile_Pa", c.tensile},
-                    {"core_modulus_Pa", c.core_modulus}, {"ucs_failed", c.compressive_failed},
-                    {"tensile_failed", c.tensile_failed}, {"ucs_steps", c.compressive_steps},
+    rows.push_back({{"seed", seed},
+                    {"ucs_Pa", c.compressive},
+                    {"tensile_Pa", c.tensile},
+                    {"core_modulus_Pa", c.core_modulus},
+                    {"ucs_failed", c.compressive_failed},
+                    {"tensile_failed", c.tensile_failed},
+                    {"ucs_steps", c.compressive_steps},
                     {"tensile_steps", c.tensile_steps}});
     cores.push_back(c);
   }
   const lab::CoreEnsemble e = lab::summarize_cores(std::move(cores));
-  json summary{{"materials", a.materials},
-               {"levers", {{"friction_coefficient", aa.friction}, {"bond_normal_N", aa.bond_normal},
-                           {"bond_shear_N", aa.bond_shear}, {"ks_over_kn", pa.ks / pa.kn},
-                           {"vacancy_fraction", a.vacancy_fraction}, {"pore_pixels", a.pore_pixels},
-                           {"pixel_mm", a.pixel_mm},
-                           {"mineral_grain_size_mm", m.mineral_grains ? json(m.mineral_grains->size_mm) : json()},
-                           {"mineral_grain_bond_factor", m.mineral_grains ? json(m.mineral_grains->bond_factor) : json()}}},
-               {"cores", rows},
-               {"mean_ucs_Pa", e.mean_compressive}, {"mean_tensile_Pa", e.mean_tensile},
-               {"ratio_of_means", e.ratio_of_means}, {"ratio_min", e.ratio_min},
-               {"ratio_max", e.ratio_max}, {"unfailed", e.unfailed}};
-  fmt::print(log, "ensemble of {}: mean UCS {:.4g} MPa, mean tensile {:.4g} MPa, UCS/tensile {:.3f} "
-             "(per seed {:.3f} to {:.3f}){}\n",
-             e.cores.size(), e.mean_compressive * 1e-6, e.mean_tensile * 1e-6, e.ratio_of_means,
-             e.ratio_min, e.ratio_max,
-             e.unfailed ? fmt::format("; {} seed(s) with a test that did not fail", e.unfailed) : "");
+  json summary{
+      {"materials", a.materials},
+      {"levers",
+       {{"friction_coefficient", aa.friction},
+        {"bond_normal_N", aa.bond_normal},
+        {"bond_shear_N", aa.bond_shear},
+        {"ks_over_kn", pa.ks / pa.kn},
+        {"vacancy_fraction", a.vacancy_fraction},
+        {"pore_pixels", a.pore_pixels},
+        {"pixel_mm", a.pixel_mm},
+        {"mineral_grain_size_mm", m.mineral_grains ? json(m.mineral_grains->size_mm) : json()},
+        {"mineral_grain_bond_factor",
+         m.mineral_grains ? json(m.mineral_grains->bond_factor) : json()}}},
+      {"cores", rows},
+      {"mean_ucs_Pa", e.mean_compressive},
+      {"mean_tensile_Pa", e.mean_tensile},
+      {"ratio_of_means", e.ratio_of_means},
+      {"ratio_min", e.ratio_min},
+      {"ratio_max", e.ratio_max},
+      {"unfailed", e.unfailed}};
+  fmt::print(
+      log,
+      "ensemble of {}: mean UCS {:.4g} MPa, mean tensile {:.4g} MPa, UCS/tensile {:.3f} "
+      "(per seed {:.3f} to {:.3f}){}\n",
+      e.cores.size(), e.mean_compressive * 1e-6, e.mean_tensile * 1e-6, e.ratio_of_means,
+      e.ratio_min, e.ratio_max,
+      e.unfailed ? fmt::format("; {} seed(s) with a test that did not fail", e.unfailed) : "");
   if (!a.out.empty()) {
     const std::filesystem::path out(a.out);
-    json config{{"command", "calibrate cores"}, {"materials", a.materials}, {"pixel_mm", a.pixel_mm},
-                {"thickness_mm", a.thickness_mm}, {"vacancy_fraction", a.vacancy_fraction},
-                {"pore_pixels", a.pore_pixels}, {"seeds", a.seeds},
+    json config{{"command", "calibrate cores"},
+                {"materials", a.materials},
+                {"pixel_mm", a.pixel_mm},
+                {"thickness_mm", a.thickness_mm},
+                {"vacancy_fraction", a.vacancy_fraction},
+                {"pore_pixels", a.pore_pixels},
+                {"seeds", a.seeds},
                 {"friction", a.friction ? json(*a.friction) : json(nullptr)},
                 {"shear_ratio", a.shear_ratio ? json(*a.shear_ratio) : json(nullptr)},
                 {"ks_ratio", a.ks_ratio ? json(*a.ks_ratio) : json(nullptr)},
                 {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
-                {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s}, {"max_steps", a.max_steps}};
+                {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
+                {"max_steps", a.max_steps}};
     write_file_atomic(out / "cores.json", to_json_text(summary));
     json run = run_info(config);
     run["summary"] = summary;
@@ -677,19 +784,19 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.json) fmt::print("{}", to_json_text(summary));
 }
 
-// mixlab calibrate particle: an aggregate preset in the particle convention (docs/mixture-model.md).
-// The lattice law (stiffness per modulus, shear/normal bond ratio, bonds per MPa of tensile
-// strength) is that of a core-calibrated reference aggregate; the row's AA bonds are the reference's
-// x sigma_p(row) / sigma_core(reference) (lab::with_particle_strength, sigma_p = F / d^2 of the
-// row's single-particle crushing load, table 5.4) and its stiffnesses the reference's x
-// E(row) / E(reference) (table 3.2; kept where the row has no modulus, as gravel).
+// mixlab calibrate particle: an aggregate preset in the particle convention
+// (docs/mixture-model.md). The lattice law (stiffness per modulus, shear/normal bond ratio, bonds
+// per MPa of tensile strength) is that of a core-calibrated reference aggregate; the row's AA bonds
+// are the reference's x sigma_p(row) / sigma_core(reference) (lab::with_particle_strength, sigma_p
+// = F / d^2 of the row's single-particle crushing load, table 5.4) and its stiffnesses the
+// reference's x E(row) / E(reference) (table 3.2; kept where the row has no modulus, as gravel).
 struct ParticleArgs {
   std::string lab_row;
   std::string reference_preset = "aggregate-hard_limestone";
   std::string reference_row = "hard_limestone";
-  double pixel_mm = 2.0;        // resolves a preset name; a file is used at its own resolution
-  std::string particle_table;   // default data/seed-tables/table_5_4_single_particle_strength.csv
-  std::string lab_table;        // default data/seed-tables/table_3_2_aggregate_lab.csv
+  double pixel_mm = 2.0;       // resolves a preset name; a file is used at its own resolution
+  std::string particle_table;  // default data/seed-tables/table_5_4_single_particle_strength.csv
+  std::string lab_table;       // default data/seed-tables/table_3_2_aggregate_lab.csv
   // The seed's particles pass the 1/2 in. (12.5 mm) sieve and are retained on the 3/8 in.
   // (9.5 mm) one; their size is taken as the geometric mean of the two, 10.9 mm.
   double particle_size_mm = 10.897247358851684;
@@ -717,14 +824,16 @@ void run_calibrate_particle(const ParticleArgs& a) {
       a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
                           : a.lab_table;
   const double load_N = lab_value(particles, "aggregate", a.lab_row, "sample_mean", "--lab-row");
-  const double core_tensile =
-      1e3 * lab_value(cores, "aggregate", a.reference_row, "tensile_strength_kPa", "--reference-row");
+  const double core_tensile = 1e3 * lab_value(cores, "aggregate", a.reference_row,
+                                              "tensile_strength_kPa", "--reference-row");
   const std::string reference_file = resolve_materials(a.reference_preset, a.pixel_mm).string();
   const dem::Materials reference = dem::load_materials(reference_file);
   const double particle_tensile = lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
   double factor = 1.0;
-  dem::Materials m = lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
-  const double e_ref = table_modulus(cores, a.reference_row), e_row = table_modulus(cores, a.lab_row);
+  dem::Materials m =
+      lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
+  const double e_ref = table_modulus(cores, a.reference_row),
+               e_row = table_modulus(cores, a.lab_row);
   const double stiffness = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
   auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
   agg.kn *= stiffness;
@@ -733,14 +842,16 @@ void run_calibrate_particle(const ParticleArgs& a) {
   aa.kn *= stiffness;  // series of two equal balls: the ball value / 2, scaled alike
   aa.ks *= stiffness;
   const std::vector<std::string> header{
-      fmt::format("Aggregate {} in the particle convention (docs/mixture-model.md), made by `mixlab "
-                  "calibrate particle --lab-row {} --reference-preset {} --reference-row {} "
-                  "--pixel-mm {} --particle-size-mm {}`.",
-                  a.lab_row, a.lab_row, a.reference_preset, a.reference_row, a.pixel_mm,
-                  a.particle_size_mm),
-      fmt::format("Tensile strength F / d^2 = {} N / ({:.4g} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
-                  "crushing load); the reference's cores: {:.4g} MPa (table 3.2).",
-                  load_N, a.particle_size_mm, particle_tensile * 1e-6, core_tensile * 1e-6),
+      fmt::format(
+          "Aggregate {} in the particle convention (docs/mixture-model.md), made by `mixlab "
+          "calibrate particle --lab-row {} --reference-preset {} --reference-row {} "
+          "--pixel-mm {} --particle-size-mm {}`.",
+          a.lab_row, a.lab_row, a.reference_preset, a.reference_row, a.pixel_mm,
+          a.particle_size_mm),
+      fmt::format(
+          "Tensile strength F / d^2 = {} N / ({:.4g} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
+          "crushing load); the reference's cores: {:.4g} MPa (table 3.2).",
+          load_N, a.particle_size_mm, particle_tensile * 1e-6, core_tensile * 1e-6),
       fmt::format("AA bonds = the reference's x {:.6g}; stiffness = the reference's x {:.6g} ({}).",
                   factor, stiffness,
                   stiffness != 1.0 || e_row > 0.0 ? "table 3.2 modulus ratio"
@@ -750,10 +861,11 @@ void run_calibrate_particle(const ParticleArgs& a) {
   const std::filesystem::path out =
       a.out.empty() ? default_out_dir("calibrate-particle") : std::filesystem::path(a.out);
   const std::string name = "aggregate-" + a.lab_row + "-particle.toml";
-  write_file_atomic(out / name,
-                    preset_text(m, header,
-                                {fmt::format("target_particle_tensile_kPa = {:.6g} (F / d^2, by construction)",
-                                             particle_tensile * 1e-3)}));
+  write_file_atomic(
+      out / name,
+      preset_text(m, header,
+                  {fmt::format("target_particle_tensile_kPa = {:.6g} (F / d^2, by construction)",
+                               particle_tensile * 1e-3)}));
   json summary{{"aggregate", a.lab_row},
                {"convention", "particle"},
                {"reference", {{"preset", reference_file}, {"row", a.reference_row}}},
@@ -771,19 +883,24 @@ void run_calibrate_particle(const ParticleArgs& a) {
   if (a.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("calibrate particle {}: F / d^2 = {:.4g} MPa against the reference's cores {:.4g} MPa: "
-               "AA bonds x {:.4g} -> n_bond {:.1f} N, s_bond {:.1f} N; stiffness x {:.4g}; written to {}\n",
-               a.lab_row, particle_tensile * 1e-6, core_tensile * 1e-6, factor, aa.bond_normal,
-               aa.bond_shear, stiffness, (out / name).string());
+    fmt::print(
+        "calibrate particle {}: F / d^2 = {:.4g} MPa against the reference's cores {:.4g} MPa: "
+        "AA bonds x {:.4g} -> n_bond {:.1f} N, s_bond {:.1f} N; stiffness x {:.4g}; written to "
+        "{}\n",
+        a.lab_row, particle_tensile * 1e-6, core_tensile * 1e-6, factor, aa.bond_normal,
+        aa.bond_shear, stiffness, (out / name).string());
   }
 }
 
 void add_common_options(CLI::App* c, CalibrateArgs& a) {
   c->add_option("--pixel-mm", a.pixel_mm, "disk diameter of the specimens")->capture_default_str();
   c->add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness")->capture_default_str();
-  c->add_option("--tolerance", a.tolerance, "relative tolerance on each target")->capture_default_str();
-  c->add_option("--max-iterations", a.max_iterations, "evaluations per search")->capture_default_str();
-  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")->capture_default_str();
+  c->add_option("--tolerance", a.tolerance, "relative tolerance on each target")
+      ->capture_default_str();
+  c->add_option("--max-iterations", a.max_iterations, "evaluations per search")
+      ->capture_default_str();
+  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")
+      ->capture_default_str();
   c->add_option("--out", a.out, "output folder (default out/calibrate-<kind>-<timestamp>)");
   c->add_flag("--json", a.json, "print the result as JSON on stdout (iterations go to stderr)");
   c->add_flag("--quiet", a.quiet, "do not print the iterations");
@@ -792,21 +909,26 @@ void add_common_options(CLI::App* c, CalibrateArgs& a) {
 }  // namespace
 
 void add_calibrate_command(CLI::App& app) {
-  CLI::App* cal = app.add_subcommand("calibrate", "calibrate micro-parameters to lab results (seed chapter III)");
+  CLI::App* cal = app.add_subcommand(
+      "calibrate", "calibrate micro-parameters to lab results (seed chapter III)");
   cal->require_subcommand(1);
 
   auto ag = std::make_shared<CalibrateArgs>();
-  CLI::App* c = cal->add_subcommand("aggregate", "aggregate stiffness and bond strengths from a table 3.2 row");
-  c->add_option("--lab-row", ag->lab_row, "aggregate row of the lab table (e.g. hard_limestone)")->required();
-  c->add_option("--lab-table", ag->lab_table, "lab table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
+  CLI::App* c = cal->add_subcommand("aggregate",
+                                    "aggregate stiffness and bond strengths from a table 3.2 row");
+  c->add_option("--lab-row", ag->lab_row, "aggregate row of the lab table (e.g. hard_limestone)")
+      ->required();
+  c->add_option("--lab-table", ag->lab_table,
+                "lab table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
       ->check(CLI::ExistingFile);
   c->add_option("--materials", ag->materials,
                 "start materials: a TOML file or a preset name (default: built in, seed values)");
   c->add_option("--vacancy-fraction", ag->vacancy_fraction, "vacant pixels of the strength cores")
       ->capture_default_str();
   c->add_option("--seed", ag->seed, "seed of the vacancies")->capture_default_str();
-  c->add_option("--strength-seeds", ag->strength_seeds,
-                "core pairs per strength evaluation, seeds --seed onwards; their mean strengths are fitted")
+  c->add_option(
+       "--strength-seeds", ag->strength_seeds,
+       "core pairs per strength evaluation, seeds --seed onwards; their mean strengths are fitted")
       ->capture_default_str();
   c->add_option("--start-shear-ratio", ag->start_shear_ratio,
                 "s_bond/n_bond of the first strength evaluation, in [1, 16]")
@@ -814,24 +936,30 @@ void add_calibrate_command(CLI::App& app) {
   c->add_option("--ucs-velocity-mm-s", ag->ucs_velocity_mm_s, "platen velocity of the UCS runs")
       ->capture_default_str();
   c->add_option("--brazilian-velocity-mm-s", ag->brazilian_velocity_mm_s,
-                "platen velocity of the Brazilian runs")->capture_default_str();
+                "platen velocity of the Brazilian runs")
+      ->capture_default_str();
   add_common_options(c, *ag);
   c->callback([ag] { run_calibrate_aggregate(*ag); });
 
   auto pa = std::make_shared<ParticleArgs>();
   CLI::App* pc = cal->add_subcommand(
-      "particle", "an aggregate preset in the particle convention (single-particle strength, table 5.4)");
-  pc->add_option("--lab-row", pa->lab_row, "aggregate row of table 5.4 (e.g. soft_limestone)")->required();
+      "particle",
+      "an aggregate preset in the particle convention (single-particle strength, table 5.4)");
+  pc->add_option("--lab-row", pa->lab_row, "aggregate row of table 5.4 (e.g. soft_limestone)")
+      ->required();
   pc->add_option("--reference-preset", pa->reference_preset,
                  "core-calibrated aggregate preset (name or file) whose lattice law is kept")
       ->capture_default_str();
-  pc->add_option("--reference-row", pa->reference_row, "its row of table 3.2")->capture_default_str();
+  pc->add_option("--reference-row", pa->reference_row, "its row of table 3.2")
+      ->capture_default_str();
   pc->add_option("--pixel-mm", pa->pixel_mm, "pixel size at which a preset name resolves")
       ->capture_default_str();
-  pc->add_option("--particle-table", pa->particle_table,
-                 "single-particle table (default data/seed-tables/table_5_4_single_particle_strength.csv)")
+  pc->add_option(
+        "--particle-table", pa->particle_table,
+        "single-particle table (default data/seed-tables/table_5_4_single_particle_strength.csv)")
       ->check(CLI::ExistingFile);
-  pc->add_option("--lab-table", pa->lab_table, "core table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
+  pc->add_option("--lab-table", pa->lab_table,
+                 "core table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
       ->check(CLI::ExistingFile);
   pc->add_option("--particle-size-mm", pa->particle_size_mm, "size d of the crushed particles")
       ->capture_default_str();
@@ -840,36 +968,46 @@ void add_calibrate_command(CLI::App& app) {
   pc->callback([pa] { run_calibrate_particle(*pa); });
 
   auto mx = std::make_shared<CalibrateArgs>();
-  CLI::App* m = cal->add_subcommand("matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");
+  CLI::App* m = cal->add_subcommand(
+      "matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");
   m->add_option("--mixture", mx->mixture, "mixture of table 3.3 (e.g. Superpave-C)")->required();
-  m->add_option("--aggregate", mx->aggregate, "aggregate of table 3.3 (e.g. hard_limestone)")->required();
-  m->add_option("--aggregate-preset", mx->aggregate_preset,
-                "calibrated aggregate: a TOML file or a preset name (e.g. aggregate-hard_limestone)")
+  m->add_option("--aggregate", mx->aggregate, "aggregate of table 3.3 (e.g. hard_limestone)")
       ->required();
-  m->add_option("--gradation", mx->gradation, "gradation CSV (default data/gradations/<mixture>.csv)")
+  m->add_option(
+       "--aggregate-preset", mx->aggregate_preset,
+       "calibrated aggregate: a TOML file or a preset name (e.g. aggregate-hard_limestone)")
+      ->required();
+  m->add_option("--gradation", mx->gradation,
+                "gradation CSV (default data/gradations/<mixture>.csv)")
       ->check(CLI::ExistingFile);
   m->add_option("--materials", mx->materials,
                 "mixture start (matrix, interface, wall): a TOML file or a preset name (default "
                 "presets/mixture-hard_limestone.toml)");
-  m->add_option("--idt-table", mx->idt_table, "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
+  m->add_option("--idt-table", mx->idt_table,
+                "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
       ->check(CLI::ExistingFile);
-  m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")->capture_default_str();
+  m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")
+      ->capture_default_str();
   m->add_option("--specimen-seeds", mx->specimen_seeds,
                 "specimens per evaluation, seeds --specimen-seed and the next ones; their mean IDT "
                 "strength is matched")
       ->capture_default_str();
-  m->add_option("--area-fraction", mx->area_fraction, "aggregate area fraction of the synthetic specimen")
+  m->add_option("--area-fraction", mx->area_fraction,
+                "aggregate area fraction of the synthetic specimen")
       ->capture_default_str();
-  m->add_option("--touch", mx->touch,
-                "share of the synthetic specimen's grains slid into stone-on-stone contact, in [0, 1]")
+  m->add_option(
+       "--touch", mx->touch,
+       "share of the synthetic specimen's grains slid into stone-on-stone contact, in [0, 1]")
       ->capture_default_str();
   m->add_option("--void-fraction", mx->void_fraction,
                 "air voids of the synthetic specimen (share of its area; PFC about 0.20)")
       ->capture_default_str();
-  m->add_option("--velocity-mm-s", mx->idt_velocity_mm_s, "IDT strip velocity")->capture_default_str();
-  m->add_option("--fast-velocity-mm-s", mx->idt_fast_velocity_mm_s,
-                "quiet-interval loading of the IDT runs: this velocity while no bond has broken for "
-                "--quiet-steps steps (0 = off; docs/lab.md)")
+  m->add_option("--velocity-mm-s", mx->idt_velocity_mm_s, "IDT strip velocity")
+      ->capture_default_str();
+  m->add_option(
+       "--fast-velocity-mm-s", mx->idt_fast_velocity_mm_s,
+       "quiet-interval loading of the IDT runs: this velocity while no bond has broken for "
+       "--quiet-steps steps (0 = off; docs/lab.md)")
       ->capture_default_str();
   m->add_option("--quiet-steps", mx->quiet_steps, "steps at --velocity-mm-s after each bond break")
       ->capture_default_str();
@@ -882,30 +1020,40 @@ void add_calibrate_command(CLI::App& app) {
   k->add_option("--materials", co->materials, "aggregate materials: a TOML file or a preset name")
       ->required();
   k->add_option("--pixel-mm", co->pixel_mm, "disk diameter of the cores")->capture_default_str();
-  k->add_option("--thickness-mm", co->thickness_mm, "out-of-plane thickness")->capture_default_str();
-  k->add_option("--vacancy-fraction", co->vacancy_fraction, "vacant pixels of the cores")->capture_default_str();
-  k->add_option("--pore-pixels", co->pore_pixels, "vacancies as k x k pores")->capture_default_str();
+  k->add_option("--thickness-mm", co->thickness_mm, "out-of-plane thickness")
+      ->capture_default_str();
+  k->add_option("--vacancy-fraction", co->vacancy_fraction, "vacant pixels of the cores")
+      ->capture_default_str();
+  k->add_option("--pore-pixels", co->pore_pixels, "vacancies as k x k pores")
+      ->capture_default_str();
   // CLI11 converts an empty value ("--seeds ''") to seed 0 without complaint: refuse it. (Between
   // delimiters, as in "1,,2", CLI11 drops the empty item itself: seeds 1 and 2.)
   const CLI::Validator no_empty_item(
       [](std::string& item) { return item.empty() ? std::string("an empty seed") : std::string(); },
       "SEED");
   k->add_option("--seeds", co->seeds, "vacancy seeds, comma separated (Brazilian core: seed + 1)")
-      ->delimiter(',')->check(no_empty_item)->capture_default_str();
+      ->delimiter(',')
+      ->check(no_empty_item)
+      ->capture_default_str();
   // Plain doubles for CLI11; copied into the optionals only when given.
   auto given = std::make_shared<std::array<double, 5>>();
-  CLI::Option* friction = k->add_option("--friction", (*given)[0], "AA friction coefficient (default: the file's)");
-  CLI::Option* shear = k->add_option("--shear-ratio", (*given)[1], "s_bond/n_bond, n_bond kept (default: the file's)");
-  CLI::Option* ks = k->add_option("--ks-ratio", (*given)[2], "aggregate ks/kn, kn kept (default: the file's)");
-  CLI::Option* grain_size = k->add_option("--grain-size-mm", (*given)[3],
-                                          "mineral grain size (default: the file's [mineral_grains])");
+  CLI::Option* friction =
+      k->add_option("--friction", (*given)[0], "AA friction coefficient (default: the file's)");
+  CLI::Option* shear = k->add_option("--shear-ratio", (*given)[1],
+                                     "s_bond/n_bond, n_bond kept (default: the file's)");
+  CLI::Option* ks =
+      k->add_option("--ks-ratio", (*given)[2], "aggregate ks/kn, kn kept (default: the file's)");
+  CLI::Option* grain_size = k->add_option(
+      "--grain-size-mm", (*given)[3], "mineral grain size (default: the file's [mineral_grains])");
   CLI::Option* grain_factor = k->add_option("--grain-bond-factor", (*given)[4],
                                             "AA bonds inside a mineral grain: strengths x this");
   k->add_option("--ucs-velocity-mm-s", co->ucs_velocity_mm_s, "platen velocity of the UCS runs")
       ->capture_default_str();
   k->add_option("--brazilian-velocity-mm-s", co->brazilian_velocity_mm_s,
-                "platen velocity of the Brazilian runs")->capture_default_str();
-  k->add_option("--max-steps", co->max_steps, "step budget of each virtual test")->capture_default_str();
+                "platen velocity of the Brazilian runs")
+      ->capture_default_str();
+  k->add_option("--max-steps", co->max_steps, "step budget of each virtual test")
+      ->capture_default_str();
   k->add_option("--out", co->out, "write cores.json and run.json to this folder");
   k->add_flag("--json", co->json, "print the result as JSON on stdout (lines go to stderr)");
   k->callback([co, given, friction, shear, ks, grain_size, grain_factor] {

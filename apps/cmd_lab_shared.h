@@ -29,7 +29,7 @@ struct LabSetup {
   LabSpecimen specimen;
   dem::Materials materials;  // converted to the specimen's resolution
   dem::lab::ResolutionConversion conversion;
-  dem::Model model;          // disks and bonds, no walls yet
+  dem::Model model;            // disks and bonds, no walls yet
   std::string materials_file;  // the file --materials named or resolved to (appkit/presets.h)
 };
 
@@ -67,6 +67,5 @@ std::string resolution_caveat(const LabSetup& setup);
 
 /// mixlab calibrate aggregate|matrix (apps/cmd_lab_calibrate.cpp).
 void add_calibrate_command(CLI::App& app);
-
 
 }  // namespace mixlab::apps

@@ -68,8 +68,8 @@ std::map<std::string, double> parse_key_values(const std::string& text, const st
   for (const auto& item : split(text, ',')) {
     const auto eq = item.find('=');
     if (eq == std::string::npos)
-      throw std::invalid_argument(
-          fmt::format("{}: '{}' is not KEY=VALUE (expected {})", option, item, expected_keys(allowed)));
+      throw std::invalid_argument(fmt::format("{}: '{}' is not KEY=VALUE (expected {})", option,
+                                              item, expected_keys(allowed)));
     const std::string key = item.substr(0, eq);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       throw std::invalid_argument(fmt::format("{}: unknown key '{}' (expected {})", option, key,
@@ -78,8 +78,8 @@ std::map<std::string, double> parse_key_values(const std::string& text, const st
   }
   for (const auto& k : allowed)
     if (!out.count(k))
-      throw std::invalid_argument(fmt::format("{}: missing coefficient '{}' (expected {})", option, k,
-                                              expected_keys(allowed)));
+      throw std::invalid_argument(fmt::format("{}: missing coefficient '{}' (expected {})", option,
+                                              k, expected_keys(allowed)));
   return out;
 }
 
@@ -92,12 +92,14 @@ prob::ForcePdf parse_force_pdf(const std::string& text) {
 // the family is normal.
 stats::Distribution parse_strength(const std::string& text) {
   auto colon = text.find(':');
-  const stats::Family family =
-      colon == std::string::npos ? stats::Family::normal : stats::parse_family(text.substr(0, colon));
+  const stats::Family family = colon == std::string::npos
+                                   ? stats::Family::normal
+                                   : stats::parse_family(text.substr(0, colon));
   if (colon == std::string::npos) colon = static_cast<std::size_t>(-1);  // parameters start at 0
   std::vector<std::string> names;
   for (auto n : stats::parameter_names(family)) names.emplace_back(n);
-  const auto k = parse_key_values(text.substr(colon + 1), "--strength " + std::string(stats::to_string(family)), names);
+  const auto k = parse_key_values(text.substr(colon + 1),
+                                  "--strength " + std::string(stats::to_string(family)), names);
   std::vector<double> p;
   for (const auto& n : names) p.push_back(k.at(n));
   return stats::Distribution(family, p);
@@ -119,28 +121,38 @@ std::vector<double> parse_fbar(const std::string& text) {
   std::vector<double> out;
   if (text.find(':') != std::string::npos) {
     const auto p = split(text, ':');
-    if (p.size() != 3) throw std::invalid_argument(fmt::format("--fbar: '{}' is not FROM:TO:STEP", text));
+    if (p.size() != 3)
+      throw std::invalid_argument(fmt::format("--fbar: '{}' is not FROM:TO:STEP", text));
     const double from = parse_number(p[0], "--fbar FROM"), to = parse_number(p[1], "--fbar TO"),
                  step = parse_number(p[2], "--fbar STEP");
     if (!(step > 0.0) || to < from)
       throw std::invalid_argument(fmt::format("--fbar: '{}' needs STEP > 0 and TO >= FROM", text));
     const auto n = static_cast<std::size_t>(std::floor((to - from) / step * (1 + 1e-12))) + 1;
-    if (n > 1000000) throw std::invalid_argument(fmt::format("--fbar: '{}' gives {} points (limit 1e6)", text, n));
+    if (n > 1000000)
+      throw std::invalid_argument(fmt::format("--fbar: '{}' gives {} points (limit 1e6)", text, n));
     for (std::size_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
   } else {
     for (const auto& s : split(text, ',')) out.push_back(parse_number(s, "--fbar"));
   }
   for (double f : out)
     if (!(f > 0.0))
-      throw std::invalid_argument(fmt::format("--fbar: {} N is not > 0 (the mean maximum contact force must be positive)", f));
+      throw std::invalid_argument(fmt::format(
+          "--fbar: {} N is not > 0 (the mean maximum contact force must be positive)", f));
   return out;
 }
 
-json null_if_nan(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json null_if_nan(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 json force_pdf_json(const prob::ForcePdf& g, bool normalized) {
-  return {{"a", g.a()}, {"b", g.b()}, {"c", g.c()}, {"d", g.d()},
-          {"area", g.area()}, {"mean", g.mean()}, {"normalized", normalized}};
+  return {{"a", g.a()},
+          {"b", g.b()},
+          {"c", g.c()},
+          {"d", g.d()},
+          {"area", g.area()},
+          {"mean", g.mean()},
+          {"normalized", normalized}};
 }
 
 // ---- forcefit ---------------------------------------------------------------------------
@@ -160,30 +172,46 @@ json forcefit_json(const prob::ForceFitResult& r, const ForcefitOptions& o, std:
   fp["covariance"] = {{"parameters", {"a", "b", "c", "d"}}, {"matrix", cov}};
   json bins = json::array();
   for (std::size_t i = 0; i < r.histogram.centre.size(); ++i)
-    bins.push_back({{"centre", r.histogram.centre[i]}, {"count", r.histogram.count[i]},
-                    {"density", r.histogram.density[i]}, {"fitted", g.pdf(r.histogram.centre[i])}});
+    bins.push_back({{"centre", r.histogram.centre[i]},
+                    {"count", r.histogram.count[i]},
+                    {"density", r.histogram.density[i]},
+                    {"fitted", g.pdf(r.histogram.centre[i])}});
   const auto& s = r.summary;
-  return {{"file", o.file}, {"column", o.column}, {"method", prob::to_string(r.method)},
-          {"n", r.n}, {"stages", stages},
+  return {{"file", o.file},
+          {"column", o.column},
+          {"method", prob::to_string(r.method)},
+          {"n", r.n},
+          {"stages", stages},
           {"normalisation", "each force divided by the mean force of its stage, then pooled"},
-          {"force_pdf", fp}, {"r_squared", null_if_nan(r.r_squared)}, {"sse", r.sse},
+          {"force_pdf", fp},
+          {"r_squared", null_if_nan(r.r_squared)},
+          {"sse", r.sse},
           {"log_likelihood", null_if_nan(r.log_likelihood)},
-          {"bin_width", r.histogram.width}, {"fit_quantile", o.fit_quantile}, {"bins", bins},
-          {"summary", {{"converged", s.converged}, {"solver", s.solver}, {"termination", s.termination},
-                       {"start", s.start}, {"iterations", s.iterations},
-                       {"function_evaluations", s.function_evaluations},
-                       {"jacobian_evaluations", s.jacobian_evaluations},
-                       {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}}}};
+          {"bin_width", r.histogram.width},
+          {"fit_quantile", o.fit_quantile},
+          {"bins", bins},
+          {"summary",
+           {{"converged", s.converged},
+            {"solver", s.solver},
+            {"termination", s.termination},
+            {"start", s.start},
+            {"iterations", s.iterations},
+            {"function_evaluations", s.function_evaluations},
+            {"jacobian_evaluations", s.jacobian_evaluations},
+            {"initial_cost", s.initial_cost},
+            {"final_cost", s.final_cost}}}};
 }
 
 // The fit of `forcefit` on forces in memory (`where` names them in errors): the result and the
 // number of stages.
 std::pair<prob::ForceFitResult, std::size_t> forcefit_run(const std::vector<double>& values,
                                                           const std::vector<std::string>& groups,
-                                                          const ForcefitOptions& o, const std::string& where) {
+                                                          const ForcefitOptions& o,
+                                                          const std::string& where) {
   const prob::ForceFitMethod method = prob::parse_force_fit_method(o.method);
   if (!groups.empty() && groups.size() != values.size())
-    throw std::invalid_argument(fmt::format("{}: {} stage labels for {} forces", where, groups.size(), values.size()));
+    throw std::invalid_argument(
+        fmt::format("{}: {} stage labels for {} forces", where, groups.size(), values.size()));
   if (values.size() < 10)
     throw std::invalid_argument(
         fmt::format("{} has {} value(s); at least 10 forces are needed", where, values.size()));
@@ -222,15 +250,17 @@ void run_forcefit(const ForcefitOptions& o) {
     const fs::path dir(o.out);
     std::string csv = "centre,count,density,fitted\n";
     for (std::size_t i = 0; i < r.histogram.centre.size(); ++i)
-      csv += fmt::format("{:.17g},{},{:.17g},{:.17g}\n", r.histogram.centre[i], r.histogram.count[i],
-                         r.histogram.density[i], r.pdf.pdf(r.histogram.centre[i]));
+      csv +=
+          fmt::format("{:.17g},{},{:.17g},{:.17g}\n", r.histogram.centre[i], r.histogram.count[i],
+                      r.histogram.density[i], r.pdf.pdf(r.histogram.centre[i]));
     write_file_atomic(dir / "bins.csv", csv);
     Figure fig;
-    fig.title = fmt::format("force PDF fit ({}): a={:.4g} b={:.4g} c={:.4g} d={:.4g}", o.method, r.pdf.a(),
-                            r.pdf.b(), r.pdf.c(), r.pdf.d());
+    fig.title = fmt::format("force PDF fit ({}): a={:.4g} b={:.4g} c={:.4g} d={:.4g}", o.method,
+                            r.pdf.a(), r.pdf.b(), r.pdf.c(), r.pdf.d());
     fig.x_label = "normalised maximum contact force f = F / mean";
     fig.y_label = "probability density";
-    Series bars{"histogram", SeriesStyle::boxes, r.histogram.centre, r.histogram.density, {}, r.histogram.width, "#9ecae1", 1.0};
+    Series bars{"histogram", SeriesStyle::boxes, r.histogram.centre, r.histogram.density,
+                {},          r.histogram.width,  "#9ecae1",          1.0};
     Series line{"g(f)", SeriesStyle::line, {}, {}, {}, 0.0, "#d62728", 2.0};
     for (int i = 0; i <= 400; ++i) {
       const double x = r.histogram.upper * i / 400.0;
@@ -239,8 +269,11 @@ void run_forcefit(const ForcefitOptions& o) {
     }
     fig.series = {bars, line};
     render_figure(fig, dir / "forcefit");
-    json info = run_info({{"file", o.file}, {"column", o.column}, {"stage_column", o.stage_column},
-                          {"method", o.method}, {"bins", r.histogram.centre.size()},
+    json info = run_info({{"file", o.file},
+                          {"column", o.column},
+                          {"stage_column", o.stage_column},
+                          {"method", o.method},
+                          {"bins", r.histogram.centre.size()},
                           {"fit_quantile", o.fit_quantile}});
     info["summary"] = doc;
     write_file_atomic(dir / "run.json", to_json_text(info));
@@ -250,15 +283,19 @@ void run_forcefit(const ForcefitOptions& o) {
     return;
   }
   const char* names[] = {"a", "b", "c", "d"};
-  fmt::print("force PDF g(f) = (f+a)^b exp(-c f - d) fitted by {} to {} forces ({} stage(s), each divided by its mean)\n",
-             o.method, r.n, stages);
+  fmt::print(
+      "force PDF g(f) = (f+a)^b exp(-c f - d) fitted by {} to {} forces ({} stage(s), each divided "
+      "by its mean)\n",
+      o.method, r.n, stages);
   const double values[] = {r.pdf.a(), r.pdf.b(), r.pdf.c(), r.pdf.d()};
   for (int i = 0; i < 4; ++i)
     fmt::print("  {} = {:>12.6g}   std. error {:.3g}\n", names[i], values[i], r.std_errors[i]);
-  fmt::print("  area = {:.6g}, mean = {:.6g}, R^2 = {:.6f} on {} bins of width {:.4g}\n", r.pdf.area(), r.pdf.mean(),
-             r.r_squared, r.histogram.centre.size(), r.histogram.width);
-  if (method == prob::ForceFitMethod::mle) fmt::print("  log-likelihood = {:.6f}\n", r.log_likelihood);
-  fmt::print("  solver: {}; {} after {} iterations\n", r.summary.solver, r.summary.termination, r.summary.iterations);
+  fmt::print("  area = {:.6g}, mean = {:.6g}, R^2 = {:.6f} on {} bins of width {:.4g}\n",
+             r.pdf.area(), r.pdf.mean(), r.r_squared, r.histogram.centre.size(), r.histogram.width);
+  if (method == prob::ForceFitMethod::mle)
+    fmt::print("  log-likelihood = {:.6f}\n", r.log_likelihood);
+  fmt::print("  solver: {}; {} after {} iterations\n", r.summary.solver, r.summary.termination,
+             r.summary.iterations);
   if (!o.out.empty()) fmt::print("results written to {}\n", o.out);
 }
 
@@ -267,7 +304,8 @@ void run_forcefit(const ForcefitOptions& o) {
 prob::CrushingOptions crushing_options(double tol) {
   prob::CrushingOptions c;
   if (!(tol >= 1.2e-14 && tol < 1.0))
-    throw std::invalid_argument(fmt::format("--tol: {} must be in [1.2e-14, 1) (QUADPACK's limit is 50 * DBL_EPSILON)", tol));
+    throw std::invalid_argument(fmt::format(
+        "--tol: {} must be in [1.2e-14, 1) (QUADPACK's limit is 50 * DBL_EPSILON)", tol));
   c.outer.relative_tolerance = tol;
   return c;
 }
@@ -276,7 +314,8 @@ std::vector<double> parse_levels(const std::string& text) {
   std::vector<double> out;
   for (const auto& s : split(text, ',')) {
     const double v = parse_number(s, "--levels");
-    if (!(v > 0.0 && v < 1.0)) throw std::invalid_argument(fmt::format("--levels: {} is not in (0, 1)", v));
+    if (!(v > 0.0 && v < 1.0))
+      throw std::invalid_argument(fmt::format("--levels: {} is not in (0, 1)", v));
     out.push_back(v);
   }
   return out;
@@ -289,25 +328,32 @@ std::vector<double> band_covariance(const CrushOptions& o, const stats::Distribu
   std::vector<double> cov(k * k, 0.0);
   if (!o.covariance.empty()) {
     std::ifstream in(o.covariance);
-    if (!in) throw std::invalid_argument(fmt::format("--covariance: cannot open '{}'", o.covariance));
+    if (!in)
+      throw std::invalid_argument(fmt::format("--covariance: cannot open '{}'", o.covariance));
     json doc;
     try {
       doc = json::parse(in);
     } catch (const json::exception& e) {
-      throw std::invalid_argument(fmt::format("--covariance {}: not JSON ({})", o.covariance, e.what()));
+      throw std::invalid_argument(
+          fmt::format("--covariance {}: not JSON ({})", o.covariance, e.what()));
     }
     const json* c = doc.contains("force_pdf") ? &doc["force_pdf"] : &doc;
     if (!c->contains("covariance") || !(*c)["covariance"].contains("matrix"))
-      throw std::invalid_argument(fmt::format("--covariance {}: no force_pdf.covariance.matrix (write it with mixlab forcefit --json)", o.covariance));
+      throw std::invalid_argument(fmt::format(
+          "--covariance {}: no force_pdf.covariance.matrix (write it with mixlab forcefit --json)",
+          o.covariance));
     const json& m = (*c)["covariance"]["matrix"];
     if (!m.is_array() || m.size() != 4)
-      throw std::invalid_argument(fmt::format("--covariance {}: force_pdf.covariance.matrix must be 4 x 4 (a, b, c, d)", o.covariance));
+      throw std::invalid_argument(fmt::format(
+          "--covariance {}: force_pdf.covariance.matrix must be 4 x 4 (a, b, c, d)", o.covariance));
     for (std::size_t i = 0; i < 4; ++i) {
       if (!m[i].is_array() || m[i].size() != 4)
-        throw std::invalid_argument(fmt::format("--covariance {}: row {} of the matrix is not 4 numbers", o.covariance, i + 1));
+        throw std::invalid_argument(fmt::format(
+            "--covariance {}: row {} of the matrix is not 4 numbers", o.covariance, i + 1));
       for (std::size_t j = 0; j < 4; ++j) {
         if (!m[i][j].is_number())
-          throw std::invalid_argument(fmt::format("--covariance {}: entry ({}, {}) is not a number", o.covariance, i + 1, j + 1));
+          throw std::invalid_argument(fmt::format("--covariance {}: entry ({}, {}) is not a number",
+                                                  o.covariance, i + 1, j + 1));
         cov[i * k + j] = m[i][j].get<double>();
       }
     }
@@ -318,7 +364,8 @@ std::vector<double> band_covariance(const CrushOptions& o, const stats::Distribu
     const auto se = parse_key_values(o.strength_se, "--strength-se", names);
     for (std::size_t i = 0; i < names.size(); ++i) {
       const double s = se.at(names[i]);
-      if (s < 0) throw std::invalid_argument(fmt::format("--strength-se {}: {} is negative", names[i], s));
+      if (s < 0)
+        throw std::invalid_argument(fmt::format("--strength-se {}: {} is negative", names[i], s));
       cov[(4 + i) * k + 4 + i] = s * s;
     }
   }
@@ -341,16 +388,23 @@ json crush_json(const CrushRun& r, const CrushOptions& o) {
   const auto names = stats::parameter_names(h.family());
   for (std::size_t i = 0; i < names.size(); ++i) params[std::string(names[i])] = h.parameters()[i];
   json doc;
-  doc["force_pdf"] = force_pdf_json(m.force, m.force_convention == prob::ForcePdfConvention::normalized);
-  doc["strength"] = {{"distribution", std::string(stats::to_string(h.family()))}, {"parameters", params},
-                     {"range", {m.strength.min(), std::isfinite(m.strength.max()) ? json(m.strength.max()) : json(nullptr)}},
-                     {"mass", m.strength.mass()},
-                     {"renormalized", m.strength_convention == prob::StrengthConvention::renormalized}};
+  doc["force_pdf"] =
+      force_pdf_json(m.force, m.force_convention == prob::ForcePdfConvention::normalized);
+  doc["strength"] = {
+      {"distribution", std::string(stats::to_string(h.family()))},
+      {"parameters", params},
+      {"range",
+       {m.strength.min(),
+        std::isfinite(m.strength.max()) ? json(m.strength.max()) : json(nullptr)}},
+      {"mass", m.strength.mass()},
+      {"renormalized", m.strength_convention == prob::StrengthConvention::renormalized}};
   json curve = json::array();
   for (std::size_t i = 0; i < r.curve.size(); ++i) {
-    json p = {{"fbar", r.curve[i].fbar}, {"probability", r.curve[i].probability},
+    json p = {{"fbar", r.curve[i].fbar},
+              {"probability", r.curve[i].probability},
               {"error_estimate", r.curve[i].error_estimate}};
-    if (o.contacts > 0) p["grain_probability"] = prob::grain_probability(r.curve[i].probability, o.contacts);
+    if (o.contacts > 0)
+      p["grain_probability"] = prob::grain_probability(r.curve[i].probability, o.contacts);
     if (r.band) {
       p["band_lower"] = r.band->lower[i];
       p["band_upper"] = r.band->upper[i];
@@ -361,34 +415,44 @@ json crush_json(const CrushRun& r, const CrushOptions& o) {
   doc["limit_probability"] = r.limit;
   json limits = json::array();
   for (const auto& l : r.limits)
-    limits.push_back({{"probability", l.probability}, {"fbar", l.fbar ? json(*l.fbar) : json(nullptr)}});
+    limits.push_back(
+        {{"probability", l.probability}, {"fbar", l.fbar ? json(*l.fbar) : json(nullptr)}});
   doc["breakage_limits"] = limits;
   if (o.check_nested) {
     double worst = 0.0;
     for (std::size_t i = 0; i < r.curve.size(); ++i)
       if (r.curve[i].probability > 0)
-        worst = std::max(worst, std::fabs(r.nested[i] - r.curve[i].probability) / r.curve[i].probability);
+        worst = std::max(worst,
+                         std::fabs(r.nested[i] - r.curve[i].probability) / r.curve[i].probability);
     doc["nested_check"] = {{"max_relative_difference", worst}, {"points", r.curve.size()}};
   }
   if (o.contacts > 0)
     doc["grain"] = {{"contacts", o.contacts},
                     {"assumption", "1 - (1 - P)^N: the N contacts of a grain break independently"}};
   if (r.band)
-    doc["band"] = {{"lower_level", r.band->lower_level}, {"upper_level", r.band->upper_level},
-                   {"curves", r.band->curves}, {"rejected_draws", r.band->rejected},
-                   {"source", "multivariate normal draws from the parameter covariance"}, {"seed", o.seed}};
+    doc["band"] = {{"lower_level", r.band->lower_level},
+                   {"upper_level", r.band->upper_level},
+                   {"curves", r.band->curves},
+                   {"rejected_draws", r.band->rejected},
+                   {"source", "multivariate normal draws from the parameter covariance"},
+                   {"seed", o.seed}};
   return doc;
 }
 
 std::string conventions_text(const prob::CrushingModel& m) {
   return fmt::format("g {} (area {:.6g}), h {} on [{}, {}] N (mass {:.6g})",
-                     m.force_convention == prob::ForcePdfConvention::normalized ? "divided by its area" : "as given",
+                     m.force_convention == prob::ForcePdfConvention::normalized
+                         ? "divided by its area"
+                         : "as given",
                      m.force.area(),
-                     m.strength_convention == prob::StrengthConvention::renormalized ? "renormalised" : "truncated, not renormalised",
+                     m.strength_convention == prob::StrengthConvention::renormalized
+                         ? "renormalised"
+                         : "truncated, not renormalised",
                      m.strength.min(), m.strength.max(), m.strength.mass());
 }
 
-CrushRun compute_crush(prob::CrushingModel model, const std::vector<double>& fbar, const CrushOptions& o) {
+CrushRun compute_crush(prob::CrushingModel model, const std::vector<double>& fbar,
+                       const CrushOptions& o) {
   CrushRun r{model, {}, {}, 0.0, {}, std::nullopt};
   const prob::CrushingOptions copt = crushing_options(o.tol);
   prob::CrushingProbability p(model, copt);
@@ -402,7 +466,8 @@ CrushRun compute_crush(prob::CrushingModel model, const std::vector<double>& fba
     prob::BandOptions bo;
     bo.draws = o.draws;
     bo.crushing = copt;
-    r.band = prob::band_from_covariance(model, band_covariance(o, model.strength.distribution()), fbar, engine, bo);
+    r.band = prob::band_from_covariance(model, band_covariance(o, model.strength.distribution()),
+                                        fbar, engine, bo);
   }
   return r;
 }
@@ -413,8 +478,10 @@ std::string curve_csv(const CrushRun& r, const CrushOptions& o) {
   if (r.band) csv += ",band_lower,band_upper";
   csv += "\n";
   for (std::size_t i = 0; i < r.curve.size(); ++i) {
-    csv += fmt::format("{:.17g},{:.17g},{:.3g}", r.curve[i].fbar, r.curve[i].probability, r.curve[i].error_estimate);
-    if (o.contacts > 0) csv += fmt::format(",{:.17g}", prob::grain_probability(r.curve[i].probability, o.contacts));
+    csv += fmt::format("{:.17g},{:.17g},{:.3g}", r.curve[i].fbar, r.curve[i].probability,
+                       r.curve[i].error_estimate);
+    if (o.contacts > 0)
+      csv += fmt::format(",{:.17g}", prob::grain_probability(r.curve[i].probability, o.contacts));
     if (r.band) csv += fmt::format(",{:.17g},{:.17g}", r.band->lower[i], r.band->upper[i]);
     csv += "\n";
   }
@@ -438,7 +505,9 @@ CrushRun crush_run(const CrushOptions& o) {
     throw std::invalid_argument("--force-pdf a=..,b=..,c=..,d=.. is required (or --cases FILE)");
   const prob::ForcePdf g = parse_force_pdf(o.force_pdf);
   if (o.strength.empty())
-    throw std::invalid_argument("--strength [FAMILY:]NAME=VALUE,... is required (e.g. normal:mean=149,sd=60; the family defaults to normal)");
+    throw std::invalid_argument(
+        "--strength [FAMILY:]NAME=VALUE,... is required (e.g. normal:mean=149,sd=60; the family "
+        "defaults to normal)");
   const stats::Distribution h = parse_strength(o.strength);
   std::optional<prob::StrengthModel> sm;
   if (o.range.empty()) {
@@ -447,10 +516,13 @@ CrushRun crush_run(const CrushOptions& o) {
     const auto [lo, hi] = parse_range(o.range);
     sm.emplace(h, lo, hi);
   }
-  if (o.contacts < 0) throw std::invalid_argument(fmt::format("--contacts-per-grain: {} is not >= 1", o.contacts));
-  const prob::CrushingModel model{g, *sm,
-                                  o.normalize_force ? prob::ForcePdfConvention::normalized : prob::ForcePdfConvention::as_given,
-                                  o.renormalize_strength ? prob::StrengthConvention::renormalized : prob::StrengthConvention::truncated};
+  if (o.contacts < 0)
+    throw std::invalid_argument(fmt::format("--contacts-per-grain: {} is not >= 1", o.contacts));
+  const prob::CrushingModel model{
+      g, *sm,
+      o.normalize_force ? prob::ForcePdfConvention::normalized : prob::ForcePdfConvention::as_given,
+      o.renormalize_strength ? prob::StrengthConvention::renormalized
+                             : prob::StrengthConvention::truncated};
   // Default Fbar: 200 points up to the top of the strength range (or h's 99.9 % quantile).
   std::vector<double> fbar;
   if (o.fbar.empty()) {
@@ -489,11 +561,20 @@ void run_crush(const CrushOptions& o) {
     }
     fig.series.push_back(curve_series(r, "P(Fbar), seed eq. 5.8", "#1f77b4"));
     render_figure(fig, dir / "crush");
-    json info = run_info({{"force_pdf", o.force_pdf}, {"strength", o.strength}, {"strength_range", {sm->min(), std::isfinite(sm->max()) ? json(sm->max()) : json(nullptr)}},
+    json info = run_info({{"force_pdf", o.force_pdf},
+                          {"strength", o.strength},
+                          {"strength_range",
+                           {sm->min(), std::isfinite(sm->max()) ? json(sm->max()) : json(nullptr)}},
                           {"fbar", o.fbar.empty() ? "200 points up to the range maximum" : o.fbar},
-                          {"normalize_force_pdf", o.normalize_force}, {"renormalize_strength", o.renormalize_strength},
-                          {"tol", o.tol}, {"levels", o.levels}, {"contacts_per_grain", o.contacts},
-                          {"covariance", o.covariance}, {"strength_se", o.strength_se}, {"draws", o.draws}, {"seed", o.seed}});
+                          {"normalize_force_pdf", o.normalize_force},
+                          {"renormalize_strength", o.renormalize_strength},
+                          {"tol", o.tol},
+                          {"levels", o.levels},
+                          {"contacts_per_grain", o.contacts},
+                          {"covariance", o.covariance},
+                          {"strength_se", o.strength_se},
+                          {"draws", o.draws},
+                          {"seed", o.seed}});
     info["summary"] = doc;
     write_file_atomic(dir / "run.json", to_json_text(info));
   }
@@ -501,24 +582,35 @@ void run_crush(const CrushOptions& o) {
     fmt::print("{}", to_json_text(doc));
     return;
   }
-  fmt::print("crushing probability P(Fbar), seed eq. 5.8; conventions: {}\n", conventions_text(model));
-  fmt::print("g: a={} b={} c={} d={}, area {:.6g}, mean {:.6g}\n", g.a(), g.b(), g.c(), g.d(), g.area(), g.mean());
-  fmt::print("{:>12} {:>22} {:>10}{}{}\n", "Fbar (N)", "P", "error est", o.contacts > 0 ? fmt::format(" {:>14}", fmt::format("grain (N={})", o.contacts)) : "",
+  fmt::print("crushing probability P(Fbar), seed eq. 5.8; conventions: {}\n",
+             conventions_text(model));
+  fmt::print("g: a={} b={} c={} d={}, area {:.6g}, mean {:.6g}\n", g.a(), g.b(), g.c(), g.d(),
+             g.area(), g.mean());
+  fmt::print("{:>12} {:>22} {:>10}{}{}\n", "Fbar (N)", "P", "error est",
+             o.contacts > 0 ? fmt::format(" {:>14}", fmt::format("grain (N={})", o.contacts)) : "",
              r.band ? fmt::format(" {:>12} {:>12}", "band 5%", "band 95%") : "");
   for (std::size_t i = 0; i < r.curve.size(); ++i) {
     const auto& p = r.curve[i];
     fmt::print("{:>12.6g} {:>22.15g} {:>10.2g}", p.fbar, p.probability, p.error_estimate);
-    if (o.contacts > 0) fmt::print(" {:>14.6g}", prob::grain_probability(p.probability, o.contacts));
+    if (o.contacts > 0)
+      fmt::print(" {:>14.6g}", prob::grain_probability(p.probability, o.contacts));
     if (r.band) fmt::print(" {:>12.6g} {:>12.6g}", r.band->lower[i], r.band->upper[i]);
     fmt::print("\n");
   }
   fmt::print("limit of P as Fbar grows: {:.15g}\n", r.limit);
   for (const auto& l : r.limits) {
-    if (l.fbar) fmt::print("breakage limit: P = {} at Fbar = {:.10g} N\n", l.probability, *l.fbar);
-    else fmt::print("breakage limit: P = {} is never reached (limit {:.6g})\n", l.probability, r.limit);
+    if (l.fbar)
+      fmt::print("breakage limit: P = {} at Fbar = {:.10g} N\n", l.probability, *l.fbar);
+    else
+      fmt::print("breakage limit: P = {} is never reached (limit {:.6g})\n", l.probability,
+                 r.limit);
   }
-  if (o.check_nested) fmt::print("nested quadrature check: max relative difference {:.3g}\n", doc["nested_check"]["max_relative_difference"].get<double>());
-  if (o.contacts > 0) fmt::print("grain probability assumes the {} contacts of a grain break independently\n", o.contacts);
+  if (o.check_nested)
+    fmt::print("nested quadrature check: max relative difference {:.3g}\n",
+               doc["nested_check"]["max_relative_difference"].get<double>());
+  if (o.contacts > 0)
+    fmt::print("grain probability assumes the {} contacts of a grain break independently\n",
+               o.contacts);
   if (!o.out.empty()) fmt::print("results written to {}\n", o.out);
 }
 
@@ -534,24 +626,29 @@ void run_crush_cases(const CrushOptions& o) {
   const CsvColumn groups_col = read_csv_column(file, "a", text);
   text.group_column = "label";
   const CsvColumn labels = read_csv_column(file, "a", text);
-  const auto b = col("b"), c = col("c"), d = col("d"), mean = col("strength_mean_N"), sd = col("strength_sd_N"),
-             lo = col("strength_min_N"), hi = col("strength_max_N");
+  const auto b = col("b"), c = col("c"), d = col("d"), mean = col("strength_mean_N"),
+             sd = col("strength_sd_N"), lo = col("strength_min_N"), hi = col("strength_max_N");
   const fs::path groups_file = file.parent_path() / "chapter5-groups.csv";
   std::vector<double> fbar = o.fbar.empty() ? parse_fbar("2:600:2") : parse_fbar(o.fbar);
   const fs::path dir = o.out.empty() ? default_out_dir("crush-cases") : fs::path(o.out);
   const OutputFolder folder(dir);  // checked before any work (appkit/output_folder.h)
 
-  const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                           "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   std::vector<CrushRun> runs;
   json cases = json::array();
   std::string csv = "case,fbar_N,probability,error_estimate\n";
   for (std::size_t i = 0; i < a.values.size(); ++i) {
     const std::string where = fmt::format("{}: case '{}'", o.cases, a.groups[i]);
     try {
-      const prob::CrushingModel m{prob::ForcePdf(a.values[i], b[i], c[i], d[i]),
-                                  prob::StrengthModel(stats::Distribution(stats::Family::normal, {mean[i], sd[i]}), lo[i], hi[i]),
-                                  o.normalize_force ? prob::ForcePdfConvention::normalized : prob::ForcePdfConvention::as_given,
-                                  o.renormalize_strength ? prob::StrengthConvention::renormalized : prob::StrengthConvention::truncated};
+      const prob::CrushingModel m{
+          prob::ForcePdf(a.values[i], b[i], c[i], d[i]),
+          prob::StrengthModel(stats::Distribution(stats::Family::normal, {mean[i], sd[i]}), lo[i],
+                              hi[i]),
+          o.normalize_force ? prob::ForcePdfConvention::normalized
+                            : prob::ForcePdfConvention::as_given,
+          o.renormalize_strength ? prob::StrengthConvention::renormalized
+                                 : prob::StrengthConvention::truncated};
       CrushOptions co = o;
       co.covariance.clear();
       co.strength_se.clear();
@@ -565,7 +662,8 @@ void run_crush_cases(const CrushOptions& o) {
     doc["label"] = labels.groups[i];
     cases.push_back(doc);
     for (const auto& p : runs.back().curve)
-      csv += fmt::format("{},{:.17g},{:.17g},{:.3g}\n", a.groups[i], p.fbar, p.probability, p.error_estimate);
+      csv += fmt::format("{},{:.17g},{:.17g},{:.3g}\n", a.groups[i], p.fbar, p.probability,
+                         p.error_estimate);
   }
   write_file_atomic(dir / "curves.csv", csv);
 
@@ -581,8 +679,9 @@ void run_crush_cases(const CrushOptions& o) {
   };
   const std::string conv = fmt::format("g {}, h {}", o.normalize_force ? "normalised" : "as given",
                                        o.renormalize_strength ? "renormalised" : "truncated");
-  std::vector<std::string> figures{figure("all-cases", "crushing probability, eight chapter-V cases (" + conv + ")",
-                                          [](std::size_t) { return true; })};
+  std::vector<std::string> figures{
+      figure("all-cases", "crushing probability, eight chapter-V cases (" + conv + ")",
+             [](std::size_t) { return true; })};
   const CsvColumn gnames = [&] {
     CsvColumnOptions t;
     t.group_column = "group";
@@ -593,31 +692,40 @@ void run_crush_cases(const CrushOptions& o) {
   const CsvColumn gtitles = read_csv_column(groups_file, "seed_figure", tt);
   for (std::size_t k = 0; k < gnames.groups.size(); ++k) {
     const std::string name = gnames.groups[k];
-    figures.push_back(figure(name, fmt::format("{} (seed fig. {}; {})", gtitles.groups[k], gnames.values[k], conv),
-                             [&](std::size_t i) {
-                               for (const auto& g : split(groups_col.groups[i], ';'))
-                                 if (g == name) return true;
-                               return false;
-                             }));
+    figures.push_back(figure(
+        name, fmt::format("{} (seed fig. {}; {})", gtitles.groups[k], gnames.values[k], conv),
+        [&](std::size_t i) {
+          for (const auto& g : split(groups_col.groups[i], ';'))
+            if (g == name) return true;
+          return false;
+        }));
   }
   json summary = {{"cases", cases}, {"figures", figures}, {"curves_csv", "curves.csv"}};
-  json info = run_info({{"cases", o.cases}, {"groups", groups_file.string()}, {"fbar", o.fbar.empty() ? "2:600:2" : o.fbar},
-                        {"normalize_force_pdf", o.normalize_force}, {"renormalize_strength", o.renormalize_strength},
-                        {"tol", o.tol}, {"levels", o.levels}});
+  json info = run_info({{"cases", o.cases},
+                        {"groups", groups_file.string()},
+                        {"fbar", o.fbar.empty() ? "2:600:2" : o.fbar},
+                        {"normalize_force_pdf", o.normalize_force},
+                        {"renormalize_strength", o.renormalize_strength},
+                        {"tol", o.tol},
+                        {"levels", o.levels}});
   info["summary"] = summary;
   write_file_atomic(dir / "run.json", to_json_text(info));
   if (o.json_out) {
     fmt::print("{}", to_json_text(summary));
     return;
   }
-  fmt::print("{:<32} {:>9} {:>7} {:>9} {:>11} {:>11} {:>11}\n", "case", "area g", "mean g", "limit P", "Fbar@1% N", "Fbar@5% N", "Fbar@10% N");
+  fmt::print("{:<32} {:>9} {:>7} {:>9} {:>11} {:>11} {:>11}\n", "case", "area g", "mean g",
+             "limit P", "Fbar@1% N", "Fbar@5% N", "Fbar@10% N");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    fmt::print("{:<32} {:>9.4f} {:>7.4f} {:>9.4f}", labels.groups[i], r.model.force.area(), r.model.force.mean(), r.limit);
-    for (const auto& l : r.limits) fmt::print(" {:>11}", l.fbar ? fmt::format("{:.2f}", *l.fbar) : "never");
+    fmt::print("{:<32} {:>9.4f} {:>7.4f} {:>9.4f}", labels.groups[i], r.model.force.area(),
+               r.model.force.mean(), r.limit);
+    for (const auto& l : r.limits)
+      fmt::print(" {:>11}", l.fbar ? fmt::format("{:.2f}", *l.fbar) : "never");
     fmt::print("\n");
   }
-  fmt::print("conventions: {}; figures {} and curves.csv written to {}\n", conv, fmt::format("{}", fmt::join(figures, ", ")), dir.string());
+  fmt::print("conventions: {}; figures {} and curves.csv written to {}\n", conv,
+             fmt::format("{}", fmt::join(figures, ", ")), dir.string());
 }
 
 // ---- bench crush ------------------------------------------------------------------------
@@ -640,8 +748,9 @@ std::optional<std::string> python_with_scipy(const std::string& preferred) {
 
 void run_bench_crush(const BenchOptions& b) {
   // Hard limestone Superpave (Tables 5.2 and 5.5), g as given, h truncated; 1,000 points.
-  const prob::CrushingModel model{prob::ForcePdf(2.03, 64, 24, 49),
-                                  prob::StrengthModel(stats::Distribution(stats::Family::normal, {149, 60}), 0, 349)};
+  const prob::CrushingModel model{
+      prob::ForcePdf(2.03, 64, 24, 49),
+      prob::StrengthModel(stats::Distribution(stats::Family::normal, {149, 60}), 0, 349)};
   std::vector<double> fbar;
   for (int i = 1; i <= 1000; ++i) fbar.push_back(0.4 * i);
   prob::CrushingProbability p(model);
@@ -662,17 +771,20 @@ void run_bench_crush(const BenchOptions& b) {
   }
   std::sort(ms.begin(), ms.end());
   const double median = ms[ms.size() / 2];
-  fmt::print("bench crush: hard limestone Superpave, 1000 points Fbar = 0.4..400 N, tol 1e-10 relative\n");
-  fmt::print("  mixlab (closed-form tail, GK41 outer): median {:.3f} ms, best {:.3f} ms over {} runs "
-             "({:.1f} us/point, {} integrand evaluations; goal < 10 ms); sum P = {:.15g}\n",
-             median, ms.front(), ms.size(), median, evaluations, checksum);
+  fmt::print(
+      "bench crush: hard limestone Superpave, 1000 points Fbar = 0.4..400 N, tol 1e-10 relative\n");
+  fmt::print(
+      "  mixlab (closed-form tail, GK41 outer): median {:.3f} ms, best {:.3f} ms over {} runs "
+      "({:.1f} us/point, {} integrand evaluations; goal < 10 ms); sum P = {:.15g}\n",
+      median, ms.front(), ms.size(), median, evaluations, checksum);
   const auto py = python_with_scipy(b.python);
   if (!py) {
     fmt::print("  SciPy: not available (no python3 with scipy found); ratio not measured\n");
     return;
   }
   const fs::path script = data_dir().parent_path() / "apps" / "bench" / "crush_scipy.py";
-  const std::string cmd = fmt::format("{} '{}' --points {} 2>&1", *py, script.string(), b.scipy_points);
+  const std::string cmd =
+      fmt::format("{} '{}' --points {} 2>&1", *py, script.string(), b.scipy_points);
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
   if (!pipe) throw std::runtime_error("bench crush: cannot run " + cmd);
   std::string output;
@@ -680,38 +792,49 @@ void run_bench_crush(const BenchOptions& b) {
   while (std::fgets(buf, sizeof buf, pipe.get())) output += buf;
   double per_point = 0.0;
   const auto pos = output.find("seconds_per_point ");
-  if (pos == std::string::npos) throw std::runtime_error("bench crush: unexpected SciPy output: " + output);
+  if (pos == std::string::npos)
+    throw std::runtime_error("bench crush: unexpected SciPy output: " + output);
   per_point = std::stod(output.substr(pos + 18));
   const double scipy_ms = per_point * 1000.0 * 1000.0;
-  fmt::print("  SciPy nested quad (epsrel 1e-10), {} of the same points: {:.2f} ms/point, {:.0f} ms extrapolated to 1000 points\n",
-             b.scipy_points, per_point * 1e3, scipy_ms);
+  fmt::print(
+      "  SciPy nested quad (epsrel 1e-10), {} of the same points: {:.2f} ms/point, {:.0f} ms "
+      "extrapolated to 1000 points\n",
+      b.scipy_points, per_point * 1e3, scipy_ms);
   fmt::print("  ratio SciPy / mixlab: {:.0f}x (goal >= 100x)\n", scipy_ms / median);
 }
 
 }  // namespace
 
-nlohmann::json forcefit_document(const std::vector<double>& forces, const std::vector<std::string>& stages,
-                                 const ForcefitOptions& o, const std::string& where) {
+nlohmann::json forcefit_document(const std::vector<double>& forces,
+                                 const std::vector<std::string>& stages, const ForcefitOptions& o,
+                                 const std::string& where) {
   const auto [r, count] = forcefit_run(forces, stages, o, where);
   return forcefit_json(r, o, count);
 }
 
 nlohmann::json crush_document(const CrushOptions& o) {
-  if (!o.cases.empty()) throw std::invalid_argument("--cases runs a table of cases; it has no single document here");
+  if (!o.cases.empty())
+    throw std::invalid_argument("--cases runs a table of cases; it has no single document here");
   return crush_json(crush_run(o), o);
 }
 
 void add_forcefit_options(CLI::App& app, ForcefitOptions& options) {
   CLI::App* f = &app;
   ForcefitOptions* ff = &options;
-  f->add_option("FORCES.csv", ff->file, "CSV file of maximum contact forces (N), one per contact")->required();
+  f->add_option("FORCES.csv", ff->file, "CSV file of maximum contact forces (N), one per contact")
+      ->required();
   f->add_option("--column", ff->column, "column of forces")->required();
-  f->add_option("--stage-column", ff->stage_column, "column of load-stage labels; forces are divided by their stage's mean");
-  f->add_option("--method", ff->method, "nls (least squares on the histogram, the seed's) | mle (raw forces)")->capture_default_str();
-  f->add_option("--bins", ff->bins, "histogram bins, at least 2 (default: ceil(2 n^(1/3)))")->check(CLI::Range(2, 1000000));
-  f->add_option("--fit-quantile", ff->fit_quantile,
-                "nls: the histogram spans [0, this quantile of the forces] (default 1 = the maximum; "
-                "mixlab verify uses 0.99 for heavy-tailed DEM forces)")
+  f->add_option("--stage-column", ff->stage_column,
+                "column of load-stage labels; forces are divided by their stage's mean");
+  f->add_option("--method", ff->method,
+                "nls (least squares on the histogram, the seed's) | mle (raw forces)")
+      ->capture_default_str();
+  f->add_option("--bins", ff->bins, "histogram bins, at least 2 (default: ceil(2 n^(1/3)))")
+      ->check(CLI::Range(2, 1000000));
+  f->add_option(
+       "--fit-quantile", ff->fit_quantile,
+       "nls: the histogram spans [0, this quantile of the forces] (default 1 = the maximum; "
+       "mixlab verify uses 0.99 for heavy-tailed DEM forces)")
       ->check(CLI::Range(0.5, 1.0));
   f->add_flag("--json", ff->json_out, "print one JSON document on stdout");
   f->add_option("--out", ff->out, "write bins.csv, forcefit.svg/png and run.json here");
@@ -721,42 +844,58 @@ void add_crush_options(CLI::App& app, CrushOptions& options) {
   CLI::App* c = &app;
   CrushOptions* co = &options;
   c->add_option("--force-pdf", co->force_pdf, "a=..,b=..,c=..,d=.. (seed Table 5.2)");
-  c->add_option("--strength", co->strength, "bond strength PDF h, FAMILY:NAME=VALUE,... in N (e.g. normal:mean=149,sd=60)");
+  c->add_option("--strength", co->strength,
+                "bond strength PDF h, FAMILY:NAME=VALUE,... in N (e.g. normal:mean=149,sd=60)");
   c->add_option("--strength-range", co->range, "MIN,MAX (N); default: h's support above 0");
   c->add_option("--fbar", co->fbar, "mean maximum contact forces (N): LIST or FROM:TO:STEP");
   c->add_flag("--normalize-force-pdf", co->normalize_force, "divide g by its area");
-  c->add_flag("--renormalize-strength", co->renormalize_strength, "divide h by its mass on the range");
-  c->add_option("--tol", co->tol, "relative tolerance of the outer quadrature")->capture_default_str();
-  c->add_flag("--check-nested", co->check_nested, "also integrate the inner tail numerically and report the largest difference");
-  c->add_option("--levels", co->levels, "probabilities whose breakage force limits are found")->capture_default_str();
-  c->add_option("--contacts-per-grain", co->contacts, "N: also report 1 - (1 - P)^N (assumes independent contacts)");
-  c->add_option("--covariance", co->covariance, "forcefit --json document whose force_pdf covariance gives a 5-95 % band");
-  c->add_option("--strength-se", co->strength_se, "standard errors of h's parameters, NAME=SE,... (band)");
+  c->add_flag("--renormalize-strength", co->renormalize_strength,
+              "divide h by its mass on the range");
+  c->add_option("--tol", co->tol, "relative tolerance of the outer quadrature")
+      ->capture_default_str();
+  c->add_flag("--check-nested", co->check_nested,
+              "also integrate the inner tail numerically and report the largest difference");
+  c->add_option("--levels", co->levels, "probabilities whose breakage force limits are found")
+      ->capture_default_str();
+  c->add_option("--contacts-per-grain", co->contacts,
+                "N: also report 1 - (1 - P)^N (assumes independent contacts)");
+  c->add_option("--covariance", co->covariance,
+                "forcefit --json document whose force_pdf covariance gives a 5-95 % band");
+  c->add_option("--strength-se", co->strength_se,
+                "standard errors of h's parameters, NAME=SE,... (band)");
   c->add_option("--draws", co->draws, "parameter sets drawn for the band")->capture_default_str();
   c->add_option("--seed", co->seed, "seed of the band's draws")->capture_default_str();
-  c->add_option("--cases", co->cases, "CSV of cases (data/examples/chapter5-cases.csv): all curves and the seed's groupings");
+  c->add_option(
+      "--cases", co->cases,
+      "CSV of cases (data/examples/chapter5-cases.csv): all curves and the seed's groupings");
   c->add_flag("--json", co->json_out, "print one JSON document on stdout");
   c->add_option("--out", co->out, "write curve.csv, crush.svg/png and run.json here");
 }
 
 void add_prob_commands(CLI::App& app) {
   auto ff = std::make_shared<ForcefitOptions>();
-  CLI::App* f = app.add_subcommand("forcefit", "fit the force PDF g(f) = (f+a)^b exp(-c f - d) to maximum contact forces");
+  CLI::App* f = app.add_subcommand(
+      "forcefit", "fit the force PDF g(f) = (f+a)^b exp(-c f - d) to maximum contact forces");
   add_forcefit_options(*f, *ff);
   f->callback([ff] { run_forcefit(*ff); });
 
   auto co = std::make_shared<CrushOptions>();
-  CLI::App* c = app.add_subcommand("crush", "crushing probability P(Fbar) of aggregate bonds (seed eq. 5.8)");
+  CLI::App* c =
+      app.add_subcommand("crush", "crushing probability P(Fbar) of aggregate bonds (seed eq. 5.8)");
   add_crush_options(*c, *co);
   c->callback([co] { run_crush(*co); });
 }
 
 void add_bench_prob_commands(CLI::App& bench) {
   auto bo = std::make_shared<BenchOptions>();
-  CLI::App* b = bench.add_subcommand("crush", "time a 1,000-point crushing-probability curve (and SciPy's nested quad)");
+  CLI::App* b = bench.add_subcommand(
+      "crush", "time a 1,000-point crushing-probability curve (and SciPy's nested quad)");
   b->add_option("--repeats", bo->repeats, "timed runs (median reported)")->capture_default_str();
-  b->add_option("--scipy-points", bo->scipy_points, "points SciPy integrates (its time is extrapolated to 1000)")->capture_default_str();
-  b->add_option("--python", bo->python, "python interpreter with SciPy (default: python3, then /usr/bin/python3)");
+  b->add_option("--scipy-points", bo->scipy_points,
+                "points SciPy integrates (its time is extrapolated to 1000)")
+      ->capture_default_str();
+  b->add_option("--python", bo->python,
+                "python interpreter with SciPy (default: python3, then /usr/bin/python3)");
   b->callback([bo] { run_bench_crush(*bo); });
 }
 

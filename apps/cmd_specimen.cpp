@@ -41,9 +41,8 @@ namespace {
 namespace sp = mixlab::dem::specimen;
 using nlohmann::json;
 
-
 // Standard sieves (mm) for the size distribution of an image without a gradation.
-const std::vector<double> kStandardSieves_mm{37.5, 25.0, 19.0, 12.5, 9.5, 4.75,
+const std::vector<double> kStandardSieves_mm{37.5, 25.0, 19.0, 12.5, 9.5,  4.75,
                                              2.36, 1.18, 0.6,  0.3,  0.15, 0.075};
 
 sp::Threshold parse_threshold(const std::string& text) {
@@ -71,14 +70,13 @@ sp::Threshold parse_threshold(const std::string& text) {
   return threshold;
 }
 
-
 std::string_view bytes_view(const std::vector<unsigned char>& bytes) {
   return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
 }
 
 json phase_counts_json(const sp::PhaseCounts& c) {
-  return {{"inside", c.inside()},     {"aggregate", c.aggregate}, {"matrix", c.matrix},
-          {"void", c.air_void},       {"outside", c.outside},     {"disks", c.aggregate + c.matrix}};
+  return {{"inside", c.inside()}, {"aggregate", c.aggregate}, {"matrix", c.matrix},
+          {"void", c.air_void},   {"outside", c.outside},     {"disks", c.aggregate + c.matrix}};
 }
 
 json grain_summary_json(const std::vector<sp::GrainSize>& grains) {
@@ -110,9 +108,16 @@ Figure gradation_figure(const std::vector<sp::SieveRow>& rows, const std::string
   figure.log_x = true;
   figure.y_min = 0.0;
   figure.y_max = 100.0;
-  Series target{"target (gradation, coarse part)", SeriesStyle::line, {}, {}, {}, 0.0, "#1f77b4", 2.0};
-  Series achieved{"achieved (grain equivalent diameters)", SeriesStyle::points, {}, {}, {}, 0.0,
-                  "#d62728", 2.0};
+  Series target{
+      "target (gradation, coarse part)", SeriesStyle::line, {}, {}, {}, 0.0, "#1f77b4", 2.0};
+  Series achieved{"achieved (grain equivalent diameters)",
+                  SeriesStyle::points,
+                  {},
+                  {},
+                  {},
+                  0.0,
+                  "#d62728",
+                  2.0};
   for (const auto& row : rows) {
     target.x.push_back(row.sieve_m * 1e3);
     target.y.push_back(row.target_percent);
@@ -138,8 +143,8 @@ json run_specimen_impl(const SpecimenArgs& args) {
     throw std::invalid_argument("--grain-labels needs --image (the labels of that image's grains)");
   const sp::Geometry geometry = [&] {
     try {
-      return sp::parse_geometry(
-          args.geometry.empty() ? (from_image ? "full" : "disk100") : args.geometry);
+      return sp::parse_geometry(args.geometry.empty() ? (from_image ? "full" : "disk100")
+                                                      : args.geometry);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("--geometry: {}", e.what()));
     }
@@ -149,10 +154,12 @@ json run_specimen_impl(const SpecimenArgs& args) {
   // The size of a specimen with a geometry of its own is known now, before anything is read or
   // allocated (an image with geometry full is as large as the image: its decoder's limit holds).
   if (geometry != sp::Geometry::full)
-    check_specimen_fits(fmt::format("--pixel-mm {} --geometry {}", args.pixel_mm, sp::to_string(geometry)),
-                        geometry, pixel_m, false);
+    check_specimen_fits(
+        fmt::format("--pixel-mm {} --geometry {}", args.pixel_mm, sp::to_string(geometry)),
+        geometry, pixel_m, false);
   // The output folder is checked before any work; a failed run's files are removed again.
-  const OutputFolder folder(args.out.empty() ? default_out_dir("specimen") : std::filesystem::path(args.out));
+  const OutputFolder folder(args.out.empty() ? default_out_dir("specimen")
+                                             : std::filesystem::path(args.out));
   std::optional<sp::Gradation> gradation;
   if (!args.gradation.empty()) gradation = read_gradation(args.gradation);
 
@@ -181,8 +188,8 @@ json run_specimen_impl(const SpecimenArgs& args) {
         return sp::raster_from_image(image, options, labels ? &*labels : nullptr);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(fmt::format("image {} (--threshold {}, --geometry {}): {}",
-                                                args.image, args.threshold,
-                                                sp::to_string(geometry), e.what()));
+                                                args.image, args.threshold, sp::to_string(geometry),
+                                                e.what()));
       }
     }();
     source = {{"kind", "image"},
@@ -211,11 +218,11 @@ json run_specimen_impl(const SpecimenArgs& args) {
       try {
         return sp::synthesize_specimen(*gradation, options, engine);
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(fmt::format(
-            "synthetic specimen (--area-fraction {}, --cutoff-mm {}, --geometry {}, "
-            "--void-fraction {}, --void-cluster-mm {}): {}",
-            args.area_fraction, args.cutoff_mm, sp::to_string(geometry), args.void_fraction,
-            args.void_cluster_mm, e.what()));
+        throw std::invalid_argument(
+            fmt::format("synthetic specimen (--area-fraction {}, --cutoff-mm {}, --geometry {}, "
+                        "--void-fraction {}, --void-cluster-mm {}): {}",
+                        args.area_fraction, args.cutoff_mm, sp::to_string(geometry),
+                        args.void_fraction, args.void_cluster_mm, e.what()));
       }
     }();
     const auto& report = specimen.report;
@@ -232,25 +239,25 @@ json run_specimen_impl(const SpecimenArgs& args) {
                            {"grains", interval.grains},
                            {"failed_polygons", interval.failed_polygons}});
     }
-    synthesis = {{"target_area_fraction", report.target_area_fraction},
-                 {"achieved_area_fraction", report.achieved_area_fraction},
-                 {"area_fraction_tolerance", options.area_fraction_tolerance},
-                 {"target_reached", report.target_reached},
-                 {"shortfall", std::max(0.0, report.target_area_fraction -
-                                                 report.achieved_area_fraction)},
-                 {"cutoff_mm", args.cutoff_mm},
-                 {"vertices", {options.min_vertices, options.max_vertices}},
-                 {"max_elongation", options.max_elongation},
-                 {"intervals", intervals},
-                 {"target_void_fraction", report.target_void_fraction},
-                 {"achieved_void_fraction", report.achieved_void_fraction},
-                 {"void_fraction_tolerance", options.void_fraction_tolerance},
-                 {"void_target_reached", report.void_target_reached},
-                 {"void_placement", args.void_placement},
-                 {"void_cluster_mm", args.void_cluster_mm},
-                 {"void_clusters", report.void_clusters},
-                 {"touch_probability", options.touch_probability},
-                 {"void_pores", report.void_pores}};
+    synthesis = {
+        {"target_area_fraction", report.target_area_fraction},
+        {"achieved_area_fraction", report.achieved_area_fraction},
+        {"area_fraction_tolerance", options.area_fraction_tolerance},
+        {"target_reached", report.target_reached},
+        {"shortfall", std::max(0.0, report.target_area_fraction - report.achieved_area_fraction)},
+        {"cutoff_mm", args.cutoff_mm},
+        {"vertices", {options.min_vertices, options.max_vertices}},
+        {"max_elongation", options.max_elongation},
+        {"intervals", intervals},
+        {"target_void_fraction", report.target_void_fraction},
+        {"achieved_void_fraction", report.achieved_void_fraction},
+        {"void_fraction_tolerance", options.void_fraction_tolerance},
+        {"void_target_reached", report.void_target_reached},
+        {"void_placement", args.void_placement},
+        {"void_cluster_mm", args.void_cluster_mm},
+        {"void_clusters", report.void_clusters},
+        {"touch_probability", options.touch_probability},
+        {"void_pores", report.void_pores}};
     if (!report.target_reached) {
       fmt::print(stderr,
                  "mixlab specimen: warning: target aggregate area fraction {:.3f} not reached: "
@@ -280,28 +287,29 @@ json run_specimen_impl(const SpecimenArgs& args) {
     coarse_count += coarse[k] ? 1 : 0;
   }
   const double contacts_per_coarse = contacts.mean_contacts(coarse);
-  json summary{{"geometry",
-                {{"name", sp::to_string(geometry)},
-                 {"size_mm", sp::geometry_size_m(geometry) * 1e3},
-                 {"width_px", raster->width()},
-                 {"height_px", raster->height()}}},
-               {"pixel_mm", args.pixel_mm},
-               {"source", source},
-               {"counts_px", phase_counts_json(counts)},
-               {"aggregate_area_fraction", counts.aggregate_fraction()},
-               {"void_area_fraction", counts.void_fraction()},
-               {"grains", grain_summary_json(grains)},
-               {"grain_contacts",
-                {{"touching_pairs", contacts.touching_pairs},
-                 {"contact_edges", contacts.contact_edges},
-                 {"contact_length_mm", contacts.contact_length_m * 1e3},
-                 {"coarse_grains", coarse_count},
-                 {"contacts_per_coarse_grain", contacts_per_coarse},
-                 {"definition",
-                  "pixel edges shared by two grains (stone-on-stone, unbonded in the DEM); coarse = "
-                  "equivalent diameter >= cutoff_mm"}}},
-               {"disk_coordinates",
-                "x right, y up, origin at the raster centre; radius = pixel size / 2 (m)"}};
+  json summary{
+      {"geometry",
+       {{"name", sp::to_string(geometry)},
+        {"size_mm", sp::geometry_size_m(geometry) * 1e3},
+        {"width_px", raster->width()},
+        {"height_px", raster->height()}}},
+      {"pixel_mm", args.pixel_mm},
+      {"source", source},
+      {"counts_px", phase_counts_json(counts)},
+      {"aggregate_area_fraction", counts.aggregate_fraction()},
+      {"void_area_fraction", counts.void_fraction()},
+      {"grains", grain_summary_json(grains)},
+      {"grain_contacts",
+       {{"touching_pairs", contacts.touching_pairs},
+        {"contact_edges", contacts.contact_edges},
+        {"contact_length_mm", contacts.contact_length_m * 1e3},
+        {"coarse_grains", coarse_count},
+        {"contacts_per_coarse_grain", contacts_per_coarse},
+        {"definition",
+         "pixel edges shared by two grains (stone-on-stone, unbonded in the DEM); coarse = "
+         "equivalent diameter >= cutoff_mm"}}},
+      {"disk_coordinates",
+       "x right, y up, origin at the raster centre; radius = pixel size / 2 (m)"}};
   std::vector<sp::SieveRow> rows;
   if (gradation) {
     rows = sp::compare_gradation(grains, *gradation, cutoff_m);
@@ -325,7 +333,8 @@ json run_specimen_impl(const SpecimenArgs& args) {
     const auto passing = sp::percent_passing_by_area(grains, sieve_m);
     json table = json::array();
     for (std::size_t i = 0; i < sieve_m.size(); ++i) {
-      table.push_back({{"sieve_mm", kStandardSieves_mm[i]}, {"percent_passing_by_area", passing[i]}});
+      table.push_back(
+          {{"sieve_mm", kStandardSieves_mm[i]}, {"percent_passing_by_area", passing[i]}});
     }
     summary["size_distribution"] = table;
   }
@@ -334,9 +343,8 @@ json run_specimen_impl(const SpecimenArgs& args) {
   const std::filesystem::path& out = folder.path();
   WritingFiles writing;  // SIGINT/SIGTERM wait until the last file is written
   const int scale = std::clamp(800 / std::max(raster->width(), raster->height()), 1, 8);
-  json files{{"phase", "phase.png"},     {"grain_labels", "grains.png"},
-             {"picture", "picture.png"}, {"disks", "disks.csv"},
-             {"summary", "specimen.json"}, {"run", "run.json"}};
+  json files{{"phase", "phase.png"}, {"grain_labels", "grains.png"}, {"picture", "picture.png"},
+             {"disks", "disks.csv"}, {"summary", "specimen.json"},   {"run", "run.json"}};
   write_file_atomic(out / "phase.png", bytes_view(sp::encode_phase_png(*raster)));
   write_file_atomic(out / "grains.png", bytes_view(sp::encode_grain_label_png(*raster)));
   write_file_atomic(out / "picture.png", bytes_view(sp::encode_grain_picture_png(*raster, scale)));
@@ -353,15 +361,20 @@ json run_specimen_impl(const SpecimenArgs& args) {
   summary["phase_png_grey"] = {{"aggregate", 255}, {"matrix", 128}, {"void", 64}, {"outside", 0}};
   write_file_atomic(out / "specimen.json", to_json_text(summary));
 
-  json config{{"image", args.image},         {"gradation", args.gradation},
-              {"pixel_mm", args.pixel_mm},   {"threshold", args.threshold},
+  json config{{"image", args.image},
+              {"gradation", args.gradation},
+              {"pixel_mm", args.pixel_mm},
+              {"threshold", args.threshold},
               {"aggregate_dark", args.aggregate_dark},
               {"geometry", sp::to_string(geometry)},
-              {"cutoff_mm", args.cutoff_mm}, {"area_fraction", args.area_fraction},
-              {"void_fraction", args.void_fraction}, {"void_placement", args.void_placement},
+              {"cutoff_mm", args.cutoff_mm},
+              {"area_fraction", args.area_fraction},
+              {"void_fraction", args.void_fraction},
+              {"void_placement", args.void_placement},
               {"touch", args.touch},
               {"void_cluster_mm", args.void_cluster_mm},
-              {"seed", args.seed},           {"ct_like", args.ct_like},
+              {"seed", args.seed},
+              {"ct_like", args.ct_like},
               {"out", out.string()}};
   json run = run_info(config);
   run["summary"] = summary;
@@ -376,9 +389,10 @@ json run_specimen_impl(const SpecimenArgs& args) {
                sp::to_string(geometry), from_image ? "image" : "synthetic", raster->width(),
                raster->height(), args.pixel_mm, counts.aggregate_fraction(), grains.size());
     if (counts.air_void > 0) fmt::print(", void fraction {:.4f}", counts.void_fraction());
-    fmt::print("\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
-               "length {:.1f} mm (black in picture.png)\n",
-               contacts.touching_pairs, contacts_per_coarse, contacts.contact_length_m * 1e3);
+    fmt::print(
+        "\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
+        "length {:.1f} mm (black in picture.png)\n",
+        contacts.touching_pairs, contacts_per_coarse, contacts.contact_length_m * 1e3);
     if (!rows.empty()) {
       fmt::print("  sieve_mm  target_%  achieved_%   (coarse part, by area)\n");
       for (const auto& row : rows) {
@@ -393,7 +407,9 @@ json run_specimen_impl(const SpecimenArgs& args) {
 
 }  // namespace
 
-json run_specimen(const SpecimenArgs& args) { return run_specimen_impl(args); }
+json run_specimen(const SpecimenArgs& args) {
+  return run_specimen_impl(args);
+}
 
 dem::specimen::Gradation read_gradation(const std::string& path) {
   const CsvColumn sieves = read_csv_column(path, "sieve_mm");

@@ -10,8 +10,8 @@
 
 #include <fmt/core.h>
 
-#include "appkit/run_info.h"
 #include "appkit/output_folder.h"
+#include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
 #include "mixlab/workflows/report.h"
@@ -25,17 +25,21 @@ void add_verify_commands(CLI::App& app) {
     bool json = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* v = app.add_subcommand("verify", "DEM against the analytic fracture probability (seed chapter V)");
-  v->add_option("--config", a->config, "verification config (TOML, see data/examples/verify/)")->required();
+  CLI::App* v = app.add_subcommand(
+      "verify", "DEM against the analytic fracture probability (seed chapter V)");
+  v->add_option("--config", a->config, "verification config (TOML, see data/examples/verify/)")
+      ->required();
   v->add_option("--out", a->out, "output folder (default out/verify-<timestamp>)");
   v->add_flag("--json", a->json, "print the comparison and breakage limits as JSON on stdout");
   v->add_flag("--quiet", a->quiet, "no progress on stderr");
   v->callback([a] {
     const workflows::VerifyConfig config = workflows::load_verify_config(a->config);
-    check_specimen_fits(fmt::format("{}: [specimen] pixel_mm = {}", a->config, config.specimen.pixel_m * 1e3),
-                        dem::specimen::Geometry::disk100, config.specimen.pixel_m, true);
+    check_specimen_fits(
+        fmt::format("{}: [specimen] pixel_mm = {}", a->config, config.specimen.pixel_m * 1e3),
+        dem::specimen::Geometry::disk100, config.specimen.pixel_m, true);
     // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-    const OutputFolder folder(a->out.empty() ? default_out_dir("verify") : std::filesystem::path(a->out));
+    const OutputFolder folder(a->out.empty() ? default_out_dir("verify")
+                                             : std::filesystem::path(a->out));
     const std::filesystem::path& out = folder.path();
     nlohmann::json summary;
     std::function<void(const workflows::VerifyProgress&)> progress;
@@ -51,7 +55,8 @@ void add_verify_commands(CLI::App& app) {
   });
 
   auto dir = std::make_shared<std::string>();
-  CLI::App* r = app.add_subcommand("report", "rebuild a verify report (report.html) from its saved results");
+  CLI::App* r =
+      app.add_subcommand("report", "rebuild a verify report (report.html) from its saved results");
   r->add_option("DIR", *dir, "output folder of a verify run")->required();
   r->callback([dir] { fmt::print("report: {}\n", workflows::build_report(*dir).string()); });
 }

@@ -13,17 +13,17 @@ void add_bench_fit_command(CLI::App& bench);
 void add_prob_commands(CLI::App& app);          // forcefit, crush
 void add_bench_prob_commands(CLI::App& bench);  // bench crush
 
-void add_dem_commands(CLI::App& app);           // lab ...
-void add_bench_dem_commands(CLI::App& bench);   // bench dem
+void add_dem_commands(CLI::App& app);          // lab ...
+void add_bench_dem_commands(CLI::App& bench);  // bench dem
 
-void add_specimen_command(CLI::App& app);      // specimen
-void add_lab_commands(CLI::App& app);          // lab ucs|brazilian|idt, calibrate
-void add_bench_lab_command(CLI::App& bench);   // bench lab
+void add_specimen_command(CLI::App& app);     // specimen
+void add_lab_commands(CLI::App& app);         // lab ucs|brazilian|idt, calibrate
+void add_bench_lab_command(CLI::App& bench);  // bench lab
 
-void add_verify_commands(CLI::App& app);       // verify, report
+void add_verify_commands(CLI::App& app);  // verify, report
 void add_demo_command(CLI::App& app);
-void add_presets_command(CLI::App& app);       // presets
+void add_presets_command(CLI::App& app);  // presets
 
-void add_analysis_commands(CLI::App& app);     // forces, variability, blend, cracks
+void add_analysis_commands(CLI::App& app);  // forces, variability, blend, cracks
 
 }  // namespace mixlab::apps

@@ -56,15 +56,17 @@ void add_forcefit_options(CLI::App& cmd, ForcefitOptions& o);
 
 /// The `mixlab forcefit --json` document of these forces (N), grouped by `stages` (one label per
 /// force, or empty for one stage). `where` names the forces in errors.
-nlohmann::json forcefit_document(const std::vector<double>& forces, const std::vector<std::string>& stages,
-                                 const ForcefitOptions& o, const std::string& where);
+nlohmann::json forcefit_document(const std::vector<double>& forces,
+                                 const std::vector<std::string>& stages, const ForcefitOptions& o,
+                                 const std::string& where);
 
 // ---- crush ------------------------------------------------------------------------------
 
 struct CrushOptions {
   std::string force_pdf, strength = "", range, fbar, levels = "0.01,0.05,0.10", out;
   std::string covariance, strength_se, cases;
-  bool normalize_force = false, renormalize_strength = false, check_nested = false, json_out = false;
+  bool normalize_force = false, renormalize_strength = false, check_nested = false,
+       json_out = false;
   int contacts = 0, draws = 200;
   double tol = 1e-10;
   std::uint64_t seed = 1;
@@ -105,7 +107,7 @@ struct LabArgs {
   std::string resume;                // folder whose newest checkpoint to continue
   double hold_check = 0.0;           // fraction of the peak to hold at; 0 = no hold check
   std::size_t hold_steps = 50000;
-  bool print_result = true;          // not an option: the Python module prints nothing on stdout
+  bool print_result = true;  // not an option: the Python module prints nothing on stdout
 };
 
 void add_lab_options(CLI::App& cmd, LabArgs& a);

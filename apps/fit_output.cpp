@@ -32,9 +32,9 @@ std::string bound(double v) {
 
 // Up to four best-ranked families: enough to compare, few enough to read.
 std::vector<std::size_t> top_fits(const stats::FitReport& report, std::size_t most) {
-  std::vector<std::size_t> top(report.ranking.begin(),
-                               report.ranking.begin() +
-                                   static_cast<std::ptrdiff_t>(std::min(most, report.ranking.size())));
+  std::vector<std::size_t> top(
+      report.ranking.begin(),
+      report.ranking.begin() + static_cast<std::ptrdiff_t>(std::min(most, report.ranking.size())));
   return top;
 }
 
@@ -42,8 +42,8 @@ const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
 
 // One line per family in `top`, `curve(distribution, x)` sampled at 401 points on [a, b].
 template <class Curve>
-void add_fitted_curves(Figure& fig, const stats::FitReport& report, const std::vector<std::size_t>& top,
-                       double a, double b, Curve curve) {
+void add_fitted_curves(Figure& fig, const stats::FitReport& report,
+                       const std::vector<std::size_t>& top, double a, double b, Curve curve) {
   for (std::size_t k = 0; k < top.size(); ++k) {
     const auto& d = report.fits[top[k]].fit.distribution;
     Series s = make_series(std::string(stats::to_string(d.family())), SeriesStyle::line);
@@ -133,38 +133,41 @@ nlohmann::json fit_report_json(const stats::FitReport& report, const std::string
     ranking.push_back(std::string(stats::to_string(report.fits[i].fit.distribution.family())));
   nlohmann::json skipped = nlohmann::json::array();
   for (const auto& s : report.skipped)
-    skipped.push_back({{"distribution", std::string(stats::to_string(s.family))}, {"reason", s.reason}});
-  return {{"n", report.n},
-          {"column", column},
-          {"fits", fits},
-          {"skipped", skipped},
-          {"ranking", ranking},
-          {"ranked_by", std::string(stats::to_string(report.ranked_by))}};
+    skipped.push_back(
+        {{"distribution", std::string(stats::to_string(s.family))}, {"reason", s.reason}});
+  return {{"n", report.n},      {"column", column},
+          {"fits", fits},       {"skipped", skipped},
+          {"ranking", ranking}, {"ranked_by", std::string(stats::to_string(report.ranked_by))}};
 }
 
 std::string fit_report_table(const stats::FitReport& report, const std::string& title,
                              bool show_cells) {
   std::ostringstream out;
-  out << fmt::format("{} (n = {}), ranked by {}\n", title, report.n, stats::to_string(report.ranked_by));
-  out << fmt::format("{:>4} {:<17} {:<44} {:>11} {:>11} {:>9} {:>4} {:>8} {:>7} {:>8} {:>8} {:>8}\n",
-                     "rank", "distribution", "parameters", "loglik", "AIC", "chi2", "df", "p(chi2)",
-                     "chi2 ok", "KS", "CvM", "AD");
+  out << fmt::format("{} (n = {}), ranked by {}\n", title, report.n,
+                     stats::to_string(report.ranked_by));
+  out << fmt::format(
+      "{:>4} {:<17} {:<44} {:>11} {:>11} {:>9} {:>4} {:>8} {:>7} {:>8} {:>8} {:>8}\n", "rank",
+      "distribution", "parameters", "loglik", "AIC", "chi2", "df", "p(chi2)", "chi2 ok", "KS",
+      "CvM", "AD");
   int rank = 1;
   for (std::size_t i : report.ranking) {
     const auto& f = report.fits[i];
     const auto& d = f.fit.distribution;
     const std::string params = parameter_text(f.fit, false);
-    out << fmt::format("{:>4} {:<17} {:<44} {:>11.4f} {:>11.4f} {:>9.4f} {:>4} {:>8.4f} {:>7} {:>8.5f} {:>8.5f} {:>8.5f}\n",
-                       rank++, stats::to_string(d.family()), params, f.fit.log_likelihood, f.fit.aic,
-                       f.chi_square.statistic, f.chi_square.df, f.chi_square.p_value,
-                       f.chi_square.df <= 0 ? "n/a" : (f.chi_square.rejected ? "reject" : "accept"),
-                       f.edf.ks, f.edf.cvm, f.edf.ad);
+    out << fmt::format(
+        "{:>4} {:<17} {:<44} {:>11.4f} {:>11.4f} {:>9.4f} {:>4} {:>8.4f} {:>7} {:>8.5f} {:>8.5f} "
+        "{:>8.5f}\n",
+        rank++, stats::to_string(d.family()), params, f.fit.log_likelihood, f.fit.aic,
+        f.chi_square.statistic, f.chi_square.df, f.chi_square.p_value,
+        f.chi_square.df <= 0 ? "n/a" : (f.chi_square.rejected ? "reject" : "accept"), f.edf.ks,
+        f.edf.cvm, f.edf.ad);
   }
   for (const auto& s : report.skipped)
     out << fmt::format("   - {:<17} skipped: {}\n", stats::to_string(s.family), s.reason);
   if (!report.fits.empty()) {
     const auto& c = report.fits.front().chi_square;
-    out << fmt::format("chi-square: {} binning, alpha = {}; 'accept' = not rejected at alpha", stats::to_string(c.binning), c.alpha);
+    out << fmt::format("chi-square: {} binning, alpha = {}; 'accept' = not rejected at alpha",
+                       stats::to_string(c.binning), c.alpha);
     out << "; KS/CvM/AD p-values need --gof-bootstrap N\n";
   }
   if (show_cells) {
@@ -173,10 +176,11 @@ std::string fit_report_table(const stats::FitReport& report, const std::string& 
       out << fmt::format("\n{}: chi-square {:.4f}, df {}, p {:.4g}, critical {:.4f}\n",
                          stats::to_string(f.fit.distribution.family()), f.chi_square.statistic,
                          f.chi_square.df, f.chi_square.p_value, f.chi_square.critical_value);
-      out << fmt::format("  {:>12} {:>12} {:>9} {:>10}\n", "lower", "upper", "observed", "expected");
+      out << fmt::format("  {:>12} {:>12} {:>9} {:>10}\n", "lower", "upper", "observed",
+                         "expected");
       for (const auto& cell : f.chi_square.cells)
-        out << fmt::format("  {:>12} {:>12} {:>9g} {:>10.4f}\n", bound(cell.lower), bound(cell.upper),
-                           cell.observed, cell.expected);
+        out << fmt::format("  {:>12} {:>12} {:>9g} {:>10.4f}\n", bound(cell.lower),
+                           bound(cell.upper), cell.observed, cell.expected);
     }
   }
   return out.str();
@@ -237,7 +241,8 @@ std::vector<std::string> write_fit_figures(const stats::FitReport& report,
   }
   // Empirical CDF against fitted CDFs (the left column of the seed's figure 5.13).
   {
-    Figure fig = make_figure("Empirical and fitted cumulative distribution", column, "cumulative probability");
+    Figure fig = make_figure("Empirical and fitted cumulative distribution", column,
+                             "cumulative probability");
     Series ecdf = make_series("data", SeriesStyle::steps);
     ecdf.color = "#7f7f7f";
     ecdf.x.push_back(lo);
@@ -256,7 +261,8 @@ std::vector<std::string> write_fit_figures(const stats::FitReport& report,
   }
   // P-P (right column of figure 5.13) and Q-Q plots for the best-ranked families.
   {
-    Figure pp = make_figure("P-P plot", "empirical probability (i - 0.5)/n", "fitted probability F(x_(i))");
+    Figure pp =
+        make_figure("P-P plot", "empirical probability (i - 0.5)/n", "fitted probability F(x_(i))");
     Figure qq = make_figure("Q-Q plot", "fitted quantile F^-1((i - 0.5)/n) (" + column + ")",
                             "sample quantile x_(i) (" + column + ")");
     pp.identity_line = qq.identity_line = true;

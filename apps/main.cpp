@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include "appkit/run_info.h"
 #include "commands.h"
@@ -17,10 +17,11 @@ int main(int argc, char** argv) {
   // An installed program (P/bin/mixlab) loads the image codec module installed beside it
   // (P/lib/mixlab), not the build tree's, unless the caller named one.
   if (const char* codec = std::getenv("MIXLAB_IMAGE_CODEC"); codec == nullptr || *codec == '\0') {
-    const std::filesystem::path installed =
-        mixlab::apps::own_file().parent_path().parent_path() / "lib" / "mixlab" / "libmixlab_image_codec.so";
+    const std::filesystem::path installed = mixlab::apps::own_file().parent_path().parent_path() /
+                                            "lib" / "mixlab" / "libmixlab_image_codec.so";
     std::error_code ec;
-    if (std::filesystem::is_regular_file(installed, ec)) ::setenv("MIXLAB_IMAGE_CODEC", installed.c_str(), 1);
+    if (std::filesystem::is_regular_file(installed, ec))
+      ::setenv("MIXLAB_IMAGE_CODEC", installed.c_str(), 1);
   }
   // A file larger than the process's file-size limit (ulimit -f) must fail its write with EFBIG,
   // which the writer reports in one line and the output folder cleans up after, rather than

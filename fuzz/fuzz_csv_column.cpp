@@ -21,8 +21,9 @@ namespace {
 
 const std::filesystem::path& scratch_file() {
   // One file per fuzzing process (libFuzzer -jobs/-workers run several processes).
-  static const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                            ("mixlab-fuzz-csv-" + std::to_string(::getpid()) + ".csv");
+  static const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("mixlab-fuzz-csv-" + std::to_string(::getpid()) + ".csv");
   return path;
 }
 

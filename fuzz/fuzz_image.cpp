@@ -27,7 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // The contract of GreyImage: width x height values within the bit depth.
   if (image.width <= 0 || image.height <= 0 ||
-      image.values.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) ||
+      image.values.size() !=
+          static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) ||
       (image.bit_depth != 8 && image.bit_depth != 16))
     std::abort();
   if (image.values.size() > (1u << 20)) return 0;  // keep iterations fast; the decode was the test

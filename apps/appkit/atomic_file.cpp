@@ -42,7 +42,8 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   const fs::path tmp = temporary_sibling(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
-    throw std::runtime_error(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -52,7 +53,8 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
       const int err = errno;
       ::close(fd);
       fs::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(err)));
+      throw std::runtime_error(
+          fmt::format("{}: write failed: {}", path.string(), std::strerror(err)));
     }
     p += w;
     left -= static_cast<std::size_t>(w);
@@ -63,7 +65,8 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   if (synced != 0 || closed != 0) {
     const int err = synced != 0 ? sync_errno : errno;
     fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: flush failed: {}", path.string(), std::strerror(err)));
+    throw std::runtime_error(
+        fmt::format("{}: flush failed: {}", path.string(), std::strerror(err)));
   }
   commit_file(tmp, path);
 }

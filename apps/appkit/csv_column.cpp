@@ -29,7 +29,8 @@ std::string trim(std::string_view s) {
   if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t\r");
   std::string out(s.substr(b, e - b + 1));
-  if (out.size() >= 2 && out.front() == '"' && out.back() == '"') out = out.substr(1, out.size() - 2);
+  if (out.size() >= 2 && out.front() == '"' && out.back() == '"')
+    out = out.substr(1, out.size() - 2);
   return out;
 }
 
@@ -42,10 +43,14 @@ constexpr std::size_t kShown = 60;
 std::size_t utf8_length(std::string_view s, std::size_t i) {
   const auto c = static_cast<unsigned char>(s[i]);
   std::size_t n = 0;
-  if (c >= 0xC2 && c <= 0xDF) n = 2;
-  else if (c >= 0xE0 && c <= 0xEF) n = 3;
-  else if (c >= 0xF0 && c <= 0xF4) n = 4;
-  else return 0;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2;
+  else if (c >= 0xE0 && c <= 0xEF)
+    n = 3;
+  else if (c >= 0xF0 && c <= 0xF4)
+    n = 4;
+  else
+    return 0;
   if (i + n > s.size()) return 0;
   for (std::size_t k = 1; k < n; ++k)
     if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
@@ -125,9 +130,9 @@ void read_rows(Reader& reader, const std::filesystem::path& path, const std::str
         ++out.skipped_missing;
         continue;
       }
-      throw std::invalid_argument(fmt::format(
-          "{}:{}: column '{}' has an empty cell (use --skip-missing to drop such rows)",
-          path.string(), line, column));
+      throw std::invalid_argument(
+          fmt::format("{}:{}: column '{}' has an empty cell (use --skip-missing to drop such rows)",
+                      path.string(), line, column));
     }
     double v = 0.0;
     if (!parse_finite(value_cell, v))
@@ -155,7 +160,8 @@ std::vector<std::string> read_csv_header(const std::filesystem::path& path) {
       std::size_t start = 0;
       while (true) {
         const auto comma = line.find(',', start);
-        names.push_back(trim(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start)));
+        names.push_back(
+            trim(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start)));
         if (comma == std::string_view::npos) break;
         start = comma + 1;
       }
@@ -164,7 +170,8 @@ std::vector<std::string> read_csv_header(const std::filesystem::path& path) {
   } catch (const io::error::base& e) {
     throw std::invalid_argument(fmt::format("{}: {}", path.string(), e.what()));
   }
-  throw std::invalid_argument(fmt::format("{}: the file is empty (expected a header row)", path.string()));
+  throw std::invalid_argument(
+      fmt::format("{}: the file is empty (expected a header row)", path.string()));
 }
 
 CsvColumn read_csv_column(const std::filesystem::path& path, const std::string& column,
@@ -189,8 +196,9 @@ CsvColumn read_csv_column(const std::filesystem::path& path, const std::string& 
     throw std::invalid_argument(fmt::format(
         "{}: no column '{}'; the columns are: {}{}", path.string(), shown(name),
         fmt::join(names, ", "),
-        other_delimiter ? " (the header seems to use ';' or tabs; mixlab reads comma-separated files)"
-                        : ""));
+        other_delimiter
+            ? " (the header seems to use ';' or tabs; mixlab reads comma-separated files)"
+            : ""));
   };
   require_column(column);
   if (options.group_column) require_column(*options.group_column);
@@ -212,8 +220,8 @@ CsvColumn read_csv_column(const std::filesystem::path& path, const std::string& 
     throw std::invalid_argument(fmt::format("{}: {}", path.string(), e.what()));
   }
   if (out.values.empty())
-    throw std::invalid_argument(fmt::format("{}: column '{}' has no values (header only?)",
-                                            path.string(), column));
+    throw std::invalid_argument(
+        fmt::format("{}: column '{}' has no values (header only?)", path.string(), column));
   return out;
 }
 

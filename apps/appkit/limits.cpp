@@ -46,8 +46,8 @@ MemoryLimit memory_limit() {
   if (const char* env = std::getenv("MIXLAB_MEMORY_LIMIT_GB"); env != nullptr && *env != '\0') {
     const auto gb = parse_finite_number(env);
     if (!gb || !(*gb > 0.0))
-      throw std::invalid_argument(fmt::format(
-          "MIXLAB_MEMORY_LIMIT_GB is '{}', but must be a number of GiB > 0", env));
+      throw std::invalid_argument(
+          fmt::format("MIXLAB_MEMORY_LIMIT_GB is '{}', but must be a number of GiB > 0", env));
     return {*gb * kGiB, fmt::format("MIXLAB_MEMORY_LIMIT_GB={}", env)};
   }
   if (const double available = mem_available(); available > 0.0)

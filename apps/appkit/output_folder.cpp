@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void refuse(const std::string& option, const fs::path& dir, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} {}: cannot write results there: {}", option,
-                                          dir.string(), why));
+  throw std::invalid_argument(
+      fmt::format("{} {}: cannot write results there: {}", option, dir.string(), why));
 }
 
 // Creates `dir` and its missing parents one by one, so that every failure names the folder and
@@ -46,7 +46,8 @@ std::vector<fs::path> create_folders(const fs::path& dir, const std::string& opt
     if (::mkdir(it->c_str(), 0777) != 0 && errno != EEXIST) {
       const int err = errno;
       for (const fs::path& c : created) fs::remove(c, ec);
-      refuse(option, dir, fmt::format("cannot create folder '{}': {}", it->string(), std::strerror(err)));
+      refuse(option, dir,
+             fmt::format("cannot create folder '{}': {}", it->string(), std::strerror(err)));
     }
     created.insert(created.begin(), *it);
   }
@@ -103,7 +104,8 @@ OutputFolder::OutputFolder(fs::path dir, std::string option)
   if (dir_.empty()) refuse(option, dir_, "the path is empty");
   created_ = create_folders(dir_, option);
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir_, ec)) before_.insert(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(dir_, ec))
+    before_.insert(entry.path().filename().string());
   if (ec) {
     for (const fs::path& c : created_) fs::remove(c, ec);
     refuse(option, dir_, ec.message());
@@ -141,7 +143,9 @@ WritingFiles::WritingFiles() {
   ::sigprocmask(SIG_BLOCK, &block, &old_);
 }
 
-WritingFiles::~WritingFiles() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
+WritingFiles::~WritingFiles() {
+  ::sigprocmask(SIG_SETMASK, &old_, nullptr);
+}
 
 void check_output_file(const fs::path& file, const std::string& option) {
   std::error_code ec;

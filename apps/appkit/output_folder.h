@@ -45,7 +45,7 @@ class OutputFolder {
   std::vector<std::filesystem::path> created_;  // folders this object created, innermost first
   std::set<std::string> before_;                // entries of dir_ when it was checked
   std::vector<std::string> keep_;
-  int uncaught_ = 0;                            // std::uncaught_exceptions() when made
+  int uncaught_ = 0;  // std::uncaught_exceptions() when made
 };
 
 /// Holds SIGINT and SIGTERM back while the results are written (see above).

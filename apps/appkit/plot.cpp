@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -33,14 +33,17 @@ std::string quoted(const std::string& s) {
 }
 
 void check(const Figure& figure) {
-  if (figure.series.empty()) throw std::invalid_argument("figure '" + figure.title + "' has no series");
+  if (figure.series.empty())
+    throw std::invalid_argument("figure '" + figure.title + "' has no series");
   for (const auto& s : figure.series) {
     if (s.x.size() != s.y.size())
-      throw std::invalid_argument(fmt::format("figure '{}', series '{}': {} x values but {} y values",
-                                              figure.title, s.title, s.x.size(), s.y.size()));
+      throw std::invalid_argument(
+          fmt::format("figure '{}', series '{}': {} x values but {} y values", figure.title,
+                      s.title, s.x.size(), s.y.size()));
     if (s.style == SeriesStyle::band && s.y_low.size() != s.y.size())
-      throw std::invalid_argument(fmt::format("figure '{}', band '{}': y_low has {} values, y has {}",
-                                              figure.title, s.title, s.y_low.size(), s.y.size()));
+      throw std::invalid_argument(
+          fmt::format("figure '{}', band '{}': y_low has {} values, y has {}", figure.title,
+                      s.title, s.y_low.size(), s.y.size()));
   }
 }
 
@@ -52,7 +55,8 @@ std::string range(const std::optional<double>& lo, const std::optional<double>& 
 // gnuplot autoscales an axis to the data; when every value is the same (a blend sweep whose
 // strengths all equal the 0 % one) it prints "Warning: empty y range [v:v]" on stderr and widens
 // the axis itself. Such an axis gets an explicit range around the value instead: +-5 % of it
-// (+-1 at 0), or v / 1.1 ... v x 1.1 on a log axis. Given bounds and varying data are left as they are.
+// (+-1 at 0), or v / 1.1 ... v x 1.1 on a log axis. Given bounds and varying data are left as they
+// are.
 std::string axis_range(const std::optional<double>& lo, const std::optional<double>& hi,
                        const std::vector<double>& values, bool log) {
   if (lo || hi) return range(lo, hi);
@@ -100,11 +104,13 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal,
   check(figure);
   std::ostringstream g;
   if (terminal == "svg") {
-    g << fmt::format("set terminal svg size {},{} dynamic noenhanced font 'Helvetica,13' background '#ffffff'\n",
-                     figure.width_px, figure.height_px);
+    g << fmt::format(
+        "set terminal svg size {},{} dynamic noenhanced font 'Helvetica,13' background '#ffffff'\n",
+        figure.width_px, figure.height_px);
   } else if (terminal == "png") {
-    g << fmt::format("set terminal pngcairo size {},{} noenhanced font 'Helvetica,11' background '#ffffff'\n",
-                     figure.width_px, figure.height_px);
+    g << fmt::format(
+        "set terminal pngcairo size {},{} noenhanced font 'Helvetica,11' background '#ffffff'\n",
+        figure.width_px, figure.height_px);
   } else {
     throw std::invalid_argument("gnuplot terminal '" + terminal + "' is not svg or png");
   }
@@ -163,11 +169,12 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal,
         g << "$d" << i << " using 1:2 with steps lw " << s.line_width << color << title;
         break;
       case SeriesStyle::boxes:
-        g << "$d" << i << fmt::format(" using 1:2:({:.17g}) with boxes", s.box_width) << color << title;
+        g << "$d" << i << fmt::format(" using 1:2:({:.17g}) with boxes", s.box_width) << color
+          << title;
         break;
       case SeriesStyle::band:
-        g << "$d" << i << " using 1:2:3 with filledcurves fs transparent solid 0.25 noborder" << color
-          << title;
+        g << "$d" << i << " using 1:2:3 with filledcurves fs transparent solid 0.25 noborder"
+          << color << title;
         break;
     }
   }
@@ -227,7 +234,8 @@ bool output_complete(const std::filesystem::path& file, const std::string& termi
   if (!in) return false;
   if (terminal == "png") {
     static const std::string iend("\0\0\0\0IEND\xAE\x42\x60\x82", 12);
-    return end.size() >= iend.size() && end.compare(end.size() - iend.size(), iend.size(), iend) == 0;
+    return end.size() >= iend.size() &&
+           end.compare(end.size() - iend.size(), iend.size(), iend) == 0;
   }
   const auto last = end.find_last_not_of(" \t\r\n");
   return last != std::string::npos && last + 1 >= 6 && end.compare(last + 1 - 6, 6, "</svg>") == 0;
@@ -260,7 +268,8 @@ void render_figure(const Figure& figure, const std::filesystem::path& stem) {
     std::filesystem::path target = stem;
     target += "." + terminal;
     std::error_code ec;
-    if (!target.parent_path().empty()) std::filesystem::create_directories(target.parent_path(), ec);
+    if (!target.parent_path().empty())
+      std::filesystem::create_directories(target.parent_path(), ec);
     const std::filesystem::path tmp = temporary_sibling(target);
     std::filesystem::path script = tmp, log = tmp;
     script += ".gp";
@@ -270,7 +279,8 @@ void render_figure(const Figure& figure, const std::filesystem::path& stem) {
       std::filesystem::remove(script, ec);
       std::filesystem::remove(log, ec);
     };
-    if (const std::string why = write_script(script, gnuplot_script(figure, terminal, tmp)); !why.empty()) {
+    if (const std::string why = write_script(script, gnuplot_script(figure, terminal, tmp));
+        !why.empty()) {
       clean();
       throw std::runtime_error(fmt::format("figure '{}' ({}): cannot write its gnuplot script: {}",
                                            name, target.string(), why));
@@ -278,8 +288,9 @@ void render_figure(const Figure& figure, const std::filesystem::path& stem) {
     const int status = run_gnuplot(script, log);
     if (status == -1 || (WIFEXITED(status) && WEXITSTATUS(status) == 127)) {
       clean();
-      throw std::runtime_error(fmt::format(
-          "figure '{}' ({}): cannot start gnuplot (is gnuplot-nox installed?)", name, target.string()));
+      throw std::runtime_error(
+          fmt::format("figure '{}' ({}): cannot start gnuplot (is gnuplot-nox installed?)", name,
+                      target.string()));
     }
     if (status != 0 || !std::filesystem::exists(tmp)) {
       const std::string message = first_message(log);
@@ -293,8 +304,8 @@ void render_figure(const Figure& figure, const std::filesystem::path& stem) {
     if (!output_complete(tmp, terminal)) {
       clean();
       throw std::runtime_error(fmt::format(
-          "figure '{}' ({}): gnuplot's output is cut short (a full disk or a file-size limit?)", name,
-          target.string()));
+          "figure '{}' ({}): gnuplot's output is cut short (a full disk or a file-size limit?)",
+          name, target.string()));
     }
     std::filesystem::remove(script, ec);
     std::filesystem::remove(log, ec);

@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool starts_with(const std::string& s, const std::string& head) { return s.rfind(head, 0) == 0; }
+bool starts_with(const std::string& s, const std::string& head) {
+  return s.rfind(head, 0) == 0;
+}
 
 // "target_idt_strength_kPa = 827, achieved ..." -> "IDT 827 kPa".
 std::string target_text(const std::string& key, const std::string& value) {
@@ -30,7 +32,8 @@ std::string target_text(const std::string& key, const std::string& value) {
   const std::string unit = underscore == std::string::npos ? "" : key.substr(underscore + 1);
   for (const auto& [k, label] : known)
     if (what == k) what = label;
-  return unit.empty() ? fmt::format("{} {}", what, value) : fmt::format("{} {} {}", what, value, unit);
+  return unit.empty() ? fmt::format("{} {}", what, value)
+                      : fmt::format("{} {} {}", what, value, unit);
 }
 
 // The "# target_<what>_<unit> = <value>" comment lines of the [calibration] table, joined.
@@ -43,7 +46,8 @@ std::string calibration_targets(const fs::path& file) {
   while (std::getline(in, line)) {
     if (!line.empty() && line[0] == '[') in_calibration = starts_with(line, "[calibration]");
     std::smatch m;
-    if (in_calibration && std::regex_search(line, m, target)) targets.push_back(target_text(m[1], m[2]));
+    if (in_calibration && std::regex_search(line, m, target))
+      targets.push_back(target_text(m[1], m[2]));
   }
   return fmt::format("{}", fmt::join(targets, ", "));
 }
@@ -62,8 +66,9 @@ PresetInfo describe(const fs::path& file) {
   if (!variant) base = std::regex_replace(base, pixel_suffix, "");
   // The aggregate-strength convention: a "-particle" tag before the pixel suffix, else the cores'.
   static const std::string particle_tag = "-particle";
-  const bool particle = base.size() > particle_tag.size() &&
-                        base.compare(base.size() - particle_tag.size(), particle_tag.size(), particle_tag) == 0;
+  const bool particle =
+      base.size() > particle_tag.size() &&
+      base.compare(base.size() - particle_tag.size(), particle_tag.size(), particle_tag) == 0;
   const std::string untagged = particle ? base.substr(0, base.size() - particle_tag.size()) : base;
   if (starts_with(base, "mixture-")) {
     p.kind = "mixture";
@@ -128,8 +133,11 @@ std::vector<PresetInfo> list_presets() {
   std::vector<PresetInfo> out;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".toml") out.push_back(describe(entry.path()));
-  if (ec) throw std::runtime_error(fmt::format("cannot list the presets in {}: {}", dir.string(), ec.message()));
+    if (entry.is_regular_file() && entry.path().extension() == ".toml")
+      out.push_back(describe(entry.path()));
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("cannot list the presets in {}: {}", dir.string(), ec.message()));
   std::sort(out.begin(), out.end(), [](const PresetInfo& a, const PresetInfo& b) {
     if (a.name != b.name) return a.name < b.name;
     if (a.pixel_mm != b.pixel_mm) return a.pixel_mm < b.pixel_mm;
@@ -139,7 +147,8 @@ std::vector<PresetInfo> list_presets() {
 }
 
 fs::path resolve_materials(const std::string& name_or_path, double pixel_mm) {
-  if (name_or_path.empty()) throw std::invalid_argument("--materials is empty (a TOML file or a preset name)");
+  if (name_or_path.empty())
+    throw std::invalid_argument("--materials is empty (a TOML file or a preset name)");
   if (fs::is_regular_file(name_or_path)) return fs::path(name_or_path);
   const std::vector<PresetInfo> presets = list_presets();
   const PresetInfo* best = nullptr;
@@ -148,8 +157,9 @@ fs::path resolve_materials(const std::string& name_or_path, double pixel_mm) {
     if (p.file_name == name_or_path) return p.file;
     if (!p.by_name || p.name != name_or_path) continue;
     // pixel_mm <= 0 (unknown): the coarsest file of the name.
-    const double gap = pixel_mm > 0.0 && p.pixel_mm > 0.0 ? std::abs(std::log(p.pixel_mm / pixel_mm))
-                                                          : -p.pixel_mm;
+    const double gap = pixel_mm > 0.0 && p.pixel_mm > 0.0
+                           ? std::abs(std::log(p.pixel_mm / pixel_mm))
+                           : -p.pixel_mm;
     if (best == nullptr || gap < best_gap) best = &p, best_gap = gap;
   }
   if (best != nullptr) return best->file;
@@ -159,28 +169,31 @@ fs::path resolve_materials(const std::string& name_or_path, double pixel_mm) {
     if (std::none_of(near.begin(), near.end(), [&](const auto& x) { return x.second == n; }))
       near.emplace_back(distance(name_or_path, n), n);
   }
-  std::stable_sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(near.begin(), near.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::string> names;
   for (std::size_t i = 0; i < near.size() && i < 5; ++i) names.push_back(near[i].second);
-  throw std::invalid_argument(fmt::format(
-      "--materials: '{}' is neither a file nor a preset name (nearest presets: {}; all: mixlab presets)",
-      name_or_path, fmt::join(names, ", ")));
+  throw std::invalid_argument(
+      fmt::format("--materials: '{}' is neither a file nor a preset name (nearest presets: {}; "
+                  "all: mixlab presets)",
+                  name_or_path, fmt::join(names, ", ")));
 }
 
 nlohmann::json presets_json(const std::vector<PresetInfo>& presets) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& p : presets)
-    out.push_back({{"name", p.name},
-                   {"file_name", p.file_name},
-                   {"file", p.file.string()},
-                   {"kind", p.kind},
-                   {"convention", p.convention},
-                   {"pixel_mm", p.pixel_mm > 0.0 ? nlohmann::json(p.pixel_mm) : nlohmann::json(nullptr)},
-                   {"aggregate", p.aggregate},
-                   {"mixture", p.mixture},
-                   {"calibration_target", p.calibration_target},
-                   {"status", p.status},
-                   {"by_name", p.by_name}});
+    out.push_back(
+        {{"name", p.name},
+         {"file_name", p.file_name},
+         {"file", p.file.string()},
+         {"kind", p.kind},
+         {"convention", p.convention},
+         {"pixel_mm", p.pixel_mm > 0.0 ? nlohmann::json(p.pixel_mm) : nlohmann::json(nullptr)},
+         {"aggregate", p.aggregate},
+         {"mixture", p.mixture},
+         {"calibration_target", p.calibration_target},
+         {"status", p.status},
+         {"by_name", p.by_name}});
   return out;
 }
 

@@ -23,17 +23,17 @@
 namespace mixlab::apps {
 
 struct PresetInfo {
-  std::string name;             // e.g. hard_limestone-Superpave-C, aggregate-hard_limestone, matrix
-  std::string file_name;        // e.g. mixture-hard_limestone-Superpave-C-1mm (without .toml)
-  std::filesystem::path file;   // absolute path of the TOML file
-  double pixel_mm = 0.0;        // [calibration] pixel_mm; 0 if the file has none
-  std::string kind;             // mixture, aggregate, matrix or other
-  std::string aggregate;        // hard_limestone (mixtures and aggregates), else empty
-  std::string mixture;          // Superpave-C (mixtures), else empty
-  std::string convention;       // "cores" or "particle" (mixtures and aggregates), else empty
+  std::string name;            // e.g. hard_limestone-Superpave-C, aggregate-hard_limestone, matrix
+  std::string file_name;       // e.g. mixture-hard_limestone-Superpave-C-1mm (without .toml)
+  std::filesystem::path file;  // absolute path of the TOML file
+  double pixel_mm = 0.0;       // [calibration] pixel_mm; 0 if the file has none
+  std::string kind;            // mixture, aggregate, matrix or other
+  std::string aggregate;       // hard_limestone (mixtures and aggregates), else empty
+  std::string mixture;         // Superpave-C (mixtures), else empty
+  std::string convention;      // "cores" or "particle" (mixtures and aggregates), else empty
   std::string calibration_target;  // one line from the [calibration] comments, e.g. "IDT 827 kPa"
-  std::string status;           // "calibrated", "not calibrated", "variant" or "no calibration target"
-  bool by_name = true;          // answers to `name` (false: only to file_name)
+  std::string status;   // "calibrated", "not calibrated", "variant" or "no calibration target"
+  bool by_name = true;  // answers to `name` (false: only to file_name)
 };
 
 /// Every *.toml under data_dir()/materials/presets, sorted by name, then pixel size, then file.

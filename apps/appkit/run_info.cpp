@@ -2,11 +2,11 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
-#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
@@ -37,13 +37,15 @@ std::filesystem::path data_dir() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("MIXLAB_DATA_DIR"); env != nullptr && *env != '\0') {
     if (!fs::is_directory(env))
-      throw std::invalid_argument(fmt::format("MIXLAB_DATA_DIR is '{}', which is not a folder", env));
+      throw std::invalid_argument(
+          fmt::format("MIXLAB_DATA_DIR is '{}', which is not a folder", env));
     return fs::path(env);
   }
   const fs::path self = own_file();
   const fs::path source(MIXLAB_SOURCE_DATA_DIR);
   const fs::path build_tree(MIXLAB_BUILD_TREE);
-  const auto [end, ignored] = std::mismatch(build_tree.begin(), build_tree.end(), self.begin(), self.end());
+  const auto [end, ignored] =
+      std::mismatch(build_tree.begin(), build_tree.end(), self.begin(), self.end());
   if (end == build_tree.end() && fs::is_directory(source)) return source;  // a build-tree program
   fs::path dir = self.parent_path();
   for (int level = 0; level < 5 && !dir.empty(); ++level, dir = dir.parent_path()) {
@@ -88,6 +90,8 @@ nlohmann::json run_info(const nlohmann::json& config) {
           {"config", config}};
 }
 
-std::string to_json_text(const nlohmann::json& document) { return document.dump(2) + "\n"; }
+std::string to_json_text(const nlohmann::json& document) {
+  return document.dump(2) + "\n";
+}
 
 }  // namespace mixlab::apps

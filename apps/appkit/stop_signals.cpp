@@ -3,7 +3,9 @@
 namespace mixlab::apps {
 namespace {
 volatile std::sig_atomic_t received_signal = 0;
-extern "C" void record_stop_signal(int signal_number) { received_signal = signal_number; }
+extern "C" void record_stop_signal(int signal_number) {
+  received_signal = signal_number;
+}
 }  // namespace
 
 StopSignals::StopSignals() {
@@ -20,6 +22,8 @@ StopSignals::~StopSignals() {
   sigaction(SIGTERM, &old_term_, nullptr);
 }
 
-int stop_signal() { return static_cast<int>(received_signal); }
+int stop_signal() {
+  return static_cast<int>(received_signal);
+}
 
 }  // namespace mixlab::apps

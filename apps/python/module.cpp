@@ -30,12 +30,18 @@ namespace {
 
 py::object to_python(const json& j) {
   switch (j.type()) {
-    case json::value_t::null: return py::none();
-    case json::value_t::boolean: return py::bool_(j.get<bool>());
-    case json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
-    case json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case json::value_t::number_float: return py::float_(j.get<double>());
-    case json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case json::value_t::null:
+      return py::none();
+    case json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
     case json::value_t::array: {
       py::list out;
       for (const auto& v : j) out.append(to_python(v));
@@ -46,7 +52,8 @@ py::object to_python(const json& j) {
       for (auto it = j.begin(); it != j.end(); ++it) out[py::str(it.key())] = to_python(it.value());
       return out;
     }
-    default: return py::none();
+    default:
+      return py::none();
   }
 }
 
@@ -150,7 +157,8 @@ py::object presets() {
 }
 
 std::string resolve(const std::string& name, double pixel_mm) {
-  return guarded([&] { return json(resolve_materials(name, pixel_mm).string()); }, false).get<std::string>();
+  return guarded([&] { return json(resolve_materials(name, pixel_mm).string()); }, false)
+      .get<std::string>();
 }
 
 std::string data_folder() {
@@ -168,7 +176,8 @@ PYBIND11_MODULE(_mixlab, m) {
         "`mixlab fit --json` on values in memory; args are the command's options.");
   m.def("forcefit", &a::forcefit, py::arg("forces"), py::arg("stages"), py::arg("args"),
         "`mixlab forcefit --json` on forces in memory (stages: one label a force, or empty).");
-  m.def("crush", &a::crush, py::arg("args"), "`mixlab crush --json`; args are the command's options.");
+  m.def("crush", &a::crush, py::arg("args"),
+        "`mixlab crush --json`; args are the command's options.");
   m.def("lab", &a::lab, py::arg("test"), py::arg("args"),
         "`mixlab lab TEST --json` (writes its --out folder); the GIL is released while it runs.");
   m.def("specimen", &a::specimen, py::arg("args"),

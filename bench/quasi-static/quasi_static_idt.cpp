@@ -3,8 +3,9 @@
 // the dynamics"). A prototype kept to reproduce the figures quoted there; not part of mixlab and
 // not built by CMake (run.sh builds it against build/release's libmixlab_dem.a).
 //
-//   quasi_static_idt homogeneous PIXEL_MM [CURVE.csv]        (matrix.toml, MM bond_shear = 10 x normal)
-//   quasi_static_idt PRESET.toml PIXEL_MM [CURVE.csv]        (synthetic Superpave-C, seed 7)
+//   quasi_static_idt homogeneous PIXEL_MM [CURVE.csv]        (matrix.toml, MM bond_shear = 10 x
+//   normal) quasi_static_idt PRESET.toml PIXEL_MM [CURVE.csv]        (synthetic Superpave-C, seed
+//   7)
 //
 // The model is the one `mixlab lab idt` builds (lab::specimen_model + lab::add_loading_walls with
 // flat strips); only segment walls, free disks and contacts that exist at set-up (the bonds and
@@ -24,21 +25,23 @@
 //           |Fs| >= s_strength, then follows the unbonded rules from the same state (laws.h)
 //   stick   unbonded, closed: both springs, |Fs| <= mu Fn
 //   slip    unbonded, closed, |Fs| = mu Fn: the normal spring only, the shear force sign * mu * Fn
-//           (handled by a fixed-point iteration on the right-hand side: CHOLMOD's factor is symmetric)
+//           (handled by a fixed-point iteration on the right-hand side: CHOLMOD's factor is
+//           symmetric)
 //   open    no force
 // Between events everything is linear in U. Each loop solves K w = r for the response w to a unit
-// platen displacement, advances U exactly to the next event (a bond reaching its strength, a contact
-// opening, closing or reaching its Coulomb limit), and then, at that fixed U, releases the forces
-// that changed (K du = the change of the contact's generalised force) and repeats with the worst
-// violation (the most overstressed bond first, then contacts in the wrong state) until none is left.
-// Every state change is a rank-1 or rank-2 up/downdate of the LDL' factor (cholmod_updown), not a
-// new factorisation. A contact that closes does so at zero normal force, hence slipping in the
-// direction of its trial shear; one that keeps closing and opening at the same U (a contact whose
-// closed state would open and whose open state would close) stays open until U moves on, and one
-// that keeps switching between slip and stick at the same U (friction's non-uniqueness) keeps
-// slipping until U moves on; more than 10 loops per contact at one U stop the run. A slip
-// contact's force is re-projected onto mu * Fn after a release without a further solve (a residual
-// of the order of mu times the release's change of Fn at the few slipping strip contacts).
+// platen displacement, advances U exactly to the next event (a bond reaching its strength, a
+// contact opening, closing or reaching its Coulomb limit), and then, at that fixed U, releases the
+// forces that changed (K du = the change of the contact's generalised force) and repeats with the
+// worst violation (the most overstressed bond first, then contacts in the wrong state) until none
+// is left. Every state change is a rank-1 or rank-2 up/downdate of the LDL' factor
+// (cholmod_updown), not a new factorisation. A contact that closes does so at zero normal force,
+// hence slipping in the direction of its trial shear; one that keeps closing and opening at the
+// same U (a contact whose closed state would open and whose open state would close) stays open
+// until U moves on, and one that keeps switching between slip and stick at the same U (friction's
+// non-uniqueness) keeps slipping until U moves on; more than 10 loops per contact at one U stop the
+// run. A slip contact's force is re-projected onto mu * Fn after a release without a further solve
+// (a residual of the order of mu times the release's change of Fn at the few slipping strip
+// contacts).
 //
 // Output: one summary line (stdout) and, when CURVE.csv is given, U_mm, P_N, top_N, bottom_N,
 // broken at every event. P is the mean of the two strips' loads. The run stops when the load after
@@ -76,18 +79,18 @@ double now_s() {
 enum class State : unsigned char { bonded, open, stick, slip };
 
 struct Contact {
-  int i = -1;     // first disk, -1 for a strip contact
-  int j = 0;      // second disk (the disk of a strip contact)
-  int wall = -1;  // strip index of a strip contact
-  double nx = 0, ny = 0, ri = 0, rj = 0;      // unit normal i -> j (strip -> disk); radii (m)
+  int i = -1;                                     // first disk, -1 for a strip contact
+  int j = 0;                                      // second disk (the disk of a strip contact)
+  int wall = -1;                                  // strip index of a strip contact
+  double nx = 0, ny = 0, ri = 0, rj = 0;          // unit normal i -> j (strip -> disk); radii (m)
   double kn = 0, ks = 0, mu = 0, ns = 0, ss = 0;  // N/m, N/m, -, N, N
-  double overlap = 0;     // m
-  double fs = 0;          // N
+  double overlap = 0;                             // m
+  double fs = 0;                                  // N
   State state = State::bonded;
   double slip_sign = 0;
   double closed_at = -1;  // U of the last closing (m) and the closings at it
   int closings = 0;
-  double stuck_at = -1;   // U of the last slip -> stick switch and the switches at it
+  double stuck_at = -1;  // U of the last slip -> stick switch and the switches at it
   int sticks = 0;
   double overlap_rate = 0, shear_rate = 0;  // d(overlap)/d(load parameter), d(delta_s)/d(...)
 };
@@ -95,7 +98,8 @@ struct Contact {
 // The contacts' states, the LDL' factor of their stiffness and the operations on both.
 class QuasiStatic {
  public:
-  explicit QuasiStatic(const dem::Model& model) : model_(model), unknowns_(3 * static_cast<int>(model.disks.size())) {
+  explicit QuasiStatic(const dem::Model& model)
+      : model_(model), unknowns_(3 * static_cast<int>(model.disks.size())) {
     cholmod_start(&common_);
     common_.supernodal = CHOLMOD_SIMPLICIAL;  // cholmod_updown needs the simplicial LDL' form
     common_.final_ll = 0;
@@ -119,7 +123,9 @@ class QuasiStatic {
   double updown_seconds() const { return updown_s_; }
 
   static bool normal_on(const Contact& c) { return c.state != State::open; }
-  static bool shear_on(const Contact& c) { return c.state == State::bonded || c.state == State::stick; }
+  static bool shear_on(const Contact& c) {
+    return c.state == State::bonded || c.state == State::stick;
+  }
   static double fn(const Contact& c) { return normal_on(c) ? c.kn * c.overlap : 0.0; }
   static double fn_rate(const Contact& c) { return normal_on(c) ? c.kn * c.overlap_rate : 0.0; }
   static double fs_rate(const Contact& c) {
@@ -234,15 +240,18 @@ class QuasiStatic {
       const double ex = wall.b.x - wall.a.x, ey = wall.b.y - wall.a.y, e2 = ex * ex + ey * ey;
       for (std::size_t k = 0; k < model_.disks.size(); ++k) {
         const dem::Disk& d = model_.disks[k];
-        const double s = std::clamp(((d.position.x - wall.a.x) * ex + (d.position.y - wall.a.y) * ey) / e2, 0.0, 1.0);
-        const double gx = d.position.x - (wall.a.x + s * ex), gy = d.position.y - (wall.a.y + s * ey);
+        const double s = std::clamp(
+            ((d.position.x - wall.a.x) * ex + (d.position.y - wall.a.y) * ey) / e2, 0.0, 1.0);
+        const double gx = d.position.x - (wall.a.x + s * ex),
+                     gy = d.position.y - (wall.a.y + s * ey);
         const double distance = std::hypot(gx, gy);
         if (distance > d.radius * (1.0 + 1e-9)) continue;
         const dem::BallStiffness& ball = model_.ball[static_cast<std::size_t>(d.phase)];
         Contact c;
         c.wall = static_cast<int>(w), c.j = static_cast<int>(k);
         c.nx = gx / distance, c.ny = gy / distance, c.rj = d.radius;
-        c.kn = dem::series_stiffness(ball.kn, wall.kn), c.ks = dem::series_stiffness(ball.ks, wall.ks);
+        c.kn = dem::series_stiffness(ball.kn, wall.kn),
+        c.ks = dem::series_stiffness(ball.ks, wall.ks);
         c.mu = model_.contacts[dem::ball_wall_type(d.phase)].friction;
         c.overlap = d.radius - distance;
         c.state = State::stick;
@@ -278,7 +287,8 @@ class QuasiStatic {
       const double radius = model_.disks[static_cast<std::size_t>(k / 3)].radius;
       put(k, k, k % 3 == 2 ? eps * radius * radius : eps);
     }
-    cholmod_triplet* t = cholmod_allocate_triplet(unknowns_, unknowns_, v.size(), -1, CHOLMOD_REAL, &common_);
+    cholmod_triplet* t =
+        cholmod_allocate_triplet(unknowns_, unknowns_, v.size(), -1, CHOLMOD_REAL, &common_);
     for (std::size_t z = 0; z < v.size(); ++z) {
       static_cast<int*>(t->i)[z] = ri[z];
       static_cast<int*>(t->j)[z] = ci[z];
@@ -305,7 +315,8 @@ class QuasiStatic {
     for (int a = 0; a < k; ++a) order.push_back({permuted_[static_cast<std::size_t>(r.dof[a])], a});
     std::sort(order.begin(), order.end());
     const int columns = (which & 1) + ((which & 2) >> 1);
-    cholmod_sparse* m = cholmod_allocate_sparse(unknowns_, columns, k * columns, 1, 1, 0, CHOLMOD_REAL, &common_);
+    cholmod_sparse* m =
+        cholmod_allocate_sparse(unknowns_, columns, k * columns, 1, 1, 0, CHOLMOD_REAL, &common_);
     int* p = static_cast<int*>(m->p);
     int* rowi = static_cast<int*>(m->i);
     double* x = static_cast<double*>(m->x);
@@ -379,7 +390,9 @@ dem::Model idt_model(const std::string& what, double pixel, const std::string& d
 
 int run(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: quasi_static_idt homogeneous|PRESET.toml PIXEL_MM [CURVE.csv] [DATA_DIR]\n");
+    std::fprintf(
+        stderr,
+        "usage: quasi_static_idt homogeneous|PRESET.toml PIXEL_MM [CURVE.csv] [DATA_DIR]\n");
     return 2;
   }
   const std::string data = argc > 4 ? std::string(argv[4]) + "/" : "data/";
@@ -397,8 +410,10 @@ int run(int argc, char** argv) {
   auto record = [&] {
     double top = 0, bottom = 0;
     for (const Contact& c : cs)
-      if (c.wall == QuasiStatic::top_wall) top += QuasiStatic::fn(c);
-      else if (c.wall == 0) bottom += QuasiStatic::fn(c);
+      if (c.wall == QuasiStatic::top_wall)
+        top += QuasiStatic::fn(c);
+      else if (c.wall == 0)
+        bottom += QuasiStatic::fn(c);
     curve.push_back({u, 0.5 * (top + bottom), top, bottom, broken});
     peak = std::max(peak, curve.back().load);
   };
@@ -409,7 +424,8 @@ int run(int argc, char** argv) {
   std::size_t loops_at_u = 0;
   while (events < max_events) {
     if (u == loop_u) {
-      if (++loops_at_u > 10 * cs.size()) throw std::runtime_error("no progress: contacts keep switching at one U");
+      if (++loops_at_u > 10 * cs.size())
+        throw std::runtime_error("no progress: contacts keep switching at one U");
     } else {
       loop_u = u, loops_at_u = 0;
     }
@@ -424,11 +440,13 @@ int run(int argc, char** argv) {
       std::vector<double> f = base;
       bool any = false;
       for (const Contact& c : cs)
-        if (c.state == State::slip) qs.add_force(c, 0.0, c.slip_sign * c.mu * QuasiStatic::fn_rate(c), f), any = true;
+        if (c.state == State::slip)
+          qs.add_force(c, 0.0, c.slip_sign * c.mu * QuasiStatic::fn_rate(c), f), any = true;
       if (!any) break;
       qs.solve(f);
       double change = 0, size = 0;
-      for (int k = 0; k < n; ++k) change = std::max(change, std::abs(f[k] - w[k])), size = std::max(size, std::abs(f[k]));
+      for (int k = 0; k < n; ++k)
+        change = std::max(change, std::abs(f[k] - w[k])), size = std::max(size, std::abs(f[k]));
       w.swap(f);
       qs.set_rates(w, 1.0);
       ++slip_iterations;
@@ -442,8 +460,10 @@ int run(int argc, char** argv) {
       const double trial = -c.ks * c.shear_rate;
       if (c.stuck_at == u && c.sticks >= 3) continue;  // chatter at this U: it keeps slipping
       if (c.slip_sign * trial < c.slip_sign * QuasiStatic::fs_rate(c) - 1e-12 * std::abs(trial)) {
-        if (c.stuck_at == u) ++c.sticks;
-        else c.stuck_at = u, c.sticks = 1;
+        if (c.stuck_at == u)
+          ++c.sticks;
+        else
+          c.stuck_at = u, c.sticks = 1;
         std::vector<double> none(n, 0.0);  // no force jump: |Fs| = mu Fn at the switch
         qs.change(c, State::stick, none);
         restuck = true;
@@ -456,7 +476,8 @@ int run(int argc, char** argv) {
     State next = State::open;
     bool is_break = false;
     for (Contact& c : cs) {
-      const double f = QuasiStatic::fn(c), a = QuasiStatic::fn_rate(c), s = c.fs, b = QuasiStatic::fs_rate(c);
+      const double f = QuasiStatic::fn(c), a = QuasiStatic::fn_rate(c), s = c.fs,
+                   b = QuasiStatic::fs_rate(c);
       auto consider = [&](double d, State to, bool brk) {
         if (d >= 0.0 && d < step) step = d, hit = &c, next = to, is_break = brk;
       };
@@ -495,9 +516,12 @@ int run(int argc, char** argv) {
       if (is_break) {
         ++broken;
         const double f = QuasiStatic::fn(c);
-        if (f <= 0) next = State::open;
-        else if (std::abs(c.fs) > c.mu * f) c.slip_sign = c.fs > 0 ? 1 : -1, next = State::slip;
-        else next = State::stick;
+        if (f <= 0)
+          next = State::open;
+        else if (std::abs(c.fs) > c.mu * f)
+          c.slip_sign = c.fs > 0 ? 1 : -1, next = State::slip;
+        else
+          next = State::stick;
       } else if (next == State::slip && c.state == State::stick) {
         c.slip_sign = c.fs > 0 ? 1 : -1;
       } else if (c.state == State::open && next == State::stick) {
@@ -506,8 +530,10 @@ int run(int argc, char** argv) {
         c.fs = 0.0, c.overlap = 0.0;
         c.slip_sign = -c.ks * c.shear_rate >= 0 ? 1 : -1;
         next = State::slip;
-        if (c.closed_at == u) ++c.closings;
-        else c.closed_at = u, c.closings = 0;
+        if (c.closed_at == u)
+          ++c.closings;
+        else
+          c.closed_at = u, c.closings = 0;
       }
       qs.change(c, next, release);
       if (std::any_of(release.begin(), release.end(), [](double x) { return x != 0.0; })) {
@@ -515,8 +541,10 @@ int run(int argc, char** argv) {
         qs.set_rates(release, 0.0);
         for (Contact& d : cs) {
           d.overlap += d.overlap_rate;
-          if (QuasiStatic::shear_on(d)) d.fs += -d.ks * d.shear_rate;
-          else if (d.state == State::slip) d.fs = d.slip_sign * d.mu * QuasiStatic::fn(d);
+          if (QuasiStatic::shear_on(d))
+            d.fs += -d.ks * d.shear_rate;
+          else if (d.state == State::slip)
+            d.fs = d.slip_sign * d.mu * QuasiStatic::fn(d);
         }
       }
       // The worst violation left: the most overstressed bond, else a contact in the wrong state.
@@ -525,7 +553,8 @@ int run(int argc, char** argv) {
       for (Contact& d : cs) {
         if (d.state != State::bonded) continue;
         const double tension = -QuasiStatic::fn(d) / d.ns, shear = std::abs(d.fs) / d.ss;
-        if (std::max(tension, shear) > worst) worst = std::max(tension, shear), hit = &d, is_break = true;
+        if (std::max(tension, shear) > worst)
+          worst = std::max(tension, shear), hit = &d, is_break = true;
       }
       for (Contact& d : cs) {
         if (hit) break;
@@ -550,21 +579,24 @@ int run(int argc, char** argv) {
   std::size_t first_break = 0;
   while (first_break < curve.size() && curve[first_break].broken == 0) ++first_break;
   std::printf(
-      "disks %zu contacts %zu unknowns %d | stiffness %.5g N/m | first break at P %.1f N, u %.5f mm | "
+      "disks %zu contacts %zu unknowns %d | stiffness %.5g N/m | first break at P %.1f N, u %.5f "
+      "mm | "
       "peak %.1f N at u %.5f mm (top %.1f, bottom %.1f), %zu broken | end: %zu broken, P %.1f N | "
-      "%zu events, %zu solves (%.2f s), %zu up/downdates (%.2f s), %zu slip iterations | model %.2f s, "
+      "%zu events, %zu solves (%.2f s), %zu up/downdates (%.2f s), %zu slip iterations | model "
+      "%.2f s, "
       "factor %.2f s, loading %.2f s\n",
       model.disks.size(), cs.size(), n, curve.size() > 1 ? curve[1].load / curve[1].u : 0.0,
       first_break > 0 && first_break <= curve.size() ? curve[first_break - 1].load : 0.0,
-      first_break > 0 && first_break <= curve.size() ? curve[first_break - 1].u * 1e3 : 0.0, curve[ip].load,
-      curve[ip].u * 1e3, curve[ip].top, curve[ip].bottom, curve[ip].broken, broken, curve.back().load, events,
-      qs.solves(), qs.solve_seconds(), qs.updowns(), qs.updown_seconds(), slip_iterations, t_model - t0,
-      t_factor - t_model, t_end - t_factor);
+      first_break > 0 && first_break <= curve.size() ? curve[first_break - 1].u * 1e3 : 0.0,
+      curve[ip].load, curve[ip].u * 1e3, curve[ip].top, curve[ip].bottom, curve[ip].broken, broken,
+      curve.back().load, events, qs.solves(), qs.solve_seconds(), qs.updowns(), qs.updown_seconds(),
+      slip_iterations, t_model - t0, t_factor - t_model, t_end - t_factor);
   if (argc > 3) {
     std::FILE* out = std::fopen(argv[3], "w");
     if (!out) throw std::runtime_error(std::string("cannot write ") + argv[3]);
     std::fprintf(out, "U_mm,P_N,top_N,bottom_N,broken\n");
-    for (const Record& r : curve) std::fprintf(out, "%.9g,%.9g,%.9g,%.9g,%zu\n", r.u * 1e3, r.load, r.top, r.bottom, r.broken);
+    for (const Record& r : curve)
+      std::fprintf(out, "%.9g,%.9g,%.9g,%.9g,%zu\n", r.u * 1e3, r.load, r.top, r.bottom, r.broken);
     std::fclose(out);
   }
   return 0;

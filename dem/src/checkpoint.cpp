@@ -79,8 +79,8 @@ void put_series(ByteWriter& w, const TimeSeries& ts) {
     }
     for (std::size_t b : row.intact_bonds) w.u64(b);
     const Energies& e = row.energies;
-    for (double x : {e.kinetic, e.elastic, e.boundary_work, e.damping, e.friction, e.breakage,
-                     e.initial})
+    for (double x :
+         {e.kinetic, e.elastic, e.boundary_work, e.damping, e.friction, e.breakage, e.initial})
       w.f64(x);
     w.u64(row.energies_step);
   }
@@ -148,8 +148,8 @@ std::vector<std::uint8_t> read_verified(const std::filesystem::path& file,
     refuse(file, detail::format("checksum mismatch (CRC-32 stored {}, computed {}): the file is "
                                 "corrupt",
                                 stored, actual));
-  const auto engine = static_cast<std::int64_t>(static_cast<std::int32_t>(
-      static_cast<std::uint32_t>(load_le(image.data() + 12, 4))));
+  const auto engine = static_cast<std::int64_t>(
+      static_cast<std::int32_t>(static_cast<std::uint32_t>(load_le(image.data() + 12, 4))));
   if (engine != model_version())
     refuse(file, detail::format("written by DEM engine model version {}, but this is version {}; "
                                 "results would not continue the same run",
@@ -180,8 +180,8 @@ bool step_of(const std::string& name, std::size_t& step) {
 void sync_path(const std::filesystem::path& path, int flags, const std::string& what) {
   const int fd = ::open(path.c_str(), flags);
   if (fd < 0)
-    throw DemOutputError(path.string() + ": cannot open " + what + " to sync it: " +
-                         std::strerror(errno));
+    throw DemOutputError(path.string() + ": cannot open " + what +
+                         " to sync it: " + std::strerror(errno));
   const int rc = ::fsync(fd);
   const int err = errno;
   ::close(fd);
@@ -308,7 +308,8 @@ std::uint64_t model_hash(const Model& model) {
     w.u8(static_cast<std::uint8_t>(d.fixity)), put_vec2(w, d.velocity), w.f64(d.spin);
   }
   w.u64(model.bonds.size());
-  for (const Bond& b : model.bonds) w.u64(b.i), w.u64(b.j), w.f64(b.n_strength), w.f64(b.s_strength);
+  for (const Bond& b : model.bonds)
+    w.u64(b.i), w.u64(b.j), w.f64(b.n_strength), w.f64(b.s_strength);
   w.u64(model.walls.size());
   for (const Wall& wall : model.walls) {
     w.u8(static_cast<std::uint8_t>(wall.shape));
@@ -354,7 +355,8 @@ std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path&
     if (it->is_regular_file(ec) && step_of(it->path().filename().string(), step))
       found.emplace_back(step, it->path());
   }
-  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<std::filesystem::path> out;
   for (auto& f : found) out.push_back(std::move(f.second));
   return out;

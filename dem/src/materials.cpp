@@ -143,10 +143,9 @@ Materials parse_materials(std::string_view text, const std::string& source) {
               "unknown table (expected aggregate, matrix, wall, contact, calibration, "
               "mineral_grains, stone_contacts)");
   }
-  const std::vector<KeySpec> ball_keys{
-      {"density_kg_per_m3", 1.0, true, 100.0, 25000.0},
-      {"kn_N_per_m", 1.0, true},
-      {"ks_N_per_m", 1.0, true}};
+  const std::vector<KeySpec> ball_keys{{"density_kg_per_m3", 1.0, true, 100.0, 25000.0},
+                                       {"kn_N_per_m", 1.0, true},
+                                       {"ks_N_per_m", 1.0, true}};
   for (Phase p : {Phase::aggregate, Phase::matrix}) {
     const std::string name(to_string(p));
     const toml::table* t = rd.table_at(root, name, name);
@@ -226,21 +225,26 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     if (m.count("thickness_mm")) mat.thickness_mm = m.at("thickness_mm");
   }
   if (const toml::table* t = rd.table_at(root, "mineral_grains", "mineral_grains")) {
-    if (!agg.present) rd.fail("mineral_grains", "needs an [aggregate] table (grains are the rock's)");
+    if (!agg.present)
+      rd.fail("mineral_grains", "needs an [aggregate] table (grains are the rock's)");
     // A grain below 10 um or above 100 mm is a unit slip (size_mm written in m or in um); the
     // factor is a strength ratio >= 1 (1: the grains are not there).
-    const auto m = rd.read(*t, "mineral_grains",
-                           {{"size_mm", 1.0, true, 0.01, 100.0}, {"bond_factor", 1.0, true, 1.0, 1e9}});
+    const auto m =
+        rd.read(*t, "mineral_grains",
+                {{"size_mm", 1.0, true, 0.01, 100.0}, {"bond_factor", 1.0, true, 1.0, 1e9}});
     MineralGrains g;
     g.size_mm = rd.required(m, "mineral_grains", "size_mm");
     g.bond_factor = rd.required(m, "mineral_grains", "bond_factor");
     mat.mineral_grains = g;
   }
   if (const toml::table* t = rd.table_at(root, "stone_contacts", "stone_contacts")) {
-    if (!agg.present) rd.fail("stone_contacts", "needs an [aggregate] table (they join its grains)");
+    if (!agg.present)
+      rd.fail("stone_contacts", "needs an [aggregate] table (they join its grains)");
     const auto m = rd.read(*t, "stone_contacts",
-                           {{"bond_normal_N", 1.0, true}, {"bond_normal_kN", 1e3, true},
-                            {"bond_shear_N", 1.0, true}, {"bond_shear_kN", 1e3, true}});
+                           {{"bond_normal_N", 1.0, true},
+                            {"bond_normal_kN", 1e3, true},
+                            {"bond_shear_N", 1.0, true},
+                            {"bond_shear_kN", 1e3, true}});
     auto merged = m;
     Reader::merge(merged, "bond_normal_N", "bond_normal_kN");
     Reader::merge(merged, "bond_shear_N", "bond_shear_kN");

@@ -87,7 +87,7 @@ struct Simulation::State {
   Model model;
   SimulationOptions opt;
   int threads = 1;
-  bool parallel = false;  // n >= options.min_parallel_disks
+  bool parallel = false;   // n >= options.min_parallel_disks
   Simd simd = Simd::none;  // the fast path in use: options.simd capped by the CPU (setup)
 
   // Disks, internal order.
@@ -121,7 +121,8 @@ struct Simulation::State {
   const std::uint32_t* indexed_list = nullptr;
   // Upper bound on any disk's distance from its position at the last build (m), grown each step by
   // dt * max speed, so the disk loop need not compare every disk with xb, yb; the exact check runs
-  // only once the bound reaches half the skin (advance()). move_ulp: rounding allowance per step (m).
+  // only once the bound reaches half the skin (advance()). move_ulp: rounding allowance per step
+  // (m).
   double move_bound = 0.0, move_ulp = 0.0;
 
   // Wall contacts (candidates), sorted by (disk, wall).
@@ -344,8 +345,7 @@ void Simulation::State::setup() {
       double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
       double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
       m[k] = ktk * s;
-      inertia[k] =
-          std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
+      inertia[k] = std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
     }
   }
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -732,8 +732,7 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
       const __m256d wa = _mm256_unpacklo_pd(wa02, wa13), ra = _mm256_unpackhi_pd(wa02, wa13);
       const __m256d wb = _mm256_unpacklo_pd(wb02, wb13), rb = _mm256_unpackhi_pd(wb02, wb13);
       const __m256d reach = _mm256_add_pd(ra, rb);
-      const __m256d d =
-          _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+      const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
       const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(dx, ddy), _mm256_mul_pd(dy, ddx));
       const __m256d d_old = _mm256_sub_pd(reach, _mm256_loadu_pd(s.overlap + c));
       const __m256d q = _mm256_div_pd(unit, _mm256_mul_pd(d, d_old));
@@ -760,8 +759,7 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
       const __m256d fs = _mm256_sub_pd(_mm256_loadu_pd(s.fs + c), _mm256_mul_pd(ks, dus));
       const __m256d broken = _mm256_or_pd(
           _mm256_cmp_pd(_mm256_xor_pd(fn, sign), _mm256_loadu_pd(s.n_strength + c), _CMP_GE_OQ),
-          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c),
-                        _CMP_GE_OQ));
+          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c), _CMP_GE_OQ));
       if (_mm256_movemask_pd(broken) == 0) [[likely]] {
         _mm256_storeu_pd(s.overlap + c, overlap);
         _mm256_storeu_pd(s.fs + c, fs);
@@ -849,8 +847,9 @@ void Simulation::State::contact_forces() {
     if (flags & stale_bit) [[unlikely]]
       pflags[c] = static_cast<std::uint8_t>(flags & ~stale_bit);
     if (res.broken != BondOutcome::intact) {
-      pflags[c] = static_cast<std::uint8_t>((flags & ~(bonded_bit | stale_bit)) |
-                                            (static_cast<std::uint8_t>(res.broken) << outcome_shift));
+      pflags[c] =
+          static_cast<std::uint8_t>((flags & ~(bonded_bit | stale_bit)) |
+                                    (static_cast<std::uint8_t>(res.broken) << outcome_shift));
       prel[c] += res.released;
     }
     if (res.dissipated != 0.0) pfric[c] += res.dissipated;
@@ -866,8 +865,12 @@ void Simulation::State::contact_forces() {
   for (std::ptrdiff_t q = 0; q < blocks; ++q) {
     const std::ptrdiff_t b = q * block, e = b + block;
     switch (simd) {
-      case Simd::avx: fast_contacts_avx(span, b, e, one); break;
-      case Simd::sse2: fast_contacts_sse2(span, b, e, one); break;
+      case Simd::avx:
+        fast_contacts_avx(span, b, e, one);
+        break;
+      case Simd::sse2:
+        fast_contacts_sse2(span, b, e, one);
+        break;
       default:
         for (std::ptrdiff_t c = b; c < e; ++c) one(c);
     }
@@ -1531,15 +1534,15 @@ std::vector<Vec2> get_vecs(ByteReader& r) {
 }
 
 void put_energies(ByteWriter& w, const Energies& e) {
-  for (double x : {e.kinetic, e.elastic, e.boundary_work, e.damping, e.friction, e.breakage,
-                   e.initial})
+  for (double x :
+       {e.kinetic, e.elastic, e.boundary_work, e.damping, e.friction, e.breakage, e.initial})
     w.f64(x);
 }
 
 Energies get_energies(ByteReader& r) {
   Energies e;
-  for (double* x : {&e.kinetic, &e.elastic, &e.boundary_work, &e.damping, &e.friction,
-                    &e.breakage, &e.initial})
+  for (double* x :
+       {&e.kinetic, &e.elastic, &e.boundary_work, &e.damping, &e.friction, &e.breakage, &e.initial})
     *x = r.f64();
   return e;
 }
@@ -1581,8 +1584,8 @@ std::vector<std::uint8_t> Simulation::save_state() const {
     put_vecs(w, *v);
   // Counters and energy bookkeeping.
   w.u64(s.steps), w.u64(s.builds), w.u8(s.rebuild_due ? 1 : 0);
-  for (double x : {s.boundary_acc, s.retired_friction, s.retired_breakage, s.initial_energy,
-                   s.energy_floor})
+  for (double x :
+       {s.boundary_acc, s.retired_friction, s.retired_breakage, s.initial_energy, s.energy_floor})
     w.f64(x);
   put_energies(w, s.last);
   w.u64(s.last_measured);
@@ -1616,14 +1619,14 @@ void Simulation::restore_state(const std::vector<std::uint8_t>& bytes) {
   s.opt.damping = damping;
   const std::size_t n = s.n, nw = s.wall_disp.size();
   auto sized = [&](std::size_t got, std::size_t want, const char* what) {
-    if (got != want) r.fail(detail::format("{} has {} entries, this simulation {}", what, got, want));
+    if (got != want)
+      r.fail(detail::format("{} has {} entries, this simulation {}", what, got, want));
   };
-  if (r.u32s() != s.to_model)
-    r.fail("the disk order differs: the state belongs to another model");
+  if (r.u32s() != s.to_model) r.fail("the disk order differs: the state belongs to another model");
   s.ds = get_disks(r);
   sized(s.ds.size(), n, "disks");
-  for (auto* v : {&s.theta, &s.m, &s.inertia, &s.xb, &s.yb, &s.damp_acc, &s.pfx, &s.pfy,
-                  &s.meas_ke, &s.meas_kh, &s.meas_dc}) {
+  for (auto* v : {&s.theta, &s.m, &s.inertia, &s.xb, &s.yb, &s.damp_acc, &s.pfx, &s.pfy, &s.meas_ke,
+                  &s.meas_kh, &s.meas_dc}) {
     *v = r.f64s();
     sized(v->size(), n, "a per-disk array");
   }
@@ -1664,15 +1667,15 @@ void Simulation::restore_state(const std::vector<std::uint8_t>& bytes) {
   s.wall_off = r.u32s();
   if (!valid_offsets(s.wall_off, n, nwc)) r.fail("the wall contact index is inconsistent");
 
-  for (auto* v : {&s.wall_disp, &s.wall_vel, &s.wall_force, &s.wall_prev_move,
-                  &s.wall_disp_build}) {
+  for (auto* v :
+       {&s.wall_disp, &s.wall_vel, &s.wall_force, &s.wall_prev_move, &s.wall_disp_build}) {
     *v = get_vecs(r);
     sized(v->size(), nw, "a per-wall array");
   }
 
   s.steps = r.u64(), s.builds = r.u64(), s.rebuild_due = r.u8() != 0;
-  for (double* x : {&s.boundary_acc, &s.retired_friction, &s.retired_breakage,
-                    &s.initial_energy, &s.energy_floor})
+  for (double* x : {&s.boundary_acc, &s.retired_friction, &s.retired_breakage, &s.initial_energy,
+                    &s.energy_floor})
     *x = r.f64();
   s.last = get_energies(r);
   s.last_measured = r.u64();

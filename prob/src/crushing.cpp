@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <string>
 
@@ -187,16 +187,16 @@ BreakageLimit CrushingProbability::breakage_limit(double level) {
   for (int i = 0; i < 200 && f_hi <= 0.0; ++i) f_hi = excess(hi += std::log(4.0));
   for (int i = 0; i < 200 && f_lo >= 0.0; ++i) f_lo = excess(lo -= std::log(4.0));
   if (f_hi <= 0.0 || f_lo >= 0.0)
-    throw ComputationError("CrushingProbability::breakage_limit: could not bracket P = " +
-                           num(level) + " between Fbar = " + num(std::exp(lo)) + " and " +
-                           num(std::exp(hi)) + " N");
+    throw ComputationError(
+        "CrushingProbability::breakage_limit: could not bracket P = " + num(level) +
+        " between Fbar = " + num(std::exp(lo)) + " and " + num(std::exp(hi)) + " N");
   std::uintmax_t iterations = 200;
   // 40 bits: the root in log Fbar to ~1e-12, well inside P's own 1e-10 accuracy.
   const auto [a, b] = boost::math::tools::toms748_solve(
       excess, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(40), iterations);
   if (iterations >= 200)
-    throw ComputationError("CrushingProbability::breakage_limit: TOMS 748 did not converge for P = " +
-                           num(level));
+    throw ComputationError(
+        "CrushingProbability::breakage_limit: TOMS 748 did not converge for P = " + num(level));
   out.fbar = std::exp(0.5 * (a + b));
   return out;
 }

@@ -8,13 +8,13 @@
 #include <numeric>
 #include <string>
 
-#include <Eigen/Dense>
-#include <boost/math/special_functions/digamma.hpp>
-#include <boost/math/special_functions/gamma.hpp>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_multimin.h>
+#include <Eigen/Dense>
+#include <boost/math/special_functions/digamma.hpp>
+#include <boost/math/special_functions/gamma.hpp>
 
 #include "boost_reason.h"
 #include "mixlab/prob/errors.h"
@@ -126,9 +126,9 @@ int nls_df(const gsl_vector* x, void* params, gsl_matrix* J) {
     const double xi = h.centre[i];
     const double gi = g_raw(xi, a, b, c, d);
     if (!data.a_fixed_at_zero) gsl_matrix_set(J, i, 0, gi * b / (xi + a));  // dg/da
-    gsl_matrix_set(J, i, o, gi * std::log(xi + a));  // dg/db
-    gsl_matrix_set(J, i, o + 1, -gi * xi);           // dg/dc
-    gsl_matrix_set(J, i, o + 2, -gi);                // dg/dd
+    gsl_matrix_set(J, i, o, gi * std::log(xi + a));                         // dg/db
+    gsl_matrix_set(J, i, o + 1, -gi * xi);                                  // dg/dc
+    gsl_matrix_set(J, i, o + 2, -gi);                                       // dg/dd
   }
   return GSL_SUCCESS;
 }
@@ -137,7 +137,7 @@ struct LmOutcome {
   int status = GSL_FAILURE;
   int info = 0;
   double x[4] = {kNaN, kNaN, kNaN, kNaN};  // a, b, c, d
-  double cov[4][4];                        // (J'J)^-1 in (a, b, c, d); NaN in a's row/column if fixed
+  double cov[4][4];  // (J'J)^-1 in (a, b, c, d); NaN in a's row/column if fixed
   int iterations = 0, nevalf = 0, nevaldf = 0;
 };
 
@@ -183,9 +183,8 @@ LmOutcome run_lm(const DensityHistogram& hist, bool a_fixed_at_zero, const doubl
 }
 
 double r_squared_of(const ForcePdf& g, const DensityHistogram& hist) {
-  const double mean =
-      std::accumulate(hist.density.begin(), hist.density.end(), 0.0) /
-      static_cast<double>(hist.density.size());
+  const double mean = std::accumulate(hist.density.begin(), hist.density.end(), 0.0) /
+                      static_cast<double>(hist.density.size());
   double sst = 0.0;
   for (double y : hist.density) sst += (y - mean) * (y - mean);
   return 1.0 - histogram_sse(g, hist) / sst;
@@ -193,7 +192,7 @@ double r_squared_of(const ForcePdf& g, const DensityHistogram& hist) {
 
 const char* lm_termination(int status, int info) {
   if (status == GSL_SUCCESS)
-    return info == 1 ? "small step (relative step < xtol)"
+    return info == 1   ? "small step (relative step < xtol)"
            : info == 2 ? "small gradient (gtol)"
                        : "small cost change (ftol)";
   // LM could not lower the cost any further from here: a minimum to machine precision.
@@ -223,8 +222,10 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
 
   ensure_gsl_errors_are_status_codes();
   out.summary.solver = "GSL multifit_nlinear trust region, Levenberg-Marquardt, analytic Jacobian";
-  out.summary.start = "grid over a in [0.01, 31.6] (121 log-spaced), count-weighted linear LS of "
-                      "log density for (b, c, d); best a = " + num(s.a);
+  out.summary.start =
+      "grid over a in [0.01, 31.6] (121 log-spaced), count-weighted linear LS of "
+      "log density for (b, c, d); best a = " +
+      num(s.a);
   if (options.fit_quantile < 1.0)
     out.summary.start += "; histogram on [0, " + num(upper) + "] = [0, quantile " +
                          num(options.fit_quantile) + "], " + std::to_string(binned) + " of " +
@@ -237,9 +238,10 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
   out.summary.jacobian_evaluations = lm.nevaldf;
   const char* why = lm_termination(lm.status, lm.info);
   if (!why)
-    throw ComputationError("fit_force_pdf (nls): Levenberg-Marquardt stopped without converging "
-                           "after " + std::to_string(lm.iterations) + " iterations: GSL: " +
-                           gsl_strerror(lm.status));
+    throw ComputationError(
+        "fit_force_pdf (nls): Levenberg-Marquardt stopped without converging "
+        "after " +
+        std::to_string(lm.iterations) + " iterations: GSL: " + gsl_strerror(lm.status));
   out.summary.termination = why;
   if (lm.x[0] < 0.0 && lm.x[1] > -1.0 && lm.x[2] > 0.0 && std::isfinite(lm.x[3])) {
     // The unconstrained optimum is outside a >= 0. SSE is smooth in a, so the optimum under the
@@ -251,11 +253,15 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
     out.summary.jacobian_evaluations += lm.nevaldf;
     why = lm_termination(lm.status, lm.info);
     if (!why)
-      throw ComputationError("fit_force_pdf (nls): the refit with a on its bound 0 stopped without "
-                             "converging: GSL: " + std::string(gsl_strerror(lm.status)));
+      throw ComputationError(
+          "fit_force_pdf (nls): the refit with a on its bound 0 stopped without "
+          "converging: GSL: " +
+          std::string(gsl_strerror(lm.status)));
     out.summary.a_at_bound = true;
-    out.summary.termination = std::string(why) + "; a on its bound 0 (the unconstrained optimum "
-                              "had a = " + num(a_free) + "), b, c, d refitted with a = 0";
+    out.summary.termination = std::string(why) +
+                              "; a on its bound 0 (the unconstrained optimum "
+                              "had a = " +
+                              num(a_free) + "), b, c, d refitted with a = 0";
   }
   out.summary.converged = true;
   const double a = lm.x[0], b = lm.x[1], c = lm.x[2], d = lm.x[3];
@@ -329,8 +335,9 @@ Eigen::Matrix3d mean_nll_hessian(const MleData& m, const Eigen::Vector3d& x) {
     Eigen::Vector3d xp = x, xm = x;
     xp(j) += h;
     xm(j) -= h;
-    H.col(j) = (mean_nll_gradient(m, xp(0), xp(1), xp(2)) -
-                mean_nll_gradient(m, xm(0), xm(1), xm(2))) / (2.0 * h);
+    H.col(j) =
+        (mean_nll_gradient(m, xp(0), xp(1), xp(2)) - mean_nll_gradient(m, xm(0), xm(1), xm(2))) /
+        (2.0 * h);
   }
   return 0.5 * (H + H.transpose());
 }
@@ -353,10 +360,11 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   const Start s = linear_start(out.histogram);
   if (!std::isfinite(s.sse))
     throw ComputationError("fit_force_pdf (mle): no starting point from the histogram");
-  out.summary.solver = "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
-                       "gradient, finite-difference Hessian)";
-  out.summary.start = "histogram start as for nls: a = " + num(s.a) + ", b = " + num(s.b) +
-                      ", c = " + num(s.c);
+  out.summary.solver =
+      "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
+      "gradient, finite-difference Hessian)";
+  out.summary.start =
+      "histogram start as for nls: a = " + num(s.a) + ", b = " + num(s.b) + ", c = " + num(s.c);
   out.summary.initial_cost = mean_nll(m, s.a, s.b, s.c);
 
   ensure_gsl_errors_are_status_codes();
@@ -365,7 +373,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   gsl_vector_view tv = gsl_vector_view_array(t0, 3);
   double st[3] = {0.1, 0.1, 0.1};
   gsl_vector_view sv = gsl_vector_view_array(st, 3);
-  gsl_multimin_fminimizer* nm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 3);
+  gsl_multimin_fminimizer* nm =
+      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 3);
   gsl_multimin_fminimizer_set(nm, &fn, &tv.vector, &sv.vector);
   int it = 0;
   for (; it < 20 * options.max_iterations; ++it) {
@@ -383,10 +392,12 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   // more skewed than the family of force_pdf.h allows). b + 1 < 1e-3 is far below any g that
   // describes contact forces (the seed's Table 5.2 has b = 24 .. 89).
   if (x(1) + 1.0 < 1e-3)
-    throw ComputationError("fit_force_pdf (mle): the likelihood rises toward the boundary b = -1 "
-                           "(Nelder-Mead reached a = " + num(x(0)) + ", b = " + num(x(1)) +
-                           ", c = " + num(x(2)) + "): no maximum with b > -1 exists; the forces "
-                           "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
+    throw ComputationError(
+        "fit_force_pdf (mle): the likelihood rises toward the boundary b = -1 "
+        "(Nelder-Mead reached a = " +
+        num(x(0)) + ", b = " + num(x(1)) + ", c = " + num(x(2)) +
+        "): no maximum with b > -1 exists; the forces "
+        "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
 
   // Newton with backtracking: Nelder-Mead stalls in the long (a, b, c) valley of a gamma whose
   // shape and shift trade off; Newton on the curvature finishes it.
@@ -412,8 +423,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
         moved = true;
         if (rel < options.relative_tolerance) {
           converged = true;
-          out.summary.termination = "Newton step < relative tolerance " +
-                                    num(options.relative_tolerance);
+          out.summary.termination =
+              "Newton step < relative tolerance " + num(options.relative_tolerance);
         }
         break;
       }
@@ -447,7 +458,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   Eigen::Vector3d dz;
   {
     const double s1 = b + 1.0, ca = c * a;
-    const double ratio = std::exp(b * std::log(ca) - ca - (boost::math::lgamma(s1) + log_gamma_q(s1, ca)));
+    const double ratio =
+        std::exp(b * std::log(ca) - ca - (boost::math::lgamma(s1) + log_gamma_q(s1, ca)));
     const double hs = std::min(1e-5 * std::max(1.0, s1), 0.5 * s1);
     dz(0) = c - c * ratio;
     dz(1) = -std::log(c) + boost::math::digamma(s1) +
@@ -532,8 +544,8 @@ double force_quantile(std::span<const double> f, double q) {
 }
 
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper) {
-  if (bins < 2) throw InputError("density_histogram: bins is " + std::to_string(bins) +
-                                 ", but must be >= 2");
+  if (bins < 2)
+    throw InputError("density_histogram: bins is " + std::to_string(bins) + ", but must be >= 2");
   check_forces(f, "density_histogram", 1);
   if (!std::isfinite(upper) || !(upper > 0.0))
     throw InputError("density_histogram: upper is " + num(upper) + ", but must be finite and > 0");
@@ -583,7 +595,8 @@ ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& o
   const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
   bool constant = true;
   for (double x : f) constant = constant && x == mean;
-  if (constant) throw InputError("fit_force_pdf: all forces equal " + num(mean) + " (zero variance)");
+  if (constant)
+    throw InputError("fit_force_pdf: all forces equal " + num(mean) + " (zero variance)");
   // The input is valid from here on: a domain error raised while iterating (an iterate reaching
   // b = -1 or c = 0, where g is no density) means the fit failed, not that the caller erred.
   try {

@@ -161,8 +161,9 @@ ForcePdf::ForcePdf(ForcePdfCoefficients coefficients) : k_(coefficients) {
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw ComputationError("ForcePdf (" + coefficients_text(k_) +
-                           "): the area or mean of g could not be computed: " + detail::boost_reason(e));
+    throw ComputationError(
+        "ForcePdf (" + coefficients_text(k_) +
+        "): the area or mean of g could not be computed: " + detail::boost_reason(e));
   }
   if (!std::isfinite(mean_))
     throw InputError("ForcePdf: with " + coefficients_text(k_) + " the mean of g is " + num(mean_) +
@@ -181,7 +182,9 @@ double ForcePdf::log_pdf(double f) const {
   return k_.b * std::log(shifted) - k_.c * f - k_.d;
 }
 
-double ForcePdf::pdf(double f) const { return std::exp(log_pdf(f)); }
+double ForcePdf::pdf(double f) const {
+  return std::exp(log_pdf(f));
+}
 
 double ForcePdf::log_tail(double x) const {
   if (std::isnan(x)) return x;
@@ -189,9 +192,13 @@ double ForcePdf::log_tail(double x) const {
   return log_scale_ + log_gamma_q(k_.b + 1.0, k_.c * (xx + k_.a));
 }
 
-double ForcePdf::tail(double x) const { return std::exp(log_tail(x)); }
+double ForcePdf::tail(double x) const {
+  return std::exp(log_tail(x));
+}
 
-bool ForcePdf::is_normalized() const { return std::fabs(area_ - 1.0) < 1e-12; }
+bool ForcePdf::is_normalized() const {
+  return std::fabs(area_ - 1.0) < 1e-12;
+}
 
 ForcePdf ForcePdf::normalized() const {
   // log area, not log(area_): an area below the smallest double still normalises.

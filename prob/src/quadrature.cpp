@@ -14,12 +14,18 @@ namespace {
 
 int gsl_key(KronrodRule rule) {
   switch (rule) {
-    case KronrodRule::gk15: return GSL_INTEG_GAUSS15;
-    case KronrodRule::gk21: return GSL_INTEG_GAUSS21;
-    case KronrodRule::gk31: return GSL_INTEG_GAUSS31;
-    case KronrodRule::gk41: return GSL_INTEG_GAUSS41;
-    case KronrodRule::gk51: return GSL_INTEG_GAUSS51;
-    case KronrodRule::gk61: return GSL_INTEG_GAUSS61;
+    case KronrodRule::gk15:
+      return GSL_INTEG_GAUSS15;
+    case KronrodRule::gk21:
+      return GSL_INTEG_GAUSS21;
+    case KronrodRule::gk31:
+      return GSL_INTEG_GAUSS31;
+    case KronrodRule::gk41:
+      return GSL_INTEG_GAUSS41;
+    case KronrodRule::gk51:
+      return GSL_INTEG_GAUSS51;
+    case KronrodRule::gk61:
+      return GSL_INTEG_GAUSS61;
   }
   return GSL_INTEG_GAUSS61;
 }
@@ -82,14 +88,13 @@ QuadratureResult Integrator::integrate_impl(Trampoline& t, double lo, double hi)
   gsl_function fn{&counted, &t};
   int status = 0;
   if (std::isinf(hi)) {
-    status = gsl_integration_qagiu(&fn, lo, options_.absolute_tolerance,
-                                   options_.relative_tolerance, workspace_->size, workspace_->w,
-                                   &r.value, &r.error_estimate);
+    status =
+        gsl_integration_qagiu(&fn, lo, options_.absolute_tolerance, options_.relative_tolerance,
+                              workspace_->size, workspace_->w, &r.value, &r.error_estimate);
   } else {
-    status = gsl_integration_qag(&fn, lo, hi, options_.absolute_tolerance,
-                                 options_.relative_tolerance, workspace_->size,
-                                 gsl_key(options_.rule), workspace_->w, &r.value,
-                                 &r.error_estimate);
+    status = gsl_integration_qag(
+        &fn, lo, hi, options_.absolute_tolerance, options_.relative_tolerance, workspace_->size,
+        gsl_key(options_.rule), workspace_->w, &r.value, &r.error_estimate);
   }
   r.evaluations = t.count;
   r.intervals = workspace_->w->size;

@@ -104,9 +104,10 @@ ProbabilityBand band_from_covariance(const CrushingModel& centre,
   const std::size_t k = mu.size();
   if (covariance.size() != k * k)
     throw InputError("band_from_covariance: covariance has " + std::to_string(covariance.size()) +
-                     " entries, but the model has " + std::to_string(k) + " parameters (a, b, c, "
-                     "d and the strength distribution's), so " + std::to_string(k * k) +
-                     " are needed");
+                     " entries, but the model has " + std::to_string(k) +
+                     " parameters (a, b, c, "
+                     "d and the strength distribution's), so " +
+                     std::to_string(k * k) + " are needed");
   for (std::size_t i = 0; i < k; ++i)
     for (std::size_t j = 0; j < k; ++j) {
       const double x = covariance[i * k + j], y = covariance[j * k + i];

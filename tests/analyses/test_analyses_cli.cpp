@@ -12,10 +12,10 @@
 #include <string>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 #include "mixlab/sweep/database.h"
@@ -40,12 +40,13 @@ std::string read_text(const fs::path& p) {
 const std::string fast_rate = " --velocity-mm-s 50";
 
 std::string pfc_2mm() {
-  return "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() + ",pixel_mm=2,seed=3";
+  return "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() +
+         ",pixel_mm=2,seed=3";
 }
 
 std::string small_blend(const fs::path& out, const std::string& extra) {
-  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2" + fast_rate + " --quiet --json --out '" +
-         out.string() + "' " + extra;
+  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2" + fast_rate +
+         " --quiet --json --out '" + out.string() + "' " + extra;
 }
 
 std::string mpirun() {
@@ -66,7 +67,8 @@ void require_refused(const std::string& args, const std::string& needle, const f
 
 }  // namespace
 
-TEST_CASE("a small blend sweep runs once per distinct blend and resumes without rerunning", "[cli]") {
+TEST_CASE("a small blend sweep runs once per distinct blend and resumes without rerunning",
+          "[cli]") {
   ScratchDir dir;
   const auto r = run_mixlab(small_blend(dir.path() / "a", "--threads 2"), dir.path());
   INFO(r.err);
@@ -80,8 +82,9 @@ TEST_CASE("a small blend sweep runs once per distinct blend and resumes without 
   CHECK(rows[1]["n"] == 2);
   // the soft aggregate is the hard one / 2.13: a blend with soft grains is not stronger
   CHECK(rows[2]["mean_kPa"].get<double>() <= rows[0]["mean_kPa"].get<double>());
-  for (const char* f : {"blend_summary.csv", "blend_runs.csv", "strength_reduction_table_4_1.csv", "segregation.csv",
-                        "blend_strength.svg", "blend_strength.png", "run.json", "blend_pfc_50pct.svg", "sweep.db"})
+  for (const char* f : {"blend_summary.csv", "blend_runs.csv", "strength_reduction_table_4_1.csv",
+                        "segregation.csv", "blend_strength.svg", "blend_strength.png", "run.json",
+                        "blend_pfc_50pct.svg", "sweep.db"})
     CHECK(fs::exists(dir.path() / "a" / f));
 
   const std::string first = read_text(dir.path() / "a" / "blend_summary.csv");
@@ -96,13 +99,17 @@ TEST_CASE("a small blend sweep runs once per distinct blend and resumes without 
   CHECK(refused.err.find("--resume") != std::string::npos);
 }
 
-TEST_CASE("a blend of only 0 and 100 % soft writes its tables and leaves out the empty segregation figure", "[cli]") {
+TEST_CASE(
+    "a blend of only 0 and 100 % soft writes its tables and leaves out the empty segregation "
+    "figure",
+    "[cli]") {
   // The segregation measure uses the blended runs (0 < p < 100); with none, gnuplot used to fail
   // on the empty figure and the command exited 1 after its sweep had run.
   ScratchDir dir;
-  const auto r = run_mixlab("blend --mixture " + pfc_2mm() + " --percents 0,100 --repeats 1" + fast_rate +
-                                " --quiet --json --out '" + (dir.path() / "b").string() + "'",
-                            dir.path());
+  const auto r =
+      run_mixlab("blend --mixture " + pfc_2mm() + " --percents 0,100 --repeats 1" + fast_rate +
+                     " --quiet --json --out '" + (dir.path() / "b").string() + "'",
+                 dir.path());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
@@ -118,7 +125,8 @@ TEST_CASE("the blend sweep gives the same table on 1 and 2 threads", "[cli][long
   const auto two = run_mixlab(small_blend(dir.path() / "two", "--threads 2"), dir.path());
   REQUIRE(one.exit_code == 0);
   REQUIRE(two.exit_code == 0);
-  CHECK(read_text(dir.path() / "one" / "blend_runs.csv") == read_text(dir.path() / "two" / "blend_runs.csv"));
+  CHECK(read_text(dir.path() / "one" / "blend_runs.csv") ==
+        read_text(dir.path() / "two" / "blend_runs.csv"));
   CHECK(mixlab::sweep::read_runs(dir.path() / "one" / "sweep.db") ==
         mixlab::sweep::read_runs(dir.path() / "two" / "sweep.db"));
 }
@@ -138,21 +146,27 @@ TEST_CASE("the blend sweep under mpirun -np 2 gives the thread pool's table", "[
   const int rc = std::system(cmd.c_str());
   INFO(read_text(dir.path() / "mpi.err"));
   REQUIRE(rc == 0);
-  CHECK(mixlab::sweep::read_runs(dir.path() / "t" / "sweep.db") == mixlab::sweep::read_runs(dir.path() / "m" / "sweep.db"));
-  CHECK(read_text(dir.path() / "t" / "blend_summary.csv") == read_text(dir.path() / "m" / "blend_summary.csv"));
+  CHECK(mixlab::sweep::read_runs(dir.path() / "t" / "sweep.db") ==
+        mixlab::sweep::read_runs(dir.path() / "m" / "sweep.db"));
+  CHECK(read_text(dir.path() / "t" / "blend_summary.csv") ==
+        read_text(dir.path() / "m" / "blend_summary.csv"));
 }
 
-TEST_CASE("forces strengthens the bonds further when a weak mixture breaks before the equal load", "[cli][long]") {
+TEST_CASE("forces strengthens the bonds further when a weak mixture breaks before the equal load",
+          "[cli][long]") {
   // The PFC with its design voids at 2 mm (seed 7) and the calibrated preset peaks at 377 N; its
   // x10 model breaks before Case III (2 kN), so that stage must be run on x100 bonds (measured:
   // docs/analyses.md, the 2 mm table).
   ScratchDir dir;
-  const std::string pfc = "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() +
-                          ",pixel_mm=2,seed=7,area_fraction=0.575,void_fraction=0.2";
-  const std::string preset = mixlab::test::data_file("materials/presets/mixture-hard_limestone-Superpave-C.toml").string();
-  const auto r = run_mixlab("forces --mixture " + pfc + " --materials '" + preset + "'" + fast_rate +
-                                " --quiet --json --out '" + (dir.path() / "f").string() + "'",
-                            dir.path());
+  const std::string pfc =
+      "pfc=synthetic:gradation=" + mixlab::test::data_file("gradations/pfc.csv").string() +
+      ",pixel_mm=2,seed=7,area_fraction=0.575,void_fraction=0.2";
+  const std::string preset =
+      mixlab::test::data_file("materials/presets/mixture-hard_limestone-Superpave-C.toml").string();
+  const auto r =
+      run_mixlab("forces --mixture " + pfc + " --materials '" + preset + "'" + fast_rate +
+                     " --quiet --json --out '" + (dir.path() / "f").string() + "'",
+                 dir.path());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
@@ -169,14 +183,16 @@ TEST_CASE("forces strengthens the bonds further when a weak mixture breaks befor
 
 TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond count", "[cli]") {
   ScratchDir dir;
-  const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + fast_rate + " --quiet --json --out '" + (dir.path() / "c").string() + "'",
+  const auto r = run_mixlab("cracks --mixture " + pfc_2mm() + fast_rate +
+                                " --quiet --json --out '" + (dir.path() / "c").string() + "'",
                             dir.path());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json m = json::parse(r.out)["mixtures"][0];
   const json end = m["stages"]["end"];
   REQUIRE(end["total"].get<int>() > 0);
-  CHECK(end["percent"]["AA"].get<double>() + end["percent"]["MM"].get<double>() + end["percent"]["AM"].get<double>() ==
+  CHECK(end["percent"]["AA"].get<double>() + end["percent"]["MM"].get<double>() +
+            end["percent"]["AM"].get<double>() ==
         Approx(100.0).epsilon(1e-12));
   for (const char* t : {"AA", "MM", "AM"}) CHECK(end["broken"][t] == m["engine_broken_at_end"][t]);
   CHECK(m["energy_to_peak_kJ_per_m3"].get<double>() > 0.0);
@@ -190,9 +206,11 @@ TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond 
       "/mixture-hard_limestone-Superpave-C-1mm.toml"));
 }
 
-TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3", "[cli]") {
+TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3",
+          "[cli]") {
   ScratchDir dir;
-  const auto r = run_mixlab("variability --mixture " + pfc_2mm() + fast_rate + " --repeats 2 --threads 2 --quiet --json --out '" +
+  const auto r = run_mixlab("variability --mixture " + pfc_2mm() + fast_rate +
+                                " --repeats 2 --threads 2 --quiet --json --out '" +
                                 (dir.path() / "v").string() + "'",
                             dir.path());
   INFO(r.err);
@@ -219,7 +237,9 @@ TEST_CASE("bad analysis options are refused with one line and exit code 2", "[cl
   }
 }
 
-TEST_CASE("a volumetrics table that is incomplete, out of range or combined with --mixture is refused", "[cli]") {
+TEST_CASE(
+    "a volumetrics table that is incomplete, out of range or combined with --mixture is refused",
+    "[cli]") {
   ScratchDir dir;
   const fs::path missing = dir.path() / "missing.csv";
   const fs::path range = dir.path() / "range.csv";
@@ -232,9 +252,10 @@ TEST_CASE("a volumetrics table that is incomplete, out of range or combined with
   struct Case {
     std::string args, needle;
   };
-  for (const Case& c : {Case{"cracks --volumetrics '" + missing.string() + "' --out x", "no row for mixture 'pfc'"},
-                        Case{"cracks --volumetrics '" + range.string() + "' --out x", "air_voids_percent 60"},
-                        Case{"cracks --volumetrics none --mixture " + pfc_2mm() + " --out x", "--volumetrics"}}) {
+  for (const Case& c :
+       {Case{"cracks --volumetrics '" + missing.string() + "' --out x", "no row for mixture 'pfc'"},
+        Case{"cracks --volumetrics '" + range.string() + "' --out x", "air_voids_percent 60"},
+        Case{"cracks --volumetrics none --mixture " + pfc_2mm() + " --out x", "--volumetrics"}}) {
     require_refused(c.args, c.needle, dir.path());
   }
 }
@@ -246,7 +267,8 @@ namespace {
 // other runner tests: the identity of the three tables does not depend on the rate, and the
 // default 3.125 mm/s would make this case take about 4 x as long.
 std::vector<std::string> full_blend_args(const fs::path& out, const std::string& extra) {
-  std::vector<std::string> a{"blend", "--pixel-mm", "1", "--velocity-mm-s", "50", "--quiet", "--json", "--out", out.string()};
+  std::vector<std::string> a{"blend",   "--pixel-mm", "1",     "--velocity-mm-s", "50",
+                             "--quiet", "--json",     "--out", out.string()};
   std::istringstream words(extra);
   for (std::string w; words >> w;) a.push_back(w);
   return a;
@@ -260,11 +282,15 @@ std::string joined(const std::vector<std::string>& args) {
 
 }  // namespace
 
-TEST_CASE("the full 4 x 11 x 9 blend sweep gives one table on threads, after a kill and resume, and under mpirun", "[cli][slow]") {
+TEST_CASE(
+    "the full 4 x 11 x 9 blend sweep gives one table on threads, after a kill and resume, and "
+    "under mpirun",
+    "[cli][slow]") {
   ScratchDir dir;
   const auto t0 = std::chrono::steady_clock::now();
   const auto full = run_mixlab(joined(full_blend_args(dir.path() / "full", "")), dir.path());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   INFO(full.err);
   REQUIRE(full.exit_code == 0);
   WARN("full blend sweep on the thread pool: " << seconds << " s");
@@ -304,16 +330,19 @@ TEST_CASE("the full 4 x 11 x 9 blend sweep gives one table on threads, after a k
   REQUIRE(resumed.exit_code == 0);
   CHECK(json::parse(resumed.out)["earlier_runs"].get<std::size_t>() == before);
   CHECK(mixlab::sweep::read_runs(killed / "sweep.db") == reference);
-  CHECK(read_text(killed / "blend_summary.csv") == read_text(dir.path() / "full" / "blend_summary.csv"));
+  CHECK(read_text(killed / "blend_summary.csv") ==
+        read_text(dir.path() / "full" / "blend_summary.csv"));
 
   const std::string mpi = mpirun();
   if (mpi.empty()) {
     WARN("built without MPI or mpirun not found; the MPI part is skipped");
     return;
   }
-  const std::string cmd = "cd '" + dir.path().string() + "' && '" + mpi + "' --allow-run-as-root --oversubscribe -np 2 '" +
-                          MIXLAB_EXE + "'" + joined(full_blend_args(dir.path() / "mpi", "")) + " > mpi.out 2> mpi.err";
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" + mpi +
+                          "' --allow-run-as-root --oversubscribe -np 2 '" + MIXLAB_EXE + "'" +
+                          joined(full_blend_args(dir.path() / "mpi", "")) + " > mpi.out 2> mpi.err";
   REQUIRE(std::system(cmd.c_str()) == 0);
   CHECK(mixlab::sweep::read_runs(dir.path() / "mpi" / "sweep.db") == reference);
-  CHECK(read_text(dir.path() / "mpi" / "blend_summary.csv") == read_text(dir.path() / "full" / "blend_summary.csv"));
+  CHECK(read_text(dir.path() / "mpi" / "blend_summary.csv") ==
+        read_text(dir.path() / "full" / "blend_summary.csv"));
 }

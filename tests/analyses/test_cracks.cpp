@@ -60,7 +60,8 @@ sp::Gradation read_gradation_file(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("count_cracks counts broken bonds by type, including separated ones, as shares of 100", "[analyses]") {
+TEST_CASE("count_cracks counts broken bonds by type, including separated ones, as shares of 100",
+          "[analyses]") {
   const dem::Model m = four_disks();
   dem::Snapshot s;
   s.disks.resize(4);
@@ -77,7 +78,8 @@ TEST_CASE("count_cracks counts broken bonds by type, including separated ones, a
   CHECK_THROWS_AS(an::count_cracks(m, small), an::AnalysisInputError);
 }
 
-TEST_CASE("energy_to_peak of a linear curve is half the peak stress times the peak strain", "[analyses]") {
+TEST_CASE("energy_to_peak of a linear curve is half the peak stress times the peak strain",
+          "[analyses]") {
   // P = k u up to u = 1 mm, k = 5 kN/mm; D = 0.1 m, t = 0.05 m. The trapezoid rule is exact for a
   // straight line: E = 1/2 * 2 P/(pi D t) * u/D.
   std::vector<lab::LoadPoint> curve;
@@ -91,19 +93,24 @@ TEST_CASE("energy_to_peak of a linear curve is half the peak stress times the pe
   curve.back().displacement = 2e-3;
   const double peak_stress = 2 * 5000.0 / (M_PI * 0.1 * 0.05);
   const double expected = 0.5 * peak_stress * (1e-3 / 0.1);
-  CHECK(an::energy_to_peak(curve, 10, lab::LabTest::idt, 0.1, 0.1, 0.05) == Approx(expected).epsilon(1e-12));
-  CHECK_THROWS_AS(an::energy_to_peak(curve, 99, lab::LabTest::idt, 0.1, 0.1, 0.05), an::AnalysisInputError);
+  CHECK(an::energy_to_peak(curve, 10, lab::LabTest::idt, 0.1, 0.1, 0.05) ==
+        Approx(expected).epsilon(1e-12));
+  CHECK_THROWS_AS(an::energy_to_peak(curve, 99, lab::LabTest::idt, 0.1, 0.1, 0.05),
+                  an::AnalysisInputError);
 }
 
-TEST_CASE("crack counts of a synthetic IDT add to 100 % and match the engine's own count", "[analyses]") {
+TEST_CASE("crack counts of a synthetic IDT add to 100 % and match the engine's own count",
+          "[analyses]") {
   // PFC at 2 mm pixels (about 2000 disks, a few seconds), the uncalibrated hard-limestone preset.
   const std::string root = MIXLAB_SOURCE_DIR;
   sp::SynthesisOptions o;
   o.geometry = sp::Geometry::disk100;
   o.pixel_size_m = 2e-3;
   std::mt19937_64 engine(3);
-  const sp::SyntheticSpecimen syn = sp::synthesize_specimen(read_gradation_file(root + "/data/gradations/pfc.csv"), o, engine);
-  const dem::Materials raw = dem::load_materials(root + "/data/materials/presets/mixture-hard_limestone.toml");
+  const sp::SyntheticSpecimen syn =
+      sp::synthesize_specimen(read_gradation_file(root + "/data/gradations/pfc.csv"), o, engine);
+  const dem::Materials raw =
+      dem::load_materials(root + "/data/materials/presets/mixture-hard_limestone.toml");
   const dem::Materials mat = lab::at_resolution(raw, 2e-3, 0.05);
   dem::Model model = lab::specimen_model(syn.raster, mat, {});
   lab::add_loading_walls(model, lab::LabTest::idt, mat);

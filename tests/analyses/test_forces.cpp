@@ -11,8 +11,8 @@ namespace dem = mixlab::dem;
 
 namespace {
 
-dem::ContactSnapshot contact(std::size_t i, std::size_t j, dem::ContactType type, double fn, double fs,
-                             bool wall = false) {
+dem::ContactSnapshot contact(std::size_t i, std::size_t j, dem::ContactType type, double fn,
+                             double fs, bool wall = false) {
   dem::ContactSnapshot c;
   c.i = i, c.j = j, c.type = type, c.fn = fn, c.fs = fs, c.wall = wall, c.bonded = fn < 0;
   return c;
@@ -49,7 +49,8 @@ TEST_CASE("quantile_type7 matches R's default quantile", "[analyses]") {
   CHECK_THROWS_AS(an::quantile_type7(x, 1.5), an::AnalysisInputError);
 }
 
-TEST_CASE("stage_forces splits compression, shear and tension by contact type and skips walls", "[analyses]") {
+TEST_CASE("stage_forces splits compression, shear and tension by contact type and skips walls",
+          "[analyses]") {
   const an::StageForces f = an::stage_forces(hand_snapshot());
   using G = an::ContactGroup;
   using C = an::ForceComponent;
@@ -70,7 +71,8 @@ TEST_CASE("stage_forces splits compression, shear and tension by contact type an
   CHECK(f.max_internal == 100.0);  // max over disk-disk contacts of max(|Fn|, |Fs|)
 }
 
-TEST_CASE("normalised_compression divides by strength times contact area and collects per grain", "[analyses]") {
+TEST_CASE("normalised_compression divides by strength times contact area and collects per grain",
+          "[analyses]") {
   // sigma_c d t = 1e6 Pa * 1e-3 m * 0.05 m = 50 N: AA 100 N -> 2, AM 60 N -> 1.2; the tensile AA
   // and the MM contact are not compressed aggregate contacts.
   const auto n = an::normalised_compression(hand_snapshot(), 1e6, 1e-3, 0.05);
@@ -81,10 +83,12 @@ TEST_CASE("normalised_compression divides by strength times contact area and col
   CHECK(n.grains[0].grain == 0);
   CHECK(n.grains[0].contacts == 1);
   CHECK(n.grains[1].max_normalised == Approx(1.2).epsilon(1e-14));
-  CHECK_THROWS_AS(an::normalised_compression(hand_snapshot(), 0.0, 1e-3, 0.05), an::AnalysisInputError);
+  CHECK_THROWS_AS(an::normalised_compression(hand_snapshot(), 0.0, 1e-3, 0.05),
+                  an::AnalysisInputError);
 }
 
-TEST_CASE("competition_rank gives ties the best rank, as table 3.7 ranks granite and sandstone 2", "[analyses]") {
+TEST_CASE("competition_rank gives ties the best rank, as table 3.7 ranks granite and sandstone 2",
+          "[analyses]") {
   // Table 3.7 order of normalised forces: gravel lowest (1), granite = sandstone (2), hard
   // limestone (4), soft limestone highest (5).
   const std::vector<double> v{0.4, 0.5, 0.2, 0.3, 0.3};  // hard, soft, gravel, granite, sandstone
@@ -106,7 +110,8 @@ TEST_CASE("reduction and percent change follow tables 4.1 and 4.2", "[analyses]"
   CHECK_THROWS_AS(an::percent_change(1.0, 0.0), an::AnalysisInputError);
 }
 
-TEST_CASE("first_crossing interpolates the soft percentage where a reduction level is reached", "[analyses]") {
+TEST_CASE("first_crossing interpolates the soft percentage where a reduction level is reached",
+          "[analyses]") {
   const std::vector<double> p{0, 10, 20, 30}, red{0, 4, 12, 30};
   CHECK(*an::first_crossing(p, red, 8.0) == Approx(15.0).epsilon(1e-15));  // halfway 4 -> 12
   CHECK(*an::first_crossing(p, red, 0.0) == 0.0);

@@ -51,7 +51,8 @@ TEST_CASE("choose_soft_grains picks round(n p / 100) distinct grains", "[analyse
   CHECK_THROWS_AS(an::choose_soft_grains(grains, 101.0, e), an::AnalysisInputError);
 }
 
-TEST_CASE("with one seed the soft grains of a lower percentage are a subset of a higher one", "[analyses]") {
+TEST_CASE("with one seed the soft grains of a lower percentage are a subset of a higher one",
+          "[analyses]") {
   // Partial Fisher-Yates: the first s picks do not depend on how many picks follow.
   std::vector<std::int32_t> grains(50);
   for (int i = 0; i < 50; ++i) grains[static_cast<std::size_t>(i)] = i;

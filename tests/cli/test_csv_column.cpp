@@ -5,14 +5,15 @@
 #include "appkit/csv_column.h"
 #include "cli_runner.h"
 
+using Catch::Matchers::Contains;
 using mixlab::apps::CsvColumnOptions;
 using mixlab::apps::read_csv_column;
 using mixlab::test::ScratchDir;
-using Catch::Matchers::Contains;
 
 TEST_CASE("a named column is read past comments, blank lines and other columns", "[cli][csv]") {
   ScratchDir dir;
-  const auto f = dir.write("d.csv", "# lab sheet\nid,strength_N,source\n\n1, 12.5 ,A\n# note\n2,7,B\n3,1e2,A\n");
+  const auto f = dir.write(
+      "d.csv", "# lab sheet\nid,strength_N,source\n\n1, 12.5 ,A\n# note\n2,7,B\n3,1e2,A\n");
   const auto col = read_csv_column(f, "strength_N");
   REQUIRE(col.values == std::vector<double>{12.5, 7.0, 100.0});
 }
@@ -51,7 +52,8 @@ TEST_CASE("bad CSV input is one error naming the file, line and column", "[cli][
 }
 
 TEST_CASE("a missing file is an error naming it", "[cli][csv]") {
-  REQUIRE_THROWS_WITH(read_csv_column("/nonexistent/x.csv", "x"), Contains("/nonexistent/x.csv: no such file"));
+  REQUIRE_THROWS_WITH(read_csv_column("/nonexistent/x.csv", "x"),
+                      Contains("/nonexistent/x.csv: no such file"));
 }
 
 TEST_CASE("empty cells are dropped and counted with skip_missing", "[cli][csv]") {

@@ -22,8 +22,10 @@ TEST_CASE("an output folder below a regular file is refused naming the file", "[
   ScratchDir dir;
   dir.write("plain", "x");
   CHECK_THROWS_AS(OutputFolder(dir.path() / "plain" / "out"), std::invalid_argument);
-  CHECK_THROWS_WITH(OutputFolder(dir.path() / "plain" / "out"), Catch::Contains("'" + (dir.path() / "plain").string() + "' is a file"));
-  CHECK_THROWS_WITH(OutputFolder(dir.path() / "plain", "--out"), Catch::Contains("it is a file, not a folder"));
+  CHECK_THROWS_WITH(OutputFolder(dir.path() / "plain" / "out"),
+                    Catch::Contains("'" + (dir.path() / "plain").string() + "' is a file"));
+  CHECK_THROWS_WITH(OutputFolder(dir.path() / "plain", "--out"),
+                    Catch::Contains("it is a file, not a folder"));
 }
 
 TEST_CASE("a failed run removes what it wrote and the folders it created, and keeps the rest",
@@ -70,7 +72,8 @@ TEST_CASE("a run that returns normally keeps its whole output folder", "[cli][io
   }
   CHECK(fs::exists(dir.path() / "out" / "run.json"));
   int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir.path() / "out")) entries += e.is_regular_file() ? 1 : 0;
+  for (const auto& e : fs::directory_iterator(dir.path() / "out"))
+    entries += e.is_regular_file() ? 1 : 0;
   CHECK(entries == 1);  // the probe file is gone
 }
 
@@ -83,7 +86,8 @@ TEST_CASE("keep patterns match with '*' for any run of characters", "[cli][io]")
   CHECK_FALSE(name_matches("fit.json", "checkpoint-*"));
 }
 
-TEST_CASE("a figure is written as a complete SVG and PNG with nothing left beside them", "[cli][io]") {
+TEST_CASE("a figure is written as a complete SVG and PNG with nothing left beside them",
+          "[cli][io]") {
   ScratchDir dir;
   mixlab::apps::Figure f = mixlab::apps::make_figure("two points", "x", "y");
   mixlab::apps::Series s = mixlab::apps::make_series("s", mixlab::apps::SeriesStyle::line);

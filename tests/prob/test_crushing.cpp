@@ -16,8 +16,8 @@ namespace {
 // sd 60 N, range [0, 349] N).
 CrushingModel hard_limestone_superpave(ForcePdfConvention fc = ForcePdfConvention::as_given,
                                        StrengthConvention sc = StrengthConvention::truncated) {
-  return {ForcePdf(2.03, 64, 24, 49), StrengthModel(Distribution(Family::normal, {149, 60}), 0, 349),
-          fc, sc};
+  return {ForcePdf(2.03, 64, 24, 49),
+          StrengthModel(Distribution(Family::normal, {149, 60}), 0, 349), fc, sc};
 }
 
 struct Reference {
@@ -81,8 +81,8 @@ TEST_CASE("P approaches area times strength mass as Fbar grows", "[prob]") {
 
 TEST_CASE("renormalized strength divides P by the mass of h on the range", "[prob]") {
   CrushingProbability truncated(hard_limestone_superpave());
-  CrushingProbability renorm(hard_limestone_superpave(ForcePdfConvention::as_given,
-                                                      StrengthConvention::renormalized));
+  CrushingProbability renorm(
+      hard_limestone_superpave(ForcePdfConvention::as_given, StrengthConvention::renormalized));
   const double mass = truncated.model().strength.mass();
   CHECK(renorm.probability(80).probability ==
         Approx(truncated.probability(80).probability / mass).epsilon(1e-12));
@@ -121,8 +121,7 @@ TEST_CASE("an unbounded strength range is integrated to infinity", "[prob]") {
   m.strength = StrengthModel(Distribution(Family::normal, {149, 60}));
   CrushingProbability unbounded(m);
   CrushingProbability bounded(hard_limestone_superpave());
-  const double diff =
-      unbounded.probability(100).probability - bounded.probability(100).probability;
+  const double diff = unbounded.probability(100).probability - bounded.probability(100).probability;
   CHECK(diff > 0.0);
   CHECK(diff < 0.1827 * Distribution(Family::normal, {149, 60}).sf(349));
 }

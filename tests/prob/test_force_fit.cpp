@@ -80,7 +80,8 @@ TEST_CASE("nls agrees with SciPy curve_fit on the same histogram", "[prob]") {
   }
   // The fitted curves themselves agree much more tightly than the coefficients do.
   const ForcePdf theirs(scipy[0], scipy[1], scipy[2], scipy[3]);
-  for (double x : r.histogram.centre) CHECK(r.pdf.pdf(x) == Approx(theirs.pdf(x)).epsilon(1e-5).margin(1e-9));
+  for (double x : r.histogram.centre)
+    CHECK(r.pdf.pdf(x) == Approx(theirs.pdf(x)).epsilon(1e-5).margin(1e-9));
   CHECK(r.r_squared > 0.95);
 }
 
@@ -145,7 +146,7 @@ TEST_CASE("nls puts a on its bound 0 when the unconstrained optimum has a < 0", 
 TEST_CASE("the density histogram to an upper edge bins only the forces below it", "[prob]") {
   const std::vector<double> f{0.1, 0.5, 0.5, 0.9, 1.0, 2.0, 9.0, 10.0};
   const auto h = density_histogram(f, 4, 2.0);
-  CHECK(h.n == 8);                          // the two forces above still count in n
+  CHECK(h.n == 8);  // the two forces above still count in n
   CHECK(h.width == Approx(0.5));
   CHECK(h.count == std::vector<double>{1, 3, 1, 1});  // 2.0 falls in the closed last bin
   CHECK(h.density[1] == Approx(3.0 / (8 * 0.5)));

@@ -22,7 +22,8 @@ struct Table52Row {
 
 // data/seed-tables/table_5_2_force_pdf_coefficients.csv (seed Table 5.2).
 std::vector<Table52Row> table_5_2() {
-  std::ifstream in(std::string(MIXLAB_SOURCE_DIR) + "/data/seed-tables/table_5_2_force_pdf_coefficients.csv");
+  std::ifstream in(std::string(MIXLAB_SOURCE_DIR) +
+                   "/data/seed-tables/table_5_2_force_pdf_coefficients.csv");
   std::vector<Table52Row> rows;
   std::string line;
   std::getline(in, line);  // header
@@ -32,10 +33,14 @@ std::vector<Table52Row> table_5_2() {
     std::string cell;
     std::getline(ss, r.aggregate, ',');
     std::getline(ss, r.mixture, ',');
-    std::getline(ss, cell, ','); r.a = std::stod(cell);
-    std::getline(ss, cell, ','); r.b = std::stod(cell);
-    std::getline(ss, cell, ','); r.c = std::stod(cell);
-    std::getline(ss, cell, ','); r.d = std::stod(cell);
+    std::getline(ss, cell, ',');
+    r.a = std::stod(cell);
+    std::getline(ss, cell, ',');
+    r.b = std::stod(cell);
+    std::getline(ss, cell, ',');
+    r.c = std::stod(cell);
+    std::getline(ss, cell, ',');
+    r.d = std::stod(cell);
     rows.push_back(r);
   }
   return rows;

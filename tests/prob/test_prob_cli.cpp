@@ -23,7 +23,9 @@ Run run(const std::string& args) {
   return {r.exit_code, r.out, r.err};
 }
 
-std::string lines(const std::string& s) { return std::to_string(std::count(s.begin(), s.end(), '\n')); }
+std::string lines(const std::string& s) {
+  return std::to_string(std::count(s.begin(), s.end(), '\n'));
+}
 
 const std::string kCrush =
     "crush --force-pdf a=2.03,b=64,c=24,d=49 --strength normal:mean=149,sd=60 ";

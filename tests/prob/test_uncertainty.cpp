@@ -12,7 +12,8 @@ using mixlab::stats::Family;
 
 namespace {
 CrushingModel model() {
-  return {ForcePdf(2.03, 64, 24, 49), StrengthModel(Distribution(Family::normal, {149, 60}), 0, 349)};
+  return {ForcePdf(2.03, 64, 24, 49),
+          StrengthModel(Distribution(Family::normal, {149, 60}), 0, 349)};
 }
 }  // namespace
 

@@ -91,7 +91,8 @@ int kill_after_checkpoints(const std::vector<std::string>& first,
   return kills;
 }
 
-void require_same_files(const fs::path& a, const fs::path& b, const std::vector<std::string>& names) {
+void require_same_files(const fs::path& a, const fs::path& b,
+                        const std::vector<std::string>& names) {
   for (const std::string& name : names) {
     INFO(name);
     const std::string x = slurp(a / name), y = slurp(b / name);

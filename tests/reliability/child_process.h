@@ -48,9 +48,8 @@ struct KillPlan {
 /// before a new checkpoint. Logs go to log_dir/run.{out,err}. Returns the number of kills; the
 /// run is left unfinished when the last attempt killed it.
 int kill_after_checkpoints(const std::vector<std::string>& first,
-                           const std::vector<std::string>& resume,
-                           const std::filesystem::path& dir, const std::filesystem::path& log_dir,
-                           const KillPlan& plan);
+                           const std::vector<std::string>& resume, const std::filesystem::path& dir,
+                           const std::filesystem::path& log_dir, const KillPlan& plan);
 
 /// Each named file must exist in `a` and `b`, be non-empty and hold the same bytes.
 void require_same_files(const std::filesystem::path& a, const std::filesystem::path& b,

@@ -22,15 +22,17 @@ using mixlab::test::ScratchDir;
 namespace {
 
 struct BadCsv {
-  const char* name;   // what the row of the table in docs/reliability.md calls it
-  std::string text;   // the file
+  const char* name;     // what the row of the table in docs/reliability.md calls it
+  std::string text;     // the file
   const char* mention;  // a piece of the expected error line
 };
 
 // Twelve values, enough for forcefit (which needs 10) and fit (3).
 const char* const kValues = "1.5\n2.25\n3.0\n0.75\n1.25\n2.0\n2.5\n1.75\n0.5\n3.25\n1.0\n2.75\n";
 
-std::string column_x(const std::string& rows) { return "x\n" + rows; }
+std::string column_x(const std::string& rows) {
+  return "x\n" + rows;
+}
 
 std::vector<BadCsv> bad_csv_table() {
   std::string binary;
@@ -109,8 +111,9 @@ void require_normal_fit_of_values(const std::string& file_text, const std::vecto
   for (double v : values) ss += (v - mean) * (v - mean);
   // 1e-12: the closed form against the library's summation, a few ulps apart.
   REQUIRE_THAT(fit["mean"].get<double>(), Catch::Matchers::WithinRel(mean, 1e-12));
-  REQUIRE_THAT(fit["sd"].get<double>(),
-               Catch::Matchers::WithinRel(std::sqrt(ss / static_cast<double>(values.size())), 1e-12));
+  REQUIRE_THAT(
+      fit["sd"].get<double>(),
+      Catch::Matchers::WithinRel(std::sqrt(ss / static_cast<double>(values.size())), 1e-12));
 }
 
 const std::vector<double> kFour{1.5, 2.5, 3.75, 4.0};
@@ -128,7 +131,8 @@ TEST_CASE("fit reads a CSV that starts with a UTF-8 byte-order mark (Excel 'CSV 
 
 TEST_CASE("fit reads quoted numbers as numbers (the quotes are CSV syntax, not data)",
           "[cli][reliability]") {
-  require_normal_fit_of_values("\"x\",\"y\"\n\"1.5\",a\n\"2.5\",b\n\"3.75\",\"c, d\"\n4,d\n", kFour);
+  require_normal_fit_of_values("\"x\",\"y\"\n\"1.5\",a\n\"2.5\",b\n\"3.75\",\"c, d\"\n4,d\n",
+                               kFour);
 }
 
 TEST_CASE("forcefit gives the same fit for a CSV with CRLF line ends as with LF",

@@ -32,7 +32,9 @@ std::string slurp(const std::filesystem::path& p) {
 // The shipped CT-like slice (data/images/README.md): 8-bit grey, 100 mm disk at 0.5 mm/pixel.
 const std::filesystem::path kSlice = data_file("images/ct-like-cmhb-c-seed7-0.5mm.png");
 
-std::string bytes_of(const std::vector<unsigned char>& v) { return {v.begin(), v.end()}; }
+std::string bytes_of(const std::vector<unsigned char>& v) {
+  return {v.begin(), v.end()};
+}
 
 // CRC-32 as the PNG specification (ISO/IEC 15948, section 5.5) defines it.
 std::uint32_t png_crc(const std::string& bytes) {
@@ -143,7 +145,8 @@ TEST_CASE("specimen reads a 16-bit grey PNG and keeps its depth", "[cli][reliabi
   std::vector<unsigned char> png;
   REQUIRE(cv::imencode(".png", wide, png));
   dir.write("slice16.png", bytes_of(png));
-  const auto r = run_mixlab("specimen --image slice16.png --pixel-mm 0.5 --out out --json", dir.path());
+  const auto r =
+      run_mixlab("specimen --image slice16.png --pixel-mm 0.5 --out out --json", dir.path());
   INFO("stderr: " << r.err);
   REQUIRE(r.exit_code == 0);
   const auto doc = nlohmann::json::parse(r.out);
@@ -162,9 +165,10 @@ TEST_CASE("specimen reads a colour PNG as grey and finds the same phases as the 
   std::vector<unsigned char> png;
   REQUIRE(cv::imencode(".png", colour, png));
   dir.write("colour.png", bytes_of(png));
-  const auto a = run_mixlab("specimen --image colour.png --pixel-mm 0.5 --out a --json", dir.path());
-  const auto b = run_mixlab("specimen --image '" + kSlice.string() + "' --pixel-mm 0.5 --out b --json",
-                            dir.path());
+  const auto a =
+      run_mixlab("specimen --image colour.png --pixel-mm 0.5 --out a --json", dir.path());
+  const auto b = run_mixlab(
+      "specimen --image '" + kSlice.string() + "' --pixel-mm 0.5 --out b --json", dir.path());
   INFO("stderr: " << a.err);
   REQUIRE(a.exit_code == 0);
   REQUIRE(b.exit_code == 0);

@@ -16,7 +16,8 @@ using mixlab::test::ScratchDir;
 namespace {
 
 struct BadOptions {
-  std::string args;     // after `mixlab`; {glass}, {slice}, {gradation}, {mixture}, {aggregate}: see expand()
+  std::string
+      args;  // after `mixlab`; {glass}, {slice}, {gradation}, {mixture}, {aggregate}: see expand()
   const char* mention;  // the option the error line must name
 };
 
@@ -33,7 +34,8 @@ std::string expand(std::string args) {
   return args;
 }
 
-const std::string kCrush = "crush --force-pdf a=2.03,b=64,c=24,d=49 --strength normal:mean=149,sd=60 ";
+const std::string kCrush =
+    "crush --force-pdf a=2.03,b=64,c=24,d=49 --strength normal:mean=149,sd=60 ";
 
 std::vector<BadOptions> bad_options_table() {
   return {
@@ -82,11 +84,14 @@ std::vector<BadOptions> bad_options_table() {
       {"specimen --gradation {gradation} --pixel-mm 0.5 --void-fraction 0.9", "--void-fraction"},
       {"specimen --gradation {gradation} --pixel-mm 0.5 --void-fraction -0.1", "--void-fraction"},
       // lab: the synthetic specimen's void keys
-      {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.9",
+      {"lab idt --materials {mixture} --specimen "
+       "synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.9",
        "void_fraction"},
-      {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=abc",
+      {"lab idt --materials {mixture} --specimen "
+       "synthetic:gradation={gradation},pixel_mm=2,void_fraction=abc",
        "void_fraction"},
-      {"lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.1,"
+      {"lab idt --materials {mixture} --specimen "
+       "synthetic:gradation={gradation},pixel_mm=2,void_fraction=0.1,"
        "void_placement=foam",
        "void_placement"},
       // lab: the quiet-interval rate must be faster than the converged one, and quiet for >= 1 step
@@ -106,8 +111,8 @@ std::vector<BadOptions> bad_options_table() {
 TEST_CASE("every conflicting or out-of-range option of the table is refused cleanly",
           "[cli][reliability]") {
   const auto table = bad_options_table();
-  const auto& row =
-      table[static_cast<std::size_t>(GENERATE(range(0, static_cast<int>(bad_options_table().size()))))];
+  const auto& row = table[static_cast<std::size_t>(
+      GENERATE(range(0, static_cast<int>(bad_options_table().size()))))];
   const std::string args = expand(row.args) + " --out out";
   CAPTURE(args);
   ScratchDir dir;

@@ -35,8 +35,9 @@ namespace {
 CliResult run_with(const std::string& prefix, const std::string& args, const fs::path& cwd) {
   const auto out = cwd / ".stdout";
   const auto err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && " + prefix + " '" MIXLAB_EXE "' " + args +
-                              " > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
+  const std::string command = "cd '" + cwd.string() + "' && " + prefix + " '" MIXLAB_EXE "' " +
+                              args + " > '" + out.string() + "' 2> '" + err.string() +
+                              "' < /dev/null";
   const int status = std::system(command.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -64,7 +65,8 @@ std::string expand(std::string args, const fs::path& scratch) {
 
 // The contract: `code`, 1 to 3 lines on stderr starting with mixlab's prefix and naming
 // `mention`, nothing on stdout, no file under `out`.
-void require_contract(const CliResult& r, int code, const fs::path& out, const std::string& mention) {
+void require_contract(const CliResult& r, int code, const fs::path& out,
+                      const std::string& mention) {
   INFO("stderr: " << r.err.substr(0, 800));
   INFO("stdout: " << r.out.substr(0, 300));
   CHECK(r.exit_code == code);
@@ -91,33 +93,45 @@ std::vector<EdgeCase> edge_table() {
   return {
       // Sizes: estimated from the inputs and refused before anything is allocated.
       {"", "lab idt --materials {mixture} --specimen uniform:pixel_mm=0.002", 2, "disks"},
-      {"", "lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=0.003", 2, "disks"},
-      {"", "lab brazilian --materials {mixture} --specimen image:{slice},pixel_mm=0.001", 2, "disks"},
-      {"MIXLAB_MEMORY_LIMIT_GB=1", "lab ucs --materials {lattice} --specimen lattice:nx=4000,ny=4000,pixel_mm=1", 2,
+      {"",
+       "lab idt --materials {mixture} --specimen synthetic:gradation={gradation},pixel_mm=0.003", 2,
+       "disks"},
+      {"", "lab brazilian --materials {mixture} --specimen image:{slice},pixel_mm=0.001", 2,
+       "disks"},
+      {"MIXLAB_MEMORY_LIMIT_GB=1",
+       "lab ucs --materials {lattice} --specimen lattice:nx=4000,ny=4000,pixel_mm=1", 2,
        "MIXLAB_MEMORY_LIMIT_GB=1"},
-      {"MIXLAB_MEMORY_LIMIT_GB=0.01", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4", 2,
-       "memory limit"},
-      {"MIXLAB_MEMORY_LIMIT_GB=lots", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4", 2,
-       "MIXLAB_MEMORY_LIMIT_GB"},
-      {"", "dem ucs --materials {lattice} --specimen lattice:nx=100000,ny=100000,pixel_mm=1", 2, "cap"},
+      {"MIXLAB_MEMORY_LIMIT_GB=0.01", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4",
+       2, "memory limit"},
+      {"MIXLAB_MEMORY_LIMIT_GB=lots", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4",
+       2, "MIXLAB_MEMORY_LIMIT_GB"},
+      {"", "dem ucs --materials {lattice} --specimen lattice:nx=100000,ny=100000,pixel_mm=1", 2,
+       "cap"},
       {"", "specimen --gradation {gradation} --pixel-mm 0.003", 2, "--pixel-mm"},
       {"", "variability --pixel-mm 0.002", 2, "--pixel-mm"},
       {"", "variability --repeats 1000000000", 2, "runs"},
       {"", "blend --percents 0:100:0.02 --repeats 100000", 2, "runs"},
       {"", "calibrate cores --materials {aggregate} --pixel-mm 0.001", 2, "--pixel-mm"},
       // 1,000,000 replicates (the options' own maximum) x 200 values = 2e8 refitted values.
-      {"", "fit {scratch}/200.csv --column x --bootstrap 1000000", 2, "--bootstrap 1000000 x 200 values"},
-      {"", "fit {scratch}/200.csv --column x --gof-bootstrap 1000000", 2, "--gof-bootstrap 1000000 x 200 values"},
+      {"", "fit {scratch}/200.csv --column x --bootstrap 1000000", 2,
+       "--bootstrap 1000000 x 200 values"},
+      {"", "fit {scratch}/200.csv --column x --gof-bootstrap 1000000", 2,
+       "--gof-bootstrap 1000000 x 200 values"},
       // Output places: checked before any work.
       {"", "fit {glass} --column strength --out {scratch}/a_file/out", 2, "a_file"},
       {"", "forcefit {glass} --column strength --out {scratch}/a_file", 2, "a_file"},
-      {"", "crush " + kCrushPdf + " " + kCrushStrength + " --out {scratch}/a_file/out", 2, "a_file"},
-      {"", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4 --out {scratch}/a_file/out", 2, "a_file"},
-      {"", "specimen --gradation {gradation} --pixel-mm 2 --out {scratch}/a_file/out", 2, "a_file"},
-      {"", "dem ucs --materials {lattice} --specimen lattice:nx=10,ny=10,pixel_mm=1 --out {scratch}/a_file/x", 2,
+      {"", "crush " + kCrushPdf + " " + kCrushStrength + " --out {scratch}/a_file/out", 2,
        "a_file"},
+      {"", "lab idt --materials {mixture} --specimen uniform:pixel_mm=4 --out {scratch}/a_file/out",
+       2, "a_file"},
+      {"", "specimen --gradation {gradation} --pixel-mm 2 --out {scratch}/a_file/out", 2, "a_file"},
+      {"",
+       "dem ucs --materials {lattice} --specimen lattice:nx=10,ny=10,pixel_mm=1 --out "
+       "{scratch}/a_file/x",
+       2, "a_file"},
       {"", "variability --out {scratch}/a_file/out", 2, "a_file"},
-      {"", "crush " + kCrushPdf + " " + kCrushStrength + " --out /proc/mixlab-out", 2, "/proc/mixlab-out"},
+      {"", "crush " + kCrushPdf + " " + kCrushStrength + " --out /proc/mixlab-out", 2,
+       "/proc/mixlab-out"},
       // Numbers past double range: refused with the coefficient named, before the computation.
       {"", "crush --force-pdf a=2.03,b=1e308,c=24,d=49 " + kCrushStrength, 2, "coefficient b"},
       {"", "crush --force-pdf a=2.03,b=64,c=1e-300,d=49 " + kCrushStrength, 2, "coefficient c"},
@@ -125,12 +139,15 @@ std::vector<EdgeCase> edge_table() {
       {"", "crush --force-pdf a=1e308,b=64,c=24,d=49 " + kCrushStrength, 2, "coefficient a"},
       {"", "crush --force-pdf a=2.03,b=64,c=1e-300,d=49 --normalize-force-pdf " + kCrushStrength, 2,
        "coefficient c"},
-      // h's density at its median 1 / (x sdlog sqrt(2 pi)) with x = e^-700 and sdlog = 1e-10: 4e313.
-      {"", "crush " + kCrushPdf + " --strength lognormal:meanlog=-700,sdlog=1e-10", 2, "strength density"},
+      // h's density at its median 1 / (x sdlog sqrt(2 pi)) with x = e^-700 and sdlog = 1e-10:
+      // 4e313.
+      {"", "crush " + kCrushPdf + " --strength lognormal:meanlog=-700,sdlog=1e-10", 2,
+       "strength density"},
       // (x - mean) / sd with both near the top of the range: the density is NaN.
       {"", "crush " + kCrushPdf + " --strength normal:mean=1e308,sd=1e308", 2, "strength density"},
       // shape 1e-300: a mean of Gamma(1 + 1e300) = inf.
-      {"", "crush " + kCrushPdf + " --strength weibull:shape=1e-300,scale=1", 2, "strength density"},
+      {"", "crush " + kCrushPdf + " --strength weibull:shape=1e-300,scale=1", 2,
+       "strength density"},
   };
 }
 
@@ -139,7 +156,8 @@ std::vector<EdgeCase> edge_table() {
 TEST_CASE("every unreasonable input of the edge table is refused within the contract",
           "[cli][reliability]") {
   const auto table = edge_table();
-  const auto& row = table[static_cast<std::size_t>(GENERATE(range(0, static_cast<int>(edge_table().size()))))];
+  const auto& row =
+      table[static_cast<std::size_t>(GENERATE(range(0, static_cast<int>(edge_table().size()))))];
   ScratchDir dir;
   dir.write("a_file", "a regular file where a folder is expected\n");
   std::string sample = "x\n";
@@ -169,8 +187,9 @@ TEST_CASE("fit --out below a regular file refuses before gnuplot runs and says s
   CHECK(r.err.find("svg") == std::string::npos);
 }
 
-TEST_CASE("a file-size limit hit while fit writes its results fails in one line and leaves no folder",
-          "[cli][reliability]") {
+TEST_CASE(
+    "a file-size limit hit while fit writes its results fails in one line and leaves no folder",
+    "[cli][reliability]") {
   // ulimit -f counts 512-byte blocks in /bin/sh (dash): 24 KiB per file takes the folder's 4 KiB
   // probe but not the gnuplot script of the first figure (about 65 KB with its data), the first
   // file fit writes; the shell's own redirections stay smaller.
@@ -185,9 +204,11 @@ TEST_CASE("a file-size limit hit while fit writes its results fails in one line 
   CHECK_FALSE(fs::exists(dir.path() / "results"));
 }
 
-TEST_CASE("a file-size limit hit while specimen writes its files leaves no folder", "[cli][reliability]") {
+TEST_CASE("a file-size limit hit while specimen writes its files leaves no folder",
+          "[cli][reliability]") {
   ScratchDir dir;
-  const std::string args = expand("specimen --gradation {gradation} --pixel-mm 1 --out results", dir.path());
+  const std::string args =
+      expand("specimen --gradation {gradation} --pixel-mm 1 --out results", dir.path());
   const CliResult r = run_with("ulimit -f 48;", args, dir.path());
   INFO(r.err);
   CHECK(r.exit_code == 1);
@@ -196,7 +217,8 @@ TEST_CASE("a file-size limit hit while specimen writes its files leaves no folde
   CHECK_FALSE(fs::exists(dir.path() / "results"));
 }
 
-TEST_CASE("a results folder that already held files keeps them when the run fails", "[cli][reliability]") {
+TEST_CASE("a results folder that already held files keeps them when the run fails",
+          "[cli][reliability]") {
   ScratchDir dir;
   dir.write("results/notes.txt", "mine\n");
   const std::string args = expand("fit {glass} --column strength --out results", dir.path());
@@ -206,13 +228,15 @@ TEST_CASE("a results folder that already held files keeps them when the run fail
   CHECK(count_files(dir.path() / "results") == 1);
 }
 
-TEST_CASE("a failed --resume keeps the checkpoints it was given as they were", "[cli][reliability]") {
+TEST_CASE("a failed --resume keeps the checkpoints it was given as they were",
+          "[cli][reliability]") {
   ScratchDir dir;
   const std::string garbage = "not a checkpoint, but must survive a failed resume\n";
   dir.write("run/checkpoint-000000000100.bin", garbage);
-  const std::string args =
-      expand("dem ucs --materials {lattice} --specimen lattice:nx=10,ny=10,pixel_mm=1 --checkpoint-every 100 --resume run",
-             dir.path());
+  const std::string args = expand(
+      "dem ucs --materials {lattice} --specimen lattice:nx=10,ny=10,pixel_mm=1 --checkpoint-every "
+      "100 --resume run",
+      dir.path());
   const CliResult r = run_with("", args, dir.path());
   INFO(r.err);
   CHECK(r.exit_code == 2);
@@ -221,15 +245,16 @@ TEST_CASE("a failed --resume keeps the checkpoints it was given as they were", "
   CHECK(count_files(dir.path() / "run") == 1);
 }
 
-TEST_CASE("SIGTERM while fit writes its results ends the run after the last file", "[cli][reliability]") {
+TEST_CASE("SIGTERM while fit writes its results ends the run after the last file",
+          "[cli][reliability]") {
   // The signal is sent as soon as the first file appears in the folder: the writing phase holds
   // SIGTERM back, so the folder ends complete (fit.json, cells.csv, run.json and both figures),
   // never as figures without their tables.
   ScratchDir dir;
   const fs::path out = dir.path() / "results";
   const mixlab::test::Child child = mixlab::test::start_mixlab(
-      {"fit", data_file("reference-datasets/glass_fibre_1p5cm_smith_naylor.csv").string(), "--column",
-       "strength", "--out", out.string()},
+      {"fit", data_file("reference-datasets/glass_fibre_1p5cm_smith_naylor.csv").string(),
+       "--column", "strength", "--out", out.string()},
       dir.path(), "fit");
   // Files being written have hidden temporary names (.NAME.tmp-...), as has the folder's probe:
   // the first visible file is the first one finished.

@@ -31,7 +31,8 @@ TEST_CASE("crush --covariance with a number beyond the double range is refused a
   require_clean_refusal(r, dir.path() / "out", "not JSON");
 }
 
-TEST_CASE("crush --covariance with a document of the wrong shape is refused", "[cli][reliability]") {
+TEST_CASE("crush --covariance with a document of the wrong shape is refused",
+          "[cli][reliability]") {
   ScratchDir dir;
   dir.write("cov.json", R"({"force_pdf": {"covariance": {"matrix": [[1, 0], [0, 1]]}}})");
   const auto r = run_mixlab(
@@ -104,10 +105,10 @@ TEST_CASE("a PNG whose IDAT is far too small for its header is refused before de
   const auto chunk = [&](const std::string& type, const std::string& data) {
     return be32(static_cast<std::uint32_t>(data.size())) + type + data + be32(crc(type + data));
   };
-  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) +
-                          chunk("IHDR", be32(20000) + be32(20000) + std::string("\x08\0\0\0\0", 5)) +
-                          chunk("IDAT", std::string("\x78\x9c\x03\x00\x00\x00\x00\x01", 8)) +
-                          chunk("IEND", "");
+  const std::string png =
+      std::string("\x89PNG\r\n\x1a\n", 8) +
+      chunk("IHDR", be32(20000) + be32(20000) + std::string("\x08\0\0\0\0", 5)) +
+      chunk("IDAT", std::string("\x78\x9c\x03\x00\x00\x00\x00\x01", 8)) + chunk("IEND", "");
   const std::vector<unsigned char> bytes(png.begin(), png.end());
   CHECK_THROWS_WITH(mixlab::dem::specimen::decode_grey_image(bytes, "forged.png"),
                     Catch::Matchers::Contains("truncated or its header is wrong"));

@@ -36,14 +36,10 @@ using mixlab::test::wait_for_checkpoint_after;
 namespace {
 
 std::vector<std::string> idt_args(const fs::path& out) {
-  return {"lab",
-          "idt",
-          "--specimen",
-          "uniform:pixel_mm=4,phase=matrix",
-          "--materials",
-          mixlab::test::data_file("materials/presets/matrix.toml").string(),
-          "--quiet",
-          "--out",
+  return {"lab",         "idt",
+          "--specimen",  "uniform:pixel_mm=4,phase=matrix",
+          "--materials", mixlab::test::data_file("materials/presets/matrix.toml").string(),
+          "--quiet",     "--out",
           out.string()};
 }
 
@@ -64,8 +60,9 @@ nlohmann::json stable_result(const fs::path& dir) {
 
 void require_same_outputs(const fs::path& a, const fs::path& b) {
   mixlab::test::require_same_files(
-      a, b, {"force_displacement.csv", "force_displacement.svg", "contacts_case_I_peak.csv",
-             "contacts_case_II_half_peak.csv", "stage_case_I_peak.vtp", "final.vtp"});
+      a, b,
+      {"force_displacement.csv", "force_displacement.svg", "contacts_case_I_peak.csv",
+       "contacts_case_II_half_peak.csv", "stage_case_I_peak.vtp", "final.vtp"});
   CHECK(stable_result(a) == stable_result(b));
 }
 
@@ -73,9 +70,10 @@ const std::vector<std::string> every_200 = {"--checkpoint-every", "200"};
 
 }  // namespace
 
-TEST_CASE("lab idt killed with SIGKILL at several points and resumed gives the outputs of an "
-          "uninterrupted run byte for byte",
-          "[cli]") {
+TEST_CASE(
+    "lab idt killed with SIGKILL at several points and resumed gives the outputs of an "
+    "uninterrupted run byte for byte",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
@@ -83,16 +81,17 @@ TEST_CASE("lab idt killed with SIGKILL at several points and resumed gives the o
   const std::vector<std::string> args = with(idt_args(run), every_200);
   const std::vector<std::string> resume_args = with(args, {"--resume", run.string()});
   // Three kills, at once and 3 and 6 ms after a checkpoint, each after a later checkpoint.
-  const int kills = mixlab::test::kill_after_checkpoints(args, resume_args, run, tmp.path(),
-                                                         {3, 3, 1000});
+  const int kills =
+      mixlab::test::kill_after_checkpoints(args, resume_args, run, tmp.path(), {3, 3, 1000});
   CHECK(kills >= 2);  // 3 unless a loaded machine let a run pass 1,000 steps between two polls
   REQUIRE(wait_for(start_mixlab(resume_args, tmp.path(), "last")) == 0);
   require_same_outputs(ref, run);
 }
 
-TEST_CASE("lab idt stopped by SIGTERM writes a final checkpoint and no result, and its resume "
-          "gives the uninterrupted outputs",
-          "[cli]") {
+TEST_CASE(
+    "lab idt stopped by SIGTERM writes a final checkpoint and no result, and its resume "
+    "gives the uninterrupted outputs",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
@@ -142,9 +141,10 @@ TEST_CASE("lab idt --resume refuses corrupt checkpoints with one error line and 
   CHECK_FALSE(fs::exists(run / "result.json"));
 }
 
-TEST_CASE("lab idt --resume with a corrupt newest checkpoint continues from the one before it "
-          "and still gives the uninterrupted outputs",
-          "[cli]") {
+TEST_CASE(
+    "lab idt --resume with a corrupt newest checkpoint continues from the one before it "
+    "and still gives the uninterrupted outputs",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   REQUIRE(wait_for(start_mixlab(idt_args(ref), tmp.path(), "ref")) == 0);
@@ -213,9 +213,10 @@ void require_same_curve(const std::vector<lab::LoadPoint>& a,
 
 }  // namespace
 
-TEST_CASE("run_lab_test paused before the peak, after it and inside the stop confirmation and "
-          "resumed each time from its checkpoint gives the uninterrupted result",
-          "[dem]") {
+TEST_CASE(
+    "run_lab_test paused before the peak, after it and inside the stop confirmation and "
+    "resumed each time from its checkpoint gives the uninterrupted result",
+    "[dem]") {
   // The pause points come from the uninterrupted run (so they stay right when the engine
   // changes): halfway to the peak checks the curve; halfway from the peak to the first record
   // below the stop fraction checks the peak tracking (a lost peak would move peak_index); three
@@ -233,9 +234,9 @@ TEST_CASE("run_lab_test paused before the peak, after it and inside the stop con
       first_below = whole.curve[k].step;
   REQUIRE(first_below > peak_step + 2 * every);
   REQUIRE(first_below + 3 * every < whole.steps);
-  const std::vector<std::size_t> pauses = {
-      peak_step / 2 / every * every, (peak_step + first_below) / 2 / every * every,
-      first_below + 3 * every};
+  const std::vector<std::size_t> pauses = {peak_step / 2 / every * every,
+                                           (peak_step + first_below) / 2 / every * every,
+                                           first_below + 3 * every};
   REQUIRE(pauses[0] > 0);
 
   ScratchDir tmp;
@@ -272,9 +273,10 @@ TEST_CASE("run_lab_test paused before the peak, after it and inside the stop con
   CHECK(resumed.failure_at_end.all.total() == whole.failure_at_end.all.total());
 }
 
-TEST_CASE("run_lab_test with the quiet-interval rate, paused inside a slow interval after a break "
-          "and resumed, gives the uninterrupted result",
-          "[dem]") {
+TEST_CASE(
+    "run_lab_test with the quiet-interval rate, paused inside a slow interval after a break "
+    "and resumed, gives the uninterrupted result",
+    "[dem]") {
   // The schedule's state (the step of the last break) is not in the checkpoint: the resumed run
   // rebuilds it from the curve. Paused 2 records after the first break, inside the quiet_steps
   // window: a resumed run that forgot the break would move the platen fast and change the bits.
@@ -334,13 +336,13 @@ TEST_CASE("run_lab_test refuses to resume a checkpoint written with another stop
   CHECK_THROWS_AS(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
                   mixlab::dem::DemInputError);
   CHECK_THROWS_WITH(lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, o),
-                    Catch::Contains("stop_fraction=0.7") &&
-                        Catch::Contains("stop_fraction=0.5"));
+                    Catch::Contains("stop_fraction=0.7") && Catch::Contains("stop_fraction=0.5"));
 }
 
-TEST_CASE("run_lab_test stopped during the stage re-run resumes from the checkpoint of the ended "
-          "loading run and gives the uninterrupted stages",
-          "[dem]") {
+TEST_CASE(
+    "run_lab_test stopped during the stage re-run resumes from the checkpoint of the ended "
+    "loading run and gives the uninterrupted stages",
+    "[dem]") {
   const mixlab::dem::Model model = idt_model();
   const lab::LabResult whole = lab::run_lab_test(model, lab::LabTest::idt, 0.1, 0.1, {});
   REQUIRE(whole.stages.size() == 3);

@@ -59,9 +59,10 @@ void require_same_outputs(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-TEST_CASE("dem ucs killed with SIGKILL at several points and resumed gives the outputs of an "
-          "uninterrupted run byte for byte",
-          "[cli]") {
+TEST_CASE(
+    "dem ucs killed with SIGKILL at several points and resumed gives the outputs of an "
+    "uninterrupted run byte for byte",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   const Child whole = mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref");
@@ -72,17 +73,18 @@ TEST_CASE("dem ucs killed with SIGKILL at several points and resumed gives the o
   std::vector<std::string> resume_args = args;
   resume_args.insert(resume_args.end(), {"--resume", run.string()});
   // Four kills, at once and 2, 4, 6 ms after a checkpoint, each after a later checkpoint.
-  const int kills = mixlab::test::kill_after_checkpoints(args, resume_args, run, tmp.path(),
-                                                         {4, 2, 400});
+  const int kills =
+      mixlab::test::kill_after_checkpoints(args, resume_args, run, tmp.path(), {4, 2, 400});
   CHECK(kills >= 3);
   const Child last = mixlab::test::start_mixlab(resume_args, tmp.path(), "last");
   REQUIRE(wait_for(last) == 0);
   require_same_outputs(ref, run);
 }
 
-TEST_CASE("dem ucs stopped by SIGTERM writes a final checkpoint, says how to resume, and the "
-          "resumed run gives the uninterrupted outputs",
-          "[cli]") {
+TEST_CASE(
+    "dem ucs stopped by SIGTERM writes a final checkpoint, says how to resume, and the "
+    "resumed run gives the uninterrupted outputs",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   REQUIRE(wait_for(mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref")) == 0);
@@ -140,9 +142,10 @@ TEST_CASE("dem ucs --resume refuses corrupt checkpoints with one error line and 
   CHECK_FALSE(fs::exists(run / "run.json"));
 }
 
-TEST_CASE("dem ucs --resume with a corrupt newest checkpoint continues from the one before it, "
-          "says so, and still gives the uninterrupted outputs",
-          "[cli]") {
+TEST_CASE(
+    "dem ucs --resume with a corrupt newest checkpoint continues from the one before it, "
+    "says so, and still gives the uninterrupted outputs",
+    "[cli]") {
   ScratchDir tmp;
   const fs::path ref = tmp.path() / "ref", run = tmp.path() / "run";
   REQUIRE(wait_for(mixlab::test::start_mixlab(ucs_args(ref), tmp.path(), "ref")) == 0);

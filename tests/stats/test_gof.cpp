@@ -357,10 +357,10 @@ const std::vector<GofstatCase>& gofstat_cases() {
 }  // namespace
 
 TEST_CASE("KS, CvM and AD agree with fitdistrplus gofstat at R's MLE", "[stats]") {
-  // Tolerance: the required agreement is 1e-6 relative. Both sides are double-precision evaluations of
-  // the same CDFs (Boost.Math here, R's nmath there, each good to ~1e-15) at the same parameters,
-  // and the statistics are well-conditioned sums, so 1e-9 is checked, tighter than required
-  // (observed: every value agrees to better than 1e-12).
+  // Tolerance: the required agreement is 1e-6 relative. Both sides are double-precision evaluations
+  // of the same CDFs (Boost.Math here, R's nmath there, each good to ~1e-15) at the same
+  // parameters, and the statistics are well-conditioned sums, so 1e-9 is checked, tighter than
+  // required (observed: every value agrees to better than 1e-12).
   const auto c = GENERATE(from_range(gofstat_cases()));
   CAPTURE(c.dataset, to_string(c.family));
   const Distribution d(c.family, c.parameters);

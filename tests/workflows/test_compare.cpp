@@ -9,7 +9,8 @@
 using mixlab::workflows::compare_curves;
 using mixlab::workflows::first_crossing;
 
-TEST_CASE("the curves part at the first force where the difference exceeds the tolerance", "[workflows]") {
+TEST_CASE("the curves part at the first force where the difference exceeds the tolerance",
+          "[workflows]") {
   const std::vector<double> fbar{10, 20, 30, 40, 50};
   const std::vector<double> analytic{0.0, 0.1, 0.2, 0.3, 0.4};
   // differences: +0.01, -0.03, +0.02, +0.25, +0.5 -> parts at 40 N with tolerance 0.05

@@ -63,14 +63,16 @@ Run run(const std::string& args) {
 }
 }  // namespace
 
-TEST_CASE("the verification runs end to end and report.json has every section", "[workflows][dem][long]") {
+TEST_CASE("the verification runs end to end and report.json has every section",
+          "[workflows][dem][long]") {
   const fs::path dir = fresh_dir("pipeline");
   const VerifyConfig config = parse_verify_config(kCoarse, "coarse", kData);
   const fs::path html = verify_to_folder(config, dir, {});
   REQUIRE(fs::exists(html));
   const auto doc = nlohmann::json::parse(slurp(dir / "report.json"));
-  for (const char* key : {"inputs", "specimen", "materials", "unbreakable_run", "force_fit", "strength",
-                          "breakable_run", "analytic", "comparison", "breakage_limits", "provenance"})
+  for (const char* key :
+       {"inputs", "specimen", "materials", "unbreakable_run", "force_fit", "strength",
+        "breakable_run", "analytic", "comparison", "breakage_limits", "provenance"})
     CHECK(doc.contains(key));
   // Three stages of the unbreakable run (Case I, II, III) and a broken-bond curve that rises.
   CHECK(doc["unbreakable_run"]["stages"].size() == 3);
@@ -109,14 +111,15 @@ TEST_CASE("a bad verify config gives one error line and exit code 2", "[workflow
   const fs::path dir = fresh_dir("badconfig");
   fs::create_directories(dir);
   const std::string bad[] = {
-      "[specimen]\npixel = 2.0\n",                                              // missing unit
-      "[specimen]\ngradation = \"nosuch.csv\"\n[materials]\n[strength]\n",      // bad path
-      "[specimen]\ngradation = \"a.csv\"\ncolour = 3\n",                         // unknown key
+      "[specimen]\npixel = 2.0\n",                                          // missing unit
+      "[specimen]\ngradation = \"nosuch.csv\"\n[materials]\n[strength]\n",  // bad path
+      "[specimen]\ngradation = \"a.csv\"\ncolour = 3\n",                    // unknown key
   };
   for (const auto& text : bad) {
     CAPTURE(text);
     std::ofstream(dir / "c.toml") << text;
-    const Run r = run("verify --config " + (dir / "c.toml").string() + " --out " + (dir / "out").string());
+    const Run r =
+        run("verify --config " + (dir / "c.toml").string() + " --out " + (dir / "out").string());
     CHECK(r.code == 2);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK(r.err.find("c.toml") != std::string::npos);

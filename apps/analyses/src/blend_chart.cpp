@@ -15,7 +15,8 @@ MeanSd mean_sd(const std::vector<double>& values) {
   double sum = 0.0;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (!std::isfinite(values[k]))
-      throw AnalysisInputError(fmt::format("mean_sd: values[{}] is {}, but must be finite", k, values[k]));
+      throw AnalysisInputError(
+          fmt::format("mean_sd: values[{}] is {}, but must be finite", k, values[k]));
     sum += values[k];
   }
   s.mean = sum / static_cast<double>(s.n);
@@ -30,7 +31,8 @@ MeanSd mean_sd(const std::vector<double>& values) {
 namespace {
 void require_reference(const char* function, double reference) {
   if (!(std::isfinite(reference) && reference > 0.0))
-    throw AnalysisInputError(fmt::format("{}: reference is {}, but must be finite and > 0", function, reference));
+    throw AnalysisInputError(
+        fmt::format("{}: reference is {}, but must be finite and > 0", function, reference));
 }
 }  // namespace
 
@@ -47,10 +49,12 @@ double percent_change(double value, double reference) {
 std::optional<double> first_crossing(const std::vector<double>& x, const std::vector<double>& y,
                                      double level) {
   if (x.size() != y.size())
-    throw AnalysisInputError(fmt::format("first_crossing: x has {} values but y has {}", x.size(), y.size()));
+    throw AnalysisInputError(
+        fmt::format("first_crossing: x has {} values but y has {}", x.size(), y.size()));
   for (std::size_t k = 1; k < x.size(); ++k)
     if (!(x[k] > x[k - 1]))
-      throw AnalysisInputError(fmt::format("first_crossing: x[{}] = {} is not above x[{}] = {}", k, x[k], k - 1, x[k - 1]));
+      throw AnalysisInputError(fmt::format("first_crossing: x[{}] = {} is not above x[{}] = {}", k,
+                                           x[k], k - 1, x[k - 1]));
   if (x.empty()) return std::nullopt;
   if (y[0] >= level) return x[0];
   for (std::size_t k = 0; k + 1 < x.size(); ++k)

@@ -12,25 +12,33 @@ namespace mixlab::analyses {
 
 std::string_view to_string(ForceComponent component) {
   switch (component) {
-    case ForceComponent::compression: return "compression";
-    case ForceComponent::shear: return "shear";
-    case ForceComponent::tension: return "tension";
+    case ForceComponent::compression:
+      return "compression";
+    case ForceComponent::shear:
+      return "shear";
+    case ForceComponent::tension:
+      return "tension";
   }
   return "?";
 }
 
 std::string_view to_string(ContactGroup group) {
   switch (group) {
-    case ContactGroup::aa: return "AA";
-    case ContactGroup::mm: return "MM";
-    case ContactGroup::am: return "AM";
-    case ContactGroup::all: return "all";
+    case ContactGroup::aa:
+      return "AA";
+    case ContactGroup::mm:
+      return "MM";
+    case ContactGroup::am:
+      return "AM";
+    case ContactGroup::all:
+      return "all";
   }
   return "?";
 }
 
 double quantile_type7(std::vector<double> values, double p) {
-  if (values.empty()) throw AnalysisInputError("quantile_type7: values is empty, but needs >= 1 value");
+  if (values.empty())
+    throw AnalysisInputError("quantile_type7: values is empty, but needs >= 1 value");
   if (!(p >= 0.0 && p <= 1.0))
     throw AnalysisInputError(fmt::format("quantile_type7: p is {}, but must be in [0, 1]", p));
   std::sort(values.begin(), values.end());
@@ -56,26 +64,31 @@ namespace {
 
 bool in_group(const dem::ContactSnapshot& c, ContactGroup group) {
   if (c.wall) return false;
-  if (c.type != dem::ContactType::aggregate_aggregate && c.type != dem::ContactType::matrix_matrix &&
-      c.type != dem::ContactType::aggregate_matrix)
+  if (c.type != dem::ContactType::aggregate_aggregate &&
+      c.type != dem::ContactType::matrix_matrix && c.type != dem::ContactType::aggregate_matrix)
     return false;
-  return group == ContactGroup::all || static_cast<std::size_t>(c.type) == static_cast<std::size_t>(group);
+  return group == ContactGroup::all ||
+         static_cast<std::size_t>(c.type) == static_cast<std::size_t>(group);
 }
 
 // The component of one contact, or a negative number when it is absent (no compression in a
 // contact under tension and vice versa).
 double component_of(const dem::ContactSnapshot& c, ForceComponent component) {
   switch (component) {
-    case ForceComponent::compression: return c.fn > 0.0 ? c.fn : -1.0;
-    case ForceComponent::tension: return c.fn < 0.0 ? -c.fn : -1.0;
-    case ForceComponent::shear: return std::abs(c.fs);
+    case ForceComponent::compression:
+      return c.fn > 0.0 ? c.fn : -1.0;
+    case ForceComponent::tension:
+      return c.fn < 0.0 ? -c.fn : -1.0;
+    case ForceComponent::shear:
+      return std::abs(c.fs);
   }
   return -1.0;
 }
 
 void require_positive(const char* function, const char* name, double value) {
   if (!(std::isfinite(value) && value > 0.0))
-    throw AnalysisInputError(fmt::format("{}: {} is {}, but must be finite and > 0", function, name, value));
+    throw AnalysisInputError(
+        fmt::format("{}: {} is {}, but must be finite and > 0", function, name, value));
 }
 
 }  // namespace
@@ -110,7 +123,8 @@ NormalisedCompression normalised_compression(const dem::Snapshot& snapshot, doub
   require_positive("normalised_compression", "thickness_m", thickness_m);
   const double allowed = strength_pa * pixel_m * thickness_m;  // N over one contact's area d t
   NormalisedCompression out;
-  std::map<std::int32_t, std::pair<std::size_t, std::pair<double, double>>> per_grain;  // n, (max, sum)
+  std::map<std::int32_t, std::pair<std::size_t, std::pair<double, double>>>
+      per_grain;  // n, (max, sum)
   auto add = [&](std::int32_t grain, double v) {
     if (grain < 0) return;
     auto& e = per_grain[grain];
@@ -120,7 +134,8 @@ NormalisedCompression normalised_compression(const dem::Snapshot& snapshot, doub
   };
   for (const auto& c : snapshot.contacts) {
     if (c.wall || c.fn <= 0.0) continue;
-    if (c.type != dem::ContactType::aggregate_aggregate && c.type != dem::ContactType::aggregate_matrix)
+    if (c.type != dem::ContactType::aggregate_aggregate &&
+        c.type != dem::ContactType::aggregate_matrix)
       continue;
     if (c.i >= snapshot.disks.size() || c.j >= snapshot.disks.size())
       throw AnalysisInputError(fmt::format(
@@ -134,7 +149,8 @@ NormalisedCompression normalised_compression(const dem::Snapshot& snapshot, doub
   }
   out.summary = summarise(out.values);
   for (const auto& [grain, e] : per_grain)
-    out.grains.push_back({grain, e.first, e.second.first, e.second.second / static_cast<double>(e.first)});
+    out.grains.push_back(
+        {grain, e.first, e.second.first, e.second.second / static_cast<double>(e.first)});
   return out;
 }
 

@@ -24,12 +24,14 @@ bool is_aa(const dem::Model& model, const dem::Bond& b) {
 std::size_t draw_aggregate_bond_strengths(dem::Model& model, const stats::Distribution& multiplier,
                                           double lower_bound, stats::Engine& engine) {
   if (!std::isfinite(lower_bound))
-    throw AnalysisInputError(
-        fmt::format("draw_aggregate_bond_strengths: lower_bound is {}, but must be finite", lower_bound));
-  const double f_low = lower_bound <= multiplier.support_lower() ? 0.0 : multiplier.cdf(lower_bound);
+    throw AnalysisInputError(fmt::format(
+        "draw_aggregate_bond_strengths: lower_bound is {}, but must be finite", lower_bound));
+  const double f_low =
+      lower_bound <= multiplier.support_lower() ? 0.0 : multiplier.cdf(lower_bound);
   if (!(f_low < 1.0))
     throw AnalysisInputError(fmt::format(
-        "draw_aggregate_bond_strengths: lower_bound {} leaves no probability (cdf = {})", lower_bound, f_low));
+        "draw_aggregate_bond_strengths: lower_bound {} leaves no probability (cdf = {})",
+        lower_bound, f_low));
   std::size_t changed = 0;
   for (auto& b : model.bonds) {
     if (!is_aa(model, b)) continue;
@@ -51,8 +53,8 @@ std::vector<std::int32_t> grain_ids(const dem::Model& model) {
   return out;
 }
 
-std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& grains, double percent,
-                                             stats::Engine& engine) {
+std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& grains,
+                                             double percent, stats::Engine& engine) {
   if (!(percent >= 0.0 && percent <= 100.0))
     throw AnalysisInputError(
         fmt::format("choose_soft_grains: percent is {}, but must be in [0, 100]", percent));
@@ -62,7 +64,8 @@ std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& gr
   for (std::size_t k = 0; k < s; ++k) {
     // Index uniform in [k, n): floor(U (n - k)) with U in (0, 1), clamped against round-up.
     const auto span = static_cast<double>(n - k);
-    const auto offset = std::min(static_cast<std::size_t>(stats::uniform_open01(engine) * span), n - k - 1);
+    const auto offset =
+        std::min(static_cast<std::size_t>(stats::uniform_open01(engine) * span), n - k - 1);
     std::swap(pool[k], pool[k + offset]);
   }
   pool.resize(s);
@@ -72,9 +75,11 @@ std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& gr
 
 std::size_t soften_grains(dem::Model& model, const std::vector<std::int32_t>& soft,
                           double normal_factor, double shear_factor) {
-  for (const auto& [name, f] : {std::pair{"normal_factor", normal_factor}, std::pair{"shear_factor", shear_factor}})
+  for (const auto& [name, f] :
+       {std::pair{"normal_factor", normal_factor}, std::pair{"shear_factor", shear_factor}})
     if (!(std::isfinite(f) && f > 0.0))
-      throw AnalysisInputError(fmt::format("soften_grains: {} is {}, but must be finite and > 0", name, f));
+      throw AnalysisInputError(
+          fmt::format("soften_grains: {} is {}, but must be finite and > 0", name, f));
   std::size_t changed = 0;
   for (auto& b : model.bonds) {
     if (!is_aa(model, b)) continue;
@@ -89,7 +94,8 @@ std::size_t soften_grains(dem::Model& model, const std::vector<std::int32_t>& so
 double central_soft_share(const dem::Model& model, const std::vector<std::int32_t>& soft,
                           double radius_m) {
   if (!(std::isfinite(radius_m) && radius_m > 0.0))
-    throw AnalysisInputError(fmt::format("central_soft_share: radius_m is {}, but must be > 0", radius_m));
+    throw AnalysisInputError(
+        fmt::format("central_soft_share: radius_m is {}, but must be > 0", radius_m));
   std::size_t inside = 0, soft_inside = 0;
   for (const auto& d : model.disks) {
     if (d.grain < 0) continue;

@@ -14,11 +14,13 @@ CurveComparison compare_curves(std::span<const double> fbar, std::span<const dou
         "compare_curves: fbar, dem and analytic have {}, {}, {} points, but must be equal and > 0",
         fbar.size(), dem.size(), analytic.size()));
   if (!(tolerance > 0.0))
-    throw std::invalid_argument(fmt::format("compare_curves: tolerance is {}, but must be > 0", tolerance));
+    throw std::invalid_argument(
+        fmt::format("compare_curves: tolerance is {}, but must be > 0", tolerance));
   for (std::size_t i = 1; i < fbar.size(); ++i)
     if (!(fbar[i] > fbar[i - 1]))
-      throw std::invalid_argument(fmt::format(
-          "compare_curves: fbar[{}] = {} is not above fbar[{}] = {}", i, fbar[i], i - 1, fbar[i - 1]));
+      throw std::invalid_argument(
+          fmt::format("compare_curves: fbar[{}] = {} is not above fbar[{}] = {}", i, fbar[i], i - 1,
+                      fbar[i - 1]));
   CurveComparison c;
   c.points = fbar.size();
   c.tolerance = tolerance;
@@ -48,8 +50,9 @@ CurveComparison compare_curves(std::span<const double> fbar, std::span<const dou
 std::optional<double> first_crossing(std::span<const double> x, std::span<const double> y,
                                      double level) {
   if (x.empty() || x.size() != y.size())
-    throw std::invalid_argument(fmt::format(
-        "first_crossing: x and y have {} and {} points, but must be equal and > 0", x.size(), y.size()));
+    throw std::invalid_argument(
+        fmt::format("first_crossing: x and y have {} and {} points, but must be equal and > 0",
+                    x.size(), y.size()));
   if (y[0] >= level) return x[0];
   for (std::size_t i = 1; i < x.size(); ++i)
     if (y[i] >= level) {

@@ -37,9 +37,12 @@ class Table {
     if (!has(key)) return fallback;
     const toml::node& node = *table_->get(key);
     double v = 0.0;
-    if (auto f = node.value_exact<double>()) v = *f;
-    else if (auto i = node.value_exact<std::int64_t>()) v = static_cast<double>(*i);
-    else fail(key, "expected a number");
+    if (auto f = node.value_exact<double>())
+      v = *f;
+    else if (auto i = node.value_exact<std::int64_t>())
+      v = static_cast<double>(*i);
+    else
+      fail(key, "expected a number");
     const bool low_ok = lower_open ? v > lower : v >= lower;
     if (!std::isfinite(v) || !low_ok || v > upper)
       fail(key, fmt::format("is {}, but must be {} {}{}", v, lower_open ? ">" : ">=", lower,
@@ -187,8 +190,8 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
   c.strength.min_n = st.optional_number("min_N", 0.0);
   c.strength.max_n = st.optional_number("max_N", 0.0);
   if (c.strength.min_n && c.strength.max_n && !(*c.strength.max_n > *c.strength.min_n))
-    st.fail("max_N", fmt::format("is {}, but must be > min_N = {}", *c.strength.max_n,
-                                 *c.strength.min_n));
+    st.fail("max_N",
+            fmt::format("is {}, but must be > min_N = {}", *c.strength.max_n, *c.strength.min_n));
   c.strength.seed = st.integer("seed", 11, 0);
   st.reject_unknown();
 
@@ -205,9 +208,13 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
 
   Table an(root["analysis"].as_table(), "analysis", source);
   const std::string mf = an.text("max_force", "tension_or_shear");
-  if (mf == "tension_or_shear") c.analysis.max_force = dem::MaxForceDefinition::tension_or_shear;
-  else if (mf == "magnitude") c.analysis.max_force = dem::MaxForceDefinition::magnitude;
-  else an.fail("max_force", fmt::format("is '{}', but must be \"tension_or_shear\" or \"magnitude\"", mf));
+  if (mf == "tension_or_shear")
+    c.analysis.max_force = dem::MaxForceDefinition::tension_or_shear;
+  else if (mf == "magnitude")
+    c.analysis.max_force = dem::MaxForceDefinition::magnitude;
+  else
+    an.fail("max_force",
+            fmt::format("is '{}', but must be \"tension_or_shear\" or \"magnitude\"", mf));
   c.analysis.force_bins = an.integer("force_bins", 0, 0);
   c.analysis.force_fit_quantile = an.number("force_fit_quantile", 0.99, 0.0, true, 1.0);
   c.analysis.parting_tolerance = an.number("parting_tolerance", 0.05, 0.0, true, 1.0);

@@ -19,14 +19,16 @@ namespace mixlab::workflows {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using apps::Figure;
 using apps::Series;
 using apps::SeriesStyle;
+using nlohmann::json;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::invalid_argument(fmt::format("{}: cannot read (is this a verify output folder?)", p.string()));
+  if (!in)
+    throw std::invalid_argument(
+        fmt::format("{}: cannot read (is this a verify output folder?)", p.string()));
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -79,7 +81,8 @@ Series line(std::string title, std::vector<double> x, std::vector<double> y, std
 
 json config_json(const VerifyConfig& c) {
   json s = {{"kind", c.specimen.kind == SpecimenConfig::Kind::synthetic ? "synthetic" : "image"},
-            {"pixel_mm", c.specimen.pixel_m * 1e3}, {"geometry", c.specimen.geometry},
+            {"pixel_mm", c.specimen.pixel_m * 1e3},
+            {"geometry", c.specimen.geometry},
             {"seed", c.specimen.seed}};
   if (c.specimen.kind == SpecimenConfig::Kind::synthetic) {
     s["gradation"] = c.specimen.gradation.string();
@@ -102,18 +105,21 @@ json config_json(const VerifyConfig& c) {
           {"specimen", s},
           {"materials", {{"file", c.materials.string()}, {"thickness_mm", c.thickness_m * 1e3}}},
           {"strength", st},
-          {"loading", {{"velocity_mm_s", c.loading.velocity_m_s * 1e3},
-                       {"stop_fraction", c.loading.stop_fraction},
-                       {"max_displacement_mm", c.loading.max_displacement_m * 1e3},
-                       {"max_steps", c.loading.max_steps}, {"record_every", c.loading.record_every},
-                       {"snapshot_every", c.loading.snapshot_every},
-                       {"unbreakable_factor", c.loading.unbreakable_factor},
-                       {"threads", c.loading.threads}}},
-          {"analysis", {{"max_force", std::string(dem::to_string(c.analysis.max_force))},
-                        {"force_bins", c.analysis.force_bins},
-                        {"force_fit_quantile", c.analysis.force_fit_quantile},
-                        {"parting_tolerance", c.analysis.parting_tolerance},
-                        {"breakage_levels", c.analysis.breakage_levels}}}};
+          {"loading",
+           {{"velocity_mm_s", c.loading.velocity_m_s * 1e3},
+            {"stop_fraction", c.loading.stop_fraction},
+            {"max_displacement_mm", c.loading.max_displacement_m * 1e3},
+            {"max_steps", c.loading.max_steps},
+            {"record_every", c.loading.record_every},
+            {"snapshot_every", c.loading.snapshot_every},
+            {"unbreakable_factor", c.loading.unbreakable_factor},
+            {"threads", c.loading.threads}}},
+          {"analysis",
+           {{"max_force", std::string(dem::to_string(c.analysis.max_force))},
+            {"force_bins", c.analysis.force_bins},
+            {"force_fit_quantile", c.analysis.force_fit_quantile},
+            {"parting_tolerance", c.analysis.parting_tolerance},
+            {"breakage_levels", c.analysis.breakage_levels}}}};
 }
 
 void write_verification(const fs::path& dir, VerifyData data, const json& provenance) {
@@ -136,7 +142,8 @@ fs::path build_report(const fs::path& dir) {
   try {
     doc = json::parse(read_text(json_file));
   } catch (const json::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}: not valid JSON ({})", json_file.string(), e.what()));
+    throw std::invalid_argument(
+        fmt::format("{}: not valid JSON ({})", json_file.string(), e.what()));
   }
   const json& specimen = section(doc, "specimen", json_file);
   const json& materials = section(doc, "materials", json_file);
@@ -161,12 +168,15 @@ fs::path build_report(const fs::path& dir) {
     const auto u = apps::read_csv_column(dir / "load_curve.csv", "displacement_mm", g);
     const auto p = apps::read_csv_column(dir / "load_curve.csv", "load_N", g);
     Figure f = apps::make_figure("IDT force-displacement", "strip closure (mm)", "load P (N)");
-    Series a = line("unbreakable bonds (x" + n3(run1.at("strength_factor")) + ")", {}, {}, "#1f77b4");
-    Series b = line("AA bonds from h, MM/AM x" + n3(run2.at("MM_AM_strength_factor")), {}, {}, "#d62728");
+    Series a =
+        line("unbreakable bonds (x" + n3(run1.at("strength_factor")) + ")", {}, {}, "#1f77b4");
+    Series b =
+        line("AA bonds from h, MM/AM x" + n3(run2.at("MM_AM_strength_factor")), {}, {}, "#d62728");
     for (std::size_t i = 0; i < u.values.size(); ++i)
       (u.groups[i] == "unbreakable" ? a : b).x.push_back(u.values[i]),
           (u.groups[i] == "unbreakable" ? a : b).y.push_back(p.values[i]);
-    Series s = line("load stages (I peak, II 50 % of peak, III 2 kN)", {}, {}, "#000000", SeriesStyle::points);
+    Series s = line("load stages (I peak, II 50 % of peak, III 2 kN)", {}, {}, "#000000",
+                    SeriesStyle::points);
     for (const auto& stg : run1.at("stages")) {
       s.x.push_back(stg.at("displacement_mm").get<double>());
       s.y.push_back(stg.at("load_N").get<double>());
@@ -178,8 +188,9 @@ fs::path build_report(const fs::path& dir) {
   }
   // Histogram of normalised forces with g.
   {
-    Figure f = apps::make_figure("Normalised maximum AA contact forces, all stages pooled",
-                                 "f = max contact force / stage mean (-)", "probability density (-)");
+    Figure f =
+        apps::make_figure("Normalised maximum AA contact forces, all stages pooled",
+                          "f = max contact force / stage mean (-)", "probability density (-)");
     Series h = line("DEM (n = " + std::to_string(ff.at("n").get<std::size_t>()) + ")",
                     ff.at("histogram").at("centre").get<std::vector<double>>(),
                     ff.at("histogram").at("density").get<std::vector<double>>(), "#999999",
@@ -190,8 +201,8 @@ fs::path build_report(const fs::path& dir) {
     for (const char* m : {"nls", "mle"}) {
       const json& k = ff.at(m);
       if (k.contains("failed")) continue;
-      const prob::ForcePdf g(k.at("a").get<double>(), k.at("b").get<double>(), k.at("c").get<double>(),
-                             k.at("d").get<double>());
+      const prob::ForcePdf g(k.at("a").get<double>(), k.at("b").get<double>(),
+                             k.at("c").get<double>(), k.at("d").get<double>());
       Series s = line(fmt::format("g, {} (area {:.3f})", m, g.area()), {}, {},
                       std::string(m) == "nls" ? "#1f77b4" : "#ff7f0e");
       for (int i = 0; i <= 300; ++i) {
@@ -210,10 +221,11 @@ fs::path build_report(const fs::path& dir) {
     g.group_column = "source";
     const auto v = apps::read_csv_column(dir / "strengths.csv", "strength_N", g);
     const double lo = st.at("min_N").get<double>();
-    const double hi = st.at("max_N").is_number() ? st.at("max_N").get<double>()
-                                                 : *std::max_element(v.values.begin(), v.values.end());
-    Figure f = apps::make_figure("Aggregate bond strength h (normal, truncated)", "bond strength (N)",
-                                 "probability density (1/N)");
+    const double hi = st.at("max_N").is_number()
+                          ? st.at("max_N").get<double>()
+                          : *std::max_element(v.values.begin(), v.values.end());
+    Figure f = apps::make_figure("Aggregate bond strength h (normal, truncated)",
+                                 "bond strength (N)", "probability density (1/N)");
     const bool lab = st.at("source") == "lab_csv";
     std::vector<double> sample;
     for (std::size_t i = 0; i < v.values.size(); ++i)
@@ -230,7 +242,8 @@ fs::path build_report(const fs::path& dir) {
     }
     for (int k = 0; k < bins; ++k) {
       hist.x.push_back(lo + (k + 0.5) * w);
-      hist.y.push_back(count[static_cast<std::size_t>(k)] / (static_cast<double>(sample.size()) * w));
+      hist.y.push_back(count[static_cast<std::size_t>(k)] /
+                       (static_cast<double>(sample.size()) * w));
     }
     const stats::Distribution h(stats::Family::normal,
                                 {st.at("mean_N").get<double>(), st.at("sd_N").get<double>()});
@@ -252,16 +265,18 @@ fs::path build_report(const fs::path& dir) {
     Figure f = apps::make_figure("Fracture probability: DEM against analytic (seed eq. 5.8)",
                                  "mean max AA contact force Fbar (N)",
                                  "broken AA bonds / initial AA bonds, P(Fbar) (-)");
-    f.series = {line("DEM: broken AA fraction", fb, apps::read_csv_column(a, "dem_broken_fraction").values,
-                     "#d62728", SeriesStyle::points),
-                line("P, empirical force distribution, h truncated", fb,
-                     apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
+    f.series = {
+        line("DEM: broken AA fraction", fb, apps::read_csv_column(a, "dem_broken_fraction").values,
+             "#d62728", SeriesStyle::points),
+        line("P, empirical force distribution, h truncated", fb,
+             apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
     if (cmp.contains("as_given")) {
-      // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on top.
+      // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on
+      // top.
       const std::string used = ff.at("used_for_P").get<std::string>();
       f.series.push_back(line(fmt::format("P, g as fitted (as given, area {:.3f}), h truncated",
-                                          ff.at(used).at("area").get<double>()), fb,
-                              apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
+                                          ff.at(used).at("area").get<double>()),
+                              fb, apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
       f.series.push_back(line("P, g normalised, h truncated", fb,
                               apps::read_csv_column(a, "P_normalized").values, "#2ca02c"));
     }
@@ -269,12 +284,14 @@ fs::path build_report(const fs::path& dir) {
     if (part.is_number()) {
       double top = 0.0;
       for (const auto& s : f.series) top = std::max(top, *std::max_element(s.y.begin(), s.y.end()));
-      f.series.push_back(line(fmt::format("curves part ({}): Fbar = {:.1f} N", primary, part.get<double>()),
-                              {part.get<double>(), part.get<double>()}, {0.0, top}, "#555555"));
+      f.series.push_back(
+          line(fmt::format("curves part ({}): Fbar = {:.1f} N", primary, part.get<double>()),
+               {part.get<double>(), part.get<double>()}, {0.0, top}, "#555555"));
     }
     f.x_min = 0.0;
     f.y_min = 0.0;
-    // Head room for the five-entry legend (gnuplot puts it top left/right, over the data otherwise).
+    // Head room for the five-entry legend (gnuplot puts it top left/right, over the data
+    // otherwise).
     double y_top = 0.0;
     for (const auto& s : f.series)
       for (double y : s.y) y_top = std::max(y_top, y);
@@ -289,29 +306,35 @@ fs::path build_report(const fs::path& dir) {
   b += "<h1>mixlab verify: DEM against the analytic fracture probability</h1>\n";
   const json& ca = cmp.at(primary);
   const json& ce = cmp.at("empirical");
-  const std::string source = primary == "as_given"
-                                 ? "the fitted g (" + ff.at("used_for_P").get<std::string>() + ", as given)"
-                                 : std::string("the empirical force distribution (no fit of g converged)");
+  const std::string source =
+      primary == "as_given"
+          ? "the fitted g (" + ff.at("used_for_P").get<std::string>() + ", as given)"
+          : std::string("the empirical force distribution (no fit of g converged)");
   const bool low_known = ca.contains("low_force_upto_fbar_N");
   b += "<p class=\"note\"><b>Summary.</b> " +
-       fmt::format("DEM broken-AA fraction against P(Fbar) from {}. {}They stay within {} of each other up to "
-                   "Fbar = {} N (largest difference {}); {}. Largest DEM - P over the run: {} at Fbar = {} N, "
-                   "where the DEM breaks more bonds than independent breakage predicts (the seed's finding at "
-                   "high force). With the empirical force distribution instead of g: within {} up to {} N, "
-                   "parting at {} N.",
-                   source,
-                   low_known ? fmt::format("At low force (Fbar ≤ {} N) they differ by at most {} (DEM - P). ",
-                                           n3(ca.at("low_force_upto_fbar_N")),
-                                           pct(ca.at("low_force_largest_difference_signed")))
-                             : std::string(),
-                   pct(ca.at("tolerance")), n3(ca.at("agreement_upto_fbar_N")),
-                   pct(ca.at("largest_agreement_difference")),
-                   ca.at("parting_fbar_N").is_number()
-                       ? "the curves part at Fbar = " + n3(ca.at("parting_fbar_N")) + " N"
-                       : std::string("they do not part over the recorded range"),
-                   pct(ca.at("largest_difference_signed")), n3(ca.at("largest_difference_fbar_N")),
-                   pct(ce.at("largest_agreement_difference")), n3(ce.at("agreement_upto_fbar_N")),
-                   n3(ce.at("parting_fbar_N"))) +
+       fmt::format(
+           "DEM broken-AA fraction against P(Fbar) from {}. {}They stay within {} of each other up "
+           "to "
+           "Fbar = {} N (largest difference {}); {}. Largest DEM - P over the run: {} at Fbar = {} "
+           "N, "
+           "where the DEM breaks more bonds than independent breakage predicts (the seed's finding "
+           "at "
+           "high force). With the empirical force distribution instead of g: within {} up to {} N, "
+           "parting at {} N.",
+           source,
+           low_known
+               ? fmt::format("At low force (Fbar ≤ {} N) they differ by at most {} (DEM - P). ",
+                             n3(ca.at("low_force_upto_fbar_N")),
+                             pct(ca.at("low_force_largest_difference_signed")))
+               : std::string(),
+           pct(ca.at("tolerance")), n3(ca.at("agreement_upto_fbar_N")),
+           pct(ca.at("largest_agreement_difference")),
+           ca.at("parting_fbar_N").is_number()
+               ? "the curves part at Fbar = " + n3(ca.at("parting_fbar_N")) + " N"
+               : std::string("they do not part over the recorded range"),
+           pct(ca.at("largest_difference_signed")), n3(ca.at("largest_difference_fbar_N")),
+           pct(ce.at("largest_agreement_difference")), n3(ce.at("agreement_upto_fbar_N")),
+           n3(ce.at("parting_fbar_N"))) +
        "</p>\n";
 
   b += "<h2>Inputs and conventions</h2>\n";
@@ -325,114 +348,153 @@ fs::path build_report(const fs::path& dir) {
       rows.push_back({table, k, v.is_string() ? v.get<std::string>() : v.dump()});
   }
   b += html_table({"section", "key", "value"}, rows);
-  b += "<ul>"
-       "<li>Maximum contact force: <code>" +
-       html_escape(inputs.at("analysis").at("max_force").get<std::string>()) +
-       "</code> (docs/design.md: tension_or_shear = max(max(-Fn, 0), |Fs|); magnitude = max(|Fn|, |Fs|)).</li>"
-       "<li>Forces for g: every initially bonded AA contact at the three load stages of the unbreakable run "
-       "(all bond strengths x" + n3(run1.at("strength_factor")) + ", as the seed did), each stage divided by its "
-       "own mean, pooled.</li>"
-       "<li>Fbar of the DEM curve: at each record of the breakable run, the mean maximum contact force over "
-       "the initially bonded AA contacts (broken ones included; separated ones count as zero).</li>"
-       "<li>Breakable run: each AA bond's normal and shear strength drawn from h truncated to [min, max] "
-       "(inversion, seeded); MM and AM bonds kept x" + n3(run2.at("MM_AM_strength_factor")) +
-       " so that only aggregate bonds break. " + html_escape(st.at("applied_as").get<std::string>()) + ".</li>"
-       "<li>Analytic P(Fbar): seed eq. 5.8, h truncated, not renormalised (its mass in range is " +
-       n3(st.at("mass_in_range")) + "). " +
-       (ff.at("used_for_P") == "none"
-            ? std::string("Neither fit of g converged (see the g section), so P uses the empirical survival "
-                          "function of the normalised forces in place of the integral of g.")
-            : "g: the " + html_escape(ff.at("used_for_P").get<std::string>()) + " fit, once as given (area " +
-                  n3(ff.at(ff.at("used_for_P").get<std::string>()).at("area")) +
-                  ") and once divided by its area (limits of P as Fbar grows: " + n3(an.at("limit_as_given")) +
-                  " and " + n3(an.at("limit_normalized")) +
-                  "); also with the empirical survival function of the normalised forces in place of g.") +
-       "</li>"
-       "<li>Comparison on the loading branch of the DEM curve (records while Fbar rises). The curves part at "
-       "the first Fbar where |DEM - P| exceeds the tolerance.</li>"
-       "<li>Materials: <code>" + html_escape(materials.at("file").get<std::string>()) +
-       "</code>, converted to the specimen's resolution (bond strengths x" + n3(materials.at("bond_strength_factor")) +
-       ", stiffnesses x" + n3(materials.at("stiffness_factor")) + ").</li></ul>\n";
+  b +=
+      "<ul>"
+      "<li>Maximum contact force: <code>" +
+      html_escape(inputs.at("analysis").at("max_force").get<std::string>()) +
+      "</code> (docs/design.md: tension_or_shear = max(max(-Fn, 0), |Fs|); magnitude = max(|Fn|, "
+      "|Fs|)).</li>"
+      "<li>Forces for g: every initially bonded AA contact at the three load stages of the "
+      "unbreakable run "
+      "(all bond strengths x" +
+      n3(run1.at("strength_factor")) +
+      ", as the seed did), each stage divided by its "
+      "own mean, pooled.</li>"
+      "<li>Fbar of the DEM curve: at each record of the breakable run, the mean maximum contact "
+      "force over "
+      "the initially bonded AA contacts (broken ones included; separated ones count as zero).</li>"
+      "<li>Breakable run: each AA bond's normal and shear strength drawn from h truncated to [min, "
+      "max] "
+      "(inversion, seeded); MM and AM bonds kept x" +
+      n3(run2.at("MM_AM_strength_factor")) + " so that only aggregate bonds break. " +
+      html_escape(st.at("applied_as").get<std::string>()) +
+      ".</li>"
+      "<li>Analytic P(Fbar): seed eq. 5.8, h truncated, not renormalised (its mass in range is " +
+      n3(st.at("mass_in_range")) + "). " +
+      (ff.at("used_for_P") == "none"
+           ? std::string(
+                 "Neither fit of g converged (see the g section), so P uses the empirical survival "
+                 "function of the normalised forces in place of the integral of g.")
+           : "g: the " + html_escape(ff.at("used_for_P").get<std::string>()) +
+                 " fit, once as given (area " +
+                 n3(ff.at(ff.at("used_for_P").get<std::string>()).at("area")) +
+                 ") and once divided by its area (limits of P as Fbar grows: " +
+                 n3(an.at("limit_as_given")) + " and " + n3(an.at("limit_normalized")) +
+                 "); also with the empirical survival function of the normalised forces in place "
+                 "of g.") +
+      "</li>"
+      "<li>Comparison on the loading branch of the DEM curve (records while Fbar rises). The "
+      "curves part at "
+      "the first Fbar where |DEM - P| exceeds the tolerance.</li>"
+      "<li>Materials: <code>" +
+      html_escape(materials.at("file").get<std::string>()) +
+      "</code>, converted to the specimen's resolution (bond strengths x" +
+      n3(materials.at("bond_strength_factor")) + ", stiffnesses x" +
+      n3(materials.at("stiffness_factor")) + ").</li></ul>\n";
 
   b += "<h2>Specimen</h2>\n<div class=\"figures\"><img alt=\"specimen\" style=\"max-width:400px\" "
-       "src=\"data:image/png;base64," + base64(read_text(dir / "specimen.png")) + "\"></div>\n";
-  b += "<p>" + html_escape(fmt::format("{} specimen, {} mm disk at {} mm pixels: {} disks, {} grains, aggregate "
-                                       "area fraction {:.3f}. Grains coloured by id, matrix grey.",
-                                       specimen.at("kind").get<std::string>(), n3(specimen.at("diameter_mm")),
-                                       n3(specimen.at("pixel_mm")), specimen.at("disks").get<std::size_t>(),
-                                       specimen.at("grains").get<int>(),
-                                       specimen.at("aggregate_fraction").get<double>())) + "</p>\n";
+       "src=\"data:image/png;base64," +
+       base64(read_text(dir / "specimen.png")) + "\"></div>\n";
+  b += "<p>" +
+       html_escape(fmt::format(
+           "{} specimen, {} mm disk at {} mm pixels: {} disks, {} grains, aggregate "
+           "area fraction {:.3f}. Grains coloured by id, matrix grey.",
+           specimen.at("kind").get<std::string>(), n3(specimen.at("diameter_mm")),
+           n3(specimen.at("pixel_mm")), specimen.at("disks").get<std::size_t>(),
+           specimen.at("grains").get<int>(), specimen.at("aggregate_fraction").get<double>())) +
+       "</p>\n";
 
   b += "<h2>Force-displacement and load stages</h2>\n<div class=\"figures\">" +
        apps::inline_svg(fig / "force_displacement.svg") + "</div>\n";
   rows.clear();
   for (const auto& s : run1.at("stages"))
-    rows.push_back({s.at("stage").get<std::string>(), std::to_string(s.at("step").get<std::size_t>()),
-                    n3(s.at("load_N")), n3(s.at("displacement_mm")),
-                    std::to_string(s.at("aa_contacts").get<std::size_t>()), n3(s.at("mean_max_force_N"))});
-  b += html_table({"stage", "step", "load (N)", "closure (mm)", "AA contacts", "mean max force (N)"}, rows);
-  b += "<p>" + html_escape(fmt::format(
-                   "Unbreakable run: peak {} N at {} mm ({}; {} steps, dt {:.3g} s, strip speed {} mm/s). "
-                   "Breakable run: peak {} N, stopped by {} after {} steps, final broken AA fraction {}.",
-                   n3(run1.at("peak_load_N")), n3(run1.at("displacement_at_peak_mm")),
-                   run1.at("outcome").get<std::string>(), run1.at("steps").get<std::size_t>(),
-                   run1.at("time_step_s").get<double>(), n3(run1.at("velocity_mm_s")),
-                   n3(run2.at("peak_load_N")), run2.at("stopped_by").get<std::string>(),
-                   run2.at("steps").get<std::size_t>(), pct(run2.at("final_broken_fraction")))) + "</p>\n";
+    rows.push_back(
+        {s.at("stage").get<std::string>(), std::to_string(s.at("step").get<std::size_t>()),
+         n3(s.at("load_N")), n3(s.at("displacement_mm")),
+         std::to_string(s.at("aa_contacts").get<std::size_t>()), n3(s.at("mean_max_force_N"))});
+  b += html_table(
+      {"stage", "step", "load (N)", "closure (mm)", "AA contacts", "mean max force (N)"}, rows);
+  b += "<p>" +
+       html_escape(fmt::format(
+           "Unbreakable run: peak {} N at {} mm ({}; {} steps, dt {:.3g} s, strip speed {} mm/s). "
+           "Breakable run: peak {} N, stopped by {} after {} steps, final broken AA fraction {}.",
+           n3(run1.at("peak_load_N")), n3(run1.at("displacement_at_peak_mm")),
+           run1.at("outcome").get<std::string>(), run1.at("steps").get<std::size_t>(),
+           run1.at("time_step_s").get<double>(), n3(run1.at("velocity_mm_s")),
+           n3(run2.at("peak_load_N")), run2.at("stopped_by").get<std::string>(),
+           run2.at("steps").get<std::size_t>(), pct(run2.at("final_broken_fraction")))) +
+       "</p>\n";
 
-  b += "<h2>Internal-force PDF g</h2>\n<div class=\"figures\">" + apps::inline_svg(fig / "force_histogram.svg") +
-       "</div>\n";
+  b += "<h2>Internal-force PDF g</h2>\n<div class=\"figures\">" +
+       apps::inline_svg(fig / "force_histogram.svg") + "</div>\n";
   rows.clear();
   std::string fit_notes;
   for (const char* m : {"nls", "mle"}) {
     const json& k = ff.at(m);
     if (k.contains("failed")) {
       rows.push_back({m, "no fit (below)", "", "", "", "", "", "", "no"});
-      fit_notes += "<li>" + std::string(m) + ": " + html_escape(k.at("failed").get<std::string>()) + ".</li>";
+      fit_notes += "<li>" + std::string(m) + ": " + html_escape(k.at("failed").get<std::string>()) +
+                   ".</li>";
       continue;
     }
     if (k.value("a_at_bound", false))
-      fit_notes += "<li>" + std::string(m) + ": converged, " + html_escape(k.at("termination").get<std::string>()) +
-                   ". The constrained optimum lies on the bound a = 0, so a has no standard error; those of "
-                   "b, c, d are of the 3-coefficient fit.</li>";
+      fit_notes +=
+          "<li>" + std::string(m) + ": converged, " +
+          html_escape(k.at("termination").get<std::string>()) +
+          ". The constrained optimum lies on the bound a = 0, so a has no standard error; those of "
+          "b, c, d are of the 3-coefficient fit.</li>";
     const auto& se = k.at("std_errors");
     auto cs = [&](const char* c, int i) {
-      return se[static_cast<std::size_t>(i)].is_number() ? n3(k.at(c)) + " ± " + n3(se[static_cast<std::size_t>(i)])
-                                                         : n3(k.at(c)) + " (bound)";
+      return se[static_cast<std::size_t>(i)].is_number()
+                 ? n3(k.at(c)) + " ± " + n3(se[static_cast<std::size_t>(i)])
+                 : n3(k.at(c)) + " (bound)";
     };
-    rows.push_back({m, cs("a", 0), cs("b", 1), cs("c", 2), cs("d", 3), n3(k.at("r_squared")), n3(k.at("area")),
-                    n3(k.at("mean")), k.at("converged").get<bool>() ? "yes" : "no"});
+    rows.push_back({m, cs("a", 0), cs("b", 1), cs("c", 2), cs("d", 3), n3(k.at("r_squared")),
+                    n3(k.at("area")), n3(k.at("mean")),
+                    k.at("converged").get<bool>() ? "yes" : "no"});
   }
-  b += html_table({"method", "a", "b", "c", "d", "R^2 (histogram)", "area", "mean", "converged"}, rows);
-  b += "<p>g(f) = (f + a)^b exp(-c f - d) (Marketos &amp; Bolton 2007, seed eq. 5.1), a &ge; 0, b &gt; -1, "
-       "c &gt; 0; coefficient ± standard error. Convention (seed ch. V): the maximum contact force <code>" +
-       html_escape(ff.value("force_measure", inputs.at("analysis").at("max_force").get<std::string>())) +
-       "</code> of " + html_escape(ff.value("contacts", std::string("every initially bonded AA contact"))) +
+  b += html_table({"method", "a", "b", "c", "d", "R^2 (histogram)", "area", "mean", "converged"},
+                  rows);
+  b += "<p>g(f) = (f + a)^b exp(-c f - d) (Marketos &amp; Bolton 2007, seed eq. 5.1), a &ge; 0, b "
+       "&gt; -1, "
+       "c &gt; 0; coefficient ± standard error. Convention (seed ch. V): the maximum contact force "
+       "<code>" +
+       html_escape(
+           ff.value("force_measure", inputs.at("analysis").at("max_force").get<std::string>())) +
+       "</code> of " +
+       html_escape(ff.value("contacts", std::string("every initially bonded AA contact"))) +
        ", n = " + std::to_string(ff.at("n").get<std::size_t>()) + ", " +
-       html_escape(ff.at("normalisation").get<std::string>()) + ". NLS (the seed's SPSS regression) fits g to " +
+       html_escape(ff.at("normalisation").get<std::string>()) +
+       ". NLS (the seed's SPSS regression) fits g to " +
        html_escape(ff.value("histogram_rule", std::string("the histogram"))) +
-       "; MLE fits the normalised forces themselves. R^2 of both on the NLS histogram; area and mean of g "
+       "; MLE fits the normalised forces themselves. R^2 of both on the NLS histogram; area and "
+       "mean of g "
        "over [0, inf) (the seed's Table 5.2 fits have area 0.05-0.21 and mean 0.69-0.86).</p>\n";
   if (!fit_notes.empty()) b += "<ul>" + fit_notes + "</ul>\n";
 
-  b += "<h2>Strength distribution h</h2>\n<div class=\"figures\">" + apps::inline_svg(fig / "strength.svg") +
-       "</div>\n";
-  b += "<p>" + html_escape(fmt::format("Source: {}. Normal, mean {} N, sd {} N, on [{}, {}] N (mass {} of h in range); "
-                                       "{} AA bonds drawn, mean {} N.",
-                                       st.at("source").get<std::string>(), n3(st.at("mean_N")), n3(st.at("sd_N")),
-                                       n3(st.at("min_N")), n3(st.at("max_N")), n3(st.at("mass_in_range")),
-                                       st.at("drawn").at("n").get<std::size_t>(), n3(st.at("drawn").at("mean_N")))) +
+  b += "<h2>Strength distribution h</h2>\n<div class=\"figures\">" +
+       apps::inline_svg(fig / "strength.svg") + "</div>\n";
+  b += "<p>" +
+       html_escape(fmt::format(
+           "Source: {}. Normal, mean {} N, sd {} N, on [{}, {}] N (mass {} of h in range); "
+           "{} AA bonds drawn, mean {} N.",
+           st.at("source").get<std::string>(), n3(st.at("mean_N")), n3(st.at("sd_N")),
+           n3(st.at("min_N")), n3(st.at("max_N")), n3(st.at("mass_in_range")),
+           st.at("drawn").at("n").get<std::size_t>(), n3(st.at("drawn").at("mean_N")))) +
        "</p>\n";
   if (st.contains("chi_square")) {
     const json& c = st.at("chi_square");
     rows.clear();
     for (const auto& cell : c.at("cells"))
-      rows.push_back({n3(cell.at("lower")), n3(cell.at("upper")), n3(cell.at("observed")), n3(cell.at("expected"))});
+      rows.push_back({n3(cell.at("lower")), n3(cell.at("upper")), n3(cell.at("observed")),
+                      n3(cell.at("expected"))});
     b += html_table({"lower (N)", "upper (N)", "observed", "expected"}, rows);
-    b += "<p>" + html_escape(fmt::format("Chi-square {} on {} df, p = {} ({} at alpha 0.05); KS {}, AD {}.",
-                                         n3(c.at("statistic")), c.at("df").get<int>(), n3(c.at("p_value")),
-                                         c.at("rejected").get<bool>() ? "rejected" : "not rejected",
-                                         n3(st.at("ks")), n3(st.at("ad")))) + "</p>\n";
+    b += "<p>" +
+         html_escape(fmt::format("Chi-square {} on {} df, p = {} ({} at alpha 0.05); KS {}, AD {}.",
+                                 n3(c.at("statistic")), c.at("df").get<int>(), n3(c.at("p_value")),
+                                 c.at("rejected").get<bool>() ? "rejected" : "not rejected",
+                                 n3(st.at("ks")), n3(st.at("ad")))) +
+         "</p>\n";
   } else {
     b += "<p>Parameters given (no lab sample, so no goodness-of-fit test).</p>\n";
   }
@@ -443,36 +505,44 @@ fs::path build_report(const fs::path& dir) {
   for (const char* conv : {"as_given", "normalized", "empirical"}) {
     if (!cmp.contains(conv)) continue;
     const json& c = cmp.at(conv);
-    rows.push_back({conv, c.contains("low_force_upto_fbar_N")
-                              ? pct(c.at("low_force_largest_difference_signed")) + " (Fbar ≤ " +
-                                    n3(c.at("low_force_upto_fbar_N")) + " N)"
-                              : std::string("n/a"),
+    rows.push_back({conv,
+                    c.contains("low_force_upto_fbar_N")
+                        ? pct(c.at("low_force_largest_difference_signed")) + " (Fbar ≤ " +
+                              n3(c.at("low_force_upto_fbar_N")) + " N)"
+                        : std::string("n/a"),
                     pct(c.at("largest_agreement_difference")), n3(c.at("agreement_upto_fbar_N")),
                     n3(c.at("parting_fbar_N")), pct(c.at("largest_difference_signed")),
                     n3(c.at("largest_difference_fbar_N"))});
   }
-  b += html_table({"force distribution in P", "DEM - P at low force", "largest |DEM - P| before parting", "agreement up to Fbar (N)",
-                   "parting Fbar (N)", "largest DEM - P", "at Fbar (N)"},
-                  rows);
+  b += html_table(
+      {"force distribution in P", "DEM - P at low force", "largest |DEM - P| before parting",
+       "agreement up to Fbar (N)", "parting Fbar (N)", "largest DEM - P", "at Fbar (N)"},
+      rows);
 
   b += "<h2>Breakage limits</h2>\n";
   rows.clear();
   for (const auto& l : limits)
-    rows.push_back({pct(l.at("level")), n3(l.at("analytic_as_given_N")), n3(l.at("analytic_normalized_N")),
-                    n3(l.at("analytic_empirical_N")), n3(l.at("dem_N"))});
-  b += html_table({"fraction broken", "Fbar, analytic as given (N)", "Fbar, analytic normalised (N)", "Fbar, analytic empirical (N)",
-                   "Fbar, DEM interpolated (N)"},
-                  rows);
-  b += "<p>Analytic: the Fbar where P reaches the level (prob breakage_limit; n/a when the level is above the "
+    rows.push_back({pct(l.at("level")), n3(l.at("analytic_as_given_N")),
+                    n3(l.at("analytic_normalized_N")), n3(l.at("analytic_empirical_N")),
+                    n3(l.at("dem_N"))});
+  b +=
+      html_table({"fraction broken", "Fbar, analytic as given (N)", "Fbar, analytic normalised (N)",
+                  "Fbar, analytic empirical (N)", "Fbar, DEM interpolated (N)"},
+                 rows);
+  b += "<p>Analytic: the Fbar where P reaches the level (prob breakage_limit; n/a when the level "
+       "is above the "
        "limit of P). DEM: linear interpolation of the recorded curve at its first crossing.</p>\n";
 
   b += "<h2>Provenance</h2>\n";
   rows.clear();
-  for (const auto& [k, v] : prov.items()) rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
+  for (const auto& [k, v] : prov.items())
+    rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
   rows.push_back({"verification run time (s)", n3(doc.at("run_s"))});
   b += html_table({"item", "value"}, rows);
-  b += "<p>Tables beside this page: load_curve.csv, forces.csv, breakage.csv, analytic.csv, strengths.csv; "
-       "every number in report.json; figures in figures/ (SVG and PNG). Rebuild with <code>mixlab report " +
+  b += "<p>Tables beside this page: load_curve.csv, forces.csv, breakage.csv, analytic.csv, "
+       "strengths.csv; "
+       "every number in report.json; figures in figures/ (SVG and PNG). Rebuild with <code>mixlab "
+       "report " +
        html_escape(dir.string()) + "</code>.</p>\n";
   const fs::path html = dir / "report.html";
   apps::write_file_atomic(html, apps::html_page("mixlab verify report", b));

@@ -28,10 +28,12 @@ std::function<void(const VerifyProgress&)> progress_printer(std::FILE* stream) {
     s->phase = p.phase;
     const double t = std::chrono::duration<double>(now - s->start).count();
     if (running)
-      fmt::print(stream, "\r[{:6.1f} s] {:11s} step {:7d}  closure {:6.3f} mm  load {:8.1f} N  peak {:8.1f} N{}  ",
-                 t, p.phase, p.step, p.displacement_m * 1e3, p.load_n, p.peak_n,
-                 p.phase == "breakable" ? fmt::format("  broken AA {:5.1f} %", 100.0 * p.broken_fraction)
-                                        : std::string());
+      fmt::print(
+          stream,
+          "\r[{:6.1f} s] {:11s} step {:7d}  closure {:6.3f} mm  load {:8.1f} N  peak {:8.1f} N{}  ",
+          t, p.phase, p.step, p.displacement_m * 1e3, p.load_n, p.peak_n,
+          p.phase == "breakable" ? fmt::format("  broken AA {:5.1f} %", 100.0 * p.broken_fraction)
+                                 : std::string());
     else
       fmt::print(stream, "[{:6.1f} s] {}", t, p.phase);
     std::fflush(stream);

@@ -33,8 +33,12 @@ using nlohmann::json;
 constexpr auto AA = dem::ContactType::aggregate_aggregate;
 
 // JSON has no NaN or infinity: such numbers become null.
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+json opt(const std::optional<double>& v) {
+  return v ? num(*v) : json(nullptr);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -71,26 +75,33 @@ sp::Raster build_raster(const SpecimenConfig& s, json& info) {
   io.geometry = sp::Geometry::disk100;
   io.aggregate_dark = s.aggregate_dark;
   const sp::ImageSpecimen image = sp::raster_from_image(sp::read_grey_image(s.image), io);
-  info = {{"kind", "image"}, {"image", s.image.string()}, {"threshold", "otsu"},
-          {"levels", image.levels}, {"aggregate_dark", s.aggregate_dark}};
+  info = {{"kind", "image"},
+          {"image", s.image.string()},
+          {"threshold", "otsu"},
+          {"levels", image.levels},
+          {"aggregate_dark", s.aggregate_dark}};
   return image.raster;
 }
 
 json fit_json(const prob::ForceFitResult& f) {
   const auto& k = f.pdf.coefficients();
-  return {{"method", std::string(prob::to_string(f.method))},
-          {"a", k.a}, {"b", k.b}, {"c", k.c}, {"d", k.d},
-          {"std_errors", {num(f.std_errors[0]), num(f.std_errors[1]), num(f.std_errors[2]),
-                          num(f.std_errors[3])}},
-          {"r_squared", num(f.r_squared)},
-          {"log_likelihood", num(f.log_likelihood)},
-          {"area", num(f.pdf.area())},
-          {"mean", num(f.pdf.mean())},
-          {"n", f.n},
-          {"converged", f.summary.converged},
-          {"a_at_bound", f.summary.a_at_bound},
-          {"start", f.summary.start},
-          {"termination", f.summary.termination}};
+  return {
+      {"method", std::string(prob::to_string(f.method))},
+      {"a", k.a},
+      {"b", k.b},
+      {"c", k.c},
+      {"d", k.d},
+      {"std_errors",
+       {num(f.std_errors[0]), num(f.std_errors[1]), num(f.std_errors[2]), num(f.std_errors[3])}},
+      {"r_squared", num(f.r_squared)},
+      {"log_likelihood", num(f.log_likelihood)},
+      {"area", num(f.pdf.area())},
+      {"mean", num(f.pdf.mean())},
+      {"n", f.n},
+      {"converged", f.summary.converged},
+      {"a_at_bound", f.summary.a_at_bound},
+      {"start", f.summary.start},
+      {"termination", f.summary.termination}};
 }
 
 struct BreakRecord {
@@ -138,8 +149,9 @@ VerifyData run_verification(const VerifyConfig& config,
                       {"calibrated", conv.calibrated},
                       {"bond_strength_factor", conv.strength_factor},
                       {"stiffness_factor", conv.stiffness_factor},
-                      {"rule", "materials strengths x (d/d0)(t/t0), stiffnesses x (t/t0) "
-                               "(lab/specimen_model.h)"}};
+                      {"rule",
+                       "materials strengths x (d/d0)(t/t0), stiffnesses x (t/t0) "
+                       "(lab/specimen_model.h)"}};
 
   lab::SpecimenModelOptions mo;
   mo.thickness_m = config.thickness_m;
@@ -163,7 +175,8 @@ VerifyData run_verification(const VerifyConfig& config,
 
   std::string curve_csv = "run,step,displacement_mm,load_N\n";
   for (const auto& p : r1.curve)
-    curve_csv += fmt::format("unbreakable,{},{:.9g},{:.9g}\n", p.step, p.displacement * 1e3, p.load);
+    curve_csv +=
+        fmt::format("unbreakable,{},{:.9g},{:.9g}\n", p.step, p.displacement * 1e3, p.load);
 
   std::vector<double> forces;
   std::vector<std::string> labels;
@@ -178,34 +191,43 @@ VerifyData run_verification(const VerifyConfig& config,
         forces.push_back(c.max_force);
         labels.emplace_back(lab::to_string(s.stage));
         const bool same_grain = s.snapshot.disks[c.i].grain == s.snapshot.disks[c.j].grain;
-        force_details.push_back(fmt::format("{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{}", c.fn, c.fs,
-                                            c.point.x * 1e3, c.point.y * 1e3, c.normal.x, c.normal.y,
-                                            same_grain ? 1 : 0));
+        force_details.push_back(fmt::format("{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{}", c.fn,
+                                            c.fs, c.point.x * 1e3, c.point.y * 1e3, c.normal.x,
+                                            c.normal.y, same_grain ? 1 : 0));
         sum += c.max_force;
         ++n;
       }
-    stages.push_back({{"stage", std::string(lab::to_string(s.stage))}, {"step", s.step},
-                      {"load_N", s.load}, {"displacement_mm", s.displacement * 1e3},
-                      {"aa_contacts", n}, {"mean_max_force_N", n ? sum / static_cast<double>(n) : 0.0}});
+    stages.push_back({{"stage", std::string(lab::to_string(s.stage))},
+                      {"step", s.step},
+                      {"load_N", s.load},
+                      {"displacement_mm", s.displacement * 1e3},
+                      {"aa_contacts", n},
+                      {"mean_max_force_N", n ? sum / static_cast<double>(n) : 0.0}});
   }
-  doc["unbreakable_run"] = {
-      {"strength_factor", config.loading.unbreakable_factor},
-      {"disks", r1.disks}, {"bonds", r1.bonds}, {"time_step_s", r1.time_step},
-      {"velocity_mm_s", r1.velocity * 1e3}, {"steps", r1.steps},
-      {"outcome", std::string(lab::to_string(r1.outcome))},
-      {"peak_load_N", r1.peak_load}, {"displacement_at_peak_mm", r1.displacement_at_peak * 1e3},
-      {"tensile_strength_kPa", r1.strength * 1e-3}, {"stages", stages},
-      {"run_s", r1.run_seconds + r1.rerun_seconds}};
+  doc["unbreakable_run"] = {{"strength_factor", config.loading.unbreakable_factor},
+                            {"disks", r1.disks},
+                            {"bonds", r1.bonds},
+                            {"time_step_s", r1.time_step},
+                            {"velocity_mm_s", r1.velocity * 1e3},
+                            {"steps", r1.steps},
+                            {"outcome", std::string(lab::to_string(r1.outcome))},
+                            {"peak_load_N", r1.peak_load},
+                            {"displacement_at_peak_mm", r1.displacement_at_peak * 1e3},
+                            {"tensile_strength_kPa", r1.strength * 1e-3},
+                            {"stages", stages},
+                            {"run_s", r1.run_seconds + r1.rerun_seconds}};
   if (forces.size() < 10)
     throw std::runtime_error(fmt::format(
         "verify: only {} AA contact forces at the load stages (the specimen has too few aggregate "
-        "contacts, or the unbreakable run reached no stage)", forces.size()));
+        "contacts, or the unbreakable run reached no stage)",
+        forces.size()));
 
   // ---- 2. g by NLS and MLE ----------------------------------------------------------------
   report({"fit"});
   const std::vector<double> normalised = prob::normalize_by_stage_mean(forces, labels);
   for (std::size_t i = 0; i < forces.size(); ++i)
-    forces_csv += fmt::format("{},{:.9g},{:.9g},{}\n", labels[i], forces[i], normalised[i], force_details[i]);
+    forces_csv +=
+        fmt::format("{},{:.9g},{:.9g},{}\n", labels[i], forces[i], normalised[i], force_details[i]);
   prob::ForceFitOptions fo;
   fo.bins = config.analysis.force_bins;
   fo.fit_quantile = config.analysis.force_fit_quantile;
@@ -215,23 +237,27 @@ VerifyData run_verification(const VerifyConfig& config,
   std::optional<prob::ForceFitResult> fits[2];
   // The histogram the NLS regresses on (and the report plots): equal-width bins on [0, the
   // force_fit_quantile quantile], density = count / (all n * width) (prob/force_fit.h).
-  const double hist_upper = fo.fit_quantile < 1.0 ? prob::force_quantile(normalised, fo.fit_quantile)
-                                                  : *std::max_element(normalised.begin(), normalised.end());
+  const double hist_upper = fo.fit_quantile < 1.0
+                                ? prob::force_quantile(normalised, fo.fit_quantile)
+                                : *std::max_element(normalised.begin(), normalised.end());
   const auto binned = static_cast<std::size_t>(std::count_if(
       normalised.begin(), normalised.end(), [&](double x) { return x <= hist_upper; }));
   const prob::DensityHistogram histogram = prob::density_histogram(
       normalised, fo.bins ? fo.bins : prob::default_force_bins(binned), hist_upper);
-  json fit_doc = {{"n", normalised.size()},
-                  {"normalisation", "each stage's forces / that stage's mean, then pooled"},
-                  {"force_measure", std::string(dem::to_string(config.analysis.max_force))},
-                  {"contacts", "every initially bonded aggregate-aggregate contact at Case I, II, III "
-                               "of the unbreakable run"},
-                  {"histogram_rule",
-                   fmt::format("{} equal-width bins on [0, {:.4g}] (the {} quantile); density = count / "
-                               "(n width) with all n, so the {} forces above are outside the bins",
-                               histogram.centre.size(), hist_upper, fo.fit_quantile, normalised.size() - binned)},
-                  {"histogram_upper", hist_upper},
-                  {"forces_above_histogram", normalised.size() - binned}};
+  json fit_doc = {
+      {"n", normalised.size()},
+      {"normalisation", "each stage's forces / that stage's mean, then pooled"},
+      {"force_measure", std::string(dem::to_string(config.analysis.max_force))},
+      {"contacts",
+       "every initially bonded aggregate-aggregate contact at Case I, II, III "
+       "of the unbreakable run"},
+      {"histogram_rule",
+       fmt::format("{} equal-width bins on [0, {:.4g}] (the {} quantile); density = count / "
+                   "(n width) with all n, so the {} forces above are outside the bins",
+                   histogram.centre.size(), hist_upper, fo.fit_quantile,
+                   normalised.size() - binned)},
+      {"histogram_upper", hist_upper},
+      {"forces_above_histogram", normalised.size() - binned}};
   const prob::ForceFitMethod methods[2] = {prob::ForceFitMethod::nls, prob::ForceFitMethod::mle};
   for (int m = 0; m < 2; ++m) {
     fo.method = methods[m];
@@ -246,7 +272,8 @@ VerifyData run_verification(const VerifyConfig& config,
     }
   }
   const prob::ForceFitResult* g_fit = fits[0] ? &*fits[0] : fits[1] ? &*fits[1] : nullptr;
-  fit_doc["histogram"] = {{"centre", histogram.centre}, {"density", histogram.density}, {"width", histogram.width}};
+  fit_doc["histogram"] = {
+      {"centre", histogram.centre}, {"density", histogram.density}, {"width", histogram.width}};
   fit_doc["used_for_P"] = g_fit ? std::string(prob::to_string(g_fit->method)) : std::string("none");
   doc["force_fit"] = fit_doc;
 
@@ -269,17 +296,25 @@ VerifyData run_verification(const VerifyConfig& config,
     h_max = config.strength.max_n.value_or(*hi_it);
     json cells = json::array();
     for (const auto& c : f.chi_square.cells)
-      cells.push_back({{"lower", num(c.lower)}, {"upper", num(c.upper)}, {"observed", c.observed},
+      cells.push_back({{"lower", num(c.lower)},
+                       {"upper", num(c.upper)},
+                       {"observed", c.observed},
                        {"expected", c.expected}});
-    strength = {{"source", "lab_csv"}, {"file", config.strength.lab_csv->string()},
-                {"column", config.strength.column}, {"n", data.values.size()},
+    strength = {{"source", "lab_csv"},
+                {"file", config.strength.lab_csv->string()},
+                {"column", config.strength.column},
+                {"n", data.values.size()},
                 {"std_errors", {num(f.fit.std_errors[0]), num(f.fit.std_errors[1])}},
                 {"log_likelihood", num(f.fit.log_likelihood)},
-                {"chi_square", {{"statistic", num(f.chi_square.statistic)}, {"df", f.chi_square.df},
-                                {"p_value", num(f.chi_square.p_value)},
-                                {"critical_value", num(f.chi_square.critical_value)},
-                                {"rejected", f.chi_square.rejected}, {"cells", cells}}},
-                {"ks", num(f.edf.ks)}, {"ad", num(f.edf.ad)}};
+                {"chi_square",
+                 {{"statistic", num(f.chi_square.statistic)},
+                  {"df", f.chi_square.df},
+                  {"p_value", num(f.chi_square.p_value)},
+                  {"critical_value", num(f.chi_square.critical_value)},
+                  {"rejected", f.chi_square.rejected},
+                  {"cells", cells}}},
+                {"ks", num(f.edf.ks)},
+                {"ad", num(f.edf.ad)}};
     for (double v : data.values) strengths_csv += fmt::format("lab,{:.9g}\n", v);
   } else {
     h = stats::Distribution(stats::Family::normal, {config.strength.mean_n, config.strength.sd_n});
@@ -310,7 +345,8 @@ VerifyData run_verification(const VerifyConfig& config,
     if (breakable.type_of(b.i, b.j) != AA) continue;
     const double u = uniform_open01(engine);
     // A zero strength would make a bond that can never hold; 1 mN is far below any load here.
-    const double phi = std::clamp(h->quantile(lo_cdf + u * (hi_cdf - lo_cdf)), std::max(h_min, 1e-3), h_max);
+    const double phi =
+        std::clamp(h->quantile(lo_cdf + u * (hi_cdf - lo_cdf)), std::max(h_min, 1e-3), h_max);
     b.n_strength = phi;
     b.s_strength = phi;
     drawn.push_back(phi);
@@ -415,7 +451,8 @@ VerifyData run_verification(const VerifyConfig& config,
     double sum = 0.0;
     for (int k = 0; k <= m; ++k) {
       const double phi = h_min + w * k;
-      const auto above = sorted_f.end() - std::upper_bound(sorted_f.begin(), sorted_f.end(), phi / fbar);
+      const auto above =
+          sorted_f.end() - std::upper_bound(sorted_f.begin(), sorted_f.end(), phi / fbar);
       const double surv = static_cast<double>(above) / static_cast<double>(sorted_f.size());
       sum += (k == 0 || k == m ? 0.5 : 1.0) * h->pdf(phi) * surv;
     }
@@ -442,13 +479,14 @@ VerifyData run_verification(const VerifyConfig& config,
     }
     analytic_csv += "\n";
   }
-  doc["analytic"] = {{"force_pdf", g_fit ? std::string(prob::to_string(g_fit->method)) + " fit of step 2"
-                                         : std::string("none (both fits failed)")},
-                     {"strength_convention", "truncated"},
-                     {"empirical", "eq. 5.8 with the empirical survival function of the normalised forces"},
-                     {"limit_as_given", p_given ? num(p_given->limit()) : json(nullptr)},
-                     {"limit_normalized", p_norm ? num(p_norm->limit()) : json(nullptr)},
-                     {"points", fb.size()}};
+  doc["analytic"] = {
+      {"force_pdf", g_fit ? std::string(prob::to_string(g_fit->method)) + " fit of step 2"
+                          : std::string("none (both fits failed)")},
+      {"strength_convention", "truncated"},
+      {"empirical", "eq. 5.8 with the empirical survival function of the normalised forces"},
+      {"limit_as_given", p_given ? num(p_given->limit()) : json(nullptr)},
+      {"limit_normalized", p_norm ? num(p_norm->limit()) : json(nullptr)},
+      {"points", fb.size()}};
 
   // ---- 6. comparison ----------------------------------------------------------------------
   auto comparison_json = [&](const std::vector<double>& a) {
@@ -486,11 +524,12 @@ VerifyData run_verification(const VerifyConfig& config,
   }
   json limits = json::array();
   for (double q : config.analysis.breakage_levels)
-    limits.push_back({{"level", q},
-                      {"analytic_as_given_N", p_given ? opt(p_given->breakage_limit(q).fbar) : json(nullptr)},
-                      {"analytic_normalized_N", p_norm ? opt(p_norm->breakage_limit(q).fbar) : json(nullptr)},
-                      {"analytic_empirical_N", opt(first_crossing(grid, p_grid, q))},
-                      {"dem_N", opt(first_crossing(fb, dem_frac, q))}});
+    limits.push_back(
+        {{"level", q},
+         {"analytic_as_given_N", p_given ? opt(p_given->breakage_limit(q).fbar) : json(nullptr)},
+         {"analytic_normalized_N", p_norm ? opt(p_norm->breakage_limit(q).fbar) : json(nullptr)},
+         {"analytic_empirical_N", opt(first_crossing(grid, p_grid, q))},
+         {"dem_N", opt(first_crossing(fb, dem_frac, q))}});
   doc["breakage_limits"] = limits;
   doc["run_s"] = seconds_since(t_start);
 

@@ -8,15 +8,17 @@
 #include <tuple>
 #include <utility>
 
+#include "../text.h"
 #include "mixlab/dem/lab/specimen_model.h"
 #include "mixlab/dem/specimen/geometry.h"
-#include "../text.h"
 
 namespace mixlab::dem::lab {
 
 namespace {
 
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
 
 void check_positive(const char* function, const char* argument, double v) {
   if (!positive(v))
@@ -32,7 +34,8 @@ void check_tolerance(const char* function, double tol) {
 
 // Points at one x (a noisy response evaluated again where only the level moved) become one point
 // with their mean residual.
-std::vector<std::pair<double, double>> merge_equal_x(std::vector<std::pair<double, double>> points) {
+std::vector<std::pair<double, double>> merge_equal_x(
+    std::vector<std::pair<double, double>> points) {
   std::sort(points.begin(), points.end());
   std::vector<std::pair<double, double>> merged;
   std::vector<double> count;
@@ -76,11 +79,13 @@ std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> p
   // to the end of the range (and is reported unreachable there) instead of wandering.
   const bool below = points.front().second < 0.0;
   const auto& end = below ? points.back() : points.front();
-  const auto& inner = below ? points[points.size() >= 2 ? points.size() - 2 : 0] : points[points.size() >= 2 ? 1 : 0];
+  const auto& inner = below ? points[points.size() >= 2 ? points.size() - 2 : 0]
+                            : points[points.size() >= 2 ? 1 : 0];
   double slope = default_slope;
   if (inner.first != end.first) {
     const double sl = (end.second - inner.second) / (end.first - inner.first);
-    if (std::isfinite(sl) && sl * default_slope > 0.0 && std::abs(sl) > 0.05 * std::abs(default_slope))
+    if (std::isfinite(sl) && sl * default_slope > 0.0 &&
+        std::abs(sl) > 0.05 * std::abs(default_slope))
       slope = sl;
   }
   double step = -end.second / slope;
@@ -93,10 +98,14 @@ std::pair<double, bool> next_root_point(std::vector<std::pair<double, double>> p
 
 std::string_view to_string(SearchStatus status) {
   switch (status) {
-    case SearchStatus::converged: return "converged";
-    case SearchStatus::unreachable: return "unreachable";
-    case SearchStatus::no_failure: return "no_failure";
-    case SearchStatus::max_iterations: return "max_iterations";
+    case SearchStatus::converged:
+      return "converged";
+    case SearchStatus::unreachable:
+      return "unreachable";
+    case SearchStatus::no_failure:
+      return "no_failure";
+    case SearchStatus::max_iterations:
+      return "max_iterations";
   }
   return "unknown";
 }
@@ -110,12 +119,12 @@ ScaleSearch search_scale(const std::function<Response(double)>& response, double
   if (options.max_iterations < 1)
     throw CalibrationInputError("search_scale: options.max_iterations is 0, but must be >= 1");
   const double pmin = options.parameter_min > 0.0 ? options.parameter_min : 0.0;
-  const double pmax = options.parameter_max > 0.0 ? options.parameter_max
-                                                  : std::numeric_limits<double>::infinity();
+  const double pmax =
+      options.parameter_max > 0.0 ? options.parameter_max : std::numeric_limits<double>::infinity();
   if (!(pmin < pmax) || start < pmin || start > pmax)
-    throw CalibrationInputError(detail::format(
-        "search_scale: start {} must lie in [parameter_min {}, parameter_max {}]", start, pmin,
-        pmax));
+    throw CalibrationInputError(
+        detail::format("search_scale: start {} must lie in [parameter_min {}, parameter_max {}]",
+                       start, pmin, pmax));
 
   ScaleSearch out;
   std::vector<std::pair<double, double>> points;  // (log p, log y - log y*)
@@ -138,8 +147,8 @@ ScaleSearch search_scale(const std::function<Response(double)>& response, double
     }
     if (std::abs(s.relative_error) <= options.tolerance) {
       out.status = SearchStatus::converged;
-      out.reason = detail::format("within {} of the target after {} evaluations",
-                                  options.tolerance, k);
+      out.reason =
+          detail::format("within {} of the target after {} evaluations", options.tolerance, k);
       return out;
     }
     points.emplace_back(std::log(p), std::log(r.value / target));
@@ -154,8 +163,8 @@ ScaleSearch search_scale(const std::function<Response(double)>& response, double
       if (at_max || at_min) {
         out.status = SearchStatus::unreachable;
         out.reason = detail::format(
-            "the response is {} at the parameter bound {} and the target is {}: out of reach", r.value,
-            p, target);
+            "the response is {} at the parameter bound {} and the target is {}: out of reach",
+            r.value, p, target);
         return out;
       }
     }
@@ -220,8 +229,8 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     if (worst < best) best = worst, out.best = s;
     if (worst <= options.tolerance) {
       out.status = SearchStatus::converged;
-      out.reason = detail::format("both strengths within {} after {} evaluations",
-                                  options.tolerance, k);
+      out.reason =
+          detail::format("both strengths within {} after {} evaluations", options.tolerance, k);
       return out;
     }
     // Level: the geometric mean of the two corrections (peak loads scale with all the bond
@@ -231,9 +240,8 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     // alone makes the level wander about n* instead of settling on it.
     const double g = std::log(r.compressive / r.tensile / target_ratio);
     points.emplace_back(lrho, g);
-    levels.emplace_back(
-        lrho, std::log(n) + 0.5 * std::log(targets.compressive / r.compressive * targets.tensile /
-                                          r.tensile));
+    levels.emplace_back(lrho, std::log(n) + 0.5 * std::log(targets.compressive / r.compressive *
+                                                           targets.tensile / r.tensile));
     double level_sum = 0.0, level_count = 0.0;
     for (const auto& [lr, ln] : levels)
       if (lr == lrho) level_sum += ln, level_count += 1.0;
@@ -255,8 +263,8 @@ StrengthSearch search_strengths(const std::function<StrengthResponse(double, dou
     // side has been evaluated already (within 1 % in rho) without reaching the ratio.
     bool end_evaluated = false;
     for (const auto& [lr, gr] : points)
-      end_evaluated = end_evaluated || (x > lmax && lr >= lmax - 0.01) ||
-                      (x < lmin && lr <= lmin + 0.01);
+      end_evaluated =
+          end_evaluated || (x > lmax && lr >= lmax - 0.01) || (x < lmin && lr <= lmin + 0.01);
     if (!bracketed && end_evaluated) {
       out.status = SearchStatus::unreachable;
       double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
@@ -288,8 +296,8 @@ specimen::Raster rock_core_raster(LabTest test, double pixel_m, double vacancy_f
         "rock_core_raster: vacancy_fraction is {}, but must be in [0, 0.5]", vacancy_fraction));
   check_positive("rock_core_raster", "pixel_m", pixel_m);
   if (pore_pixels < 1 || pore_pixels > 8)
-    throw CalibrationInputError(detail::format(
-        "rock_core_raster: pore_pixels is {}, but must be in [1, 8]", pore_pixels));
+    throw CalibrationInputError(
+        detail::format("rock_core_raster: pore_pixels is {}, but must be in [1, 8]", pore_pixels));
   const specimen::Geometry geometry =
       test == LabTest::ucs ? specimen::Geometry::rect50 : specimen::Geometry::disk50;
   const int n = specimen::geometry_box_pixels(geometry, pixel_m);
@@ -306,7 +314,8 @@ specimen::Raster rock_core_raster(LabTest test, double pixel_m, double vacancy_f
     // One engine output per inside pixel.
     for (std::size_t k = 0; k < mask.size(); ++k) {
       if (!mask[k]) continue;
-      phases[k] = uniform() < vacancy_fraction ? specimen::Phase::air_void : specimen::Phase::aggregate;
+      phases[k] =
+          uniform() < vacancy_fraction ? specimen::Phase::air_void : specimen::Phase::aggregate;
     }
   } else {
     // Pores of k x k pixels anchored at their top-left pixel, one output per box pixel; the
@@ -378,8 +387,8 @@ friction_coefficient = 0.5
 
 Materials with_aggregate(const Materials& mixture, const Materials& aggregate) {
   if (!aggregate.phase[static_cast<std::size_t>(Phase::aggregate)].present)
-    throw CalibrationInputError(detail::format(
-        "with_aggregate: {} has no [aggregate] table", aggregate.source));
+    throw CalibrationInputError(
+        detail::format("with_aggregate: {} has no [aggregate] table", aggregate.source));
   Materials agg = aggregate;
   if (mixture.pixel_mm && mixture.thickness_mm && (agg.pixel_mm || agg.thickness_mm))
     agg = at_resolution(aggregate, *mixture.pixel_mm * 1e-3, *mixture.thickness_mm * 1e-3);
@@ -398,7 +407,9 @@ namespace {
 // The mineral-cell seed of the core built with raster seed `seed`: its own stream, not the
 // vacancy engine's (the same seed would reuse the vacancy draws as cell centres). "minerals" in
 // ASCII.
-std::uint64_t mineral_seed_of(std::uint64_t seed) { return seed ^ 0x6d696e6572616c73ULL; }
+std::uint64_t mineral_seed_of(std::uint64_t seed) {
+  return seed ^ 0x6d696e6572616c73ULL;
+}
 
 LabResult run_test(const specimen::Raster& raster, const Materials& materials, LabTest test,
                    double thickness_m, double strength_scale, LabOptions options,
@@ -416,7 +427,8 @@ LabResult run_test(const specimen::Raster& raster, const Materials& materials, L
     const double dt = options.time_step > 0.0 ? options.time_step
                                               : median_critical_time_step(model, options.safety);
     const double steps = std::ceil(stop_after_strain * size / (options.velocity * dt));
-    options.max_steps = static_cast<std::size_t>(std::max(steps, 10.0 * static_cast<double>(options.record_every)));
+    options.max_steps =
+        static_cast<std::size_t>(std::max(steps, 10.0 * static_cast<double>(options.record_every)));
   }
   return run_lab_test(model, test, size, width, options);
 }
@@ -507,8 +519,9 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
   const specimen::Raster lattice = rock_core_raster(LabTest::ucs, d, 0.0, options.seed);
   const auto modulus_of = [&](double kn) {
     const Materials trial = with_phase_stiffness(m, Phase::aggregate, kn, shear_ratio * kn);
-    const LabResult r = run_test(lattice, trial, LabTest::ucs, t, options.unbreakable_scale,
-                                 options.ucs, options.modulus_strain, mineral_seed_of(options.seed));
+    const LabResult r =
+        run_test(lattice, trial, LabTest::ucs, t, options.unbreakable_scale, options.ucs,
+                 options.modulus_strain, mineral_seed_of(options.seed));
     return Response{r.modulus, positive(r.modulus)};
   };
   out.stiffness = search_scale(modulus_of, targets.modulus, 2.0 * targets.modulus * t,
@@ -547,8 +560,8 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
     }
     StrengthResponse r;
     for (const CorePair& core : cores) {
-      const CoreStrengths c = strengths_on(core.ucs, core.disk, core.seed, trial, t, options.ucs,
-                                           options.brazilian);
+      const CoreStrengths c =
+          strengths_on(core.ucs, core.disk, core.seed, trial, t, options.ucs, options.brazilian);
       // A pair that did not fail has no strength to average: the search stops on it.
       if (!c.compressive_failed || !c.tensile_failed)
         return StrengthResponse{c.compressive, c.tensile, c.compressive_failed, c.tensile_failed};
@@ -558,10 +571,11 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
     r.tensile /= static_cast<double>(cores.size());
     return r;
   };
-  // The Brazilian centre bond carries about sigma_t d t (docs/design.md "Known behaviour of pixel lattices").
-  out.strengths = search_strengths(strengths_of, {targets.compressive, targets.tensile},
-                                   targets.tensile * d * t, options.strengths,
-                                   options.on_strength_step);
+  // The Brazilian centre bond carries about sigma_t d t (docs/design.md "Known behaviour of pixel
+  // lattices").
+  out.strengths =
+      search_strengths(strengths_of, {targets.compressive, targets.tensile},
+                       targets.tensile * d * t, options.strengths, options.on_strength_step);
   out.status = out.strengths.status;
   out.reason = "strengths: " + out.strengths.reason;
   out.compressive = out.strengths.best.response.compressive;
@@ -575,7 +589,8 @@ AggregateCalibration calibrate_aggregate(const Materials& start, const Aggregate
 }
 
 MatrixCalibration calibrate_matrix(const specimen::Raster& mixture, const Materials& start,
-                                   double target_strength, const MatrixCalibrationOptions& options) {
+                                   double target_strength,
+                                   const MatrixCalibrationOptions& options) {
   return calibrate_matrix(std::vector<specimen::Raster>{mixture}, start, target_strength, options);
 }
 
@@ -604,8 +619,8 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
     double sum = 0.0;
     bool valid = true;  // every specimen reached the post-peak drop
     for (const specimen::Raster& mixture : mixtures) {
-      const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m,
-                                   1.0, options.idt, 0.0);
+      const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m, 1.0,
+                                   options.idt, 0.0);
       e.strengths.push_back(r.strength);
       sum += r.strength;
       e.stiffness += r.stiffness;
@@ -621,7 +636,8 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
   out.reason = out.search.reason;
   out.strength = out.search.response;
   for (const Evaluation& e : evaluations)
-    if (e.factor == out.search.parameter) out.stiffness = e.stiffness, out.specimen_strengths = e.strengths;
+    if (e.factor == out.search.parameter)
+      out.stiffness = e.stiffness, out.specimen_strengths = e.strengths;
   out.materials = scaled(out.search.parameter > 0.0 ? out.search.parameter : 1.0);
   return out;
 }
@@ -629,10 +645,12 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
 double particle_tensile_strength(double crushing_load_N, double particle_size_m) {
   if (!(std::isfinite(crushing_load_N) && crushing_load_N > 0.0))
     throw CalibrationInputError(detail::format(
-        "particle_tensile_strength: crushing load is {} N, but must be finite and > 0", crushing_load_N));
+        "particle_tensile_strength: crushing load is {} N, but must be finite and > 0",
+        crushing_load_N));
   if (!(std::isfinite(particle_size_m) && particle_size_m > 0.0))
     throw CalibrationInputError(detail::format(
-        "particle_tensile_strength: particle size is {} m, but must be finite and > 0", particle_size_m));
+        "particle_tensile_strength: particle size is {} m, but must be finite and > 0",
+        particle_size_m));
   return crushing_load_N / (particle_size_m * particle_size_m);
 }
 

@@ -12,18 +12,22 @@ namespace mixlab::dem::lab {
 
 std::string_view to_string(FailurePattern pattern) {
   switch (pattern) {
-    case FailurePattern::none: return "none";
-    case FailurePattern::axial_split: return "axial_split";
-    case FailurePattern::platen_crushing: return "platen_crushing";
-    case FailurePattern::distributed: return "distributed";
+    case FailurePattern::none:
+      return "none";
+    case FailurePattern::axial_split:
+      return "axial_split";
+    case FailurePattern::platen_crushing:
+      return "platen_crushing";
+    case FailurePattern::distributed:
+      return "distributed";
   }
   return "?";
 }
 
 FailureRegions regions_for(double half_height) {
   if (!(std::isfinite(half_height) && half_height > 0.0))
-    throw DemInputError(
-        detail::format("regions_for: half_height is {} m, but must be finite and > 0", half_height));
+    throw DemInputError(detail::format(
+        "regions_for: half_height is {} m, but must be finite and > 0", half_height));
   return {half_height, 0.25 * half_height, 0.5 * half_height, 0.1 * half_height};
 }
 
@@ -38,9 +42,9 @@ FailureMode classify_failure(const Model& model, const Snapshot& snapshot,
                              const FailureRegions& regions) {
   FailureMode mode;
   if (snapshot.disks.size() != model.disks.size())
-    throw DemInputError(detail::format(
-        "classify_failure: the snapshot has {} disks, but the model {}", snapshot.disks.size(),
-        model.disks.size()));
+    throw DemInputError(
+        detail::format("classify_failure: the snapshot has {} disks, but the model {}",
+                       snapshot.disks.size(), model.disks.size()));
   // The snapshot's ball-ball contacts by disk pair (i < j), for the bonds still listed.
   std::map<std::pair<std::size_t, std::size_t>, const ContactSnapshot*> listed;
   for (const ContactSnapshot& c : snapshot.contacts)
@@ -51,16 +55,20 @@ FailureMode classify_failure(const Model& model, const Snapshot& snapshot,
     // An AA bond between two grains glues touching stones: counted apart, not as aggregate.
     const bool stone = type == static_cast<std::size_t>(ContactType::aggregate_aggregate) &&
                        model.disks[b.i].grain != model.disks[b.j].grain;
-    if (stone) ++mode.initial_stone_bonds;
-    else ++mode.initial_bonds[type];
+    if (stone)
+      ++mode.initial_stone_bonds;
+    else
+      ++mode.initial_bonds[type];
     const auto it = listed.find({std::min(b.i, b.j), std::max(b.i, b.j)});
     if (it != listed.end() && it->second->bonded) continue;
     const BondOutcome how = it != listed.end() ? it->second->broke : BondOutcome::intact;
     const Vec2 a = snapshot.disks[b.i].position, c = snapshot.disks[b.j].position;
     const Vec2 mid{0.5 * (a.x + c.x), 0.5 * (a.y + c.y)};
     auto count = [&](BreakCounts& k) {
-      if (how == BondOutcome::intact) ++k.separated;  // broke, then the disks separated
-      else add(k, how);
+      if (how == BondOutcome::intact)
+        ++k.separated;  // broke, then the disks separated
+      else
+        add(k, how);
     };
     count(stone ? mode.stone_contacts : mode.by_type[type]);
     count(mode.all);
@@ -99,8 +107,9 @@ double central_horizontal_stress(const Snapshot& snapshot, double pixel_m, doubl
     ++count;
   }
   if (count == 0)
-    throw DemInputError(detail::format(
-        "central_horizontal_stress: no intact bond crosses x = 0 within |y| < {} m", half_window_m));
+    throw DemInputError(
+        detail::format("central_horizontal_stress: no intact bond crosses x = 0 within |y| < {} m",
+                       half_window_m));
   return sum / static_cast<double>(count) / (pixel_m * thickness_m);
 }
 

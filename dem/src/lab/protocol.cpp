@@ -1,9 +1,9 @@
 #include "mixlab/dem/lab/protocol.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <charconv>
 #include <limits>
 
 #include "../text.h"
@@ -64,8 +64,8 @@ double touching_arc_radius(const Model& model, double a0, double a1) {
   throw LabError("add_loading_walls: found no arc radius that clears the specimen's disks");
 }
 
-std::array<std::size_t, 3> broken_bonds(const Simulation& sim,
-                                        const std::array<std::size_t, contact_type_count>& initial) {
+std::array<std::size_t, 3> broken_bonds(
+    const Simulation& sim, const std::array<std::size_t, contact_type_count>& initial) {
   const auto intact = sim.intact_bonds();
   return {initial[0] - intact[0], initial[1] - intact[1], initial[2] - intact[2]};
 }
@@ -121,11 +121,11 @@ std::string exact(double v) {
 
 std::string loading_options_text(LabTest test, const LabOptions& o) {
   return detail::format(
-      "lab {}: velocity_m_s={} stop_fraction={} damping={} safety={} density_scaling={} "
-      "time_step_s={} record_every={} confirm_records={} max_steps={}",
-      to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
-      exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
-      o.confirm_records, o.max_steps) +
+             "lab {}: velocity_m_s={} stop_fraction={} damping={} safety={} density_scaling={} "
+             "time_step_s={} record_every={} confirm_records={} max_steps={}",
+             to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
+             exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
+             o.confirm_records, o.max_steps) +
          // Only when on, so that checkpoints of constant-rate runs keep their text.
          (o.fast_velocity > 0.0 ? detail::format(" fast_velocity_m_s={} quiet_steps={}",
                                                  exact(o.fast_velocity), o.quiet_steps)
@@ -218,9 +218,9 @@ LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
           "with the same options",
           file.string(), d.options_text, d.caller, options_text, caller));
     if (d.state.curve.back().step != sim.step_count())
-      throw CheckpointError(detail::format(
-          "{}: checkpoint refused: its curve ends at step {}, its state at step {}", file.string(),
-          d.state.curve.back().step, sim.step_count()));
+      throw CheckpointError(
+          detail::format("{}: checkpoint refused: its curve ends at step {}, its state at step {}",
+                         file.string(), d.state.curve.back().step, sim.step_count()));
     result.resumed_from = file;
     if (newest_refusal) result.resume_note = newest_refusal->what();
     return std::move(d.state);
@@ -232,9 +232,12 @@ LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
 
 std::string_view to_string(LabTest test) {
   switch (test) {
-    case LabTest::ucs: return "ucs";
-    case LabTest::brazilian: return "brazilian";
-    case LabTest::idt: return "idt";
+    case LabTest::ucs:
+      return "ucs";
+    case LabTest::brazilian:
+      return "brazilian";
+    case LabTest::idt:
+      return "idt";
   }
   return "?";
 }
@@ -248,9 +251,12 @@ LabTest parse_lab_test(std::string_view text) {
 
 std::string_view to_string(LoadStage stage) {
   switch (stage) {
-    case LoadStage::case_I_peak: return "case_I_peak";
-    case LoadStage::case_II_half_peak: return "case_II_half_peak";
-    case LoadStage::case_III_2kN: return "case_III_2kN";
+    case LoadStage::case_I_peak:
+      return "case_I_peak";
+    case LoadStage::case_II_half_peak:
+      return "case_II_half_peak";
+    case LoadStage::case_III_2kN:
+      return "case_III_2kN";
   }
   return "?";
 }
@@ -259,7 +265,9 @@ std::string_view to_string(Outcome outcome) {
   return outcome == Outcome::post_peak_drop ? "post_peak_drop" : "max_steps";
 }
 
-std::string_view to_string(StripFace face) { return face == StripFace::flat ? "flat" : "arc"; }
+std::string_view to_string(StripFace face) {
+  return face == StripFace::flat ? "flat" : "arc";
+}
 
 StripFace parse_strip_face(std::string_view text) {
   if (text == "arc") return StripFace::arc;
@@ -267,8 +275,8 @@ StripFace parse_strip_face(std::string_view text) {
   throw DemInputError(detail::format("strip face is '{}', but must be arc or flat", text));
 }
 
-void add_loading_walls(Model& model, LabTest test, const Materials& materials,
-                       double strip_width_m, StripFace strip_face) {
+void add_loading_walls(Model& model, LabTest test, const Materials& materials, double strip_width_m,
+                       StripFace strip_face) {
   if (model.disks.empty()) throw DemInputError("add_loading_walls: the model has no disk");
   if (!materials.has_wall)
     throw DemInputError(materials.source +
@@ -367,9 +375,9 @@ namespace {
 
 void check_loading_model(const Model& model, const char* who) {
   if (model.walls.size() != 2)
-    throw DemInputError(detail::format(
-        "{}: the model has {} walls, but needs the 2 of add_loading_walls", who,
-        model.walls.size()));
+    throw DemInputError(
+        detail::format("{}: the model has {} walls, but needs the 2 of add_loading_walls", who,
+                       model.walls.size()));
 }
 
 // The loading run's simulation: the options' damping, time step and density scaling, the bottom
@@ -389,14 +397,15 @@ Simulation loading_simulation(const Model& model, const LabOptions& options) {
   return sim;
 }
 
-LoadPoint read_point(const Simulation& sim, const std::array<std::size_t, contact_type_count>& init) {
+LoadPoint read_point(const Simulation& sim,
+                     const std::array<std::size_t, contact_type_count>& init) {
   const LoadReading b = sim.wall_load(0), t = sim.wall_load(1);
   LoadPoint p;
   p.step = sim.step_count();
   p.time = sim.time();
   p.displacement = -(t.displacement.y - b.displacement.y);
-  p.load_top = t.force.y;       // the disks push the top platen up
-  p.load_bottom = -b.force.y;   // and the bottom one down
+  p.load_top = t.force.y;      // the disks push the top platen up
+  p.load_bottom = -b.force.y;  // and the bottom one down
   p.load = 0.5 * (p.load_top + p.load_bottom);
   p.broken = broken_bonds(sim, init);
   return p;
@@ -420,9 +429,8 @@ bool replay_loading(Simulation& sim, const std::vector<LoadPoint>& curve, std::s
 
 void check_replayed(const LoadPoint& replayed, const LoadPoint& recorded, const char* what) {
   if (replayed.load != recorded.load)
-    throw LabError(detail::format(
-        "{} is not deterministic (load {} N at step {}, first run {} N)", what, replayed.load,
-        recorded.step, recorded.load));
+    throw LabError(detail::format("{} is not deterministic (load {} N at step {}, first run {} N)",
+                                  what, replayed.load, recorded.step, recorded.load));
 }
 
 }  // namespace
@@ -501,9 +509,8 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     if (!checkpointing) continue;
     const bool stop = ck.stop && ck.stop();
     const std::size_t n = ck.every_steps;
-    const bool due =
-        (n > 0 && sim.step_count() / n > last_saved_step / n) ||
-        (ck.every_seconds > 0.0 && seconds_since(last_saved_time) >= ck.every_seconds);
+    const bool due = (n > 0 && sim.step_count() / n > last_saved_step / n) ||
+                     (ck.every_seconds > 0.0 && seconds_since(last_saved_time) >= ck.every_seconds);
     if (due || (stop && last_saved_step != sim.step_count())) save();
     if (stop) {
       result.paused = true;
@@ -513,8 +520,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       return result;
     }
   }
-  result.outcome =
-      below >= options.confirm_records ? Outcome::post_peak_drop : Outcome::max_steps;
+  result.outcome = below >= options.confirm_records ? Outcome::post_peak_drop : Outcome::max_steps;
   // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take
   // as long as the loading up to the peak) resumes with the re-run only.
   st.done = true;
@@ -530,8 +536,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   result.peak_index = peak_index;
   result.peak_load = result.curve[peak_index].load;
   result.displacement_at_peak = result.curve[peak_index].displacement;
-  result.strength =
-      strength_from_load(test, result.peak_load, size_m, width_m, model.thickness);
+  result.strength = strength_from_load(test, result.peak_load, size_m, width_m, model.thickness);
   result.stiffness = linear_stiffness(result.curve, peak_index, 0.1, 0.5);
   result.modulus = result.stiffness * size_m / (width_m * model.thickness);
 
@@ -548,7 +553,8 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     return std::nullopt;
   };
   stages.push_back({LoadStage::case_I_peak, peak_index});
-  if (auto k = first_at(0.5 * result.peak_load)) stages.push_back({LoadStage::case_II_half_peak, *k});
+  if (auto k = first_at(0.5 * result.peak_load))
+    stages.push_back({LoadStage::case_II_half_peak, *k});
   if (auto k = first_at(options.case_III_load)) stages.push_back({LoadStage::case_III_2kN, *k});
   std::vector<Stage> by_step = stages;
   std::stable_sort(by_step.begin(), by_step.end(),
@@ -653,7 +659,8 @@ HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptio
 
 std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materials& materials,
                                   LabTest test, double size_m, double width_m,
-                                  const std::vector<double>& velocities, const LabOptions& options) {
+                                  const std::vector<double>& velocities,
+                                  const LabOptions& options) {
   if (velocities.empty()) throw DemInputError("rate_study: no velocity given");
   Model model = model_without_walls;
   add_loading_walls(model, test, materials, options.strip_width, options.strip_face);
@@ -664,13 +671,13 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
     o.stage_snapshots = false;
     const LabResult r = run_lab_test(model, test, size_m, width_m, o);
     points.push_back({v, r.peak_load, r.strength, r.displacement_at_peak,
-                      platen_imbalance(r.curve[r.peak_index]), r.steps, r.outcome,
-                      r.run_seconds});
+                      platen_imbalance(r.curve[r.peak_index]), r.steps, r.outcome, r.run_seconds});
   }
   return points;
 }
 
-RateReading read_rate_study(const std::vector<RatePoint>& points, const RateReadingOptions& options) {
+RateReading read_rate_study(const std::vector<RatePoint>& points,
+                            const RateReadingOptions& options) {
   if (!(options.tolerance > 0.0)) throw DemInputError("read_rate_study: tolerance must be > 0");
   std::vector<RatePoint> usable;
   for (const RatePoint& p : points) {

@@ -15,8 +15,8 @@ namespace {
 
 void check_size(const char* function, const char* argument, double value) {
   if (!(std::isfinite(value) && value > 0.0))
-    throw DemInputError(detail::format("{}: {} is {} m, but must be finite and > 0", function,
-                                       argument, value));
+    throw DemInputError(
+        detail::format("{}: {} is {} m, but must be finite and > 0", function, argument, value));
 }
 
 // Shortest text that reads back to the same double.
@@ -79,18 +79,17 @@ specimen::Raster uniform_raster(int nx, int ny, double pixel_m, specimen::Phase 
         detail::format("uniform_raster: nx x ny is {} x {}, but both must be >= 1", nx, ny));
   check_size("uniform_raster", "pixel size", pixel_m);
   return specimen::Raster(nx, ny, pixel_m,
-                          std::vector<specimen::Phase>(static_cast<std::size_t>(nx) *
-                                                           static_cast<std::size_t>(ny),
-                                                       phase));
+                          std::vector<specimen::Phase>(
+                              static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), phase));
 }
 
 Model specimen_model(const specimen::Raster& raster, const Materials& materials,
                      const SpecimenModelOptions& options) {
   check_size("specimen_model", "options.thickness_m", options.thickness_m);
   if (!(std::isfinite(options.strength_scale) && options.strength_scale > 0.0))
-    throw DemInputError(detail::format(
-        "specimen_model: options.strength_scale is {}, but must be finite and > 0",
-        options.strength_scale));
+    throw DemInputError(
+        detail::format("specimen_model: options.strength_scale is {}, but must be finite and > 0",
+                       options.strength_scale));
   Model model;
   model.thickness = options.thickness_m;
   model.contacts = materials.contacts;
@@ -150,7 +149,8 @@ Model specimen_model(const specimen::Raster& raster, const Materials& materials,
     const auto bond = [&](int c0, int r0, int c1, int r1) {
       const std::size_t i = at(c0, r0), j = at(c1, r1);
       if (cells && raster.phase(c0, r0) == specimen::Phase::aggregate &&
-          raster.phase(c1, r1) == specimen::Phase::aggregate && cells->at(c0, r0) == cells->at(c1, r1))
+          raster.phase(c1, r1) == specimen::Phase::aggregate &&
+          cells->at(c0, r0) == cells->at(c1, r1))
         model.add_bond(i, j, factor * aa.bond_normal, factor * aa.bond_shear);
       else
         model.add_bond(i, j);
@@ -193,8 +193,8 @@ std::string materials_toml(const Materials& materials, const std::vector<std::st
     text += "ks_N_per_m = " + exact(m.ks) + "\n\n";
   }
   if (materials.has_wall) {
-    text += "[wall]\nkn_N_per_m = " + exact(materials.wall_kn) + "\nks_N_per_m = " +
-            exact(materials.wall_ks) + "\n\n";
+    text += "[wall]\nkn_N_per_m = " + exact(materials.wall_kn) +
+            "\nks_N_per_m = " + exact(materials.wall_ks) + "\n\n";
   }
   const bool agg = materials.phase[0].present, mtx = materials.phase[1].present;
   struct Row {

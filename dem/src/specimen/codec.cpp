@@ -4,14 +4,15 @@
 
 #include <cstdlib>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen::detail {
 namespace {
 
 using DecodeFn = int (*)(const unsigned char*, std::size_t, int, cv::Mat*, char*, std::size_t);
-using EncodeFn = int (*)(const char*, const cv::Mat*, std::vector<unsigned char>*, char*, std::size_t);
+using EncodeFn = int (*)(const char*, const cv::Mat*, std::vector<unsigned char>*, char*,
+                         std::size_t);
 
 // dlopen() keeps one reference count per call and returns the same handle, so there is no state
 // of ours to keep: the module stays loaded for the life of the process (it is never dlclose()d:

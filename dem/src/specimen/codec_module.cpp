@@ -49,7 +49,8 @@ void png_read_memory(png_structp png, png_bytep out, png_size_t count) {
 
 // Decodes a PNG into *out; returns false with src->message set when libpng reports an error.
 bool decode_png(PngSource* src, cv::Mat* out) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, src, png_fail, png_ignore_warning);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, src, png_fail, png_ignore_warning);
   if (png == nullptr) {
     copy_error("libpng could not start", src->message, sizeof src->message);
     return false;

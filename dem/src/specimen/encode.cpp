@@ -6,9 +6,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "codec.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
@@ -22,10 +22,14 @@ std::vector<unsigned char> encode_png(const cv::Mat& image) {
 
 std::uint8_t phase_grey(Phase phase) {
   switch (phase) {
-    case Phase::aggregate: return 255;
-    case Phase::matrix: return 128;
-    case Phase::air_void: return 64;
-    case Phase::outside: return 0;
+    case Phase::aggregate:
+      return 255;
+    case Phase::matrix:
+      return 128;
+    case Phase::air_void:
+      return 64;
+    case Phase::outside:
+      return 0;
   }
   return 0;
 }
@@ -42,12 +46,36 @@ cv::Vec3b grain_colour(std::int32_t id) {
   const double pv = v * (1 - s), qv = v * (1 - s * f), tv = v * (1 - s * (1 - f));
   double r = v, g = tv, b = pv;
   switch (sector) {
-    case 0: r = v; g = tv; b = pv; break;
-    case 1: r = qv; g = v; b = pv; break;
-    case 2: r = pv; g = v; b = tv; break;
-    case 3: r = pv; g = qv; b = v; break;
-    case 4: r = tv; g = pv; b = v; break;
-    default: r = v; g = pv; b = qv; break;
+    case 0:
+      r = v;
+      g = tv;
+      b = pv;
+      break;
+    case 1:
+      r = qv;
+      g = v;
+      b = pv;
+      break;
+    case 2:
+      r = pv;
+      g = v;
+      b = tv;
+      break;
+    case 3:
+      r = pv;
+      g = qv;
+      b = v;
+      break;
+    case 4:
+      r = tv;
+      g = pv;
+      b = v;
+      break;
+    default:
+      r = v;
+      g = pv;
+      b = qv;
+      break;
   }
   const auto byte = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
   return {byte(b), byte(g), byte(r)};
@@ -93,8 +121,8 @@ std::vector<unsigned char> encode_grain_label_png(const Raster& raster) {
 
 std::vector<unsigned char> encode_grain_picture_png(const Raster& raster, int scale) {
   if (scale < 1 || scale > 16) {
-    throw SpecimenInputError(message("encode_grain_picture_png: scale is ", scale,
-                                     ", but must be in 1..16"));
+    throw SpecimenInputError(
+        message("encode_grain_picture_png: scale is ", scale, ", but must be in 1..16"));
   }
   cv::Mat image(raster.height() * scale, raster.width() * scale, CV_8UC3);
   for (int row = 0; row < raster.height(); ++row) {
@@ -130,16 +158,16 @@ std::vector<unsigned char> encode_grey_png(const GreyImage& image) {
       image.values.size() !=
           static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) ||
       (image.bit_depth != 8 && image.bit_depth != 16)) {
-    throw SpecimenInputError(message("encode_grey_png: image is ", image.width, " x ",
-                                     image.height, " at ", image.bit_depth, " bit with ",
-                                     image.values.size(), " values; it is empty or inconsistent"));
+    throw SpecimenInputError(message("encode_grey_png: image is ", image.width, " x ", image.height,
+                                     " at ", image.bit_depth, " bit with ", image.values.size(),
+                                     " values; it is empty or inconsistent"));
   }
   cv::Mat mat(image.height, image.width, image.bit_depth == 8 ? CV_8U : CV_16U);
   for (int row = 0; row < image.height; ++row) {
     for (int col = 0; col < image.width; ++col) {
-      const std::uint16_t v = image.values[static_cast<std::size_t>(row) *
-                                               static_cast<std::size_t>(image.width) +
-                                           static_cast<std::size_t>(col)];
+      const std::uint16_t v =
+          image.values[static_cast<std::size_t>(row) * static_cast<std::size_t>(image.width) +
+                       static_cast<std::size_t>(col)];
       if (image.bit_depth == 8) {
         mat.at<std::uint8_t>(row, col) = static_cast<std::uint8_t>(std::min<int>(v, 255));
       } else {
@@ -152,8 +180,8 @@ std::vector<unsigned char> encode_grey_png(const GreyImage& image) {
 
 GreyImage ct_like_image(const Raster& raster, int margin_px, std::mt19937_64& engine) {
   if (margin_px < 0 || margin_px > 10000) {
-    throw SpecimenInputError(message("ct_like_image: margin_px is ", margin_px,
-                                     ", but must be in 0..10000"));
+    throw SpecimenInputError(
+        message("ct_like_image: margin_px is ", margin_px, ", but must be in 0..10000"));
   }
   // Per-grain brightness offsets, uniform in [-20, 20] grey levels.
   std::vector<double> offset(static_cast<std::size_t>(raster.grain_count()) + 1, 0.0);

@@ -4,17 +4,21 @@
 #include <cmath>
 #include <string>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
 std::string_view to_string(Geometry geometry) {
   switch (geometry) {
-    case Geometry::disk100: return "disk100";
-    case Geometry::disk50: return "disk50";
-    case Geometry::rect50: return "rect50";
-    case Geometry::full: return "full";
+    case Geometry::disk100:
+      return "disk100";
+    case Geometry::disk50:
+      return "disk50";
+    case Geometry::rect50:
+      return "rect50";
+    case Geometry::full:
+      return "full";
   }
   return "unknown";
 }
@@ -29,10 +33,14 @@ Geometry parse_geometry(std::string_view text) {
 
 double geometry_size_m(Geometry geometry) {
   switch (geometry) {
-    case Geometry::disk100: return 100e-3;
-    case Geometry::disk50: return 50e-3;
-    case Geometry::rect50: return 50e-3;
-    case Geometry::full: return 0.0;
+    case Geometry::disk100:
+      return 100e-3;
+    case Geometry::disk50:
+      return 50e-3;
+    case Geometry::rect50:
+      return 50e-3;
+    case Geometry::full:
+      return 0.0;
   }
   return 0.0;
 }
@@ -55,8 +63,8 @@ int geometry_box_pixels(Geometry geometry, double pixel_size_m) {
 }
 
 std::vector<bool> geometry_mask(Geometry geometry, int width, int height) {
-  const std::size_t count = static_cast<std::size_t>(std::max(width, 0)) *
-                            static_cast<std::size_t>(std::max(height, 0));
+  const std::size_t count =
+      static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
   if (geometry != Geometry::disk100 && geometry != Geometry::disk50) {
     return std::vector<bool>(count, true);
   }

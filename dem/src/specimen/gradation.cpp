@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
@@ -13,35 +13,50 @@ using detail::message;
 Gradation::Gradation(std::vector<double> sieve_m, std::vector<double> percent_passing)
     : sieve_m_(std::move(sieve_m)), percent_passing_(std::move(percent_passing)) {
   if (sieve_m_.size() != percent_passing_.size()) {
-    throw SpecimenInputError(message("Gradation: ", sieve_m_.size(), " sieve sizes but ", percent_passing_.size(), " percents passing; one percent per sieve is needed"));
+    throw SpecimenInputError(message("Gradation: ", sieve_m_.size(), " sieve sizes but ",
+                                     percent_passing_.size(),
+                                     " percents passing; one percent per sieve is needed"));
   }
   if (sieve_m_.size() < 2) {
-    throw SpecimenInputError(message("Gradation: ", sieve_m_.size(), " sieve(s), but at least 2 are needed"));
+    throw SpecimenInputError(
+        message("Gradation: ", sieve_m_.size(), " sieve(s), but at least 2 are needed"));
   }
   for (std::size_t i = 0; i < sieve_m_.size(); ++i) {
     const double s = sieve_m_[i];
     const double p = percent_passing_[i];
     if (!std::isfinite(s) || s <= 0.0) {
-      throw SpecimenInputError(message("Gradation: sieve ", i + 1, " (data row ", i + 1, ") is ", s * 1e3, " mm, but sizes must be > 0"));
+      throw SpecimenInputError(message("Gradation: sieve ", i + 1, " (data row ", i + 1, ") is ",
+                                       s * 1e3, " mm, but sizes must be > 0"));
     }
     if (!std::isfinite(p) || p < 0.0 || p > 100.0) {
-      throw SpecimenInputError(message("Gradation: percent passing at ", s * 1e3, " mm (data row ", i + 1, ") is ", p, ", but must be in [0, 100]"));
+      throw SpecimenInputError(message("Gradation: percent passing at ", s * 1e3, " mm (data row ",
+                                       i + 1, ") is ", p, ", but must be in [0, 100]"));
     }
     if (i > 0 && !(s < sieve_m_[i - 1])) {
-      throw SpecimenInputError(message("Gradation: sieve sizes must be strictly descending, but row ", i + 1, " (", s * 1e3, " mm) follows ", sieve_m_[i - 1] * 1e3, " mm"));
+      throw SpecimenInputError(
+          message("Gradation: sieve sizes must be strictly descending, but row ", i + 1, " (",
+                  s * 1e3, " mm) follows ", sieve_m_[i - 1] * 1e3, " mm"));
     }
     if (i > 0 && p > percent_passing_[i - 1]) {
-      throw SpecimenInputError(message("Gradation: percent passing increases as the size falls: ", p, " % at ", s * 1e3, " mm (data row ", i + 1, ") but ", percent_passing_[i - 1], " % at ", sieve_m_[i - 1] * 1e3, " mm"));
+      throw SpecimenInputError(
+          message("Gradation: percent passing increases as the size falls: ", p, " % at ", s * 1e3,
+                  " mm (data row ", i + 1, ") but ", percent_passing_[i - 1], " % at ",
+                  sieve_m_[i - 1] * 1e3, " mm"));
     }
   }
   if (percent_passing_.front() != 100.0) {
-    throw SpecimenInputError(message("Gradation: the largest sieve (", sieve_m_.front() * 1e3, " mm) passes ", percent_passing_.front(), " %, but must pass 100 % so that every particle has a known size"));
+    throw SpecimenInputError(
+        message("Gradation: the largest sieve (", sieve_m_.front() * 1e3, " mm) passes ",
+                percent_passing_.front(),
+                " %, but must pass 100 % so that every particle has a known size"));
   }
 }
 
 double Gradation::percent_passing_at(double size_m) const {
   if (!(size_m <= sieve_m_.front() && size_m >= sieve_m_.back())) {
-    throw SpecimenInputError(message("Gradation::percent_passing_at: size is ", size_m * 1e3, " mm, but must be within the sieves ", sieve_m_.back() * 1e3, "..", sieve_m_.front() * 1e3, " mm"));
+    throw SpecimenInputError(message("Gradation::percent_passing_at: size is ", size_m * 1e3,
+                                     " mm, but must be within the sieves ", sieve_m_.back() * 1e3,
+                                     "..", sieve_m_.front() * 1e3, " mm"));
   }
   for (std::size_t i = 0; i + 1 < sieve_m_.size(); ++i) {
     const double upper = sieve_m_[i];
@@ -58,10 +73,13 @@ double Gradation::percent_passing_at(double size_m) const {
 std::vector<double> coarse_sieves(const Gradation& gradation, double cutoff_m) {
   const auto& sieves = gradation.sieve_m();
   if (!(cutoff_m < sieves.front() && cutoff_m >= sieves.back())) {
-    throw SpecimenInputError(message("coarse_sieves: cutoff is ", cutoff_m * 1e3, " mm, but must be >= the smallest sieve (", sieves.back() * 1e3, " mm) and below the largest (", sieves.front() * 1e3, " mm)"));
+    throw SpecimenInputError(message(
+        "coarse_sieves: cutoff is ", cutoff_m * 1e3, " mm, but must be >= the smallest sieve (",
+        sieves.back() * 1e3, " mm) and below the largest (", sieves.front() * 1e3, " mm)"));
   }
   if (gradation.percent_passing_at(cutoff_m) >= 100.0) {
-    throw SpecimenInputError(message("coarse_sieves: 100 % passes the cutoff ", cutoff_m * 1e3, " mm, so there is no coarse aggregate"));
+    throw SpecimenInputError(message("coarse_sieves: 100 % passes the cutoff ", cutoff_m * 1e3,
+                                     " mm, so there is no coarse aggregate"));
   }
   std::vector<double> result;
   for (const double s : sieves) {

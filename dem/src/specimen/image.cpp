@@ -15,9 +15,9 @@
 #include <opencv2/imgcodecs.hpp>  // IMREAD_* flags only; decoding goes through codec.h
 #include <opencv2/imgproc.hpp>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "codec.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
@@ -78,7 +78,8 @@ HeaderInfo check_png(const std::vector<unsigned char>& b, const std::string& nam
   const auto fail = [&](const std::string& what) {
     throw SpecimenInputError(message("image ", name, ": ", what));
   };
-  if (b.size() < 8 + 12 + 13) fail(message("PNG of ", b.size(), " bytes is truncated (no complete IHDR)"));
+  if (b.size() < 8 + 12 + 13)
+    fail(message("PNG of ", b.size(), " bytes is truncated (no complete IHDR)"));
   std::optional<HeaderInfo> info;
   std::size_t at = 8;
   bool idat = false;
@@ -106,12 +107,23 @@ HeaderInfo check_png(const std::vector<unsigned char>& b, const std::string& nam
       const unsigned colour = b[data + 9];
       int channels = 0;
       switch (colour) {
-        case 0: channels = 1; break;  // grey
-        case 2: channels = 3; break;  // RGB
-        case 3: channels = 3; break;  // palette, expanded to BGR by OpenCV
-        case 4: channels = 2; break;  // grey + alpha
-        case 6: channels = 4; break;  // RGBA
-        default: fail(message("PNG colour type ", colour, " is not defined by the PNG standard"));
+        case 0:
+          channels = 1;
+          break;  // grey
+        case 2:
+          channels = 3;
+          break;  // RGB
+        case 3:
+          channels = 3;
+          break;  // palette, expanded to BGR by OpenCV
+        case 4:
+          channels = 2;
+          break;  // grey + alpha
+        case 6:
+          channels = 4;
+          break;  // RGBA
+        default:
+          fail(message("PNG colour type ", colour, " is not defined by the PNG standard"));
       }
       info = HeaderInfo{"PNG", read_be32(b, data), read_be32(b, data + 4), channels,
                         bit_depth == 16 ? 2 : 1};
@@ -155,8 +167,10 @@ const char* supported_format(const std::vector<unsigned char>& b) {
 
 // The dimensions of the formats whose header is simple to read; nullopt for others, which are
 // left to OpenCV's own size limit.
-std::optional<HeaderInfo> peek_header(const std::vector<unsigned char>& b, const std::string& name) {
-  static constexpr std::array<unsigned char, 8> png_signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+std::optional<HeaderInfo> peek_header(const std::vector<unsigned char>& b,
+                                      const std::string& name) {
+  static constexpr std::array<unsigned char, 8> png_signature{0x89, 'P',  'N',  'G',
+                                                              '\r', '\n', 0x1A, '\n'};
   if (b.size() >= 8 && std::equal(png_signature.begin(), png_signature.end(), b.begin())) {
     return check_png(b, name);
   }
@@ -183,11 +197,11 @@ std::optional<HeaderInfo> peek_header(const std::vector<unsigned char>& b, const
     while (at + 4 <= b.size() && b[at] == 0xFF) {
       const unsigned marker = b[at + 1];
       const std::size_t length = read_be16(b, at + 2);
-      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-                       marker != 0xCC;
+      const bool sof =
+          marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
       if (sof && at + 10 <= b.size()) {
-        return HeaderInfo{"JPEG", read_be16(b, at + 7), read_be16(b, at + 5), b[at + 9] >= 3 ? 3 : 1,
-                          b[at + 4] > 8 ? 2 : 1};
+        return HeaderInfo{"JPEG", read_be16(b, at + 7), read_be16(b, at + 5),
+                          b[at + 9] >= 3 ? 3 : 1, b[at + 4] > 8 ? 2 : 1};
       }
       if (marker == 0xD9 || marker == 0xDA) break;  // end of image / start of scan
       at += 2 + length;
@@ -212,10 +226,12 @@ std::uint64_t pipeline_bytes_per_pixel(const HeaderInfo& h) {
 // 65538 x 12804 pixels made it allocate 2.5 GB).
 void refuse_if_inconsistent(const HeaderInfo& h, const std::string& name) {
   if (h.encoded_bytes < h.min_encoded_bytes) {
-    throw SpecimenInputError(message(
-        "image ", name, ": ", h.format, " header says ", h.width, " x ", h.height,
-        " pixels, which need at least ", h.min_encoded_bytes, " bytes of pixel data, but the file "
-        "has ", h.encoded_bytes, "; the file is truncated or its header is wrong"));
+    throw SpecimenInputError(
+        message("image ", name, ": ", h.format, " header says ", h.width, " x ", h.height,
+                " pixels, which need at least ", h.min_encoded_bytes,
+                " bytes of pixel data, but the file "
+                "has ",
+                h.encoded_bytes, "; the file is truncated or its header is wrong"));
   }
 }
 
@@ -239,9 +255,9 @@ void refuse_if_too_large(const HeaderInfo& h, const std::string& name) {
                      static_cast<double>(pipeline_bytes_per_pixel(h)) / (1024.0 * 1024.0 * 1024.0);
   const std::uint64_t memory = physical_memory_bytes();
   const bool too_many = pixels > kOpenCvMaxPixels;
-  const bool too_big = memory > 0 && static_cast<double>(pixels) *
-                                             static_cast<double>(pipeline_bytes_per_pixel(h)) >
-                                         static_cast<double>(memory);
+  const bool too_big =
+      memory > 0 && static_cast<double>(pixels) * static_cast<double>(pipeline_bytes_per_pixel(h)) >
+                        static_cast<double>(memory);
   if (too_many || too_big) {
     throw SpecimenInputError(message(
         "image ", name, ": ", h.format, " header says ", h.width, " x ", h.height, " pixels (",
@@ -276,19 +292,27 @@ GreyImage decode_grey_image(const std::vector<unsigned char>& bytes, const std::
   const cv::Mat decoded =
       detail::decode_image(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, name);
   if (decoded.empty()) {
-    throw SpecimenInputError(message("image ", name,
-                                     ": cannot be decoded as an image (PNG, TIFF, JPEG, BMP, ...)"));
+    throw SpecimenInputError(
+        message("image ", name, ": cannot be decoded as an image (PNG, TIFF, JPEG, BMP, ...)"));
   }
   const int depth = decoded.depth();
   if (depth != CV_8U && depth != CV_16U) {
-    throw SpecimenInputError(message("image ", name, ": pixel depth is not 8- or 16-bit unsigned "
-                                     "(OpenCV depth code ", depth, "); convert it to 8 or 16 bit"));
+    throw SpecimenInputError(message("image ", name,
+                                     ": pixel depth is not 8- or 16-bit unsigned "
+                                     "(OpenCV depth code ",
+                                     depth, "); convert it to 8 or 16 bit"));
   }
   cv::Mat grey;
   switch (decoded.channels()) {
-    case 1: grey = decoded; break;
-    case 3: cv::cvtColor(decoded, grey, cv::COLOR_BGR2GRAY); break;
-    case 4: cv::cvtColor(decoded, grey, cv::COLOR_BGRA2GRAY); break;
+    case 1:
+      grey = decoded;
+      break;
+    case 3:
+      cv::cvtColor(decoded, grey, cv::COLOR_BGR2GRAY);
+      break;
+    case 4:
+      cv::cvtColor(decoded, grey, cv::COLOR_BGRA2GRAY);
+      break;
     default:
       throw SpecimenInputError(message("image ", name, ": has ", decoded.channels(),
                                        " channels, but 1 (grey), 3 (colour) or 4 are supported"));
@@ -300,7 +324,8 @@ GreyImage decode_grey_image(const std::vector<unsigned char>& bytes, const std::
   if (image.width <= 0 || image.height <= 0) {
     throw SpecimenInputError(message("image ", name, ": has no pixels"));
   }
-  image.values.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+  image.values.resize(static_cast<std::size_t>(image.width) *
+                      static_cast<std::size_t>(image.height));
   for (int row = 0; row < grey.rows; ++row) {
     auto out = image.values.begin() + static_cast<std::ptrdiff_t>(row) * image.width;
     if (depth == CV_8U) {
@@ -345,21 +370,21 @@ std::vector<int> otsu_levels(const std::vector<std::uint16_t>& values, int bit_d
     throw SpecimenInputError(message("otsu_levels: classes is ", classes, ", but must be 2 or 3"));
   }
   if (bit_depth != 8 && bit_depth != 16) {
-    throw SpecimenInputError(message("otsu_levels: bit_depth is ", bit_depth,
-                                     ", but must be 8 or 16"));
+    throw SpecimenInputError(
+        message("otsu_levels: bit_depth is ", bit_depth, ", but must be 8 or 16"));
   }
   // Bins: exact grey levels, except 16-bit three-class (O(bins^2) search) on 256 bins of 256.
   const int shift = (bit_depth == 16 && classes == 3) ? 8 : 0;
   const int bins = (bit_depth == 8 ? 256 : 65536) >> shift;
-  std::vector<double> count(static_cast<std::size_t>(bins) + 1, 0.0);  // prefix: w(<b)
+  std::vector<double> count(static_cast<std::size_t>(bins) + 1, 0.0);   // prefix: w(<b)
   std::vector<double> moment(static_cast<std::size_t>(bins) + 1, 0.0);  // prefix: sum b h(<b)
   {
     std::vector<double> h(static_cast<std::size_t>(bins), 0.0);
     for (const std::uint16_t v : values) {
       const int b = v >> shift;
       if (b >= bins) {
-        throw SpecimenInputError(message("otsu_levels: value ", v, " exceeds the ", bit_depth,
-                                         "-bit range"));
+        throw SpecimenInputError(
+            message("otsu_levels: value ", v, " exceeds the ", bit_depth, "-bit range"));
       }
       h[static_cast<std::size_t>(b)] += 1.0;
     }
@@ -410,12 +435,10 @@ std::vector<int> otsu_levels(const std::vector<std::uint16_t>& values, int bit_d
       }
     }
   }
-  const int t2 = plateau_middle(best2, bins - 1, [&](int t) {
-    return term(0, best1) + term(best1, t) + term(t, bins);
-  });
-  const int t1 = plateau_middle(best1, t2 - 1, [&](int t) {
-    return term(0, t) + term(t, t2) + term(t2, bins);
-  });
+  const int t2 = plateau_middle(
+      best2, bins - 1, [&](int t) { return term(0, best1) + term(best1, t) + term(t, bins); });
+  const int t1 = plateau_middle(best1, t2 - 1,
+                                [&](int t) { return term(0, t) + term(t, t2) + term(t2, bins); });
   return {t1 << shift, t2 << shift};
 }
 
@@ -459,14 +482,13 @@ std::vector<int> checked_levels(const std::vector<int>& levels, int bit_depth) {
 ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& options,
                                 const GreyImage* grain_labels) {
   if (grain_labels && (grain_labels->width != image.width || grain_labels->height != image.height))
-    throw SpecimenInputError(message("raster_from_image: the grain-label image is ",
-                                     grain_labels->width, " x ", grain_labels->height,
-                                     " pixels, but the image is ", image.width, " x ",
-                                     image.height));
+    throw SpecimenInputError(message(
+        "raster_from_image: the grain-label image is ", grain_labels->width, " x ",
+        grain_labels->height, " pixels, but the image is ", image.width, " x ", image.height));
   const double p = options.pixel_size_m;
   if (!std::isfinite(p) || p <= 0.0) {
-    throw SpecimenInputError(message("raster_from_image: pixel size is ", p * 1e3,
-                                     " mm, but must be finite and > 0"));
+    throw SpecimenInputError(
+        message("raster_from_image: pixel size is ", p * 1e3, " mm, but must be finite and > 0"));
   }
   if (image.width <= 0 || image.height <= 0 ||
       image.values.size() !=
@@ -476,8 +498,8 @@ ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& opti
                                      " values; it is empty or inconsistent"));
   }
   if (image.bit_depth != 8 && image.bit_depth != 16) {
-    throw SpecimenInputError(message("raster_from_image: bit depth is ", image.bit_depth,
-                                     ", but must be 8 or 16"));
+    throw SpecimenInputError(
+        message("raster_from_image: bit depth is ", image.bit_depth, ", but must be 8 or 16"));
   }
   int box_w = image.width;
   int box_h = image.height;
@@ -485,8 +507,8 @@ ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& opti
     const int n = geometry_box_pixels(options.geometry, p);
     if (n > image.width || n > image.height) {
       throw SpecimenInputError(message(
-          "raster_from_image: the image is ", image.width, " x ", image.height, " pixels = ",
-          image.width * p * 1e3, " x ", image.height * p * 1e3, " mm at ", p * 1e3,
+          "raster_from_image: the image is ", image.width, " x ", image.height,
+          " pixels = ", image.width * p * 1e3, " x ", image.height * p * 1e3, " mm at ", p * 1e3,
           " mm per pixel, smaller than the ", to_string(options.geometry), " geometry (", n,
           " pixels across); check --pixel-mm or choose a smaller geometry"));
     }
@@ -510,8 +532,12 @@ ImageSpecimen raster_from_image(const GreyImage& image, const ImageOptions& opti
   }
   std::vector<int> levels;
   switch (options.threshold.method) {
-    case Threshold::Method::otsu: levels = otsu_levels(inside_values, image.bit_depth, 2); break;
-    case Threshold::Method::otsu3: levels = otsu_levels(inside_values, image.bit_depth, 3); break;
+    case Threshold::Method::otsu:
+      levels = otsu_levels(inside_values, image.bit_depth, 2);
+      break;
+    case Threshold::Method::otsu3:
+      levels = otsu_levels(inside_values, image.bit_depth, 3);
+      break;
     case Threshold::Method::levels:
       levels = checked_levels(options.threshold.levels, image.bit_depth);
       break;

@@ -1,5 +1,6 @@
 #pragma once
-// Error messages without fmt (mixlab_dem does not link it): message("a ", 1.5, " mm") -> "a 1.5 mm".
+// Error messages without fmt (mixlab_dem does not link it): message("a ", 1.5, " mm") -> "a 1.5
+// mm".
 #include <sstream>
 #include <string>
 

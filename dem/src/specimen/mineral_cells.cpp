@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
@@ -53,7 +53,8 @@ MineralCells mineral_cells(int width, int height, double cell_px, std::uint64_t 
         for (int by = by0 - ring; by <= by0 + ring; ++by) {
           if (by < 0 || by >= bh) continue;
           const bool edge_row = by == by0 - ring || by == by0 + ring;
-          for (int bx = bx0 - ring; bx <= bx0 + ring; bx += (edge_row || ring == 0) ? 1 : 2 * ring) {
+          for (int bx = bx0 - ring; bx <= bx0 + ring;
+               bx += (edge_row || ring == 0) ? 1 : 2 * ring) {
             if (bx < 0 || bx >= bw) continue;
             for (const std::int32_t k :
                  bucket[static_cast<std::size_t>(by) * static_cast<std::size_t>(bw) +

@@ -6,17 +6,21 @@
 #include <string>
 #include <utility>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
 std::string_view to_string(Phase phase) {
   switch (phase) {
-    case Phase::outside: return "outside";
-    case Phase::air_void: return "void";
-    case Phase::matrix: return "matrix";
-    case Phase::aggregate: return "aggregate";
+    case Phase::outside:
+      return "outside";
+    case Phase::air_void:
+      return "void";
+    case Phase::matrix:
+      return "matrix";
+    case Phase::aggregate:
+      return "aggregate";
   }
   return "unknown";
 }
@@ -29,8 +33,8 @@ void check_raster_arguments(int width, int height, double pixel_size_m, std::siz
                              std::to_string(height) + ", but both must be > 0");
   }
   if (!std::isfinite(pixel_size_m) || pixel_size_m <= 0.0) {
-    throw SpecimenInputError(
-        detail::message("Raster: pixel_size_m is ", pixel_size_m, " m, but must be finite and > 0"));
+    throw SpecimenInputError(detail::message("Raster: pixel_size_m is ", pixel_size_m,
+                                             " m, but must be finite and > 0"));
   }
   const std::size_t expected = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (count != expected) {
@@ -148,10 +152,18 @@ PhaseCounts count_phases(const Raster& raster) {
   PhaseCounts counts;
   for (const Phase phase : raster.phases()) {
     switch (phase) {
-      case Phase::outside: ++counts.outside; break;
-      case Phase::air_void: ++counts.air_void; break;
-      case Phase::matrix: ++counts.matrix; break;
-      case Phase::aggregate: ++counts.aggregate; break;
+      case Phase::outside:
+        ++counts.outside;
+        break;
+      case Phase::air_void:
+        ++counts.air_void;
+        break;
+      case Phase::matrix:
+        ++counts.matrix;
+        break;
+      case Phase::aggregate:
+        ++counts.aggregate;
+        break;
     }
   }
   return counts;

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <numbers>
 
-#include "mixlab/dem/specimen/errors.h"
 #include "message.h"
+#include "mixlab/dem/specimen/errors.h"
 
 namespace mixlab::dem::specimen {
 
@@ -74,8 +74,7 @@ struct Shape {
 };
 
 // The random convex polygon of synthetic.h, in pixel units, with area pi d^2 / 4.
-std::vector<Point> random_polygon(double d_px, const SynthesisOptions& o,
-                                  std::mt19937_64& engine) {
+std::vector<Point> random_polygon(double d_px, const SynthesisOptions& o, std::mt19937_64& engine) {
   const int n = uniform_int(engine, o.min_vertices, o.max_vertices);
   const double elongation = uniform(engine, 1.0, o.max_elongation);
   const double rotation = uniform(engine, 0.0, 2.0 * std::numbers::pi);
@@ -90,8 +89,7 @@ std::vector<Point> random_polygon(double d_px, const SynthesisOptions& o,
                       x * std::sin(rotation) + y * std::cos(rotation)});
   }
   std::vector<Point> hull = convex_hull(std::move(points));
-  const double scale =
-      std::sqrt(0.25 * std::numbers::pi * d_px * d_px / polygon_area(hull));
+  const double scale = std::sqrt(0.25 * std::numbers::pi * d_px * d_px / polygon_area(hull));
   for (Point& p : hull) p = {p.x * scale, p.y * scale};
   return hull;
 }
@@ -293,8 +291,8 @@ class Canvas {
       row = r;
     }
     if (touches(shape, col, row)) return;
-    const int moves[4][2] = {{ux >= 0 ? 1 : -1, 0}, {0, uy >= 0 ? 1 : -1},
-                             {ux >= 0 ? -1 : 1, 0}, {0, uy >= 0 ? -1 : 1}};
+    const int moves[4][2] = {
+        {ux >= 0 ? 1 : -1, 0}, {0, uy >= 0 ? 1 : -1}, {ux >= 0 ? -1 : 1, 0}, {0, uy >= 0 ? -1 : 1}};
     for (const auto& m : moves) {
       if (free_at(shape, col + m[0], row + m[1]) && touches(shape, col + m[0], row + m[1])) {
         col += m[0];
@@ -404,8 +402,8 @@ class VoidGrower {
  private:
   // Swap-removes and returns a uniformly drawn element.
   static std::size_t take_random(std::vector<std::size_t>& pool, std::mt19937_64& engine) {
-    const auto k = static_cast<std::size_t>(
-        uniform_int(engine, 0, static_cast<int>(pool.size()) - 1));
+    const auto k =
+        static_cast<std::size_t>(uniform_int(engine, 0, static_cast<int>(pool.size()) - 1));
     const std::size_t value = pool[k];
     pool[k] = pool.back();
     pool.pop_back();
@@ -418,7 +416,8 @@ class VoidGrower {
   std::vector<int> chamfer_distance_to_aggregate() const {
     constexpr int kFar = 1 << 28;
     const auto at = [this](int c, int r) {
-      return static_cast<std::size_t>(r) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(c);
+      return static_cast<std::size_t>(r) * static_cast<std::size_t>(n_) +
+             static_cast<std::size_t>(c);
     };
     std::vector<int> d(phases_.size(), kFar);
     for (std::size_t i = 0; i < phases_.size(); ++i)
@@ -608,10 +607,10 @@ void check_options(const SynthesisOptions& o) {
                                      o.void_fraction_tolerance, ", but must be in [0, 1)"));
   }
   if (o.placement_trials < 1 || o.max_failed_polygons < 1 || o.max_shape_redraws < 0) {
-    throw SpecimenInputError(message(
-        "synthesize_specimen: placement_trials ", o.placement_trials, ", max_failed_polygons ",
-        o.max_failed_polygons, ", max_shape_redraws ", o.max_shape_redraws,
-        ", but the first two must be >= 1 and the last >= 0"));
+    throw SpecimenInputError(message("synthesize_specimen: placement_trials ", o.placement_trials,
+                                     ", max_failed_polygons ", o.max_failed_polygons,
+                                     ", max_shape_redraws ", o.max_shape_redraws,
+                                     ", but the first two must be >= 1 and the last >= 0"));
   }
 }
 
@@ -624,8 +623,8 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
   const int n = geometry_box_pixels(options.geometry, p);  // checks the pixel size
   const std::vector<double> sieves = coarse_sieves(gradation, options.cutoff_m);
   Canvas canvas(n, geometry_mask(options.geometry, n, n));
-  const auto inside_pixels = static_cast<double>(
-      std::count(canvas.inside().begin(), canvas.inside().end(), true));
+  const auto inside_pixels =
+      static_cast<double>(std::count(canvas.inside().begin(), canvas.inside().end(), true));
 
   // Budgets in pixels.
   const double target_total = options.target_area_fraction * inside_pixels;
@@ -640,8 +639,9 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
   for (std::size_t k = 0; k + 1 < sieves.size(); ++k) {
     const double upper = sieves[k];
     const double lower = sieves[k + 1];
-    const double weight = (gradation.percent_passing_at(upper) -
-                           gradation.percent_passing_at(lower)) / (100.0 - p_cut);
+    const double weight =
+        (gradation.percent_passing_at(upper) - gradation.percent_passing_at(lower)) /
+        (100.0 - p_cut);
     IntervalReport interval{upper, lower, weight * target_total * p * p, 0.0, 0, 0};
     cumulative_target += weight * target_total;
     int consecutive_failures = 0;
@@ -692,11 +692,11 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
   const std::vector<std::int32_t> labels = canvas.owner();  // void placement touches no grain
   report.target_void_fraction = options.void_fraction;
   if (options.void_fraction > 0.0) {
-    const double cluster_px = 0.25 * std::numbers::pi *
-                              (options.void_cluster_diameter_m / p) *
+    const double cluster_px = 0.25 * std::numbers::pi * (options.void_cluster_diameter_m / p) *
                               (options.void_cluster_diameter_m / p);
     const auto cluster_pixels = static_cast<std::size_t>(std::max(1.0, std::round(cluster_px)));
-    const auto target = static_cast<std::size_t>(std::llround(options.void_fraction * inside_pixels));
+    const auto target =
+        static_cast<std::size_t>(std::llround(options.void_fraction * inside_pixels));
     VoidGrower grower(n, phases);
     if (options.void_placement == VoidPlacement::clustered) {
       report.void_clusters = grower.grow(target, cluster_pixels, engine);
@@ -710,14 +710,15 @@ SyntheticSpecimen synthesize_specimen(const Gradation& gradation, const Synthesi
   const GrainContacts contacts = grain_contacts(raster);
   report.touching_pairs = contacts.touching_pairs;
   report.contact_length_m = contacts.contact_length_m;
-  report.contacts_per_grain = contacts.mean_contacts(std::vector<bool>(contacts.contacts.size(), true));
+  report.contacts_per_grain =
+      contacts.mean_contacts(std::vector<bool>(contacts.contacts.size(), true));
   report.achieved_area_fraction = counts.aggregate_fraction();
   report.target_reached = report.achieved_area_fraction >=
                           options.target_area_fraction - options.area_fraction_tolerance;
   report.achieved_void_fraction = counts.void_fraction();
   report.void_pores = count_pores(raster);
-  report.void_target_reached = report.achieved_void_fraction >=
-                               options.void_fraction - options.void_fraction_tolerance;
+  report.void_target_reached =
+      report.achieved_void_fraction >= options.void_fraction - options.void_fraction_tolerance;
   return SyntheticSpecimen{std::move(raster), std::move(report)};
 }
 

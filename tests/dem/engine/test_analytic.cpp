@@ -232,7 +232,8 @@ TEST_CASE("Density scaling gives every free disk the requested stable time step"
 
 TEST_CASE("The benchmark problem is the reference lattice", "[dem]") {
   // n x n disks, 2 n (n - 1) lattice pairs, all bonded at 1000 N; m = rho pi r^2 t with
-  // r = 0.25 mm, rho = 2560, t = 1 m; dt = 0.2 sqrt(m/Kn) with Kn = 1e8 N/m (the `bench dem` reference problem).
+  // r = 0.25 mm, rho = 2560, t = 1 m; dt = 0.2 sqrt(m/Kn) with Kn = 1e8 N/m (the `bench dem`
+  // reference problem).
   const BenchmarkProblem p = reference_benchmark(20);
   REQUIRE(p.model.disks.size() == 400);
   CHECK(p.model.bonds.size() == 760);

@@ -24,7 +24,9 @@ namespace {
 
 // A lattice with random bond strengths and velocities, pulled by prescribed rows until bonds
 // break, so the saved state has broken bonds, slipping contacts and neighbour rebuilds.
-Model pulled_lattice(std::size_t n) { return breaking_lattice(n, 5, 11); }
+Model pulled_lattice(std::size_t n) {
+  return breaking_lattice(n, 5, 11);
+}
 
 // A lattice compressed between platens, the top one servo-controlled, so walls, wall contacts and
 // the servo's velocity are part of the state.
@@ -238,11 +240,11 @@ TEST_CASE("A run paused to a checkpoint file and resumed records the same series
   std::size_t differing_rows = 0;
   for (std::size_t r = 0; r < ws.rows.size(); ++r) {
     const TimeSeriesRow &p = ws.rows[r], &q = rs.rows[r];
-    differing_rows += p.step != q.step || p.time != q.time ||
-                      p.groups[1].force.y != q.groups[1].force.y ||
-                      p.groups[1].displacement.y != q.groups[1].displacement.y ||
-                      p.intact_bonds != q.intact_bonds || p.energies.kinetic != q.energies.kinetic ||
-                      p.energies.breakage != q.energies.breakage;
+    differing_rows +=
+        p.step != q.step || p.time != q.time || p.groups[1].force.y != q.groups[1].force.y ||
+        p.groups[1].displacement.y != q.groups[1].displacement.y ||
+        p.intact_bonds != q.intact_bonds || p.energies.kinetic != q.energies.kinetic ||
+        p.energies.breakage != q.energies.breakage;
   }
   CHECK(differing_rows == 0);
   CHECK(second.save_state() == whole.save_state());

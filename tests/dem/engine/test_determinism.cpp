@@ -16,7 +16,9 @@ using namespace mixlab::dem::test;
 namespace {
 
 // A lattice with per-bond random strengths, perturbed velocities, pulled until bonds break.
-Model breaking(std::size_t n) { return test::breaking_lattice(n, 17, 23); }
+Model breaking(std::size_t n) {
+  return test::breaking_lattice(n, 17, 23);
+}
 
 // How many disks (position, velocity or spin) and contacts (fn or fs) of two snapshots of the same
 // model differ in any bit; the snapshots must have the same sizes.

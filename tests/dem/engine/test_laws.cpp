@@ -33,7 +33,8 @@ TEST_CASE("A contact bond breaks in tension exactly at its normal strength", "[d
   const double at = -2.0 / 1024.0;
   const auto r = Law::evaluate(p, bond, true, 0.0, kin(at, 0.0, 0.0));
   CHECK(r.broken == BondOutcome::broken_tension);
-  // After a tensile break the contact is open: Fn = Fs = 0 (docs/design.md "DEM contact-bond model").
+  // After a tensile break the contact is open: Fn = Fs = 0 (docs/design.md "DEM contact-bond
+  // model").
   CHECK(r.fn == 0.0);
   CHECK(r.fs == 0.0);
 }

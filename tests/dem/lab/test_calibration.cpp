@@ -36,7 +36,11 @@ lab::AggregateCalibrationOptions cheap_options() {
 
 TEST_CASE("search_scale on a proportional response converges at the second evaluation", "[dem]") {
   // y = 3.7 p: the first secant assumes y proportional to p, so it lands on p = y*/3.7 exactly.
-  const auto r = lab::search_scale([](double p) { return lab::Response{3.7 * p, true}; }, 10.0, 1.0);
+  const auto r = lab::search_scale(
+      [](double p) {
+        return lab::Response{3.7 * p, true};
+      },
+      10.0, 1.0);
   REQUIRE(r.status == lab::SearchStatus::converged);
   CHECK(r.steps.size() == 2);
   CHECK(r.parameter == Approx(10.0 / 3.7).epsilon(1e-12));  // rounding only
@@ -58,8 +62,11 @@ TEST_CASE("search_scale reports a target beyond a saturating response as unreach
   lab::ScaleSearchOptions o;
   o.parameter_max = 1e3;
   o.max_iterations = 20;
-  const auto r = lab::search_scale([](double p) { return lab::Response{2.0 * p / (1.0 + p), true}; },
-                                   3.0, 1.0, o);
+  const auto r = lab::search_scale(
+      [](double p) {
+        return lab::Response{2.0 * p / (1.0 + p), true};
+      },
+      3.0, 1.0, o);
   CHECK(r.status == lab::SearchStatus::unreachable);
   CHECK(r.reason.find("out of reach") != std::string::npos);
   CHECK(r.response < 2.0);  // the best achieved is reported, not the target
@@ -94,7 +101,8 @@ TEST_CASE("search_strengths finds level and shear/normal ratio of a closed-form 
   CHECK(r.best.bond_shear / r.best.bond_normal == Approx(16.0 / 9.0).epsilon(0.03));
 }
 
-TEST_CASE("search_strengths reports a strength ratio outside its ratio range as unreachable", "[dem]") {
+TEST_CASE("search_strengths reports a strength ratio outside its ratio range as unreachable",
+          "[dem]") {
   // Same model: rho <= 16 gives UCS/tensile <= 7.5 * 4 = 30; a ratio of 50 is out of reach.
   const auto model = [](double n, double s) {
     return lab::StrengthResponse{30.0 * n * std::sqrt(s / n), 4.0 * n, true, true};
@@ -104,8 +112,9 @@ TEST_CASE("search_strengths reports a strength ratio outside its ratio range as 
   CHECK(r.reason.find("out of reach") != std::string::npos);
 }
 
-TEST_CASE("search_strengths does not call a ratio unreachable that it has met on both sides at one s/n",
-          "[dem]") {
+TEST_CASE(
+    "search_strengths does not call a ratio unreachable that it has met on both sides at one s/n",
+    "[dem]") {
   // A replay of a real noisy search: the first nine strength evaluations of `mixlab calibrate
   // aggregate --lab-row soft_limestone --pixel-mm 1 --materials SOFT-G3.toml
   // --strength-seeds 6`, SOFT-G3.toml being the soft limestone best point with 3 mm unbreakable
@@ -134,7 +143,8 @@ TEST_CASE("search_strengths does not call a ratio unreachable that it has met on
   std::size_t call = 0;
   const auto replay = [&](double n, double s) {
     const std::size_t k = call++;
-    if (k >= log.size()) return lab::StrengthResponse{targets.compressive, targets.tensile, true, true};
+    if (k >= log.size())
+      return lab::StrengthResponse{targets.compressive, targets.tensile, true, true};
     // The search must take the logged s/n path (1e-12 allows for the 17 digits of the JSON);
     // the level of the first seven evaluations is the logged one too.
     CHECK(s / n == Approx(log[k].s / log[k].n).epsilon(1e-12));
@@ -150,9 +160,10 @@ TEST_CASE("search_strengths does not call a ratio unreachable that it has met on
   CHECK(rho < 16.0);
 }
 
-TEST_CASE("search_strengths steps into the bracket that residuals of both signs at one s/n make with "
-          "a neighbour",
-          "[dem]") {
+TEST_CASE(
+    "search_strengths steps into the bracket that residuals of both signs at one s/n make with "
+    "a neighbour",
+    "[dem]") {
   // The granite 1 mm search at half rates (docs/calibration.md "Mineral grains"): two evaluations
   // at s/n 13.166 gave UCS/tensile 13.48 and 12.39 against the target 96.761 / 7.322 = 13.215, so
   // their mean residual is below it, and the one at 13.825 gave 13.75 here (above it; log 13.75 /
@@ -176,15 +187,16 @@ TEST_CASE("search_strengths steps into the bracket that residuals of both signs 
   o.max_iterations = 4;
   lab::search_strengths(scripted, targets, 1.0, o);
   REQUIRE(asked.size() == 4);
-  CHECK(asked[1] == Approx(13.166).epsilon(1e-12));  // |log 13.48/13.215| = 0.0198: same s/n
+  CHECK(asked[1] == Approx(13.166).epsilon(1e-12));        // |log 13.48/13.215| = 0.0198: same s/n
   CHECK(asked[2] == Approx(13.166 * 1.05).epsilon(1e-9));  // merged residual -0.022: 5 % up
   CHECK(asked[3] > 13.166);
   CHECK(asked[3] < 13.166 * 1.05);
 }
 
-TEST_CASE("search_strengths takes the level at a repeated s/n as the mean of its evaluations' "
-          "estimates",
-          "[dem]") {
+TEST_CASE(
+    "search_strengths takes the level at a repeated s/n as the mean of its evaluations' "
+    "estimates",
+    "[dem]") {
   // Strengths proportional to n with a ratio on target and a level noise of +10 %, -10 %, +10 %
   // ...: each evaluation estimates n* = n * 60 / UCS = 1 / (1 + e), whatever its n. The third
   // evaluation's level must be the geometric mean of the first two estimates,
@@ -209,7 +221,8 @@ TEST_CASE("search_strengths takes the level at a repeated s/n as the mean of its
   CHECK(r.steps.back().bond_shear / r.steps.back().bond_normal == Approx(2.0).epsilon(1e-12));
 }
 
-TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for the same seed", "[dem]") {
+TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for the same seed",
+          "[dem]") {
   const sp::Raster a = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
   const sp::Raster b = lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 3);
   CHECK(a.phases() == b.phases());
@@ -219,10 +232,12 @@ TEST_CASE("rock_core_raster leaves the requested fraction vacant, the same for t
   CHECK(std::abs(static_cast<double>(c.air_void) - 250.0) < 75.0);
   const sp::Raster perfect = lab::rock_core_raster(lab::LabTest::brazilian, 2e-3, 0.0, 3);
   CHECK(sp::count_phases(perfect).air_void == 0);
-  CHECK_THROWS_AS(lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.7, 3), lab::CalibrationInputError);
+  CHECK_THROWS_AS(lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.7, 3),
+                  lab::CalibrationInputError);
 }
 
-TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and re-forms AM", "[dem]") {
+TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and re-forms AM",
+          "[dem]") {
   mixlab::dem::Materials agg = lab::seed_aggregate_start();
   agg.pixel_mm = 2.0, agg.thickness_mm = 50.0;
   agg.contacts[ContactType::aggregate_aggregate].bond_normal = 400.0;
@@ -235,12 +250,13 @@ TEST_CASE("with_aggregate converts the aggregate to the mixture resolution and r
   CHECK(out.contacts[ContactType::aggregate_aggregate].bond_normal == Approx(100.0).epsilon(1e-12));
   CHECK(out.phase[0].kn == 1.0e9);
   // AM series stiffness of 1e9 (aggregate) and 2e8 (matrix): 1e9*2e8/1.2e9.
-  CHECK(out.contacts[ContactType::aggregate_matrix].kn == Approx(1.0e9 * 2.0e8 / 1.2e9).epsilon(1e-12));
+  CHECK(out.contacts[ContactType::aggregate_matrix].kn ==
+        Approx(1.0e9 * 2.0e8 / 1.2e9).epsilon(1e-12));
 }
 
 TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the modulus", "[dem]") {
-  // Square lattice of equal disks: E = Kn / t with Kn = kn / 2 (docs/design.md "Analytic checks"), so
-  // the first evaluation is at kn = 2 E t and must already be close. With platens a column of 25
+  // Square lattice of equal disks: E = Kn / t with Kn = kn / 2 (docs/design.md "Analytic checks"),
+  // so the first evaluation is at kn = 2 E t and must already be close. With platens a column of 25
   // disks has 24 ball-ball contacts (1/Kn each) and two ball-platen contacts (1/kn + 1/1e12 N/m,
   // about 1/(2 Kn) each): 25/Kn over H = 25 d, so E = Kn/t still holds; what remains is the
   // dynamic start of the loading and the fit (measured 0.4-0.6 %); 2 % allows for it.
@@ -255,7 +271,8 @@ TEST_CASE("The stiffness step starts at kn = 2 E t and ends within 0.5 % of the 
   CHECK(std::abs(c.modulus / 71209e6 - 1.0) <= 0.005);
 }
 
-TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm", "[dem][long]") {
+TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 2 % at 2 mm",
+          "[dem][long]") {
   const auto start = lab::seed_aggregate_start();
   const auto c = lab::calibrate_aggregate(start, hard_limestone, cheap_options());
   INFO(c.reason);
@@ -271,7 +288,8 @@ TEST_CASE("The aggregate calibration meets modulus, UCS and tensile strength to 
   CHECK(c.materials.contacts[ContactType::aggregate_aggregate].bond_normal == best.bond_normal);
 }
 
-TEST_CASE("An unreachable strength ratio on the DEM cores is refused with the best values", "[dem]") {
+TEST_CASE("An unreachable strength ratio on the DEM cores is refused with the best values",
+          "[dem]") {
   // UCS/tensile = 40: far above what the vacancy cores give for s/n in [1, 16] (about 5 to 9 at
   // 2 mm, docs/calibration.md).
   auto targets = hard_limestone;
@@ -306,7 +324,8 @@ lab::CoreStrengths preset_cores(const std::string& preset, double pixel_m, doubl
 
 }  // namespace
 
-TEST_CASE("The hard limestone preset's cores give the strengths its calibration recorded", "[dem]") {
+TEST_CASE("The hard limestone preset's cores give the strengths its calibration recorded",
+          "[dem]") {
   // core_strengths builds the cores calibrate_aggregate evaluates (seed 1 UCS, seed 2 Brazilian,
   // vacancy 0.05, 2 mm, 30.5 and 51 mm/s), so the preset's bond strengths must give the values
   // its [calibration] comments record: UCS 73157.2 kPa, tensile 9725.8 kPa (six digits printed,
@@ -365,8 +384,10 @@ void check_recorded_means(const lab::CoreEnsemble& e, const lab::StrengthTargets
 
 }  // namespace
 
-TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean strengths its calibration "
-          "recorded", "[dem][slow]") {
+TEST_CASE(
+    "The 1 mm soft limestone preset with mineral grains gives the mean strengths its calibration "
+    "recorded",
+    "[dem][slow]") {
   // data/materials/presets/aggregate-soft_limestone-1mm.toml was calibrated on the mean of twelve
   // core pairs (seeds 1-12, 1 mm, 30.5 / 51 mm/s, 3 mm mineral grains x 1e6); its comments
   // record UCS 48869.4 kPa and tensile 4757.61 kPa (six digits, hence 1e-5), within 2 % of table
@@ -377,8 +398,9 @@ TEST_CASE("The 1 mm soft limestone preset with mineral grains gives the mean str
   check_recorded_means(e, {48869.4e3, 4757.61e3}, {48056e3, 4702e3});
 }
 
-TEST_CASE("The 1 mm granite preset with mineral grains gives the mean strengths its calibration recorded",
-          "[dem][slow]") {
+TEST_CASE(
+    "The 1 mm granite preset with mineral grains gives the mean strengths its calibration recorded",
+    "[dem][slow]") {
   // data/materials/presets/aggregate-granite-1mm.toml: twelve core pairs (seeds 1-12), 1 mm, 3 mm
   // mineral grains x 1e6, at half the seed's rates (15.25 / 25.5 mm/s; at 30.5 / 51 mm/s the
   // ratio stayed at 12.1-12.4 of the 13.2 needed: docs/calibration.md "Mineral grains"). Its
@@ -397,8 +419,8 @@ TEST_CASE("The 1 mm hard limestone preset gives the mean strengths its calibrati
   // (docs/calibration.md "Presets and pixel size"). Its comments record UCS 71650.8 kPa and
   // tensile 9698.44 kPa (six digits, hence 1e-5), within 2 % of table 3.2's 71892 and 9735 kPa.
   // About 2 min.
-  const lab::CoreEnsemble e = preset_ensemble_1mm("aggregate-hard_limestone-1mm.toml", 15.25e-3,
-                                                  25.5e-3, 1000000, false);
+  const lab::CoreEnsemble e =
+      preset_ensemble_1mm("aggregate-hard_limestone-1mm.toml", 15.25e-3, 25.5e-3, 1000000, false);
   check_recorded_means(e, {71650.8e3, 9698.44e3}, {71892e3, 9735e3});
 }
 
@@ -406,8 +428,10 @@ TEST_CASE("summarize_cores gives the ratio of the mean strengths and the per-see
   // Hand values: means (80 + 40)/2 = 60 and (10 + 2)/2 = 6, ratio of means 10, not the mean
   // ratio (8 + 20)/2 = 14; the second core's UCS did not fail.
   lab::CoreStrengths a, b;
-  a.seed = 1, a.compressive = 80.0, a.tensile = 10.0, a.compressive_failed = a.tensile_failed = true;
-  b.seed = 2, b.compressive = 40.0, b.tensile = 2.0, b.compressive_failed = false, b.tensile_failed = true;
+  a.seed = 1, a.compressive = 80.0, a.tensile = 10.0,
+  a.compressive_failed = a.tensile_failed = true;
+  b.seed = 2, b.compressive = 40.0, b.tensile = 2.0, b.compressive_failed = false,
+  b.tensile_failed = true;
   const lab::CoreEnsemble e = lab::summarize_cores({a, b});
   CHECK(e.mean_compressive == 60.0);
   CHECK(e.mean_tensile == 6.0);
@@ -423,8 +447,8 @@ TEST_CASE("rock_core_raster with 2 x 2 pores leaves its vacancies in whole pores
   const int n = r.width();
   const auto vacant = [&](int c, int row) {
     return c < 0 || row < 0 || c >= n || row >= n ||
-           r.phases()[static_cast<std::size_t>(row) * static_cast<std::size_t>(n) + static_cast<std::size_t>(c)] !=
-               sp::Phase::aggregate;
+           r.phases()[static_cast<std::size_t>(row) * static_cast<std::size_t>(n) +
+                      static_cast<std::size_t>(c)] != sp::Phase::aggregate;
   };
   std::size_t count = 0;
   for (int row = 0; row < n; ++row)
@@ -438,17 +462,20 @@ TEST_CASE("rock_core_raster with 2 x 2 pores leaves its vacancies in whole pores
         for (int dc = -1; dc <= 0; ++dc)
           in_pore = in_pore || (vacant(c + dc, row + dr) && vacant(c + dc + 1, row + dr) &&
                                 vacant(c + dc, row + dr + 1) && vacant(c + dc + 1, row + dr + 1));
-      const bool isolated = vacant(c - 1, row) && vacant(c + 1, row) && vacant(c, row - 1) && vacant(c, row + 1);
+      const bool isolated =
+          vacant(c - 1, row) && vacant(c + 1, row) && vacant(c, row - 1) && vacant(c, row + 1);
       CHECK((in_pore || isolated));
     }
   // About 65 pores of 4 pixels (q = 1 - 0.9^(1/4) = 0.026 per pixel) with overlaps: 10 % of 2500
   // expected, a little less at the top and left edges; the count of pores is Poisson-like,
   // sd about 4 sqrt(65) = 32 pixels, so 5 sd = 160.
   CHECK(std::abs(static_cast<double>(count) - 250.0) < 160.0);
-  CHECK_THROWS_AS(lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 5, 0), lab::CalibrationInputError);
+  CHECK_THROWS_AS(lab::rock_core_raster(lab::LabTest::ucs, 1e-3, 0.1, 5, 0),
+                  lab::CalibrationInputError);
 }
 
-TEST_CASE("With two strength seeds the search fits the mean strengths of the two core pairs", "[dem]") {
+TEST_CASE("With two strength seeds the search fits the mean strengths of the two core pairs",
+          "[dem]") {
   // AggregateCalibrationOptions::strength_seeds = 2: the first strength evaluation must be the
   // mean of core_strengths at seeds 1 and 2 with the same bond strengths (the same runs, so the
   // same bits; the mean is (a + b) / 2 in both).
@@ -477,8 +504,9 @@ TEST_CASE("AA friction from 0.2 to 1.0 leaves the granite cores' UCS/tensile rat
   // ratio of the mean strengths 8.74 (mu 0.2), 8.04 (0.7), 8.42 (1.0). The bonds fail in tension
   // before the contacts slip, so friction has little to carry. Below 10 leaves room for the
   // seed-to-seed scatter of a mean of six (per-seed ratios 4.4 to 14.4).
-  const auto m0 = mixlab::dem::load_materials(
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml");
+  const auto m0 =
+      mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                  "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml");
   lab::CoreOptions o;
   o.ucs.velocity = 30.5e-3;
   o.brazilian.velocity = 51e-3;
@@ -487,7 +515,8 @@ TEST_CASE("AA friction from 0.2 to 1.0 leaves the granite cores' UCS/tensile rat
     auto m = m0;
     m.contacts[ContactType::aggregate_aggregate].friction = mu;
     std::vector<lab::CoreStrengths> cores;
-    for (std::uint64_t seed = 1; seed <= 6; ++seed) cores.push_back(lab::core_strengths(m, o, seed));
+    for (std::uint64_t seed = 1; seed <= 6; ++seed)
+      cores.push_back(lab::core_strengths(m, o, seed));
     const lab::CoreEnsemble e = lab::summarize_cores(cores);
     INFO("friction " << mu << ": ratio of means " << e.ratio_of_means);
     CHECK(e.unfailed == 0);
@@ -495,16 +524,17 @@ TEST_CASE("AA friction from 0.2 to 1.0 leaves the granite cores' UCS/tensile rat
   }
 }
 
-TEST_CASE("Unbreakable 3 mm mineral grains lift the granite cores' UCS/tensile ratio above 12 at 1 mm",
-          "[dem][slow]") {
+TEST_CASE(
+    "Unbreakable 3 mm mineral grains lift the granite cores' UCS/tensile ratio above 12 at 1 mm",
+    "[dem][slow]") {
   // docs/calibration.md "Mineral grains": the granite best point of the plain lattice
   // (aggregate-granite.NOT-CALIBRATED.toml, converted to 1 mm) gives a ratio of means of 7.97
   // over seeds 1-6; with [mineral_grains] size 3 mm, bond factor 1e6 it gives 13.60 over seeds
-  // 1-12 (`mixlab calibrate cores --materials GRANITE-G3.toml --pixel-mm 1 --seeds 1,...,12`, that file
-  // being this best point plus the [mineral_grains] table; seeds 1-6: 13.36, 7-12: 13.85). The run is deterministic, so these are exact for
-  // this engine; the bounds (above 12 with grains, below 10 without, the same margins as the
-  // friction test above) are what the finding needs, and leave room for engine changes that move
-  // single cores (per-seed ratios 7.5-23).
+  // 1-12 (`mixlab calibrate cores --materials GRANITE-G3.toml --pixel-mm 1 --seeds 1,...,12`, that
+  // file being this best point plus the [mineral_grains] table; seeds 1-6: 13.36, 7-12: 13.85). The
+  // run is deterministic, so these are exact for this engine; the bounds (above 12 with grains,
+  // below 10 without, the same margins as the friction test above) are what the finding needs, and
+  // leave room for engine changes that move single cores (per-seed ratios 7.5-23).
   auto m = lab::at_resolution(
       mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
                                   "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml"),
@@ -517,7 +547,8 @@ TEST_CASE("Unbreakable 3 mm mineral grains lift the granite cores' UCS/tensile r
   o.ucs.stage_snapshots = o.brazilian.stage_snapshots = false;
   const auto ensemble = [&](const mixlab::dem::Materials& mat, std::uint64_t seeds) {
     std::vector<lab::CoreStrengths> cores;
-    for (std::uint64_t seed = 1; seed <= seeds; ++seed) cores.push_back(lab::core_strengths(mat, o, seed));
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed)
+      cores.push_back(lab::core_strengths(mat, o, seed));
     return lab::summarize_cores(cores);
   };
   const lab::CoreEnsemble plain = ensemble(m, 6);
@@ -540,7 +571,8 @@ mixlab::test::CliResult cli(const std::string& args) {
 }
 }  // namespace
 
-TEST_CASE("calibrate aggregate for gravel (no bulk-rock row) is exit 2 naming the table's note", "[cli]") {
+TEST_CASE("calibrate aggregate for gravel (no bulk-rock row) is exit 2 naming the table's note",
+          "[cli]") {
   const auto r = cli("calibrate aggregate --lab-row gravel");
   CHECK(r.exit_code == 2);
   CHECK(mixlab::test::line_count(r.err) == 1);
@@ -559,9 +591,12 @@ TEST_CASE("calibrate aggregate with a zero vacancy fraction is exit 2", "[cli]")
   CHECK(r.err.find("--vacancy-fraction") != std::string::npos);
 }
 
-TEST_CASE("calibrate matrix with a mixture the table lacks is exit 2 listing its mixtures", "[cli]") {
-  const std::string preset = std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/mixture-hard_limestone.toml";
-  const auto r = cli("calibrate matrix --mixture Type-D --aggregate hard_limestone --aggregate-preset " + preset);
+TEST_CASE("calibrate matrix with a mixture the table lacks is exit 2 listing its mixtures",
+          "[cli]") {
+  const std::string preset =
+      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/mixture-hard_limestone.toml";
+  const auto r = cli(
+      "calibrate matrix --mixture Type-D --aggregate hard_limestone --aggregate-preset " + preset);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("Superpave-C") != std::string::npos);
 }
@@ -572,32 +607,36 @@ TEST_CASE("calibrate aggregate with zero strength seeds is exit 2", "[cli]") {
   CHECK(r.err.find("--strength-seeds is 0") != std::string::npos);
 }
 
-TEST_CASE("calibrate aggregate with a start shear ratio outside [1, 16] is exit 2 naming the option",
-          "[cli]") {
+TEST_CASE(
+    "calibrate aggregate with a start shear ratio outside [1, 16] is exit 2 naming the option",
+    "[cli]") {
   const auto r = cli("calibrate aggregate --lab-row granite --start-shear-ratio 20");
   CHECK(r.exit_code == 2);
   CHECK(mixlab::test::line_count(r.err) == 1);
   CHECK(r.err.find("--start-shear-ratio is 20") != std::string::npos);
 }
 
-TEST_CASE("calibrate cores with a grain bond factor below 1 or a grain size alone is exit 2", "[cli]") {
+TEST_CASE("calibrate cores with a grain bond factor below 1 or a grain size alone is exit 2",
+          "[cli]") {
   const mixlab::test::ScratchDir scratch;
-  const std::string preset =
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
+  const std::string preset = std::string(MIXLAB_SOURCE_DIR) +
+                             "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
   const auto factor = mixlab::test::run_mixlab(
-      "calibrate cores --grain-size-mm 3 --grain-bond-factor 0.5 --materials " + preset, scratch.path());
+      "calibrate cores --grain-size-mm 3 --grain-bond-factor 0.5 --materials " + preset,
+      scratch.path());
   CHECK(factor.exit_code == 2);
   CHECK(mixlab::test::line_count(factor.err) == 1);
   CHECK(factor.err.find("--grain-bond-factor is 0.5") != std::string::npos);
   // A grain smaller than the cores' disks (2 mm by default) is refused naming the option.
   const auto fine = mixlab::test::run_mixlab(
-      "calibrate cores --grain-size-mm 1 --grain-bond-factor 10 --materials " + preset, scratch.path());
+      "calibrate cores --grain-size-mm 1 --grain-bond-factor 10 --materials " + preset,
+      scratch.path());
   CHECK(fine.exit_code == 2);
   CHECK(mixlab::test::line_count(fine.err) == 1);
   CHECK(fine.err.find("--grain-size-mm is 1") != std::string::npos);
   // That file has no [mineral_grains]: a size without a factor has nothing to complete it.
-  const auto size = mixlab::test::run_mixlab("calibrate cores --grain-size-mm 3 --materials " + preset,
-                                             scratch.path());
+  const auto size = mixlab::test::run_mixlab(
+      "calibrate cores --grain-size-mm 3 --materials " + preset, scratch.path());
   CHECK(size.exit_code == 2);
   CHECK(mixlab::test::line_count(size.err) == 1);
   CHECK(size.err.find("--grain-bond-factor") != std::string::npos);
@@ -605,9 +644,10 @@ TEST_CASE("calibrate cores with a grain bond factor below 1 or a grain size alon
 
 TEST_CASE("calibrate cores with a negative friction is exit 2 naming the option", "[cli]") {
   const mixlab::test::ScratchDir scratch;
-  const std::string preset =
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
-  const auto r = mixlab::test::run_mixlab("calibrate cores --friction -0.5 --materials " + preset, scratch.path());
+  const std::string preset = std::string(MIXLAB_SOURCE_DIR) +
+                             "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
+  const auto r = mixlab::test::run_mixlab("calibrate cores --friction -0.5 --materials " + preset,
+                                          scratch.path());
   CHECK(r.exit_code == 2);
   CHECK(mixlab::test::line_count(r.err) == 1);
   CHECK(r.err.find("--friction is -0.5") != std::string::npos);
@@ -615,14 +655,16 @@ TEST_CASE("calibrate cores with a negative friction is exit 2 naming the option"
 
 TEST_CASE("calibrate cores with pores larger than 8 pixels is exit 2", "[cli]") {
   const mixlab::test::ScratchDir scratch;
-  const std::string preset =
-      std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
-  const auto r = mixlab::test::run_mixlab("calibrate cores --pore-pixels 9 --materials " + preset, scratch.path());
+  const std::string preset = std::string(MIXLAB_SOURCE_DIR) +
+                             "/data/materials/presets/aggregate-granite.NOT-CALIBRATED.toml";
+  const auto r = mixlab::test::run_mixlab("calibrate cores --pore-pixels 9 --materials " + preset,
+                                          scratch.path());
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("--pore-pixels") != std::string::npos);
 }
 
-TEST_CASE("calibrate aggregate converges at 2 mm, exit 0, and writes a preset that loads", "[cli][slow]") {
+TEST_CASE("calibrate aggregate converges at 2 mm, exit 0, and writes a preset that loads",
+          "[cli][slow]") {
   const mixlab::test::ScratchDir scratch;
   const auto r = mixlab::test::run_mixlab(
       "calibrate aggregate --lab-row hard_limestone --pixel-mm 2 --out out", scratch.path());
@@ -633,13 +675,15 @@ TEST_CASE("calibrate aggregate converges at 2 mm, exit 0, and writes a preset th
   CHECK(m.pixel_mm.value_or(0.0) == 2.0);
 }
 
-TEST_CASE("calibrate aggregate with an unreachable lab row is exit 1 and writes no preset", "[cli][slow]") {
+TEST_CASE("calibrate aggregate with an unreachable lab row is exit 1 and writes no preset",
+          "[cli][slow]") {
   const mixlab::test::ScratchDir scratch;
-  const auto table = scratch.write(
-      "lab.csv",
-      "aggregate,compressive_strength_kPa,tensile_strength_kPa,modulus_MPa\nodd,80000,2000,70000\n");
+  const auto table = scratch.write("lab.csv",
+                                   "aggregate,compressive_strength_kPa,tensile_strength_kPa,"
+                                   "modulus_MPa\nodd,80000,2000,70000\n");
   const auto r = mixlab::test::run_mixlab(
-      "calibrate aggregate --lab-row odd --pixel-mm 2 --quiet --out out --lab-table " + table.string(),
+      "calibrate aggregate --lab-row odd --pixel-mm 2 --quiet --out out --lab-table " +
+          table.string(),
       scratch.path());
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("not calibrated (unreachable)") != std::string::npos);
@@ -656,15 +700,18 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
   // record lines) is calibrated, then the header's command is run again. ~1 s each. Once more
   // with quiet-interval loading, which changes the IDT runs' steps and so the achieved strength,
   // and once over two specimens (their mean).
-  const std::string loading = GENERATE(std::string(), std::string(" --fast-velocity-mm-s 100 --quiet-steps 500"),
-                                       std::string(" --specimen-seeds 2"));
+  const std::string loading =
+      GENERATE(std::string(), std::string(" --fast-velocity-mm-s 100 --quiet-steps 500"),
+               std::string(" --specimen-seeds 2"));
   CAPTURE(loading);
   const mixlab::test::ScratchDir scratch;
   const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
   const auto first = mixlab::test::run_mixlab(
-      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " + data +
+      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " +
+          data +
           "materials/presets/aggregate-hard_limestone.toml --pixel-mm 4 --velocity-mm-s 25 "
-          "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet --out a" +
+          "--specimen-seed 3 --area-fraction 0.5 --void-fraction 0.03 --tolerance 0.05 --quiet "
+          "--out a" +
           loading,
       scratch.path());
   REQUIRE(first.exit_code == 0);
@@ -691,9 +738,10 @@ TEST_CASE("The command in a calibrated mixture preset's header reproduces the pr
         preset);
 }
 
-TEST_CASE("calibrate matrix --specimen-seeds matches the mean strength of its specimens, each of "
-          "which lab idt reproduces with the preset",
-          "[cli]") {
+TEST_CASE(
+    "calibrate matrix --specimen-seeds matches the mean strength of its specimens, each of "
+    "which lab idt reproduces with the preset",
+    "[cli]") {
   // Two coarse 4 mm Superpave-C specimens (seeds 3 and 4). The preset's record lines give the
   // achieved mean and each specimen's strength at the factor found ({:.6g}, so compared within
   // 1e-5 relative: two roundings of 5e-6). `lab idt` on seed 4's specimen with the preset is a
@@ -701,7 +749,8 @@ TEST_CASE("calibrate matrix --specimen-seeds matches the mean strength of its sp
   const mixlab::test::ScratchDir scratch;
   const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
   const auto r = mixlab::test::run_mixlab(
-      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " + data +
+      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset " +
+          data +
           "materials/presets/aggregate-hard_limestone.toml --pixel-mm 4 --velocity-mm-s 25 "
           "--specimen-seed 3 --specimen-seeds 2 --tolerance 0.05 --quiet --out a",
       scratch.path());
@@ -737,13 +786,15 @@ TEST_CASE("The particle convention's tensile strength is the crushing load over 
   // McDowell & Bolton (1998): sigma = F / d^2. Hard limestone, seed table 5.4: F = 171 N; the
   // particles lie between the 9.5 and 12.5 mm sieves, d = sqrt(9.5 x 12.5) mm.
   const double d = std::sqrt(9.5e-3 * 12.5e-3);
-  CHECK(lab::particle_tensile_strength(171.0, d) == Approx(171.0 / (9.5e-3 * 12.5e-3)).epsilon(1e-15));
+  CHECK(lab::particle_tensile_strength(171.0, d) ==
+        Approx(171.0 / (9.5e-3 * 12.5e-3)).epsilon(1e-15));
   CHECK(lab::particle_tensile_strength(171.0, d) == Approx(1.44e6).epsilon(1e-3));
   CHECK_THROWS_AS(lab::particle_tensile_strength(0.0, d), lab::CalibrationInputError);
   CHECK_THROWS_AS(lab::particle_tensile_strength(171.0, -1.0), lab::CalibrationInputError);
 }
 
-TEST_CASE("The particle convention scales the AA bonds alone by the ratio of the strengths", "[dem]") {
+TEST_CASE("The particle convention scales the AA bonds alone by the ratio of the strengths",
+          "[dem]") {
   mixlab::dem::Materials m;
   m.contacts[ContactType::aggregate_aggregate].bond_normal = 1000.0;
   m.contacts[ContactType::aggregate_aggregate].bond_shear = 2000.0;

@@ -1,8 +1,9 @@
 // `mixlab lab` and `mixlab bench lab` run as a user runs them: bad input (one error line on stderr,
-// exit code 2; docs/design.md "Command line"), the outputs of a coarse IDT, the pixel-size note, the
-// bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3 ([slow]).
+// exit code 2; docs/design.md "Command line"), the outputs of a coarse IDT, the pixel-size note,
+// the bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3 ([slow]).
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
@@ -45,8 +45,9 @@ const std::string matrix = data + "materials/presets/matrix.toml";
 
 TEST_CASE("A materials file with an unknown key is exit 2 with one line naming the key", "[cli]") {
   const auto path = std::filesystem::temp_directory_path() / "mixlab-lab-bad.toml";
-  std::ofstream(path) << "[matrix]\ndensity_kg_per_m3 = 2300.0\nkn_N_per_m = 2e8\nks_N_per_m = 2e8\n"
-                         "colour = 3\n";
+  std::ofstream(path)
+      << "[matrix]\ndensity_kg_per_m3 = 2300.0\nkn_N_per_m = 2e8\nks_N_per_m = 2e8\n"
+         "colour = 3\n";
   const Run r = run("lab idt --specimen uniform:pixel_mm=4 --materials " + path.string());
   CHECK(r.code == 2);
   CHECK(lines(r.err) == 1);
@@ -57,28 +58,35 @@ TEST_CASE("lab idt takes a preset name for --materials and records the file it r
           "[cli]") {
   const mixlab::test::ScratchDir scratch;
   const auto r = mixlab::test::run_mixlab(
-      "lab idt --specimen uniform:pixel_mm=4 --materials matrix --max-steps 40 --no-stages --no-vtk "
+      "lab idt --specimen uniform:pixel_mm=4 --materials matrix --max-steps 40 --no-stages "
+      "--no-vtk "
       "--json --quiet --out out",
       scratch.path());
   REQUIRE(r.exit_code == 0);
   std::ifstream in(scratch.path() / "out" / "run.json");
   const auto run_json = nlohmann::json::parse(in);
   CHECK(run_json.at("config").at("materials") == "matrix");
-  CHECK(run_json.at("config").at("materials_file").get<std::string>().ends_with("/materials/presets/matrix.toml"));
+  CHECK(run_json.at("config")
+            .at("materials_file")
+            .get<std::string>()
+            .ends_with("/materials/presets/matrix.toml"));
 }
 
-TEST_CASE("An unknown preset name for --materials is exit 2 with one line naming the nearest presets",
-          "[cli]") {
+TEST_CASE(
+    "An unknown preset name for --materials is exit 2 with one line naming the nearest presets",
+    "[cli]") {
   const Run r = run("lab idt --specimen uniform:pixel_mm=4 --materials hard_limestone-Superpave");
   CHECK(r.code == 2);
   CHECK(lines(r.err) == 1);
-  CHECK(r.err.find("'hard_limestone-Superpave' is neither a file nor a preset name") != std::string::npos);
+  CHECK(r.err.find("'hard_limestone-Superpave' is neither a file nor a preset name") !=
+        std::string::npos);
   CHECK(r.err.find("nearest presets: hard_limestone-Superpave-C") != std::string::npos);
 }
 
-TEST_CASE("mixlab presets lists the hard limestone Superpave-C preset at each of 0.5, 1 and 2 mm with "
-          "its IDT target",
-          "[cli]") {
+TEST_CASE(
+    "mixlab presets lists the hard limestone Superpave-C preset at each of 0.5, 1 and 2 mm with "
+    "its IDT target",
+    "[cli]") {
   const mixlab::test::ScratchDir scratch;
   const auto r = mixlab::test::run_mixlab("presets --json", scratch.path());
   REQUIRE(r.exit_code == 0);
@@ -96,7 +104,8 @@ TEST_CASE("mixlab presets lists the hard limestone Superpave-C preset at each of
 
 TEST_CASE("A negative stiffness in a materials file is exit 2", "[cli]") {
   const auto path = std::filesystem::temp_directory_path() / "mixlab-lab-neg.toml";
-  std::ofstream(path) << "[matrix]\ndensity_kg_per_m3 = 2300.0\nkn_N_per_m = -2e8\nks_N_per_m = 2e8\n";
+  std::ofstream(path)
+      << "[matrix]\ndensity_kg_per_m3 = 2300.0\nkn_N_per_m = -2e8\nks_N_per_m = 2e8\n";
   const Run r = run("lab idt --specimen uniform:pixel_mm=4 --materials " + path.string());
   CHECK(r.code == 2);
   CHECK(lines(r.err) == 1);
@@ -104,7 +113,8 @@ TEST_CASE("A negative stiffness in a materials file is exit 2", "[cli]") {
 }
 
 TEST_CASE("A specimen without a pixel size or with a bad one is exit 2 naming pixel_mm", "[cli]") {
-  for (const std::string spec : {"uniform:phase=matrix", "uniform:pixel_mm=-1", "uniform:pixel_mm=x"}) {
+  for (const std::string spec :
+       {"uniform:phase=matrix", "uniform:pixel_mm=-1", "uniform:pixel_mm=x"}) {
     CAPTURE(spec);
     const Run r = run("lab idt --specimen " + spec + " --materials " + matrix);
     CHECK(r.code == 2);
@@ -124,22 +134,24 @@ TEST_CASE("An unknown specimen kind, key or an unreadable image is exit 2", "[cl
 }
 
 TEST_CASE("Bad lab options are exit 2 naming the option", "[cli]") {
-  const Run a = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
-                    " --stop-fraction 1.5");
+  const Run a =
+      run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix + " --stop-fraction 1.5");
   CHECK(a.code == 2);
   CHECK(a.err.find("--stop-fraction") != std::string::npos);
-  const Run b = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
-                    " --rate-study 10,abc");
+  const Run b =
+      run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix + " --rate-study 10,abc");
   CHECK(b.code == 2);
   CHECK(b.err.find("--rate-study") != std::string::npos);
 }
 
-TEST_CASE("A hold check fraction outside 0 to 1, with a rate study or with no held steps is "
-          "exit 2 naming the option", "[cli]") {
+TEST_CASE(
+    "A hold check fraction outside 0 to 1, with a rate study or with no held steps is "
+    "exit 2 naming the option",
+    "[cli]") {
   const std::string base = "lab brazilian --specimen uniform:pixel_mm=4 --materials " + matrix;
-  for (const std::string bad : {" --hold-check 1.5", " --hold-check -0.1",
-                                " --hold-check 0.9 --hold-steps 0",
-                                " --hold-check 0.9 --rate-study 50,25"}) {
+  for (const std::string bad :
+       {" --hold-check 1.5", " --hold-check -0.1", " --hold-check 0.9 --hold-steps 0",
+        " --hold-check 0.9 --rate-study 50,25"}) {
     CAPTURE(bad);
     const Run r = run(base + bad);
     CHECK(r.code == 2);
@@ -151,10 +163,10 @@ TEST_CASE("A hold check fraction outside 0 to 1, with a rate study or with no he
 TEST_CASE("A Brazilian test with --hold-check writes hold.csv and the hold's keys in --json",
           "[cli]") {
   const auto dir = std::filesystem::temp_directory_path() / "mixlab-lab-hold";
-  const std::string cmd = std::string(MIXLAB_EXE) + " lab brazilian --specimen uniform:pixel_mm=4 " +
-                          "--materials " + matrix + " --no-stages --no-vtk --hold-check 0.95 " +
-                          "--hold-steps 200 --quiet --json --out " + dir.string() + " > " +
-                          (dir.string() + ".json");
+  const std::string cmd =
+      std::string(MIXLAB_EXE) + " lab brazilian --specimen uniform:pixel_mm=4 " + "--materials " +
+      matrix + " --no-stages --no-vtk --hold-check 0.95 " +
+      "--hold-steps 200 --quiet --json --out " + dir.string() + " > " + (dir.string() + ".json");
   std::filesystem::create_directories(dir);
   REQUIRE(std::system(cmd.c_str()) == 0);
   // 200 held steps at the default 20 steps a record: the start record and 10 more.
@@ -177,27 +189,29 @@ TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cl
                         "contacts_case_I_peak.csv", "stage_case_I_peak.vtp", "final.vtp"})
     CHECK(std::filesystem::exists(dir / f));
   const std::string text = mixlab::test::read_file(dir.string() + ".json");
-  for (const char* key : {"\"modulus_Pa\"", "\"peak_load_N\"", "\"strength_Pa\"", "\"steps\"", "\"wall_s\""})
+  for (const char* key :
+       {"\"modulus_Pa\"", "\"peak_load_N\"", "\"strength_Pa\"", "\"steps\"", "\"wall_s\""})
     CHECK(text.find(key) != std::string::npos);
 }
 
 TEST_CASE("An unknown IDT strip face or a safety not in 0 < s <= 1 is exit 2 naming the option",
           "[cli]") {
-  const Run face = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
-                       " --strip-face round");
+  const Run face =
+      run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix + " --strip-face round");
   CHECK(face.code == 2);
   CHECK(lines(face.err) == 1);
   CHECK(face.err.find("--strip-face") != std::string::npos);
-  const Run safety = run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix +
-                         " --safety 1.5");
+  const Run safety =
+      run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix + " --safety 1.5");
   CHECK(safety.code == 2);
   CHECK(lines(safety.err) == 1);
   CHECK(safety.err.find("--safety") != std::string::npos);
 }
 
-TEST_CASE("A preset run on a mixture at another pixel size than its calibration table's is noted "
-          "on stderr and in run.json, and not at its own pixel size or on a one-phase specimen",
-          "[cli]") {
+TEST_CASE(
+    "A preset run on a mixture at another pixel size than its calibration table's is noted "
+    "on stderr and in run.json, and not at its own pixel size or on a one-phase specimen",
+    "[cli]") {
   // mixture-hard_limestone.toml states its forces at 0.5 mm; the specimens are at 4 mm. A copy
   // stating 4 mm is the same model with nothing converted. The homogeneous matrix disk keeps its
   // strength under the conversion (docs/calibration.md "Presets and pixel size"), so it gets no
@@ -223,26 +237,31 @@ TEST_CASE("A preset run on a mixture at another pixel size than its calibration 
     CAPTURE(c.specimen, c.materials);
     const mixlab::test::ScratchDir scratch;
     const auto r = mixlab::test::run_mixlab("lab idt --specimen " + c.specimen + " --materials " +
-                                                c.materials + " --max-steps 200 --no-stages --no-vtk --out out",
+                                                c.materials +
+                                                " --max-steps 200 --no-stages --no-vtk --out out",
                                             scratch.path());
     REQUIRE(r.exit_code == 0);
     CHECK((r.err.find("note: ") != std::string::npos) == c.noted);
     REQUIRE(std::filesystem::exists(scratch.path() / "out" / "run.json"));
     const std::string run_json = mixlab::test::read_file(scratch.path() / "out" / "run.json");
     CHECK(run_json.find("\"materials_resolution\"") != std::string::npos);
-    CHECK((run_json.find("a preset calibrated at this pixel size") != std::string::npos) == c.noted);
+    CHECK((run_json.find("a preset calibrated at this pixel size") != std::string::npos) ==
+          c.noted);
   }
 }
 
-TEST_CASE("The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrated at 0.5 mm, at "
-          "0.78125 mm/s and unconverted", "[cli]") {
+TEST_CASE(
+    "The lab bench is the 0.5 mm Superpave-C IDT with the preset calibrated at 0.5 mm, at "
+    "0.78125 mm/s and unconverted",
+    "[cli]") {
   // What `mixlab bench lab` times must stay the reference case (docs/lab.md "Bench"): the synthetic
   // seed-7 specimen of 31 428 disks and 62 456 bonds (the counts docs/lab.md records for it), the
   // preset whose calibration table says 0.5 mm (so nothing is converted), and the rate where the
   // rate study found its peak converged.
   // 40 steps check the set-up only; an unfinished run is not judged against the 30 s target.
   const mixlab::test::ScratchDir scratch;
-  const auto r = mixlab::test::run_mixlab("bench lab --max-steps 40 --json --quiet", scratch.path());
+  const auto r =
+      mixlab::test::run_mixlab("bench lab --max-steps 40 --json --quiet", scratch.path());
   REQUIRE(r.exit_code == 0);
   const auto doc = nlohmann::json::parse(r.out);
   CHECK(doc.at("disks") == 31428);
@@ -261,7 +280,8 @@ TEST_CASE("A rate study's JSON names its converged velocity, none with fewer tha
           "[cli]") {
   // lab::read_rate_study (tested on recorded studies in test_protocol.cpp) behind the CLI: two
   // velocities leave the faster with one slower point, so nothing is read as converged, and the
-  // rule is printed with the result. The homogeneous 2 mm disk runs each velocity in about a second.
+  // rule is printed with the result. The homogeneous 2 mm disk runs each velocity in about a
+  // second.
   const mixlab::test::ScratchDir scratch;
   const auto r = mixlab::test::run_mixlab(
       "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
@@ -281,8 +301,9 @@ TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in
   // the JSON and the table must show the velocities as given (a table at 6 digits and a CSV at 9
   // would print both rows as "400"). 400 * (1 + 1e-9) = 400.0000004.
   const mixlab::test::ScratchDir scratch;
-  const std::string cmd = "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
-                          "materials/presets/matrix.toml --rate-study 400,400.0000004 --quiet --out out";
+  const std::string cmd =
+      "lab idt --specimen uniform:pixel_mm=2,phase=matrix --materials " + data +
+      "materials/presets/matrix.toml --rate-study 400,400.0000004 --quiet --out out";
   const auto j = mixlab::test::run_mixlab(cmd + " --json", scratch.path());
   REQUIRE(j.exit_code == 0);
   const auto doc = nlohmann::json::parse(j.out);
@@ -301,8 +322,9 @@ TEST_CASE("A rate study keeps velocities that differ in the ninth digit apart in
   CHECK(text.out.find("400.0000004") != std::string::npos);
 }
 
-TEST_CASE("At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
-          "[cli]") {
+TEST_CASE(
+    "At another pixel size the lab bench takes the Superpave-C preset calibrated nearest to it",
+    "[cli]") {
   // resolve_materials("hard_limestone-Superpave-C", pixel) (apps/appkit/presets.h): the shipped
   // presets are calibrated at 0.5, 1 and 2 mm, and the nearest on a log scale is taken, so the
   // boundaries lie at the geometric means (0.707 and 1.414 mm). 1 mm takes the 1 mm
@@ -368,7 +390,8 @@ TEST_CASE("The 1 mm CMHB-C preset gives the IDT strength its calibration recorde
   // aggregate; its comments record 744.482 kPa (six digits, hence 1e-5), within 2 % of table
   // 3.3's 731 kPa. `lab idt ... --rate-study 6.25,3.125,1.5625` gave 5.8929 / 5.8471 / 5.8223 kN
   // (-0.8 %, -0.4 %; docs/calibration.md "Shipped presets"). About 1.5 min (361 960 steps).
-  const double strength = cmhb_c_idt_strength("1", "mixture-hard_limestone-CMHB-C-1mm.toml", "3.125");
+  const double strength =
+      cmhb_c_idt_strength("1", "mixture-hard_limestone-CMHB-C-1mm.toml", "3.125");
   CHECK(strength == Approx(744.482e3).epsilon(1e-5));
   CHECK(std::abs(strength / 731e3 - 1.0) < 0.02);
 }
@@ -384,7 +407,8 @@ nlohmann::json particle_idt(const std::string& gradation, const std::string& vol
   const auto r = mixlab::test::run_mixlab(
       "lab idt --specimen synthetic:gradation=" + data + "gradations/" + gradation +
           ".csv,pixel_mm=2,seed=1," + volumetrics + " --materials " + preset +
-          " --velocity-mm-s 3.125 --max-steps 1500000 --threads 1 --no-vtk --json --quiet --out out",
+          " --velocity-mm-s 3.125 --max-steps 1500000 --threads 1 --no-vtk --json --quiet --out "
+          "out",
       scratch.path());
   REQUIRE(r.exit_code == 0);
   return nlohmann::json::parse(r.out);
@@ -396,8 +420,10 @@ std::size_t aa_breaks_at_peak(const nlohmann::json& doc) {
 
 }  // namespace
 
-TEST_CASE("In the particle convention aggregates crack before the IDT peak, soft limestone most "
-          "and gravel least", "[cli][slow]") {
+TEST_CASE(
+    "In the particle convention aggregates crack before the IDT peak, soft limestone most "
+    "and gravel least",
+    "[cli][slow]") {
   // The presets were calibrated by the commands in their headers to seed table 3.3 within 2 %;
   // the strengths are those the calibrations recorded (regression pins, 4 digits), the AA counts
   // measured with these commands (docs/mixture-model.md): hard limestone 17, soft limestone 74,
@@ -422,8 +448,9 @@ TEST_CASE("With the cores' aggregate bonds no aggregate bond breaks before the I
   // largest AA contact force at the peak is 40 % of the AA strength with contacts.
   for (const std::string touch : {"0", "1"}) {
     CAPTURE(touch);
-    const auto doc = particle_idt("superpave-c", "area_fraction=0.45,void_fraction=0.04,touch=" + touch,
-                                  "hard_limestone-Superpave-C");
+    const auto doc =
+        particle_idt("superpave-c", "area_fraction=0.45,void_fraction=0.04,touch=" + touch,
+                     "hard_limestone-Superpave-C");
     CHECK(aa_breaks_at_peak(doc) == 0);
   }
 }

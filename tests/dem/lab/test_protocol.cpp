@@ -105,7 +105,8 @@ TEST_CASE("Flat IDT strips seat on every disk of the pixel row under them", "[de
       double worst = 0.0;
       for (const auto& d : s.model.disks) {
         if (std::abs(d.position.x) > 6.35e-3) continue;
-        const double gap = top ? w.a.y - (d.position.y + d.radius) : (d.position.y - d.radius) - w.a.y;
+        const double gap =
+            top ? w.a.y - (d.position.y + d.radius) : (d.position.y - d.radius) - w.a.y;
         worst = std::min(worst, gap);  // overlap is a negative gap
         ++under;
         if (std::abs(gap) < 1e-12) ++touching;
@@ -147,8 +148,8 @@ TEST_CASE("An elastic homogeneous IDT disk carries 2P/(pi D t) across its centre
 
 // Shear/normal bond strength ratio of the splitting runs. The contact bond's shear strength does
 // not grow with compression, a material's does (Mohr-Coulomb), and under the strips the lattice
-// fails in shear on planes under compression (docs/design.md "Known behaviour of pixel lattices"). On
-// arc strips at 2 mm, s/n = 3 / 5 / 8 crush under the strips (peaks 4.02 / 5.08 / 7.90 kN) and
+// fails in shear on planes under compression (docs/design.md "Known behaviour of pixel lattices").
+// On arc strips at 2 mm, s/n = 3 / 5 / 8 crush under the strips (peaks 4.02 / 5.08 / 7.90 kN) and
 // s/n = 10 and 15 split at the same 8.49 kN, i.e. the shear strength no longer matters; the flat
 // strips (the default) split at s/n = 10 too, at 8.43 kN (docs/lab.md "Splitting"). Quasi-brittle
 // materials have compressive/tensile strength ratios of 7 to 13 (seed table 3.2), so 10 is within
@@ -157,9 +158,10 @@ constexpr double split_ratio = 10.0;
 
 // The tensile strength of a square lattice: across the loaded diameter one horizontal bond per row
 // of height d (the pixel) carries sigma_x * d * t, so the bonds break at sigma_x = n_bond / (d t)
-// (the same per-bond stress as central_horizontal_stress, docs/design.md "Units and conventions"). The IDT's first break
-// is at the centre, where sigma_x = 2P/(pi D t) * (sin 2a - a)/a (Hondros 1959, 0.978 for the
-// 12.7 mm strip), so the reported strength 2P/(pi D t) should be n_bond / (d t) / 0.978.
+// (the same per-bond stress as central_horizontal_stress, docs/design.md "Units and conventions").
+// The IDT's first break is at the centre, where sigma_x = 2P/(pi D t) * (sin 2a - a)/a (Hondros
+// 1959, 0.978 for the 12.7 mm strip), so the reported strength 2P/(pi D t) should be n_bond / (d t)
+// / 0.978.
 double lattice_tensile_strength(const Setup& s, double p) {
   return s.materials.contacts[mixlab::dem::ContactType::matrix_matrix].bond_normal / (p * 0.05);
 }
@@ -214,7 +216,8 @@ TEST_CASE("The three load stages are snapshot at their steps by a deterministic 
   CHECK(r.strength == Approx(2.0 * r.peak_load / (M_PI * 0.1 * 0.05)));
 }
 
-TEST_CASE("The stage re-run's progress reports the platen closure of the replayed loading", "[dem]") {
+TEST_CASE("The stage re-run's progress reports the platen closure of the replayed loading",
+          "[dem]") {
   Setup s = homogeneous_idt(2e-3, 3.0, 1.0);
   lab::LabOptions o;
   o.velocity = 0.1;
@@ -233,9 +236,10 @@ TEST_CASE("The stage re-run's progress reports the platen closure of the replaye
   CHECK(rerun_closure == Approx(r.displacement_at_peak).epsilon(1e-12));
 }
 
-TEST_CASE("The platen schedule is fast until a break, slow for quiet_steps after each break, then "
-          "fast again",
-          "[dem]") {
+TEST_CASE(
+    "The platen schedule is fast until a break, slow for quiet_steps after each break, then "
+    "fast again",
+    "[dem]") {
   // LabOptions::fast_velocity: the rule of PlatenSchedule, record by record (steps 20 apart).
   lab::LabOptions o;
   o.velocity = 0.00625;
@@ -248,12 +252,12 @@ TEST_CASE("The platen schedule is fast until a break, slow for quiet_steps after
     p.broken = {0, broken_mm, 0};
     return p;
   };
-  CHECK(s.next(at(0, 0)) == 0.05);   // no break yet
+  CHECK(s.next(at(0, 0)) == 0.05);  // no break yet
   CHECK(s.next(at(20, 0)) == 0.05);
-  CHECK(s.next(at(40, 2)) == 0.00625);  // a break shows at step 40
-  CHECK(s.next(at(60, 2)) == 0.00625);  // 20 steps since it
-  CHECK(s.next(at(80, 2)) == 0.00625);  // 40
-  CHECK(s.next(at(100, 2)) == 0.05);    // 60 = quiet_steps without a break
+  CHECK(s.next(at(40, 2)) == 0.00625);   // a break shows at step 40
+  CHECK(s.next(at(60, 2)) == 0.00625);   // 20 steps since it
+  CHECK(s.next(at(80, 2)) == 0.00625);   // 40
+  CHECK(s.next(at(100, 2)) == 0.05);     // 60 = quiet_steps without a break
   CHECK(s.next(at(120, 3)) == 0.00625);  // the next break restarts the count
   CHECK(s.next(at(180, 3)) == 0.05);
   // Off (fast_velocity 0): always the velocity, breaks or not.
@@ -314,8 +318,8 @@ TEST_CASE("The peak load converges as the loading rate falls", "[dem]") {
   bare.walls.clear();
   lab::LabOptions o;
   o.stop_fraction = 0.9;
-  const auto pts = lab::rate_study(bare, s.materials, lab::LabTest::idt, 0.1, 0.1,
-                                   {0.4, 0.2, 0.1, 0.05}, o);
+  const auto pts =
+      lab::rate_study(bare, s.materials, lab::LabTest::idt, 0.1, 0.1, {0.4, 0.2, 0.1, 0.05}, o);
   REQUIRE(pts.size() == 4);
   for (const auto& p : pts) REQUIRE(p.outcome == lab::Outcome::post_peak_drop);
   CAPTURE(pts[0].peak_load, pts[1].peak_load, pts[2].peak_load, pts[3].peak_load);
@@ -367,10 +371,10 @@ TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds 
   // Measured on the splitting disk of the rate test above, s = 2 at 0.4 m/s against 0.2 m/s
   // (`mixlab lab idt --specimen uniform:pixel_mm=2,phase=matrix --threads 1` with matrix.toml's MM
   // bonds 50 / 500 N at 400 mm/s and 25 / 250 N at 200 mm/s): loads within 0.15 % of
-  // s x at every record from step 400 to the first break (both at step 2400), peaks 18.82 kN against
-  // 2 x 9.627 = 19.25 kN (-2.3 %). The assertions allow 0.3 % and 5 %: twice the measured gaps, and
-  // the peak band still excludes 2 x the 0.4 m/s peak (2 x 10.89 kN, 13 % above), what a peak
-  // that merely scaled with the bonds at one rate would give.
+  // s x at every record from step 400 to the first break (both at step 2400), peaks 18.82 kN
+  // against 2 x 9.627 = 19.25 kN (-2.3 %). The assertions allow 0.3 % and 5 %: twice the measured
+  // gaps, and the peak band still excludes 2 x the 0.4 m/s peak (2 x 10.89 kN, 13 % above), what a
+  // peak that merely scaled with the bonds at one rate would give.
   const double s = 2.0, v = 0.4;
   Setup strong = homogeneous_idt(2e-3, split_ratio, s);
   Setup plain = homogeneous_idt(2e-3, split_ratio, 1.0);
@@ -403,7 +407,8 @@ TEST_CASE("Bonds s times stronger loaded at v peak near s times the plain bonds 
 namespace {
 
 // A rate study as lab::rate_study returns it, from (mm/s, N) pairs; every point past its peak.
-std::vector<lab::RatePoint> rate_points(const std::vector<std::pair<double, double>>& mm_s_and_peak) {
+std::vector<lab::RatePoint> rate_points(
+    const std::vector<std::pair<double, double>>& mm_s_and_peak) {
   std::vector<lab::RatePoint> pts;
   for (const auto& [v, peak] : mm_s_and_peak) {
     lab::RatePoint p;
@@ -419,9 +424,10 @@ std::vector<lab::RatePoint> rate_points(const std::vector<std::pair<double, doub
 
 TEST_CASE("A rate study that stops one halving below a plateau reports no converged velocity",
           "[dem]") {
-  // The 0.5 mm Superpave-C preset calibrated at 6.25 mm/s, on the bench's specimen (docs/lab.md "Rate studies";
-  // `mixlab lab idt --specimen synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5,
-  // seed=7 --materials data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
+  // The 0.5 mm Superpave-C preset calibrated at 6.25 mm/s, on the bench's specimen (docs/lab.md
+  // "Rate studies"; `mixlab lab idt --specimen
+  // synthetic:gradation=data/gradations/superpave-c.csv,pixel_mm=0.5, seed=7 --materials
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml
   // --rate-study 12.5,6.25,3.125,1.5625`, then 0.78125): peaks in N.
   const auto first_three = rate_points({{12.5, 6345.4}, {6.25, 6528.9}, {3.125, 6605.3}});
   // 6.25 mm/s is within 1.2 % of 3.125 mm/s, which alone made 6.25 mm/s look converged; with one
@@ -446,8 +452,13 @@ TEST_CASE("A rate study reads the fastest velocity that every slower one matches
   // The shipped 2 mm Superpave-C preset on seed 7, flat strips (docs/lab.md rate table, kN at
   // 50-6.25 mm/s; 6564.2, 6559.6 and 6542.8 N at 3.125, 1.5625 and 0.78125 mm/s).
   // 6.25 mm/s is 3.0 % below 3.125 mm/s; 3.125 mm/s has two slower points within 0.33 %.
-  auto pts = rate_points({{50, 8630}, {25, 6610}, {12.5, 6550}, {6.25, 6370}, {3.125, 6564.2},
-                          {1.5625, 6559.6}, {0.78125, 6542.8}});
+  auto pts = rate_points({{50, 8630},
+                          {25, 6610},
+                          {12.5, 6550},
+                          {6.25, 6370},
+                          {3.125, 6564.2},
+                          {1.5625, 6559.6},
+                          {0.78125, 6542.8}});
   const lab::RateReading r = lab::read_rate_study(pts);
   CHECK(r.converged_velocity == Approx(3.125e-3));
   CHECK(r.slower_points == 2);
@@ -475,7 +486,8 @@ TEST_CASE("Reading a rate study with a non-positive tolerance or velocity is an 
           "[dem]") {
   lab::RateReadingOptions zero;
   zero.tolerance = 0.0;
-  CHECK_THROWS_AS(lab::read_rate_study(rate_points({{1.0, 1.0}}), zero), mixlab::dem::DemInputError);
+  CHECK_THROWS_AS(lab::read_rate_study(rate_points({{1.0, 1.0}}), zero),
+                  mixlab::dem::DemInputError);
   CHECK_THROWS_AS(lab::read_rate_study(rate_points({{0.0, 1.0}})), mixlab::dem::DemInputError);
 }
 
@@ -535,8 +547,10 @@ TEST_CASE("A hold check at 95 % of a Brazilian peak loaded too fast splits the h
   CHECK(c.end.step - c.start.step == held.hold.steps);
 }
 
-TEST_CASE("A hold check at 95 % of a Brazilian peak loaded slowly keeps the load and starts at "
-          "the loading run's own record", "[dem]") {
+TEST_CASE(
+    "A hold check at 95 % of a Brazilian peak loaded slowly keeps the load and starts at "
+    "the loading run's own record",
+    "[dem]") {
   // 12.5 mm/s, held 20 000 steps: the load changed by -0.01 % with no bond broken (measured with
   // the CLI command above). The hold tolerance is 2 %; the assertion allows 0.5 %, a quarter of
   // it, and no break.
@@ -629,8 +643,8 @@ std::vector<lab::RatePoint> idt_at_calibration_rate_and_half(const MixtureSetup&
                                                              std::size_t max_steps) {
   lab::LabOptions o;
   o.max_steps = max_steps;
-  const auto pts = lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1,
-                                   {0.003125, 0.0015625}, o);
+  const auto pts =
+      lab::rate_study(s.model, s.materials, lab::LabTest::idt, 0.1, 0.1, {0.003125, 0.0015625}, o);
   REQUIRE(pts.size() == 2);
   for (const auto& p : pts) {
     CAPTURE(p.velocity, p.peak_load, p.imbalance_at_peak);
@@ -664,26 +678,28 @@ TEST_CASE("The 2 mm Superpave-C IDT peak converges as the loading rate falls", "
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
-TEST_CASE("The 1 mm hard limestone Superpave-C preset gives its recorded IDT strength at a rate "
-          "where the peak has converged",
-          "[dem][slow]") {
+TEST_CASE(
+    "The 1 mm hard limestone Superpave-C preset gives its recorded IDT strength at a rate "
+    "where the peak has converged",
+    "[dem][slow]") {
   // data/materials/presets/mixture-hard_limestone-Superpave-C-1mm.toml was calibrated
   // at 3.125 mm/s on this specimen (seed 7, 1 mm, flat strips, no voids) on the 1 mm hard
   // limestone aggregate; its comments record 822.099 kPa (six digits, hence 1e-5), within 2 % of
   // table 3.3's 827 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625` gave 6.4264 /
   // 6.4568 / 6.4009 kN (docs/calibration.md), so halving the calibration rate moves the peak by
-  // -0.9 %, inside the calibration's 2 %. Slower rates scatter about a mean 1.3 % below 3.125 mm/s's
-  // peak: 6.2913-6.4284 kN over six runs at 0.390625-1.5625 mm/s, three of them velocities changed in
-  // their ninth digit (docs/calibration.md). About 2 min.
+  // -0.9 %, inside the calibration's 2 %. Slower rates scatter about a mean 1.3 % below 3.125
+  // mm/s's peak: 6.2913-6.4284 kN over six runs at 0.390625-1.5625 mm/s, three of them velocities
+  // changed in their ninth digit (docs/calibration.md). About 2 min.
   const auto pts = idt_at_half_rate_1mm("mixture-hard_limestone-Superpave-C-1mm.toml", false);
   CHECK(pts[0].strength == Approx(822.099e3).epsilon(1e-5));
   CHECK(std::abs(pts[0].strength / 827e3 - 1.0) < 0.02);
   CHECK(std::abs(pts[1].peak_load / pts[0].peak_load - 1.0) < 0.02);
 }
 
-TEST_CASE("The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
-          "peak has converged",
-          "[dem][slow]") {
+TEST_CASE(
+    "The 1 mm granite Superpave-C preset gives its recorded IDT strength at a rate where the "
+    "peak has converged",
+    "[dem][slow]") {
   // data/materials/presets/mixture-granite-Superpave-C-1mm.toml was calibrated at 3.125 mm/s on
   // this specimen (seed 7, 1 mm, flat strips); its comments record 814.206 kPa (six digits, hence
   // 1e-5), within 2 % of table 3.3's 800 kPa. `mixlab lab idt ... --rate-study 6.25,3.125,1.5625`
@@ -717,9 +733,10 @@ Model bench_idt_model(const std::string& preset = "mixture-hard_limestone-Superp
   return s.model;
 }
 
-TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots, at a "
-          "rate where its peak scales with the bond strengths",
-          "[dem][slow]") {
+TEST_CASE(
+    "A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its stage snapshots, at a "
+    "rate where its peak scales with the bond strengths",
+    "[dem][slow]") {
   // The bench's specimen with the preset for 0.5 mm, at the bench's default velocity
   // (apps/cmd_lab_bench.cpp), 0.78125 mm/s. The preset's comments record 826.367 kPa there (six
   // digits, hence 1e-5), within 2 % of table 3.3's 827 kPa; the two platens within 5 % at the peak
@@ -745,17 +762,18 @@ TEST_CASE("A synthetic Superpave-C IDT at 0.5 mm runs past its peak with its sta
   CHECK(r.stages[0].load == r.peak_load);
   CHECK(lab::platen_imbalance(r.curve[r.peak_index]) < 0.05);
   o.stage_snapshots = false;
-  const lab::LabResult weaker = lab::run_lab_test(
-      bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml"), lab::LabTest::idt,
-      0.1, 0.1, o);
+  const lab::LabResult weaker =
+      lab::run_lab_test(bench_idt_model("mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml"),
+                        lab::LabTest::idt, 0.1, 0.1, o);
   CAPTURE(r.peak_load, weaker.peak_load);
   REQUIRE(weaker.outcome == lab::Outcome::post_peak_drop);
   CHECK(std::abs((r.peak_load / weaker.peak_load) / 1.0415666966838166 - 1.0) < 0.01);
 }
 
-TEST_CASE("Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 % of the "
-          "constant-rate peaks in fewer steps",
-          "[dem][slow]") {
+TEST_CASE(
+    "Quiet-interval loading of the 0.5 mm Superpave-C IDT peaks within 2 % of the "
+    "constant-rate peaks in fewer steps",
+    "[dem][slow]") {
   // docs/lab.md "Quiet-interval loading": 6.25 mm/s after each break for 1000 steps, 25 mm/s
   // otherwise, on the 0.5 mm preset calibrated at 6.25 mm/s (superseded by the 0.78125 mm/s one,
   // kept as mixture-hard_limestone-Superpave-C-0.5mm-at-6.25mms.toml for these figures).

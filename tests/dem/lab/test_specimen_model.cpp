@@ -52,7 +52,9 @@ pixel_mm = 0.5
 thickness_mm = 50.0
 )";
 
-Materials two_phase() { return mixlab::dem::parse_materials(two_phase_toml, "two_phase.toml"); }
+Materials two_phase() {
+  return mixlab::dem::parse_materials(two_phase_toml, "two_phase.toml");
+}
 
 }  // namespace
 
@@ -61,8 +63,8 @@ TEST_CASE("Every aggregate or matrix pixel becomes a disk and every 4-neighbour 
   // 3 x 2 raster (row 0 on top):   A A M
   //                                M V A      (V = air void: no disk, no bonds)
   using P = sp::Phase;
-  const sp::Raster raster(3, 2, 1e-3, {P::aggregate, P::aggregate, P::matrix, P::matrix,
-                                       P::air_void, P::aggregate});
+  const sp::Raster raster(
+      3, 2, 1e-3, {P::aggregate, P::aggregate, P::matrix, P::matrix, P::air_void, P::aggregate});
   const auto model = lab::specimen_model(raster, two_phase());
   REQUIRE(model.disks.size() == 5);
   // Pairs, counted by hand: horizontal A-A (AA), A-M (AM); vertical A-M (AM), M-A (AM); the void
@@ -423,7 +425,8 @@ TEST_CASE("A stone-on-stone contact is unbonded unless the materials give [stone
 
 TEST_CASE("Stone-contact strengths convert with the resolution like every bond strength", "[dem]") {
   Materials glued = mixlab::dem::parse_materials(
-      std::string(two_phase_toml) + "[stone_contacts]\nbond_normal_kN = 0.01\nbond_shear_N = 20.0\n",
+      std::string(two_phase_toml) +
+          "[stone_contacts]\nbond_normal_kN = 0.01\nbond_shear_N = 20.0\n",
       "glued.toml");
   // Calibrated at 0.5 mm, 50 mm thick; at 1 mm and 25 mm: x (1 / 0.5) (25 / 50) = 1.
   // At 2 mm and 50 mm: x 4 (the rule of specimen_model.h).

@@ -31,14 +31,30 @@ TEST_CASE("The four shipped gradations are valid sieve curves", "[dem]") {
 TEST_CASE("A gradation that is not a sieve curve is rejected", "[dem]") {
   std::vector<double> sieves{19e-3, 12.5e-3, 4.75e-3};
   std::vector<double> percent{100, 80, 40};
-  SECTION("sizes not descending") { sieves = {12.5e-3, 19e-3, 4.75e-3}; }
-  SECTION("a repeated size") { sieves = {19e-3, 19e-3, 4.75e-3}; }
-  SECTION("a size of zero") { sieves = {19e-3, 12.5e-3, 0.0}; }
-  SECTION("percent above 100") { percent = {100, 120, 40}; }
-  SECTION("negative percent") { percent = {100, 80, -1}; }
-  SECTION("percent increasing as the size falls") { percent = {100, 40, 80}; }
-  SECTION("largest sieve below 100 %") { percent = {95, 80, 40}; }
-  SECTION("one percent missing") { percent = {100, 80}; }
+  SECTION("sizes not descending") {
+    sieves = {12.5e-3, 19e-3, 4.75e-3};
+  }
+  SECTION("a repeated size") {
+    sieves = {19e-3, 19e-3, 4.75e-3};
+  }
+  SECTION("a size of zero") {
+    sieves = {19e-3, 12.5e-3, 0.0};
+  }
+  SECTION("percent above 100") {
+    percent = {100, 120, 40};
+  }
+  SECTION("negative percent") {
+    percent = {100, 80, -1};
+  }
+  SECTION("percent increasing as the size falls") {
+    percent = {100, 40, 80};
+  }
+  SECTION("largest sieve below 100 %") {
+    percent = {95, 80, 40};
+  }
+  SECTION("one percent missing") {
+    percent = {100, 80};
+  }
   SECTION("a single sieve") {
     sieves = {19e-3};
     percent = {100};
@@ -64,8 +80,7 @@ TEST_CASE("The coarse sieves end at the cut-off, added when it is not a sieve", 
   CHECK_THROWS_AS(coarse_sieves(g, 19e-3), SpecimenInputError);  // nothing coarser
 }
 
-TEST_CASE("Grains are compared with the coarse part of the gradation rescaled to 100 %",
-          "[dem]") {
+TEST_CASE("Grains are compared with the coarse part of the gradation rescaled to 100 %", "[dem]") {
   const Gradation g({19e-3, 9.5e-3, 4.75e-3, 2.36e-3}, {100, 60, 30, 20});
   // Two grains of equal area in 9.5-19 mm, two in 4.75-9.5 mm: areas a1 = a2 = pi/4 (12 mm)^2,
   // a3 = a4 = pi/4 (6 mm)^2, so passing 9.5 mm is 2 a3 / (2 a1 + 2 a3) = 36 / 180 = 20 %.

@@ -33,7 +33,8 @@ GreyImage two_level_image(int w, int h, int bit_depth, std::uint16_t low, std::u
 std::filesystem::path temp_file(const std::string& name, const std::vector<unsigned char>& bytes) {
   const auto path = std::filesystem::temp_directory_path() / ("mixlab-specimen-test-" + name);
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   return path;
 }
 
@@ -101,8 +102,7 @@ TEST_CASE("Otsu's level agrees with OpenCV's THRESH_OTSU on a noisy bimodal imag
   CHECK(otsu_levels(values, 8, 2)[0] == static_cast<int>(t2) + 1);
 }
 
-TEST_CASE("Three-class Otsu separates void, matrix and aggregate of a three-level image",
-          "[dem]") {
+TEST_CASE("Three-class Otsu separates void, matrix and aggregate of a three-level image", "[dem]") {
   std::mt19937_64 engine(3);
   GreyImage image{30, 30, 8, {}};
   const std::uint16_t grey[3] = {20, 100, 210};
@@ -125,12 +125,12 @@ TEST_CASE("Given levels map grey to phases, reversed for dark aggregate", "[dem]
   o.threshold.method = Threshold::Method::levels;
   o.threshold.levels = {50, 200};
   auto phases = raster_from_image(image, o).raster.phases();
-  CHECK(phases == std::vector<Phase>{Phase::air_void, Phase::matrix, Phase::matrix,
-                                     Phase::aggregate});
+  CHECK(phases ==
+        std::vector<Phase>{Phase::air_void, Phase::matrix, Phase::matrix, Phase::aggregate});
   o.aggregate_dark = true;
   phases = raster_from_image(image, o).raster.phases();
-  CHECK(phases == std::vector<Phase>{Phase::aggregate, Phase::matrix, Phase::matrix,
-                                     Phase::air_void});
+  CHECK(phases ==
+        std::vector<Phase>{Phase::aggregate, Phase::matrix, Phase::matrix, Phase::air_void});
   o.threshold.levels = {100};
   phases = raster_from_image(image, o).raster.phases();
   CHECK(phases ==
@@ -145,7 +145,7 @@ TEST_CASE("A geometry is cropped from the centre of a larger image", "[dem]") {
   CHECK(s.raster.height() == 200);
   CHECK(s.crop_col == 15);
   CHECK(s.crop_row == 10);
-  CHECK(s.raster.phase(0, 0) == Phase::outside);    // a corner of the box
+  CHECK(s.raster.phase(0, 0) == Phase::outside);      // a corner of the box
   CHECK(s.raster.phase(100, 100) != Phase::outside);  // the centre
   // The pixel at box (100, 100) is image pixel (115, 110).
   const bool bright = image.values[110 * 230 + 115] == 200;
@@ -156,8 +156,7 @@ TEST_CASE("A phase image read back with levels 96,192 gives the same phases", "[
   std::mt19937_64 engine(4);
   SynthesisOptions so;
   so.geometry = Geometry::disk50;
-  const auto synthetic =
-      synthesize_specimen(testing::shipped_gradation("type-d"), so, engine);
+  const auto synthetic = synthesize_specimen(testing::shipped_gradation("type-d"), so, engine);
   const GreyImage image = decode_grey_image(encode_phase_png(synthetic.raster), "phase.png");
   ImageOptions o = options_at(0.5e-3, Geometry::disk50);
   o.threshold.method = Threshold::Method::levels;

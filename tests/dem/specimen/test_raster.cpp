@@ -21,19 +21,14 @@ constexpr Phase O = Phase::outside;
 }  // namespace
 
 TEST_CASE("Two aggregate pixels touching only at a corner are two grains", "[dem]") {
-  const Raster r(3, 3, 1e-3, {A, M, M,
-                              M, A, M,
-                              M, M, M});
+  const Raster r(3, 3, 1e-3, {A, M, M, M, A, M, M, M, M});
   CHECK(r.grain_count() == 2);
   CHECK(r.grain(0, 0) != r.grain(1, 1));
 }
 
 TEST_CASE("Aggregate pixels joined through edges form one grain whatever its shape", "[dem]") {
   // An L and a U shape: one grain each, separated by matrix.
-  const Raster r(5, 4, 1e-3, {A, M, A, M, A,
-                              A, M, A, M, A,
-                              A, A, M, M, A,
-                              M, M, M, A, A});
+  const Raster r(5, 4, 1e-3, {A, M, A, M, A, A, M, A, M, A, A, A, M, M, A, M, M, M, A, A});
   CHECK(r.grain_count() == 3);
   CHECK(r.grain(0, 0) == r.grain(1, 2));
   CHECK(r.grain(4, 0) == r.grain(3, 3));
@@ -42,9 +37,7 @@ TEST_CASE("Aggregate pixels joined through edges form one grain whatever its sha
 }
 
 TEST_CASE("Grain ids follow the raster order of each grain's first pixel", "[dem]") {
-  const Raster r(4, 3, 1e-3, {M, M, M, A,
-                              A, M, M, A,
-                              M, M, A, M});
+  const Raster r(4, 3, 1e-3, {M, M, M, A, A, M, M, A, M, M, A, M});
   CHECK(r.grain(3, 0) == 1);
   CHECK(r.grain(3, 1) == 1);
   CHECK(r.grain(0, 1) == 2);
@@ -53,8 +46,7 @@ TEST_CASE("Grain ids follow the raster order of each grain's first pixel", "[dem
 }
 
 TEST_CASE("Phase counts and the aggregate fraction leave outside pixels out", "[dem]") {
-  const Raster r(3, 2, 1e-3, {O, A, V,
-                              M, A, O});
+  const Raster r(3, 2, 1e-3, {O, A, V, M, A, O});
   const PhaseCounts c = count_phases(r);
   CHECK(c.outside == 2);
   CHECK(c.inside() == 4);
@@ -64,8 +56,7 @@ TEST_CASE("Phase counts and the aggregate fraction leave outside pixels out", "[
 
 TEST_CASE("A grain's equivalent diameter is that of the circle of its area", "[dem]") {
   const double p = 0.5e-3;
-  const Raster r(3, 2, p, {A, A, M,
-                           A, A, M});
+  const Raster r(3, 2, p, {A, A, M, A, A, M});
   const auto sizes = grain_sizes(r);
   REQUIRE(sizes.size() == 1);
   CHECK(sizes[0].pixels == 4);
@@ -77,8 +68,7 @@ TEST_CASE("A grain's equivalent diameter is that of the circle of its area", "[d
 
 TEST_CASE("Disk seeds sit on a centred square lattice with y up and skip void pixels", "[dem]") {
   const double p = 2e-3;
-  const Raster r(2, 2, p, {A, V,
-                           M, O});
+  const Raster r(2, 2, p, {A, V, M, O});
   const auto seeds = disk_seeds(r);
   REQUIRE(seeds.size() == 2);
   // Top-left pixel: centre at (-p/2, +p/2) from the raster centre.
@@ -103,8 +93,7 @@ TEST_CASE("A raster rejects a pixel size that is not positive and a wrong pixel 
   CHECK_THROWS_AS(Raster(0, 2, 1e-3, {}), SpecimenInputError);
 }
 
-TEST_CASE("A disk crop keeps pi D^2 / 4 within the area of the pixels its edge crosses",
-          "[dem]") {
+TEST_CASE("A disk crop keeps pi D^2 / 4 within the area of the pixels its edge crosses", "[dem]") {
   const Geometry g = GENERATE(Geometry::disk100, Geometry::disk50);
   const double p = GENERATE(0.25e-3, 0.5e-3, 1e-3, 2e-3, 0.3e-3);
   CAPTURE(to_string(g), p);

@@ -24,7 +24,9 @@ SyntheticSpecimen make(const std::string& gradation, std::uint64_t seed,
   return synthesize_specimen(shipped_gradation(gradation), options, engine);
 }
 
-double row_sieve_mm(const SieveRow& row) { return row.sieve_m * 1e3; }
+double row_sieve_mm(const SieveRow& row) {
+  return row.sieve_m * 1e3;
+}
 
 }  // namespace
 
@@ -128,16 +130,36 @@ TEST_CASE("Synthesis rejects options it cannot honour", "[dem]") {
   std::mt19937_64 engine(1);
   const Gradation g = shipped_gradation("superpave-c");
   SynthesisOptions o;
-  SECTION("full geometry has no size") { o.geometry = Geometry::full; }
-  SECTION("target fraction 0") { o.target_area_fraction = 0.0; }
-  SECTION("target fraction above 0.9") { o.target_area_fraction = 1.2; }
-  SECTION("pixel size 0") { o.pixel_size_m = 0.0; }
-  SECTION("negative pixel size") { o.pixel_size_m = -0.5e-3; }
-  SECTION("cut-off above the largest sieve") { o.cutoff_m = 25e-3; }
-  SECTION("elongation below 1") { o.max_elongation = 0.5; }
-  SECTION("negative void fraction") { o.void_fraction = -0.01; }
-  SECTION("void fraction above 0.5") { o.void_fraction = 0.6; }
-  SECTION("void cluster diameter 0") { o.void_cluster_diameter_m = 0.0; }
+  SECTION("full geometry has no size") {
+    o.geometry = Geometry::full;
+  }
+  SECTION("target fraction 0") {
+    o.target_area_fraction = 0.0;
+  }
+  SECTION("target fraction above 0.9") {
+    o.target_area_fraction = 1.2;
+  }
+  SECTION("pixel size 0") {
+    o.pixel_size_m = 0.0;
+  }
+  SECTION("negative pixel size") {
+    o.pixel_size_m = -0.5e-3;
+  }
+  SECTION("cut-off above the largest sieve") {
+    o.cutoff_m = 25e-3;
+  }
+  SECTION("elongation below 1") {
+    o.max_elongation = 0.5;
+  }
+  SECTION("negative void fraction") {
+    o.void_fraction = -0.01;
+  }
+  SECTION("void fraction above 0.5") {
+    o.void_fraction = 0.6;
+  }
+  SECTION("void cluster diameter 0") {
+    o.void_cluster_diameter_m = 0.0;
+  }
   CHECK_THROWS_AS(synthesize_specimen(g, o, engine), SpecimenInputError);
 }
 
@@ -316,7 +338,8 @@ TEST_CASE("Clustered synthetic voids grow as clusters of the requested size", "[
   CHECK(s.report.void_clusters <= static_cast<int>(std::ceil(1.1 * voids / 28.0)));
 }
 
-TEST_CASE("Interstitial voids sit farther from the aggregates than the matrix they leave", "[dem]") {
+TEST_CASE("Interstitial voids sit farther from the aggregates than the matrix they leave",
+          "[dem]") {
   const auto without = make("pfc", 12, [] {
     SynthesisOptions o;
     o.pixel_size_m = 1e-3;
@@ -413,8 +436,7 @@ TEST_CASE("More grains touch as touch_probability rises, at the same area fracti
   for (const auto* s : {&none, &half, &all}) CHECK(s->report.target_reached);
 }
 
-TEST_CASE("A synthetic specimen with touching grains is bit-identical for the same seed",
-          "[dem]") {
+TEST_CASE("A synthetic specimen with touching grains is bit-identical for the same seed", "[dem]") {
   const auto a = make("pfc", 9, touching(0.7));
   const auto b = make("pfc", 9, touching(0.7));
   CHECK(a.raster.phases() == b.raster.phases());

@@ -1,8 +1,9 @@
 #pragma once
 // The square-lattice specimen: nx x ny equal disks of diameter d (the pixel size) on a square grid,
-// each bonded to its 4 neighbours. Elastically it is the engine's analytic check (docs/design.md "Analytic checks"):
-// under uniaxial load along a lattice axis E = Kn/t and nu = 0 (no diagonal springs couple the
-// axes). Its failure is anisotropic (docs/design.md "Known behaviour of pixel lattices").
+// each bonded to its 4 neighbours. Elastically it is the engine's analytic check (docs/design.md
+// "Analytic checks"): under uniaxial load along a lattice axis E = Kn/t and nu = 0 (no diagonal
+// springs couple the axes). Its failure is anisotropic (docs/design.md "Known behaviour of pixel
+// lattices").
 #include <cstddef>
 
 #include "mixlab/dem/materials.h"
@@ -29,7 +30,8 @@ inline std::size_t lattice_index(const LatticeSpec& spec, std::size_t ix, std::s
 }
 
 /// Loads by prescribed rows: the bottom row (group "bottom") held fixed and the top row (group
-/// "top") moved at `top_velocity` (m/s). The `bench dem` reference problem and the modulus test use this.
+/// "top") moved at `top_velocity` (m/s). The `bench dem` reference problem and the modulus test use
+/// this.
 void add_prescribed_rows(Model& model, const LatticeSpec& spec, Vec2 top_velocity);
 
 /// Loads by two segment platens, "bottom" (wall 0, fixed) and "top" (wall 1, moving at

@@ -1,6 +1,7 @@
 #pragma once
-// Contact laws of the PFC2D 3.1 contact-bond model (docs/design.md "DEM contact-bond model"), each a small evaluator
-// with a Params struct and one evaluate(). A contact model composes three slots at compile time,
+// Contact laws of the PFC2D 3.1 contact-bond model (docs/design.md "DEM contact-bond model"), each
+// a small evaluator with a Params struct and one evaluate(). A contact model composes three slots
+// at compile time,
 //   ContactModel<NormalLaw, ShearLaw, BondLaw>,
 // and the engine's loop over contacts (written once, in simulation.cpp) calls only
 // ContactModel::evaluate. A parallel bond or a displacement-softening bond is a further BondLaw

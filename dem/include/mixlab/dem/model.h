@@ -2,7 +2,8 @@
 // The DEM model as data: disks, bonds, walls, disk groups and the per-contact-type parameter table.
 // A Model is plain data checked by validate(); a Simulation (simulation.h) copies it and steps it.
 // Units are SI throughout: m, kg, N, s, rad. The model is 2D with an out-of-plane thickness t:
-// a disk's mass is rho*pi*r^2*t and its moment of inertia m*r^2/2 (docs/design.md "Units and conventions").
+// a disk's mass is rho*pi*r^2*t and its moment of inertia m*r^2/2 (docs/design.md "Units and
+// conventions").
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -8,8 +8,8 @@
 
 namespace mixlab::dem {
 
-/// Phase of a disk (docs/design.md "DEM contact-bond model"): aggregate or matrix (binder + fines). Void pixels make no
-/// disk, so there is no void phase here.
+/// Phase of a disk (docs/design.md "DEM contact-bond model"): aggregate or matrix (binder + fines).
+/// Void pixels make no disk, so there is no void phase here.
 enum class Phase : std::uint8_t { aggregate = 0, matrix = 1 };
 
 /// Contact type; the per-type parameter table (ContactTable) is indexed by it.
@@ -43,7 +43,8 @@ constexpr ContactType ball_wall_type(Phase p) {
 /// How a disk moves: integrated from its forces, or with a prescribed velocity (fixed = zero).
 enum class Fixity : std::uint8_t { free = 0, prescribed = 1 };
 
-/// Which force of a bonded contact counts as its "maximum contact force" (docs/design.md "Maximum contact force and Fbar").
+/// Which force of a bonded contact counts as its "maximum contact force" (docs/design.md "Maximum
+/// contact force and Fbar").
 ///   tension_or_shear: max(max(-Fn, 0), |Fs|)   (default; the forces that can break a contact bond)
 ///   magnitude:        max(|Fn|, |Fs|)          (the seed-literal alternative)
 ///   failure_index:    max(-Fn/n_bond, |Fs|/s_bond) * (n_bond + s_bond)/2 (unequal strengths)

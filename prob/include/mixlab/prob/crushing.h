@@ -74,7 +74,7 @@ struct CrushingOptions {
 };
 
 struct ProbabilityPoint {
-  double fbar = 0.0;            // N
+  double fbar = 0.0;  // N
   double probability = 0.0;
   double error_estimate = 0.0;  // the outer quadrature's estimate (absolute)
   std::size_t evaluations = 0;  // integrand evaluations of the outer quadrature

@@ -6,12 +6,13 @@
 //
 // NLS (the seed's method, SPSS nonlinear regression): least squares of g against the density
 // histogram (count / (n * width), equal-width bins on [0, max f], or on [0, a high quantile]
-// with fit_quantile; numpy.histogram's convention: the last bin is closed). Levenberg-Marquardt (GSL multifit_nlinear, trust region "lm") with
-// the analytic Jacobian, started from a robust guess: for fixed a, log g = b log(f+a) - c f - d
-// is linear in (b, c, d), so each a of a log-spaced grid gets a count-weighted linear least
-// squares fit of log density on the non-empty bins, and the a whose (b, c, d) give the smallest
-// SSE in density space starts LM. Standard errors: sqrt(diag(s^2 (J'J)^-1)), s^2 = SSE/(m - 4)
-// with m bins; R^2 = 1 - SSE / sum (y - mean y)^2 (the regression R^2 SPSS reports).
+// with fit_quantile; numpy.histogram's convention: the last bin is closed). Levenberg-Marquardt
+// (GSL multifit_nlinear, trust region "lm") with the analytic Jacobian, started from a robust
+// guess: for fixed a, log g = b log(f+a) - c f - d is linear in (b, c, d), so each a of a
+// log-spaced grid gets a count-weighted linear least squares fit of log density on the non-empty
+// bins, and the a whose (b, c, d) give the smallest SSE in density space starts LM. Standard
+// errors: sqrt(diag(s^2 (J'J)^-1)), s^2 = SSE/(m - 4) with m bins; R^2 = 1 - SSE / sum (y - mean
+// y)^2 (the regression R^2 SPSS reports).
 //
 // MLE: g treated as a proper density on f >= 0, i.e. f + a ~ Gamma(shape b+1, rate c)
 // truncated below at a, fitted to the raw (normalised) forces with no binning:
@@ -32,7 +33,7 @@
 namespace mixlab::prob {
 
 enum class ForceFitMethod { nls, mle };
-std::string_view to_string(ForceFitMethod method);   // "nls" | "mle"
+std::string_view to_string(ForceFitMethod method);             // "nls" | "mle"
 ForceFitMethod parse_force_fit_method(std::string_view name);  // throws InputError
 
 /// Divides each force by the mean force of its stage (labels parallel to forces; empty labels =
@@ -70,7 +71,7 @@ double force_quantile(std::span<const double> f, double q);
 
 struct ForceFitOptions {
   ForceFitMethod method = ForceFitMethod::nls;
-  std::size_t bins = 0;               // NLS only; 0: default_force_bins(forces binned)
+  std::size_t bins = 0;  // NLS only; 0: default_force_bins(forces binned)
   // NLS only: the histogram spans [0, force_quantile(f, fit_quantile)] instead of [0, max f].
   // With a heavy tail (DEM forces reach 10-15x their mean) equal-width bins up to max f put the
   // body of the distribution into two or three bins and the regression is underdetermined; a
@@ -91,7 +92,7 @@ struct ForceFitSummary {
   int jacobian_evaluations = 0;
   double initial_cost = 0.0;  // NLS: SSE / 2 at the start; MLE: -log L / n at the start
   double final_cost = 0.0;
-  bool a_at_bound = false;    // NLS: the optimum lies on the bound a = 0 (see fit_force_pdf)
+  bool a_at_bound = false;  // NLS: the optimum lies on the bound a = 0 (see fit_force_pdf)
 };
 
 struct ForceFitResult {

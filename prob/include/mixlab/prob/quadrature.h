@@ -23,7 +23,7 @@ enum class KronrodRule { gk15, gk21, gk31, gk41, gk51, gk61 };
 struct QuadratureOptions {
   double relative_tolerance = 1e-10;  // requested |error| <= max(abs, rel * |value|)
   double absolute_tolerance = 0.0;
-  std::size_t max_intervals = 1000;   // QUADPACK workspace size (subdivision limit)
+  std::size_t max_intervals = 1000;      // QUADPACK workspace size (subdivision limit)
   KronrodRule rule = KronrodRule::gk61;  // QAG only; QAGIU always uses GK15 on its mapping
 };
 

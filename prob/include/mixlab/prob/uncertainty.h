@@ -20,7 +20,7 @@
 namespace mixlab::prob {
 
 struct BandOptions {
-  int draws = 200;             // parameter sets drawn (covariance source)
+  int draws = 200;  // parameter sets drawn (covariance source)
   double lower_level = 0.05;
   double upper_level = 0.95;
   CrushingOptions crushing;
@@ -50,7 +50,6 @@ ProbabilityBand band_from_covariance(const CrushingModel& centre,
 
 /// Band over the curves of given replicate models (at least 2).
 ProbabilityBand band_from_replicates(std::span<const CrushingModel> replicates,
-                                     std::span<const double> fbar,
-                                     const BandOptions& options = {});
+                                     std::span<const double> fbar, const BandOptions& options = {});
 
 }  // namespace mixlab::prob

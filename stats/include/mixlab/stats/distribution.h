@@ -74,8 +74,8 @@ class Distribution {
   std::span<const double> parameters() const { return parameters_; }
   double parameter(std::string_view name) const;  // throws InputError for an unknown name
 
-  double pdf(double x) const;       // 0 outside the support
-  double log_pdf(double x) const;   // -inf outside the support; accurate in the tails
+  double pdf(double x) const;      // 0 outside the support
+  double log_pdf(double x) const;  // -inf outside the support; accurate in the tails
   double cdf(double x) const;
   double sf(double x) const;        // 1 - cdf, accurate in the upper tail
   double quantile(double p) const;  // p in [0, 1]; throws InputError otherwise

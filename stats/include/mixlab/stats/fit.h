@@ -33,8 +33,8 @@ struct FitOptions {
 /// Why the estimator stopped, in the manner of Ceres' Solver::Summary.
 struct FitSummary {
   bool converged = false;
-  int iterations = 0;        // 0 for closed forms
-  std::string message;       // e.g. "closed form", "converged: relative step 3e-12 < 1e-10"
+  int iterations = 0;   // 0 for closed forms
+  std::string message;  // e.g. "closed form", "converged: relative step 3e-12 < 1e-10"
 };
 
 struct FitResult {

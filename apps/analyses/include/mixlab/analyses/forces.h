@@ -29,8 +29,8 @@ std::string_view to_string(ForceComponent component);  // "compression", "shear"
 
 /// Contact groups of the tables: the three ball-ball contact types and all of them together.
 enum class ContactGroup : std::uint8_t { aa = 0, mm = 1, am = 2, all = 3 };
-inline constexpr std::array<ContactGroup, 4> all_contact_groups{ContactGroup::aa, ContactGroup::mm,
-                                                                ContactGroup::am, ContactGroup::all};
+inline constexpr std::array<ContactGroup, 4> all_contact_groups{
+    ContactGroup::aa, ContactGroup::mm, ContactGroup::am, ContactGroup::all};
 std::string_view to_string(ContactGroup group);  // "AA", "MM", "AM", "all"
 
 struct ForceSummary {
@@ -66,21 +66,22 @@ StageForces stage_forces(const dem::Snapshot& snapshot);
 /// Normalised compression forces (seed section 3.6, figure 3.9): the compression of every
 /// disk-disk contact that touches aggregate (AA and AM), divided by the force the aggregate's
 /// compressive strength sigma_c allows over the contact's area, sigma_c * d * t (d the contact
-/// width = the pixel size, t the thickness; docs/design.md "Units and conventions": a contact carries a stress over
-/// d t). Dimensionless; 1 means the contact is at the aggregate's compressive strength. The seed
-/// divides the force by the strength without stating the area; with a fixed d and t the ranking
-/// of aggregates is the same.
+/// width = the pixel size, t the thickness; docs/design.md "Units and conventions": a contact
+/// carries a stress over d t). Dimensionless; 1 means the contact is at the aggregate's compressive
+/// strength. The seed divides the force by the strength without stating the area; with a fixed d
+/// and t the ranking of aggregates is the same.
 struct GrainForce {
   std::int32_t grain = -1;
-  std::size_t contacts = 0;     // compressed AA/AM contacts touching the grain
+  std::size_t contacts = 0;  // compressed AA/AM contacts touching the grain
   double max_normalised = 0.0;
   double mean_normalised = 0.0;
 };
 
 struct NormalisedCompression {
-  std::vector<double> values;     // one per compressed AA/AM contact, snapshot order
-  ForceSummary summary;           // of `values` (dimensionless)
-  std::vector<GrainForce> grains; // ascending grain id; grains without a compressed contact omitted
+  std::vector<double> values;  // one per compressed AA/AM contact, snapshot order
+  ForceSummary summary;        // of `values` (dimensionless)
+  std::vector<GrainForce>
+      grains;  // ascending grain id; grains without a compressed contact omitted
 };
 
 /// Throws AnalysisInputError when strength_pa, pixel_m or thickness_m is not finite and > 0.

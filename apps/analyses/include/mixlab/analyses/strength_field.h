@@ -31,8 +31,8 @@ std::vector<std::int32_t> grain_ids(const dem::Model& model);
 /// s = round(n p / 100) of the n grains (half away from zero), chosen uniformly at random without
 /// replacement (partial Fisher-Yates over `grains` in the given order), returned ascending.
 /// Throws AnalysisInputError when percent is outside [0, 100].
-std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& grains, double percent,
-                                             stats::Engine& engine);
+std::vector<std::int32_t> choose_soft_grains(const std::vector<std::int32_t>& grains,
+                                             double percent, stats::Engine& engine);
 
 /// Makes the grains in `soft` (ascending, as from choose_soft_grains) soft: every AA bond with at
 /// least one disk in a soft grain gets its normal strength times normal_factor and its shear

@@ -1,5 +1,6 @@
 #pragma once
-// Comparison of the DEM broken-bond curve with the analytic crushing probability (step 6 of verify.h).
+// Comparison of the DEM broken-bond curve with the analytic crushing probability (step 6 of
+// verify.h).
 //
 // Both curves are sampled at the same abscissae, the DEM's recorded Fbar values (N, ascending):
 // dem[i] = broken AA bonds / initial AA bonds, analytic[i] = P(Fbar_i) (prob/crushing.h).
@@ -19,13 +20,13 @@ namespace mixlab::workflows {
 struct CurveComparison {
   std::size_t points = 0;
   double tolerance = 0.0;
-  std::optional<std::size_t> parting_index;  // into the abscissae
-  std::optional<double> parting_fbar;        // N
-  double largest_agreement_difference = 0.0; // max |d| before parting (signed value below)
+  std::optional<std::size_t> parting_index;   // into the abscissae
+  std::optional<double> parting_fbar;         // N
+  double largest_agreement_difference = 0.0;  // max |d| before parting (signed value below)
   double largest_agreement_signed = 0.0;
-  std::optional<double> agreement_upto_fbar; // N, last abscissa before parting
-  double largest_difference = 0.0;           // max |d| over all points
-  double largest_difference_fbar = 0.0;      // N, where
+  std::optional<double> agreement_upto_fbar;  // N, last abscissa before parting
+  double largest_difference = 0.0;            // max |d| over all points
+  double largest_difference_fbar = 0.0;       // N, where
   double largest_difference_signed = 0.0;
 };
 

@@ -1,10 +1,11 @@
 #pragma once
 // The configuration of `mixlab verify`: a TOML file whose numeric keys carry their unit
-// in the name (docs/design.md "Units and conventions": `pixel_mm`, `mean_N`); conversion to SI happens here, once.
+// in the name (docs/design.md "Units and conventions": `pixel_mm`, `mean_N`); conversion to SI
+// happens here, once.
 //
 //   [specimen]   kind = "synthetic" | "image"
-//                gradation = FILE (synthetic) | image = FILE (image), pixel_mm, geometry = "disk100",
-//                seed, area_fraction (synthetic), aggregate_dark (image; Otsu threshold)
+//                gradation = FILE (synthetic) | image = FILE (image), pixel_mm, geometry =
+//                "disk100", seed, area_fraction (synthetic), aggregate_dark (image; Otsu threshold)
 //   [materials]  file = FILE (materials.h format), thickness_mm
 //   [strength]   either lab_csv = FILE and column (h = normal fitted by ML, chi-square tested;
 //                min_N / max_N default to the sample's range) or mean_N, sd_N, min_N, max_N
@@ -59,9 +60,9 @@ struct StrengthConfig {
 };
 
 struct LoadingConfig {
-  double velocity_m_s = 0.05;       // top strip speed (a numerical rate, lab/protocol.h)
-  double stop_fraction = 0.7;       // unbreakable and breakable runs stop below this x peak
-  double max_displacement_m = 2e-3; // breakable run also stops at this strip closure
+  double velocity_m_s = 0.05;        // top strip speed (a numerical rate, lab/protocol.h)
+  double stop_fraction = 0.7;        // unbreakable and breakable runs stop below this x peak
+  double max_displacement_m = 2e-3;  // breakable run also stops at this strip closure
   std::size_t max_steps = 400000;
   std::size_t record_every = 20;     // steps between load points
   std::size_t snapshot_every = 200;  // steps between breakage records of the breakable run
@@ -71,12 +72,12 @@ struct LoadingConfig {
 
 struct AnalysisConfig {
   dem::MaxForceDefinition max_force = dem::MaxForceDefinition::tension_or_shear;
-  std::size_t force_bins = 0;      // 0: prob::default_force_bins(forces binned)
+  std::size_t force_bins = 0;  // 0: prob::default_force_bins(forces binned)
   // The NLS histogram spans [0, this quantile of the normalised forces] (prob ForceFitOptions::
   // fit_quantile): the DEM forces reach 10-15x their mean, and bins up to the maximum would put
   // the body of the distribution into two or three bins.
   double force_fit_quantile = 0.99;
-  double parting_tolerance = 0.05; // |P - DEM fraction| above this = the curves part
+  double parting_tolerance = 0.05;  // |P - DEM fraction| above this = the curves part
   std::vector<double> breakage_levels{0.01, 0.05, 0.10, 0.25};
 };
 

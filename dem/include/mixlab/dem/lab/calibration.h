@@ -26,13 +26,14 @@
 //    protocol.h on specimen models (specimen_model.h) inside those searches.
 //
 // Rock-core specimens (rock_core_raster): a perfect square lattice of equal disks has no Poisson
-// effect (nu = 0, docs/design.md "Analytic checks"), so between platens its columns are loaded in pure compression, the
-// bonds between columns carry nothing and the UCS never fails. The cores are therefore square
-// lattices with a seeded fraction of their pixels left vacant (no disk), after Cheng et al. (2003,
-// cited in the seed, chapter V), who deleted elements at random from their crushing-test models.
-// The vacancies divert the load paths, so bonds see shear and tension and the core fails; the
-// disks are the same pixel lattice as the mixture models, so the parameters transfer to them.
-// The modulus is calibrated on the full lattice (the aggregate as the mixture model contains it).
+// effect (nu = 0, docs/design.md "Analytic checks"), so between platens its columns are loaded in
+// pure compression, the bonds between columns carry nothing and the UCS never fails. The cores are
+// therefore square lattices with a seeded fraction of their pixels left vacant (no disk), after
+// Cheng et al. (2003, cited in the seed, chapter V), who deleted elements at random from their
+// crushing-test models. The vacancies divert the load paths, so bonds see shear and tension and the
+// core fails; the disks are the same pixel lattice as the mixture models, so the parameters
+// transfer to them. The modulus is calibrated on the full lattice (the aggregate as the mixture
+// model contains it).
 //
 // Nothing here prints: progress goes through the callbacks. A search that does not meet its
 // tolerance returns a status saying why, with the best point found; it never reports a match.
@@ -68,7 +69,7 @@ std::string_view to_string(SearchStatus status);  // "converged", "unreachable",
 // ---- layer 1: searches on callables ------------------------------------------------------------
 
 struct ScaleSearchOptions {
-  double tolerance = 0.02;     // on |y/y* - 1|, in (0, 1)
+  double tolerance = 0.02;  // on |y/y* - 1|, in (0, 1)
   std::size_t max_iterations = 10;
   double parameter_min = 0.0;  // bounds on p (> 0 when given; 0 / inf = unbounded)
   double parameter_max = 0.0;  // 0 = unbounded
@@ -109,8 +110,8 @@ struct StrengthTargets {
 };
 
 struct StrengthResponse {
-  double compressive = 0.0;  // Pa
-  double tensile = 0.0;      // Pa
+  double compressive = 0.0;        // Pa
+  double tensile = 0.0;            // Pa
   bool compressive_failed = true;  // the UCS reached a peak (post-peak drop)
   bool tensile_failed = true;
 };
@@ -174,8 +175,8 @@ specimen::Raster rock_core_raster(LabTest test, double pixel_m, double vacancy_f
 Materials with_phase_stiffness(const Materials& materials, Phase phase, double kn, double ks);
 
 /// `mixture` with its [aggregate] table, AA contact row and [mineral_grains] replaced by those of
-/// `aggregate` (after converting `aggregate` to the mixture's calibration pixel and thickness, when both
-/// record them: at_resolution), and the AM series stiffness recomputed. Throws
+/// `aggregate` (after converting `aggregate` to the mixture's calibration pixel and thickness, when
+/// both record them: at_resolution), and the AM series stiffness recomputed. Throws
 /// CalibrationInputError when `aggregate` has no [aggregate] table.
 Materials with_aggregate(const Materials& mixture, const Materials& aggregate);
 
@@ -185,12 +186,12 @@ Materials with_aggregate(const Materials& mixture, const Materials& aggregate);
 /// and the Brazilian disk core (rock_core_raster(brazilian, ..., seed + 1)), as calibrate_aggregate
 /// builds them.
 struct CoreOptions {
-  double pixel_m = 2e-3;          // m, disk diameter
-  double thickness_m = 0.05;      // m
+  double pixel_m = 2e-3;      // m, disk diameter
+  double thickness_m = 0.05;  // m
   double vacancy_fraction = 0.05;
-  int pore_pixels = 1;            // k x k pores (rock_core_raster)
-  LabOptions ucs;                 // protocol options of the UCS run
-  LabOptions brazilian;           // and of the Brazilian run
+  int pore_pixels = 1;   // k x k pores (rock_core_raster)
+  LabOptions ucs;        // protocol options of the UCS run
+  LabOptions brazilian;  // and of the Brazilian run
 };
 
 /// The responses of one pair of cores.
@@ -216,10 +217,10 @@ CoreStrengths core_strengths(const Materials& materials, const CoreOptions& opti
 /// and a ratio of two noisy strengths is dominated by its smallest denominators.
 struct CoreEnsemble {
   std::vector<CoreStrengths> cores;
-  std::size_t unfailed = 0;         // cores with a test that did not reach its post-peak drop
-  double mean_compressive = 0.0;    // Pa, over all cores
-  double mean_tensile = 0.0;        // Pa
-  double ratio_of_means = 0.0;      // mean_compressive / mean_tensile
+  std::size_t unfailed = 0;       // cores with a test that did not reach its post-peak drop
+  double mean_compressive = 0.0;  // Pa, over all cores
+  double mean_tensile = 0.0;      // Pa
+  double ratio_of_means = 0.0;    // mean_compressive / mean_tensile
   double ratio_min = 0.0, ratio_max = 0.0;  // of the per-seed ratios UCS/tensile
 };
 
@@ -234,16 +235,16 @@ struct AggregateTargets {
 };
 
 struct AggregateCalibrationOptions {
-  double pixel_m = 1e-3;       // disk diameter of the cores
-  double thickness_m = 0.05;   // out-of-plane thickness of the cores
+  double pixel_m = 1e-3;          // disk diameter of the cores
+  double thickness_m = 0.05;      // out-of-plane thickness of the cores
   double vacancy_fraction = 0.1;  // of the strength cores (rock_core_raster)
   std::uint64_t seed = 1;         // of the vacancies
   /// Core pairs per strength evaluation: seeds seed, seed + 1, ..., seed + strength_seeds - 1
   /// (core_strengths of each; the Brazilian disk of seed s uses s + 1, a different raster from
   /// the UCS rectangle of seed s + 1). The response is the mean UCS and the mean tensile strength
-  /// over the pairs (as in summarize_cores), so the search fits the material over specimens rather than one specimen
-  /// pair; a test that did not fail in any pair ends the search with no_failure. 1 = one pair,
-  /// bit for bit the single-specimen search. >= 1.
+  /// over the pairs (as in summarize_cores), so the search fits the material over specimens rather
+  /// than one specimen pair; a test that did not fail in any pair ends the search with no_failure.
+  /// 1 = one pair, bit for bit the single-specimen search. >= 1.
   std::size_t strength_seeds = 1;
   LabOptions ucs;        // protocol options of the UCS runs (velocity, steps, ...)
   LabOptions brazilian;  // and of the Brazilian runs
@@ -296,7 +297,7 @@ struct MatrixCalibration {
   SearchStatus status = SearchStatus::max_iterations;
   /// `start` with the MM and AM bond strengths (normal and shear) multiplied by the factor found.
   Materials materials;
-  ScaleSearch search;  // parameter = that factor, response = IDT strength (Pa)
+  ScaleSearch search;      // parameter = that factor, response = IDT strength (Pa)
   double strength = 0.0;   // Pa, IDT strength achieved by `materials` (mean over the specimens)
   double stiffness = 0.0;  // N/m, IDT stiffness (linear part) of that run (mean likewise)
   /// Pa, the IDT strength of each specimen at the factor found, in the order given.

@@ -42,18 +42,18 @@ struct FailureMode {
   std::size_t initial_stone_bonds = 0;
   BreakCounts stone_contacts;
   BreakCounts all;
-  BreakCounts near_platens;   // contact point within near_platen_depth of the top or bottom
-  BreakCounts central;        // |y| < central_half_height
-  BreakCounts axial_band;     // |x| < band_half_width (any y)
+  BreakCounts near_platens;  // contact point within near_platen_depth of the top or bottom
+  BreakCounts central;       // |y| < central_half_height
+  BreakCounts axial_band;    // |x| < band_half_width (any y)
   FailurePattern pattern = FailurePattern::none;
 };
 
 /// Regions, in m, of a specimen of half-height `half_height` centred on the origin.
 struct FailureRegions {
-  double half_height = 0.0;         // m: R for a disk, H/2 for the UCS rectangle
-  double near_platen_depth = 0.0;   // m, measured from the top and from the bottom
-  double central_half_height = 0.0; // m
-  double band_half_width = 0.0;     // m
+  double half_height = 0.0;          // m: R for a disk, H/2 for the UCS rectangle
+  double near_platen_depth = 0.0;    // m, measured from the top and from the bottom
+  double central_half_height = 0.0;  // m
+  double band_half_width = 0.0;      // m
 };
 
 /// The default regions: near the platens = within 0.25 * half_height of the top or bottom,

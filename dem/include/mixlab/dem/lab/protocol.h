@@ -1,6 +1,6 @@
 #pragma once
-// The virtual lab tests of seed chapter III (docs/design.md "Virtual lab tests"), on any specimen model
-// (specimen_model.h) centred on the origin:
+// The virtual lab tests of seed chapter III (docs/design.md "Virtual lab tests"), on any specimen
+// model (specimen_model.h) centred on the origin:
 //
 //   ucs        rectangle between two flat platens; strength P / (W t), modulus from the linear
 //              part of stress = P/(W t) against strain = u/H
@@ -10,8 +10,9 @@
 //
 // The bottom platen is fixed, the top one moves down at the platen velocity until the load has
 // fallen below stop_fraction of its peak (after at least one bond broke, so that start-up noise
-// cannot end a test, and for confirm_records consecutive records, so that a transient dip cannot). P is the mean of the forces on the two platens along the loading axis; u is
-// the closing displacement of the platens.
+// cannot end a test, and for confirm_records consecutive records, so that a transient dip cannot).
+// P is the mean of the forces on the two platens along the loading axis; u is the closing
+// displacement of the platens.
 //
 // Quasi-static time step: with density scaling (default), every free disk's mass is set so its
 // stable step equals dt, where dt = safety * the MEDIAN over disks of the real critical step
@@ -26,8 +27,8 @@
 // strips"): each break's pulse meets the local damping, whose drag on the moving disks makes the
 // two platens' loads differ (platen_imbalance) in proportion to the velocity.
 //
-// Load stages (docs/design.md "Load stages"): Case III is the first recorded step with P >= 2 kN, Case
-// II the first with P >= 0.5 * peak, Case I the step of the peak. Their snapshots come from a
+// Load stages (docs/design.md "Load stages"): Case III is the first recorded step with P >= 2 kN,
+// Case II the first with P >= 0.5 * peak, Case I the step of the peak. Their snapshots come from a
 // deterministic re-run of the same model to those steps (same bits as the first run).
 #include <array>
 #include <cstddef>
@@ -92,11 +93,11 @@ void add_loading_walls(Model& model, LabTest test, const Materials& materials,
 
 struct LoadPoint {
   std::size_t step = 0;
-  double time = 0.0;           // s
-  double displacement = 0.0;   // m, platen closing
-  double load = 0.0;           // N, mean of the two platens
-  double load_top = 0.0;       // N
-  double load_bottom = 0.0;    // N
+  double time = 0.0;                    // s
+  double displacement = 0.0;            // m, platen closing
+  double load = 0.0;                    // N, mean of the two platens
+  double load_top = 0.0;                // N
+  double load_bottom = 0.0;             // N
   std::array<std::size_t, 3> broken{};  // broken AA, MM, AM bonds so far
   /// m/s, the top platen's speed over the record interval ending here (0 at the first point);
   /// LabOptions::velocity unless the quiet-interval rate (LabOptions::fast_velocity) is on.
@@ -113,12 +114,12 @@ struct StageSnapshot {
 
 struct Progress {
   std::size_t step = 0;
-  double load = 0.0;        // N
-  double peak = 0.0;        // N
-  double displacement = 0.0;  // m
-  bool post_peak = false;   // at least one bond broke and the load is below its peak
-  bool rerun = false;       // the stage re-run
-  bool hold = false;        // the hold check (hold_check): its replay, then the held steps
+  double load = 0.0;            // N
+  double peak = 0.0;            // N
+  double displacement = 0.0;    // m
+  bool post_peak = false;       // at least one bond broke and the load is below its peak
+  bool rerun = false;           // the stage re-run
+  bool hold = false;            // the hold check (hold_check): its replay, then the held steps
   std::size_t target_step = 0;  // of the re-run, or the hold's last step
 };
 
@@ -135,7 +136,7 @@ struct Progress {
 /// Checkpoints are taken only at LoadPoints (every record_every steps), so a resumed run takes the
 /// same sequence of Simulation::step calls and gives the same bits as an uninterrupted one.
 struct LabCheckpoints {
-  std::filesystem::path dir;   // folder of checkpoint-<step>.bin; empty = no checkpoints
+  std::filesystem::path dir;  // folder of checkpoint-<step>.bin; empty = no checkpoints
   /// A checkpoint at the first LoadPoint at or past each multiple of this step count; 0 = none.
   std::size_t every_steps = 0;
   double every_seconds = 0.0;  // also after this much wall time since the last one (s); 0 = none
@@ -152,7 +153,7 @@ struct LabCheckpoints {
 };
 
 struct LabOptions {
-  double velocity = 0.05;     // m/s, top platen speed (a numerical rate, see above), > 0
+  double velocity = 0.05;  // m/s, top platen speed (a numerical rate, see above), > 0
   /// Quiet-interval loading (PlatenSchedule): m/s, the speed of the top platen while no bond has
   /// broken for quiet_steps steps (and before the first break); `velocity` otherwise. 0 (default)
   /// = off, every interval at `velocity`. Must be 0 or > velocity.
@@ -160,24 +161,24 @@ struct LabOptions {
   /// Steps at `velocity` after a break, >= 1. 1000 with fast_velocity 25 mm/s on the 0.5 mm
   /// Superpave-C IDT peaked within 1 % of the constant 6.25 mm/s run (docs/lab.md).
   std::size_t quiet_steps = 1000;
-  double stop_fraction = 0.7; // stop when P < stop_fraction * peak, in (0, 1)
-  double damping = 0.7;       // local damping alpha
+  double stop_fraction = 0.7;  // stop when P < stop_fraction * peak, in (0, 1)
+  double damping = 0.7;        // local damping alpha
   double safety = 0.8;
   bool density_scaling = true;
-  double time_step = 0.0;     // s; 0 = safety * median real critical step (see above)
-  std::size_t record_every = 20;   // steps between LoadPoints (also the stop check)
+  double time_step = 0.0;         // s; 0 = safety * median real critical step (see above)
+  std::size_t record_every = 20;  // steps between LoadPoints (also the stop check)
   /// The stop condition must hold at this many consecutive LoadPoints (a transient dip when a
   /// bond under a platen breaks recovers within a wave transit; a post-peak drop persists).
   std::size_t confirm_records = 10;
   std::size_t max_steps = 400000;
   bool stage_snapshots = true;
-  double case_III_load = 2000.0;   // N
+  double case_III_load = 2000.0;  // N
   int threads = 0;
   double strip_width = idt_strip_width_m;  // m
   StripFace strip_face = StripFace::flat;  // IDT strips (rate_study adds the walls)
   MaxForceDefinition max_force_definition = MaxForceDefinition::tension_or_shear;
   std::function<void(const Progress&)> progress;  // called at every LoadPoint
-  LabCheckpoints checkpoints;  // none by default
+  LabCheckpoints checkpoints;                     // none by default
 };
 
 enum class Outcome : std::uint8_t { post_peak_drop, max_steps };
@@ -185,16 +186,16 @@ std::string_view to_string(Outcome outcome);
 
 struct LabResult {
   LabTest test = LabTest::idt;
-  double size = 0.0;        // m: D of a disk, H of the rectangle (height, loaded direction)
-  double width = 0.0;       // m: W of the rectangle (= D for disks)
-  double thickness = 0.0;   // m
-  double pixel = 0.0;       // m, disk diameter
+  double size = 0.0;       // m: D of a disk, H of the rectangle (height, loaded direction)
+  double width = 0.0;      // m: W of the rectangle (= D for disks)
+  double thickness = 0.0;  // m
+  double pixel = 0.0;      // m, disk diameter
   std::size_t disks = 0, bonds = 0;
-  double time_step = 0.0;   // s
-  double velocity = 0.0;    // m/s
+  double time_step = 0.0;  // s
+  double velocity = 0.0;   // m/s
   std::vector<LoadPoint> curve;
-  std::size_t peak_index = 0;     // into curve
-  double peak_load = 0.0;         // N
+  std::size_t peak_index = 0;         // into curve
+  double peak_load = 0.0;             // N
   double displacement_at_peak = 0.0;  // m
   /// Pa: P/(W t) for the UCS, 2P/(pi D t) for the splitting tests.
   double strength = 0.0;
@@ -208,10 +209,10 @@ struct LabResult {
   std::size_t steps = 0;
   FailureMode failure_at_end;
   std::optional<FailureMode> failure_at_peak;  // from the Case I snapshot
-  std::vector<StageSnapshot> stages;            // in LoadStage order, those that were reached
+  std::vector<StageSnapshot> stages;           // in LoadStage order, those that were reached
   Snapshot final_snapshot;
-  double run_seconds = 0.0;     // wall time of the loading run in this call (since a resume)
-  double rerun_seconds = 0.0;   // wall time of the stage re-run
+  double run_seconds = 0.0;    // wall time of the loading run in this call (since a resume)
+  double rerun_seconds = 0.0;  // wall time of the stage re-run
   /// LabCheckpoints::stop asked to stop. During the loading run: it paused after writing
   /// last_checkpoint, and only test, size ... velocity, curve and steps are set. During the stage
   /// re-run: last_checkpoint is the one written when the loading run ended, the loading results
@@ -272,9 +273,9 @@ double strength_from_load(LabTest test, double load_n, double size_m, double wid
 /// replace a rate study: a specimen can hold at 95 % while its peak still moves when the rate
 /// halves.
 struct HoldOptions {
-  double fraction = 0.95;      // of the peak load, in (0, 1]
-  std::size_t steps = 50000;   // held steps, >= 1
-  double tolerance = 0.02;     // the held load may fall by this fraction and still hold, [0, 1)
+  double fraction = 0.95;     // of the peak load, in (0, 1]
+  std::size_t steps = 50000;  // held steps, >= 1
+  double tolerance = 0.02;    // the held load may fall by this fraction and still hold, [0, 1)
 };
 
 struct HoldCheck {
@@ -300,9 +301,9 @@ HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptio
 double median_critical_time_step(const Model& model, double safety);
 
 struct RatePoint {
-  double velocity = 0.0;  // m/s
-  double peak_load = 0.0; // N
-  double strength = 0.0;  // Pa
+  double velocity = 0.0;              // m/s
+  double peak_load = 0.0;             // N
+  double strength = 0.0;              // Pa
   double displacement_at_peak = 0.0;  // m
   /// |top - bottom| / P at the peak record (platen_imbalance): the quasi-static check.
   double imbalance_at_peak = 0.0;
@@ -316,9 +317,9 @@ std::vector<RatePoint> rate_study(const Model& model_without_walls, const Materi
                                   LabTest test, double size_m, double width_m,
                                   const std::vector<double>& velocities, const LabOptions& options);
 
-/// How a rate study is read (docs/lab.md "Reading a rate study"). A velocity has converged when its peak
-/// is within `tolerance` (relative) of the peak at every slower velocity of the study, and there
-/// are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
+/// How a rate study is read (docs/lab.md "Reading a rate study"). A velocity has converged when its
+/// peak is within `tolerance` (relative) of the peak at every slower velocity of the study, and
+/// there are at least `min_slower` of those. Only points that ran past their peak (post_peak_drop)
 /// count; the others' loads are not peaks. One slower rate is not enough: on the 0.5 mm
 /// Superpave-C IDT 6.25 mm/s was within 1.2 % of 3.125 mm/s, but 1.5625 mm/s peaked 4.4 % lower
 /// (tests/dem/lab/test_protocol.cpp), hence two by default.

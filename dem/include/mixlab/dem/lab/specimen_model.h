@@ -1,6 +1,6 @@
 #pragma once
-// From a specimen (phase raster) and a materials file to a DEM Model (seed section 3.3, docs/design.md
-// "Specimens" and "Units and conventions").
+// From a specimen (phase raster) and a materials file to a DEM Model (seed section 3.3,
+// docs/design.md "Specimens" and "Units and conventions").
 //
 // Every aggregate or matrix pixel becomes a disk of diameter d = pixel size at the pixel centre
 // (specimen::disk_seeds: x right, y up, origin at the raster centre); void and outside pixels make

@@ -90,32 +90,32 @@ enum class VoidPlacement { interstitial, clustered };
 struct SynthesisOptions {
   Geometry geometry = Geometry::disk100;  // `full` is not allowed (no size)
   double pixel_size_m = 0.5e-3;
-  double target_area_fraction = 0.45;     // in (0, 0.9]
-  double cutoff_m = 2.36e-3;              // finer material is matrix
-  double area_fraction_tolerance = 0.005; // target_reached when achieved >= target - tolerance
+  double target_area_fraction = 0.45;      // in (0, 0.9]
+  double cutoff_m = 2.36e-3;               // finer material is matrix
+  double area_fraction_tolerance = 0.005;  // target_reached when achieved >= target - tolerance
   int min_vertices = 5;
   int max_vertices = 10;
-  double max_elongation = 1.5;            // >= 1
-  int placement_trials = 400;             // random positions tried per polygon
-  int max_failed_polygons = 40;           // consecutive unplaceable polygons that end an interval
-  int max_shape_redraws = 20;             // redraws of a shape whose raster size left its interval
-  double touch_probability = 0.0;         // in [0, 1]: share of grains slid into contact
-  double void_fraction = 0.0;             // air voids / inside pixels, in [0, 0.5]
+  double max_elongation = 1.5;     // >= 1
+  int placement_trials = 400;      // random positions tried per polygon
+  int max_failed_polygons = 40;    // consecutive unplaceable polygons that end an interval
+  int max_shape_redraws = 20;      // redraws of a shape whose raster size left its interval
+  double touch_probability = 0.0;  // in [0, 1]: share of grains slid into contact
+  double void_fraction = 0.0;      // air voids / inside pixels, in [0, 0.5]
   VoidPlacement void_placement = VoidPlacement::interstitial;
   // > 0, clustered only: equivalent diameter of one cluster (m). 3 mm, of the order of the finest
   // coarse stones (2.36-4.75 mm) whose interstices hold the pores; 2 pixels at 2 mm.
   double void_cluster_diameter_m = 3e-3;
-  double void_fraction_tolerance = 0.005; // void_target_reached when achieved >= target - this
+  double void_fraction_tolerance = 0.005;  // void_target_reached when achieved >= target - this
 };
 
 /// What one size interval received.
 struct IntervalReport {
   double upper_m = 0.0;
   double lower_m = 0.0;
-  double target_area_m2 = 0.0;   // w_k A*
-  double placed_area_m2 = 0.0;   // rasterised area of its grains
+  double target_area_m2 = 0.0;  // w_k A*
+  double placed_area_m2 = 0.0;  // rasterised area of its grains
   int grains = 0;
-  int failed_polygons = 0;       // polygons that found no position
+  int failed_polygons = 0;  // polygons that found no position
 };
 
 struct SynthesisReport {
@@ -130,8 +130,8 @@ struct SynthesisReport {
   double target_void_fraction = 0.0;
   double achieved_void_fraction = 0.0;  // void pixels / inside pixels
   bool void_target_reached = true;
-  int void_clusters = 0;                // clustered: clusters started (before merging); else 0
-  int void_pores = 0;                   // 4-connected components of the void phase
+  int void_clusters = 0;  // clustered: clusters started (before merging); else 0
+  int void_pores = 0;     // 4-connected components of the void phase
 };
 
 struct SyntheticSpecimen {
