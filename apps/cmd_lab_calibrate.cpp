@@ -800,6 +800,11 @@ struct ParticleArgs {
   // The seed's particles pass the 1/2 in. (12.5 mm) sieve and are retained on the 3/8 in.
   // (9.5 mm) one; their size is taken as the geometric mean of the two, 10.9 mm.
   double particle_size_mm = 10.897247358851684;
+  // The aggregate's tensile strength is multiple x F / d^2; a preset made with multiple != 1 is a
+  // convention of its own, named by `tag` ("shares": the multiple fitted to the seed's crack
+  // shares).
+  double multiple = 1.0;
+  std::string tag = "particle";
   std::string out;
   bool json = false;
 };
@@ -828,7 +833,15 @@ void run_calibrate_particle(const ParticleArgs& a) {
                                               "tensile_strength_kPa", "--reference-row");
   const std::string reference_file = resolve_materials(a.reference_preset, a.pixel_mm).string();
   const dem::Materials reference = dem::load_materials(reference_file);
-  const double particle_tensile = lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
+  if (!(a.multiple > 0.0 && std::isfinite(a.multiple)))
+    throw std::invalid_argument(fmt::format("--multiple is {}, but must be > 0", a.multiple));
+  if (a.tag.empty() || a.tag.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos ||
+      (a.multiple != 1.0) == (a.tag == "particle"))
+    throw std::invalid_argument(fmt::format(
+        "--tag is '{}': lower-case letters, 'particle' exactly when --multiple is 1 (it is {})",
+        a.tag, a.multiple));
+  const double particle_tensile =
+      a.multiple * lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
   double factor = 1.0;
   dem::Materials m =
       lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
@@ -843,15 +856,17 @@ void run_calibrate_particle(const ParticleArgs& a) {
   aa.ks *= stiffness;
   const std::vector<std::string> header{
       fmt::format(
-          "Aggregate {} in the particle convention (docs/mixture-model.md), made by `mixlab "
+          "Aggregate {} in the {} convention (docs/mixture-model.md), made by `mixlab "
           "calibrate particle --lab-row {} --reference-preset {} --reference-row {} "
-          "--pixel-mm {} --particle-size-mm {}`.",
-          a.lab_row, a.lab_row, a.reference_preset, a.reference_row, a.pixel_mm,
-          a.particle_size_mm),
+          "--pixel-mm {} --particle-size-mm {}{}`.",
+          a.lab_row, a.tag, a.lab_row, a.reference_preset, a.reference_row, a.pixel_mm,
+          a.particle_size_mm,
+          a.multiple != 1.0 ? fmt::format(" --multiple {} --tag {}", a.multiple, a.tag) : ""),
       fmt::format(
-          "Tensile strength F / d^2 = {} N / ({:.4g} mm)^2 = {:.4g} MPa (seed table 5.4 mean "
-          "crushing load); the reference's cores: {:.4g} MPa (table 3.2).",
-          load_N, a.particle_size_mm, particle_tensile * 1e-6, core_tensile * 1e-6),
+          "Tensile strength {} x F / d^2 = {} x {} N / ({:.4g} mm)^2 = {:.4g} MPa (seed table 5.4 "
+          "mean crushing load); the reference's cores: {:.4g} MPa (table 3.2).",
+          a.multiple, a.multiple, load_N, a.particle_size_mm, particle_tensile * 1e-6,
+          core_tensile * 1e-6),
       fmt::format("AA bonds = the reference's x {:.6g}; stiffness = the reference's x {:.6g} ({}).",
                   factor, stiffness,
                   stiffness != 1.0 || e_row > 0.0 ? "table 3.2 modulus ratio"
@@ -860,14 +875,16 @@ void run_calibrate_particle(const ParticleArgs& a) {
       "single-particle test instead."};
   const std::filesystem::path out =
       a.out.empty() ? default_out_dir("calibrate-particle") : std::filesystem::path(a.out);
-  const std::string name = "aggregate-" + a.lab_row + "-particle.toml";
+  const std::string name = "aggregate-" + a.lab_row + "-" + a.tag + ".toml";
   write_file_atomic(
       out / name,
-      preset_text(m, header,
-                  {fmt::format("target_particle_tensile_kPa = {:.6g} (F / d^2, by construction)",
-                               particle_tensile * 1e-3)}));
+      preset_text(
+          m, header,
+          {fmt::format("target_particle_tensile_kPa = {:.6g} ({} x F / d^2, by construction)",
+                       particle_tensile * 1e-3, a.multiple)}));
   json summary{{"aggregate", a.lab_row},
-               {"convention", "particle"},
+               {"convention", a.tag},
+               {"multiple", a.multiple},
                {"reference", {{"preset", reference_file}, {"row", a.reference_row}}},
                {"crushing_load_N", load_N},
                {"particle_size_mm", a.particle_size_mm},
@@ -961,6 +978,11 @@ void add_calibrate_command(CLI::App& app) {
   pc->add_option("--lab-table", pa->lab_table,
                  "core table (default data/seed-tables/table_3_2_aggregate_lab.csv)")
       ->check(CLI::ExistingFile);
+  pc->add_option("--multiple", pa->multiple, "tensile strength = this x F / d^2")
+      ->capture_default_str();
+  pc->add_option("--tag", pa->tag,
+                 "the convention's name in the preset's file name (with --multiple)")
+      ->capture_default_str();
   pc->add_option("--particle-size-mm", pa->particle_size_mm, "size d of the crushed particles")
       ->capture_default_str();
   pc->add_option("--out", pa->out, "output folder (default out/calibrate-particle-<timestamp>)");

@@ -64,12 +64,18 @@ PresetInfo describe(const fs::path& file) {
     if (const auto at = base.find(mark); at != std::string::npos) base.erase(at);
   static const std::regex pixel_suffix(R"(-[0-9]+(\.[0-9]+)?mm$)");
   if (!variant) base = std::regex_replace(base, pixel_suffix, "");
-  // The aggregate-strength convention: a "-particle" tag before the pixel suffix, else the cores'.
-  static const std::string particle_tag = "-particle";
-  const bool particle =
-      base.size() > particle_tag.size() &&
-      base.compare(base.size() - particle_tag.size(), particle_tag.size(), particle_tag) == 0;
-  const std::string untagged = particle ? base.substr(0, base.size() - particle_tag.size()) : base;
+  // The aggregate-strength convention: a "-particle" or "-shares" tag before the pixel suffix,
+  // else the cores'.
+  std::string convention = "cores";
+  std::string untagged = base;
+  for (const std::string tag : {"particle", "shares"}) {
+    const std::string suffix = "-" + tag;
+    if (base.size() > suffix.size() &&
+        base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      convention = tag;
+      untagged = base.substr(0, base.size() - suffix.size());
+    }
+  }
   if (starts_with(base, "mixture-")) {
     p.kind = "mixture";
     p.name = base.substr(8);
@@ -77,12 +83,12 @@ PresetInfo describe(const fs::path& file) {
     const auto dash = body.find('-');
     p.aggregate = body.substr(0, dash);
     if (dash != std::string::npos) p.mixture = body.substr(dash + 1);
-    p.convention = particle ? "particle" : "cores";
+    p.convention = convention;
   } else if (starts_with(base, "aggregate-")) {
     p.kind = "aggregate";
     p.name = base;
     p.aggregate = untagged.substr(10);
-    p.convention = particle ? "particle" : "cores";
+    p.convention = convention;
   } else {
     p.kind = base == "matrix" ? "matrix" : "other";
     p.name = base;

@@ -7,9 +7,9 @@
 //   mixture-<aggregate>-<Mixture>[-<P>mm].toml   "<aggregate>-<Mixture>"  (kind mixture)
 //   aggregate-<aggregate>[-<P>mm].toml           "aggregate-<aggregate>"  (kind aggregate)
 //   matrix.toml                                  "matrix"                 (kind matrix)
-// A "-particle" before the pixel suffix marks the particle aggregate-strength convention
-// (docs/mixture-model.md; the name keeps the tag: "hard_limestone-Superpave-C-particle"); files
-// without it are in the cores' convention.
+// A "-particle" or "-shares" before the pixel suffix names the aggregate-strength convention
+// (docs/mixture-model.md; the name keeps the tag: "hard_limestone-Superpave-C-shares"); files
+// without one are in the cores' convention.
 // One name may have files at several pixel sizes; the pixel size is read from each file's
 // [calibration] table (pixel_mm), never from its name. Files whose name says they are not for use
 // (".NOT-CALIBRATED", ".UNCALIBRATED") or a variant of another ("-at-<rate>") are listed, marked,
@@ -30,7 +30,7 @@ struct PresetInfo {
   std::string kind;            // mixture, aggregate, matrix or other
   std::string aggregate;       // hard_limestone (mixtures and aggregates), else empty
   std::string mixture;         // Superpave-C (mixtures), else empty
-  std::string convention;      // "cores" or "particle" (mixtures and aggregates), else empty
+  std::string convention;      // "cores", "particle" or "shares" (mixtures, aggregates)
   std::string calibration_target;  // one line from the [calibration] comments, e.g. "IDT 827 kPa"
   std::string status;   // "calibrated", "not calibrated", "variant" or "no calibration target"
   bool by_name = true;  // answers to `name` (false: only to file_name)

@@ -441,8 +441,7 @@ TEST_CASE(
   CHECK(aa_breaks_at_peak(gravel) < aa_breaks_at_peak(hard));
 }
 
-TEST_CASE("With the cores' aggregate bonds no aggregate bond breaks before the IDT peak",
-          "[cli][slow]") {
+TEST_CASE("In the cores convention no aggregate bond breaks before the IDT peak", "[cli][slow]") {
   // The rock-core preset (AA bonds 1860 N at 2 mm) on the same specimen without and with
   // stone-on-stone contacts: 0 AA breaks at the peak in both (docs/mixture-model.md), where the
   // largest AA contact force at the peak is 40 % of the AA strength with contacts.
@@ -453,4 +452,30 @@ TEST_CASE("With the cores' aggregate bonds no aggregate bond breaks before the I
                      "hard_limestone-Superpave-C");
     CHECK(aa_breaks_at_peak(doc) == 0);
   }
+}
+
+TEST_CASE(
+    "In the shares convention the hard-limestone Superpave-C IDT cracks as the seed's at its "
+    "peak",
+    "[cli][slow]") {
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-shares.toml: AA bonds 2 x the
+  // particle convention's, AM = 1.5 MM, calibrated by the command in its header to table 3.3's
+  // 827 kPa (it recorded 841.5 kPa, a regression pin to 4 digits). The seed's shares of the
+  // broken bonds at the peak (data/seed-tables/table_6_hard_limestone_crack_split_pct.csv):
+  // matrix 57, interface 39, aggregate 3 %. Measured with this command: 24 MM, 16 AM, 1 AA of 41.
+  // Tolerance 10 percentage points, about four of the 41 breaks. About 25 s.
+  const auto doc = particle_idt("superpave-c", "area_fraction=0.45,void_fraction=0.04,touch=0.5",
+                                "hard_limestone-Superpave-C-shares");
+  CHECK(doc.at("strength_Pa").get<double>() == Approx(841.5e3).epsilon(1e-4));
+  CHECK(std::abs(doc.at("strength_Pa").get<double>() / 827e3 - 1.0) < 0.02);
+  const auto& by_type = doc.at("failure_at_peak").at("by_type");
+  const double mm = by_type.at("MM").at("total").get<double>();
+  const double am = by_type.at("AM").at("total").get<double>();
+  const double aa = by_type.at("AA").at("total").get<double>();
+  const double all = mm + am + aa;
+  REQUIRE(all > 0.0);
+  CHECK(std::abs(100.0 * mm / all - 57.0) <= 10.0);
+  CHECK(std::abs(100.0 * am / all - 39.0) <= 10.0);
+  CHECK(aa > 0.0);
+  CHECK(100.0 * aa / all <= 10.0);
 }
