@@ -31,6 +31,21 @@ void commit_file(const fs::path& from, const fs::path& to) {
   }
 }
 
+int write_all(int fd, std::string_view content) {
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t w = ::write(fd, p, left);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    p += w;
+    left -= static_cast<std::size_t>(w);
+  }
+  return 0;
+}
+
 void write_file_atomic(const fs::path& path, std::string_view content) {
   std::error_code ec;
   if (!path.parent_path().empty()) {
@@ -44,20 +59,11 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   if (fd < 0)
     throw std::runtime_error(
         fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fs::remove(tmp, ec);
-      throw std::runtime_error(
-          fmt::format("{}: write failed: {}", path.string(), std::strerror(err)));
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
+  if (const int err = write_all(fd, content); err != 0) {
+    ::close(fd);
+    fs::remove(tmp, ec);
+    throw std::runtime_error(
+        fmt::format("{}: write failed: {}", path.string(), std::strerror(err)));
   }
   const int synced = ::fsync(fd);
   const int sync_errno = errno;

@@ -11,6 +11,10 @@ namespace mixlab::apps {
 /// naming the path when the folder cannot be created or the write or rename fails.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+/// Writes all of `content` to the open file descriptor `fd`, retrying after EINTR and short
+/// writes. Returns 0, or the errno of the write that failed. The one write loop of apps/.
+int write_all(int fd, std::string_view content);
+
 /// A temporary path beside `path` (same folder, so rename() is atomic), unique to this process.
 std::filesystem::path temporary_sibling(const std::filesystem::path& path);
 

@@ -11,6 +11,8 @@
 
 #include <fmt/core.h>
 
+#include "appkit/atomic_file.h"
+
 namespace mixlab::apps {
 namespace fs = std::filesystem;
 
@@ -61,16 +63,7 @@ std::string probe(const fs::path& dir) {
   if (fd < 0) return std::strerror(errno);
   const std::string block(4096, '\n');
   std::string why;
-  std::size_t done = 0;
-  while (done < block.size()) {
-    const ssize_t w = ::write(fd, block.data() + done, block.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      why = std::strerror(errno);
-      break;
-    }
-    done += static_cast<std::size_t>(w);
-  }
+  if (const int err = write_all(fd, block); err != 0) why = std::strerror(err);
   if (::close(fd) != 0 && why.empty()) why = std::strerror(errno);
   std::error_code ec;
   fs::remove(file, ec);

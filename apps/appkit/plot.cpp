@@ -245,17 +245,8 @@ bool output_complete(const std::filesystem::path& file, const std::string& termi
 std::string write_script(const std::filesystem::path& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return std::strerror(errno);
-  std::size_t done = 0;
   std::string why;
-  while (done < text.size()) {
-    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      why = std::strerror(errno);
-      break;
-    }
-    done += static_cast<std::size_t>(w);
-  }
+  if (const int err = write_all(fd, text); err != 0) why = std::strerror(err);
   if (::close(fd) != 0 && why.empty()) why = std::strerror(errno);
   return why;
 }
