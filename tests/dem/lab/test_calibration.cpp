@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 #include "mixlab/dem/lab/calibration.h"
@@ -808,4 +811,43 @@ TEST_CASE("The particle convention scales the AA bonds alone by the ratio of the
   CHECK(p.contacts[ContactType::aggregate_aggregate].kn == 5e9);
   CHECK(p.contacts[ContactType::matrix_matrix].bond_normal == 100.0);
   CHECK_THROWS_AS(lab::with_particle_strength(m, 0.0, 1.5e6), lab::CalibrationInputError);
+}
+
+TEST_CASE("calibrate particle writes the shipped particle and shares presets' AA bonds", "[cli]") {
+  // The shipped hard-limestone presets were written by these commands (their headers): the 2 mm
+  // core preset's AA bonds (1859.85 / 3903.31 N) x (171 N / d^2) / 9.735 MPa with d = sqrt(9.5 x
+  // 12.5) mm (McDowell & Bolton 1998; tables 5.4 and 3.2), and x 2 for the shares convention.
+  const mixlab::test::ScratchDir scratch;
+  const double d2 = 9.5e-3 * 12.5e-3;
+  const double factor = (171.0 / d2) / 9.735e6;
+  for (const auto& [extra, tag, multiple] :
+       {std::tuple{std::string(), std::string("particle"), 1.0},
+        std::tuple{std::string(" --multiple 2 --tag shares"), std::string("shares"), 2.0}}) {
+    CAPTURE(tag);
+    const auto r = mixlab::test::run_mixlab(
+        "calibrate particle --lab-row hard_limestone --pixel-mm 2 --json --out out" + extra,
+        scratch.path());
+    REQUIRE(r.exit_code == 0);
+    const auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc.at("strength_factor").get<double>() == Approx(multiple * factor).epsilon(1e-12));
+    CHECK(doc.at("bond_normal_N").get<double>() ==
+          Approx(1859.8498348641078 * multiple * factor).epsilon(1e-12));
+    const auto written = mixlab::dem::load_materials(scratch.path() / "out" /
+                                                     ("aggregate-hard_limestone-" + tag + ".toml"));
+    const auto shipped = mixlab::dem::load_materials(
+        std::string(MIXLAB_SOURCE_DIR) + "/data/materials/presets/aggregate-hard_limestone-" + tag +
+        ".toml");
+    CHECK(written.contacts[ContactType::aggregate_aggregate].bond_normal ==
+          shipped.contacts[ContactType::aggregate_aggregate].bond_normal);
+    CHECK(written.contacts[ContactType::aggregate_aggregate].bond_shear ==
+          shipped.contacts[ContactType::aggregate_aggregate].bond_shear);
+  }
+  // A multiple other than 1 needs its own tag, and gravel (no core row) is fine as the row.
+  const auto untagged = mixlab::test::run_mixlab(
+      "calibrate particle --lab-row hard_limestone --multiple 2 --out out2", scratch.path());
+  CHECK(untagged.exit_code == 2);
+  CHECK(mixlab::test::line_count(untagged.err) == 1);
+  const auto gravel = mixlab::test::run_mixlab(
+      "calibrate particle --lab-row gravel --pixel-mm 2 --out out3", scratch.path());
+  CHECK(gravel.exit_code == 0);
 }
