@@ -124,15 +124,26 @@ std::string row_note(const std::string& table, const std::string& key) {
 }
 
 // One value of the lab table row `row` (first column `key_column`), kPa or MPa as stored.
-double lab_value(const std::string& table, const std::string& key_column, const std::string& row,
-                 const std::string& column, const std::string& option) {
+// One value of the lab table row `row` (first column `key_column`), kPa or MPa as stored; none
+// when the row has no value in `column`.
+std::optional<double> find_lab_value(const std::string& table, const std::string& key_column,
+                                     const std::string& row, const std::string& column,
+                                     std::vector<std::string>* rows_with_values = nullptr) {
   CsvColumnOptions o;
   o.group_column = key_column;
   o.skip_missing = true;
   const CsvColumn c = read_csv_column(table, column, o);
   for (std::size_t k = 0; k < c.values.size(); ++k)
     if (c.groups[k] == row) return c.values[k];
-  std::vector<std::string> rows = c.groups;
+  if (rows_with_values) *rows_with_values = c.groups;
+  return std::nullopt;
+}
+
+// The same, required: std::invalid_argument naming `option`, the table and its note otherwise.
+double lab_value(const std::string& table, const std::string& key_column, const std::string& row,
+                 const std::string& column, const std::string& option) {
+  std::vector<std::string> rows;
+  if (const auto v = find_lab_value(table, key_column, row, column, &rows)) return *v;
   std::string listed;
   for (const auto& g : rows) listed += (listed.empty() ? "" : ", ") + g;
   const std::string note = row_note(table, row);
@@ -809,17 +820,6 @@ struct ParticleArgs {
   bool json = false;
 };
 
-// The modulus (Pa) of `row` in table 3.2, or 0 when the table has none.
-double table_modulus(const std::string& table, const std::string& row) {
-  CsvColumnOptions o;
-  o.group_column = "aggregate";
-  o.skip_missing = true;
-  const CsvColumn c = read_csv_column(table, "modulus_MPa", o);
-  for (std::size_t k = 0; k < c.values.size(); ++k)
-    if (c.groups[k] == row) return 1e6 * c.values[k];
-  return 0.0;
-}
-
 void run_calibrate_particle(const ParticleArgs& a) {
   const std::string particles =
       a.particle_table.empty()
@@ -845,15 +845,16 @@ void run_calibrate_particle(const ParticleArgs& a) {
   double factor = 1.0;
   dem::Materials m =
       lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
-  const double e_ref = table_modulus(cores, a.reference_row),
-               e_row = table_modulus(cores, a.lab_row);
+  // Moduli of table 3.2 (MPa); gravel has none.
+  const double e_ref =
+                   find_lab_value(cores, "aggregate", a.reference_row, "modulus_MPa").value_or(0.0),
+               e_row = find_lab_value(cores, "aggregate", a.lab_row, "modulus_MPa").value_or(0.0);
   const double stiffness = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
   auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
   agg.kn *= stiffness;
   agg.ks *= stiffness;
-  auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
-  aa.kn *= stiffness;  // series of two equal balls: the ball value / 2, scaled alike
-  aa.ks *= stiffness;
+  // The contact stiffnesses are the balls' series values, derived again when the file is read.
+  const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
   const std::vector<std::string> header{
       fmt::format(
           "Aggregate {} in the {} convention (docs/mixture-model.md), made by `mixlab "
