@@ -97,6 +97,8 @@ void check_options(const LabOptions& o) {
     bad(detail::format("stop_fraction is {}, but must be in (0, 1)", o.stop_fraction));
   if (o.record_every == 0) bad("record_every is 0, but must be >= 1");
   if (o.confirm_records == 0) bad("confirm_records is 0, but must be >= 1");
+  if (!(o.confirm_fraction >= 0.0 && o.confirm_fraction < 1.0))
+    bad(detail::format("confirm_fraction is {}, but must be in [0, 1)", o.confirm_fraction));
   if (o.max_steps == 0) bad("max_steps is 0, but must be >= 1");
   if (!(o.case_III_load > 0.0))
     bad(detail::format("case_III_load is {} N, but must be > 0", o.case_III_load));
@@ -106,6 +108,14 @@ void check_options(const LabOptions& o) {
     bad(detail::format("fast_velocity is {} m/s, but must be 0 (off) or above the velocity {} m/s",
                        o.fast_velocity, o.velocity));
   if (o.quiet_steps == 0) bad("quiet_steps is 0, but must be >= 1");
+}
+
+// The stop rule's persistence test: `below` consecutive records under the stop fraction, against
+// the longer of confirm_records and confirm_fraction of the records up to the peak.
+bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_index) {
+  const auto share =
+      static_cast<std::size_t>(std::ceil(o.confirm_fraction * static_cast<double>(peak_index + 1)));
+  return below >= std::max(o.confirm_records, share);
 }
 
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
@@ -122,10 +132,11 @@ std::string exact(double v) {
 std::string loading_options_text(LabTest test, const LabOptions& o) {
   return detail::format(
              "lab {}: velocity_m_s={} stop_fraction={} damping={} safety={} density_scaling={} "
-             "time_step_s={} record_every={} confirm_records={} max_steps={}",
+             "time_step_s={} record_every={} confirm_records={} confirm_fraction={} "
+             "max_steps={}",
              to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
              exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
-             o.confirm_records, o.max_steps) +
+             o.confirm_records, exact(o.confirm_fraction), o.max_steps) +
          // Only when on, so that checkpoints of constant-rate runs keep their text.
          (o.fast_velocity > 0.0 ? detail::format(" fast_velocity_m_s={} quiet_steps={}",
                                                  exact(o.fast_velocity), o.quiet_steps)
@@ -505,7 +516,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     // The drop must persist: a bond breaking under a platen can make the load dip for a wave
     // transit and recover, which is not the post-peak branch.
     below = (damaged && peak > 0.0 && p.load < options.stop_fraction * peak) ? below + 1 : 0;
-    if (below >= options.confirm_records) break;
+    if (drop_confirmed(options, below, peak_index)) break;
     if (!checkpointing) continue;
     const bool stop = ck.stop && ck.stop();
     const std::size_t n = ck.every_steps;
@@ -520,7 +531,8 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       return result;
     }
   }
-  result.outcome = below >= options.confirm_records ? Outcome::post_peak_drop : Outcome::max_steps;
+  result.outcome =
+      drop_confirmed(options, below, peak_index) ? Outcome::post_peak_drop : Outcome::max_steps;
   // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take
   // as long as the loading up to the peak) resumes with the re-run only.
   st.done = true;

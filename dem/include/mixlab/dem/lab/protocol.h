@@ -10,7 +10,8 @@
 //
 // The bottom platen is fixed, the top one moves down at the platen velocity until the load has
 // fallen below stop_fraction of its peak (after at least one bond broke, so that start-up noise
-// cannot end a test, and for confirm_records consecutive records, so that a transient dip cannot).
+// cannot end a test, and for consecutive records, so that a transient dip cannot: at least
+// confirm_records of them and at least confirm_fraction of the records up to the peak).
 // P is the mean of the forces on the two platens along the loading axis; u is the closing
 // displacement of the platens.
 //
@@ -170,6 +171,11 @@ struct LabOptions {
   /// The stop condition must hold at this many consecutive LoadPoints (a transient dip when a
   /// bond under a platen breaks recovers within a wave transit; a post-peak drop persists).
   std::size_t confirm_records = 10;
+  /// ... and for at least this fraction of the records up to the peak, in [0, 1). A skeleton of
+  /// unbonded stone contacts rattles while it seats: on the touching CMHB-C (2 mm, seed 1) the
+  /// platen load swings by half its value with a period of about 3 000 steps, and one such swing
+  /// after an early break passed the 10-record rule at 13 % of the real peak (docs/lab.md).
+  double confirm_fraction = 0.1;
   std::size_t max_steps = 400000;
   bool stage_snapshots = true;
   double case_III_load = 2000.0;  // N
