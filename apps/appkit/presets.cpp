@@ -159,8 +159,9 @@ fs::path resolve_materials(const std::string& name_or_path, double pixel_mm) {
   const std::vector<PresetInfo> presets = list_presets();
   const PresetInfo* best = nullptr;
   double best_gap = std::numeric_limits<double>::infinity();
+  // A name before a file name: "aggregate-hard_limestone" is both the name of the files at every
+  // pixel size and the file name of the 2 mm one, and the pixel size must pick among them.
   for (const auto& p : presets) {
-    if (p.file_name == name_or_path) return p.file;
     if (!p.by_name || p.name != name_or_path) continue;
     // pixel_mm <= 0 (unknown): the coarsest file of the name.
     const double gap = pixel_mm > 0.0 && p.pixel_mm > 0.0
@@ -169,6 +170,8 @@ fs::path resolve_materials(const std::string& name_or_path, double pixel_mm) {
     if (best == nullptr || gap < best_gap) best = &p, best_gap = gap;
   }
   if (best != nullptr) return best->file;
+  for (const auto& p : presets)
+    if (p.file_name == name_or_path) return p.file;
   std::vector<std::pair<std::size_t, std::string>> near;
   for (const auto& p : presets) {
     const std::string& n = p.by_name ? p.name : p.file_name;

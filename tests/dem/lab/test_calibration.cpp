@@ -851,3 +851,32 @@ TEST_CASE("calibrate particle writes the shipped particle and shares presets' AA
       "calibrate particle --lab-row gravel --pixel-mm 2 --out out3", scratch.path());
   CHECK(gravel.exit_code == 0);
 }
+
+TEST_CASE("At 1 mm calibrate particle scales the 1 mm core preset, not the 2 mm file of that name",
+          "[cli]") {
+  // "aggregate-hard_limestone" names the core presets at 0.5, 1 and 2 mm, and is also the file
+  // name of the 2 mm one (aggregate-hard_limestone.toml); the pixel size must choose. The 1 mm
+  // core preset's AA normal bond is 1403.2026631675103 N (its file); x 2 x (171 N / d^2) / 9.735
+  // MPa as above, and the written preset is the shipped 1 mm shares preset.
+  const mixlab::test::ScratchDir scratch;
+  const double factor = 2.0 * (171.0 / (9.5e-3 * 12.5e-3)) / 9.735e6;
+  const auto r = mixlab::test::run_mixlab(
+      "calibrate particle --lab-row hard_limestone --pixel-mm 1 --multiple 2 --tag shares --json "
+      "--out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc.at("reference")
+            .at("preset")
+            .get<std::string>()
+            .ends_with("/aggregate-hard_limestone-1mm.toml"));
+  CHECK(doc.at("bond_normal_N").get<double>() ==
+        Approx(1403.2026631675103 * factor).epsilon(1e-12));
+  const auto written =
+      mixlab::dem::load_materials(scratch.path() / "out" / "aggregate-hard_limestone-shares.toml");
+  const auto shipped = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) +
+      "/data/materials/presets/aggregate-hard_limestone-shares-1mm.toml");
+  CHECK(written.contacts[ContactType::aggregate_aggregate].bond_normal ==
+        shipped.contacts[ContactType::aggregate_aggregate].bond_normal);
+}
