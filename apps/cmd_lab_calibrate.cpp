@@ -123,27 +123,11 @@ std::string row_note(const std::string& table, const std::string& key) {
   return {};
 }
 
-// One value of the lab table row `row` (first column `key_column`), kPa or MPa as stored.
-// One value of the lab table row `row` (first column `key_column`), kPa or MPa as stored; none
-// when the row has no value in `column`.
-std::optional<double> find_lab_value(const std::string& table, const std::string& key_column,
-                                     const std::string& row, const std::string& column,
-                                     std::vector<std::string>* rows_with_values = nullptr) {
-  CsvColumnOptions o;
-  o.group_column = key_column;
-  o.skip_missing = true;
-  const CsvColumn c = read_csv_column(table, column, o);
-  for (std::size_t k = 0; k < c.values.size(); ++k)
-    if (c.groups[k] == row) return c.values[k];
-  if (rows_with_values) *rows_with_values = c.groups;
-  return std::nullopt;
-}
-
 // The same, required: std::invalid_argument naming `option`, the table and its note otherwise.
 double lab_value(const std::string& table, const std::string& key_column, const std::string& row,
                  const std::string& column, const std::string& option) {
   std::vector<std::string> rows;
-  if (const auto v = find_lab_value(table, key_column, row, column, &rows)) return *v;
+  if (const auto v = find_table_value(table, key_column, row, column, &rows)) return *v;
   std::string listed;
   for (const auto& g : rows) listed += (listed.empty() ? "" : ", ") + g;
   const std::string note = row_note(table, row);
@@ -846,9 +830,9 @@ void run_calibrate_particle(const ParticleArgs& a) {
   dem::Materials m =
       lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
   // Moduli of table 3.2 (MPa); gravel has none.
-  const double e_ref =
-                   find_lab_value(cores, "aggregate", a.reference_row, "modulus_MPa").value_or(0.0),
-               e_row = find_lab_value(cores, "aggregate", a.lab_row, "modulus_MPa").value_or(0.0);
+  const double e_ref = find_table_value(cores, "aggregate", a.reference_row, "modulus_MPa")
+                           .value_or(0.0),
+               e_row = find_table_value(cores, "aggregate", a.lab_row, "modulus_MPa").value_or(0.0);
   const double stiffness = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
   auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
   agg.kn *= stiffness;

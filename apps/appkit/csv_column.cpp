@@ -225,4 +225,18 @@ CsvColumn read_csv_column(const std::filesystem::path& path, const std::string& 
   return out;
 }
 
+std::optional<double> find_table_value(const std::filesystem::path& table,
+                                       const std::string& key_column, const std::string& row,
+                                       const std::string& column,
+                                       std::vector<std::string>* rows_with_values) {
+  CsvColumnOptions o;
+  o.group_column = key_column;
+  o.skip_missing = true;
+  const CsvColumn c = read_csv_column(table, column, o);
+  for (std::size_t k = 0; k < c.values.size(); ++k)
+    if (c.groups[k] == row) return c.values[k];
+  if (rows_with_values) *rows_with_values = c.groups;
+  return std::nullopt;
+}
+
 }  // namespace mixlab::apps

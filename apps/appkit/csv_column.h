@@ -27,6 +27,14 @@ struct CsvColumn {
 CsvColumn read_csv_column(const std::filesystem::path& path, const std::string& column,
                           const CsvColumnOptions& options = {});
 
+/// The value in `column` of the first row whose `key_column` is `row` (a keyed table such as seed
+/// table 3.2); none when no row with a value there has that key. rows_with_values, if given, gets
+/// the keys of the rows that have a value in `column` when none matches.
+std::optional<double> find_table_value(const std::filesystem::path& table,
+                                       const std::string& key_column, const std::string& row,
+                                       const std::string& column,
+                                       std::vector<std::string>* rows_with_values = nullptr);
+
 /// The column names of a CSV file's header row (first non-comment, non-blank line).
 std::vector<std::string> read_csv_header(const std::filesystem::path& path);
 
