@@ -8,6 +8,7 @@ add_library(mixlab_appkit
   appkit/plot.cpp
   appkit/run_info.cpp
   appkit/presets.cpp
+  appkit/mixture_defaults.cpp
   appkit/html.cpp
   appkit/stop_signals.cpp
   appkit/limits.cpp
