@@ -22,11 +22,13 @@
 #include <vector>
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
 #include "appkit/limits.h"
+#include "appkit/mixture_defaults.h"
 #include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
@@ -52,7 +54,7 @@ namespace an = mixlab::analyses;
 namespace sw = mixlab::sweep;
 using nlohmann::json;
 
-// The four shipped gradations (data/gradations/), the default mixtures of every analysis.
+// The four shipped gradations (data/gradations/): the default mixtures under --materials.
 const std::vector<std::string> default_gradations{"superpave-c", "cmhb-c", "pfc", "type-d"};
 
 // Set by SIGINT/SIGTERM during a sweep so the runner stops handing out runs (docs/sweep.md). A
@@ -61,7 +63,11 @@ std::atomic<bool> stop_requested{false};
 
 struct CommonArgs {
   std::vector<std::string> mixtures;  // LABEL=SPECIMEN
-  double pixel_mm = 1.0;
+  // The table 3.3 aggregates of the default mixtures ("all": every one) and the convention of
+  // their presets (apps/appkit/mixture_defaults.h).
+  std::string aggregates = "hard_limestone";
+  std::string convention = "shares";
+  double pixel_mm = 2.0;
   int specimen_seed = 1;
   std::string volumetrics;  // empty: data/gradations/volumetrics.csv; "none": void-free, 0.45
   std::string materials;
@@ -81,14 +87,38 @@ struct CommonArgs {
 struct Mixture {
   std::string label;
   std::string specimen;
+  std::string materials;          // the resolved TOML file
+  std::string aggregate;          // table 3.3 aggregate of a default mixture, else empty
+  double lab_strength_kPa = 0.0;  // its table 3.3 strength, else 0
+  std::string gradation;          // a default mixture's gradation (superpave-c), else empty
 };
+
+// The table 3.3 spelling of a default mixture's gradation (superpave-c: Superpave-C), else empty.
+std::string table_mixture_name(const Mixture& m) {
+  if (m.gradation.empty()) return {};
+  for (const auto& r : table_mixtures({}, "cores", 1.0))
+    if (r.gradation == m.gradation) return r.mixture;
+  return {};
+}
+
+// forces ranks the aggregates of one gradation (seed table 3.7); a --mixture is its own group.
+std::string ranking_group(const Mixture& m) {
+  return m.gradation.empty() ? m.label : m.gradation;
+}
 
 void add_common_options(CLI::App& c, CommonArgs& a) {
   c.add_option(
        "--mixture", a.mixtures,
-       "LABEL=SPECIMEN, repeatable (SPECIMEN as in mixlab lab --specimen); default: the four "
-       "shipped gradations as synthetic specimens")
+       "LABEL=SPECIMEN, repeatable (SPECIMEN as in mixlab lab --specimen); default: the table "
+       "3.3 mixtures of --aggregates at their design volumetrics, each with its calibrated preset")
       ->take_all();
+  c.add_option("--aggregates", a.aggregates,
+               "table 3.3 aggregates of the default mixtures, comma-separated, or 'all'")
+      ->capture_default_str();
+  c.add_option("--convention", a.convention,
+               "aggregate-strength convention of the default mixtures' presets: shares, particle "
+               "or cores (docs/mixture-model.md)")
+      ->capture_default_str();
   c.add_option("--pixel-mm", a.pixel_mm, "pixel size of the default synthetic specimens")
       ->capture_default_str();
   c.add_option("--specimen-seed", a.specimen_seed, "seed of the default synthetic specimens")
@@ -98,8 +128,9 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "specimens, or 'none' for void-free specimens at area fraction 0.45 (default "
                "data/gradations/volumetrics.csv)");
   c.add_option("--materials", a.materials,
-               "materials: a TOML file or a preset name resolved at --pixel-mm (default: "
-               "hard_limestone-Superpave-C, the preset calibrated nearest to --pixel-mm)");
+               "materials of every mixture: a TOML file or a preset name resolved at --pixel-mm "
+               "(default: each default mixture's own preset; with --mixture, "
+               "hard_limestone-Superpave-C of --convention)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
   c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")
       ->capture_default_str();
@@ -125,35 +156,39 @@ void check_common(const CommonArgs& a) {
                       a.pixel_mm * 1e-3, true);
 }
 
+// --materials, or (with --mixture) the hard-limestone Superpave-C preset of --convention, resolved
+// at --pixel-mm.
 std::string materials_path(const CommonArgs& a) {
-  // A preset name (the default's included) resolves at --pixel-mm, the default specimens' pixel.
-  return resolve_materials(a.materials.empty() ? "hard_limestone-Superpave-C" : a.materials,
+  return resolve_materials(a.materials.empty()
+                               ? mixture_preset_name("hard_limestone", "Superpave-C", a.convention)
+                               : a.materials,
                            a.pixel_mm)
       .string();
 }
 
-// Design volumetrics of one default mixture (data/gradations/README.md).
-struct Volumetrics {
-  double void_fraction = 0.0;
-  double area_fraction = 0.45;
-};
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    out.push_back(
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
 
-// The rows of a volumetrics CSV for the default gradations; a gradation without a row is an error
-// (a default mixture silently built void-free would defeat the table).
-std::map<std::string, Volumetrics> read_volumetrics(const fs::path& file) {
-  const CsvColumnOptions by_mixture{std::string("mixture"), false};
-  const CsvColumn voids = read_csv_column(file, "air_voids_percent", by_mixture);
-  const CsvColumn area = read_csv_column(file, "aggregate_area_fraction", by_mixture);
-  std::map<std::string, Volumetrics> out;
-  for (std::size_t k = 0; k < voids.values.size(); ++k) {
-    const double v = voids.values[k];
-    const double af = area.values[k];
-    if (!(v >= 0.0 && v <= 50.0) || !(af > 0.0 && af <= 0.9))
-      throw std::invalid_argument(fmt::format(
-          "--volumetrics {}: mixture '{}' has air_voids_percent {} and aggregate_area_fraction {}, "
-          "but they must be in [0, 50] and (0, 0.9]",
-          file.string(), voids.groups[k], v, af));
-    out[voids.groups[k]] = {v / 100.0, af};
+// The design volumetrics of --volumetrics; it must have a row for every shipped gradation.
+std::map<std::string, DesignVolumetrics> default_volumetrics(const CommonArgs& a) {
+  if (a.volumetrics == "none") return {};
+  const fs::path file = a.volumetrics.empty() ? data_dir() / "gradations" / "volumetrics.csv"
+                                              : fs::path(a.volumetrics);
+  std::map<std::string, DesignVolumetrics> out;
+  try {
+    out = read_volumetrics(file);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--volumetrics ") + e.what());
   }
   for (const auto& g : default_gradations)
     if (!out.count(g))
@@ -162,30 +197,65 @@ std::map<std::string, Volumetrics> read_volumetrics(const fs::path& file) {
   return out;
 }
 
-std::vector<Mixture> resolve_mixtures(const CommonArgs& a) {
+// The specimen of one default gradation: its design volumetrics, or void-free at 0.45 with
+// --volumetrics none; a gradation without a row is an error (a default mixture silently built
+// void-free would defeat the table).
+std::string default_specimen(const CommonArgs& a,
+                             const std::map<std::string, DesignVolumetrics>& volumetrics,
+                             const std::string& gradation) {
+  if (a.volumetrics == "none")
+    return design_specimen(gradation, DesignVolumetrics{}, a.pixel_mm, a.specimen_seed);
+  const auto it = volumetrics.find(gradation);
+  if (it == volumetrics.end())
+    throw std::invalid_argument(fmt::format("--volumetrics: no row for mixture '{}'", gradation));
+  return design_specimen(gradation, it->second, a.pixel_mm, a.specimen_seed);
+}
+
+// Without --materials: the table 3.3 mixtures of --aggregates, each with the preset calibrated on
+// its design specimen at --pixel-mm; rows without one are left out with a note (at least one must
+// remain). With --materials: the four shipped gradations, all on that file.
+std::vector<Mixture> default_mixtures(const CommonArgs& a, std::vector<std::string>& left_out) {
+  const auto volumetrics = default_volumetrics(a);
   std::vector<Mixture> out;
-  if (a.mixtures.empty()) {
-    std::map<std::string, Volumetrics> volumetrics;
-    if (a.volumetrics != "none") {
-      volumetrics =
-          read_volumetrics(a.volumetrics.empty() ? data_dir() / "gradations" / "volumetrics.csv"
-                                                 : fs::path(a.volumetrics));
-    }
-    for (const auto& g : default_gradations) {
-      std::string specimen = fmt::format("synthetic:gradation={},pixel_mm={},seed={}",
-                                         (data_dir() / "gradations" / (g + ".csv")).string(),
-                                         a.pixel_mm, a.specimen_seed);
-      if (const auto it = volumetrics.find(g); it != volumetrics.end())
-        specimen += fmt::format(",area_fraction={},void_fraction={}", it->second.area_fraction,
-                                it->second.void_fraction);
-      out.push_back({g, specimen});
-    }
+  if (!a.materials.empty()) {
+    const std::string materials = materials_path(a);
+    for (const auto& g : default_gradations)
+      out.push_back({g, default_specimen(a, volumetrics, g), materials, "", 0.0, g});
     return out;
   }
+  const std::vector<std::string> aggregates =
+      a.aggregates == "all" ? std::vector<std::string>{} : split_commas(a.aggregates);
+  const auto rows = table_mixtures(aggregates, a.convention, a.pixel_mm);
+  const bool one_aggregate = aggregates.size() == 1;
+  std::vector<std::string> missing;
+  for (const auto& r : rows) {
+    if (!r.missing.empty()) {
+      missing.push_back(r.aggregate + " " + r.mixture);
+      left_out.push_back(fmt::format("{} {}: {}", r.aggregate, r.mixture, r.missing));
+      continue;
+    }
+    out.push_back({one_aggregate ? r.gradation : r.aggregate + "-" + r.gradation,
+                   default_specimen(a, volumetrics, r.gradation), r.materials.string(), r.aggregate,
+                   r.lab_strength_kPa, r.gradation});
+  }
+  if (out.empty())
+    throw std::invalid_argument(fmt::format(
+        "no default mixture has a {} preset calibrated at --pixel-mm {} ({}); give --materials, "
+        "or see mixlab presets",
+        a.convention, a.pixel_mm, fmt::join(missing, ", ")));
+  return out;
+}
+
+// The mixtures of a command; `left_out` gets the default mixtures without a preset (note_left_out
+// tells the user once the command's input has been checked).
+std::vector<Mixture> resolve_mixtures(const CommonArgs& a, std::vector<std::string>& left_out) {
+  if (a.mixtures.empty()) return default_mixtures(a, left_out);
   if (!a.volumetrics.empty())
     throw std::invalid_argument(
         "--volumetrics sets the default mixtures only; with --mixture give "
         "area_fraction=A,void_fraction=V in each synthetic SPECIMEN");
+  const std::string materials = materials_path(a);
+  std::vector<Mixture> out;
   std::set<std::string> seen;
   for (const auto& m : a.mixtures) {
     const auto eq = m.find('=');
@@ -199,9 +269,14 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a) {
             label));
     if (!seen.insert(label).second)
       throw std::invalid_argument(fmt::format("--mixture: label '{}' is given twice", label));
-    out.push_back({label, m.substr(eq + 1)});
+    out.push_back({label, m.substr(eq + 1), materials, "", 0.0, ""});
   }
   return out;
+}
+
+void note_left_out(const CommonArgs& a, const std::vector<std::string>& left_out) {
+  if (a.quiet) return;
+  for (const auto& m : left_out) fmt::print(stderr, "note: left out {}\n", m);
 }
 
 fs::path out_dir(const CommonArgs& a, const std::string& command) {
@@ -307,13 +382,20 @@ struct ForcesArgs {
   double case_III_load = 2000.0;
 };
 
+// The aggregate of a mixture without --aggregate: its own materials, labelled with its table 3.3
+// aggregate and that aggregate's compressive strength of seed table 3.2 (0 when the table has none,
+// as for gravel: no normalised compression then). A --mixture specimen is taken as hard limestone
+// (71892 kPa, table 3.2), the aggregate of its default materials.
+AggregateSpec own_aggregate(const Mixture& m) {
+  const std::string rock = m.aggregate.empty() ? "hard_limestone" : m.aggregate;
+  const auto ucs = find_table_value(data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv",
+                                    "aggregate", rock, "compressive_strength_kPa");
+  return {rock, m.materials, ucs.value_or(0.0)};
+}
+
+// --aggregate LABEL=MATERIALS:STRENGTH_kPa, repeatable; empty: each mixture's own_aggregate.
 std::vector<AggregateSpec> resolve_aggregates(const ForcesArgs& a) {
   std::vector<AggregateSpec> out;
-  if (a.aggregates.empty()) {
-    // Seed table 3.2: hard limestone compressive strength 71892 kPa.
-    out.push_back({"hard_limestone", materials_path(a.common), 71892.0});
-    return out;
-  }
   for (const auto& s : a.aggregates) {
     const auto eq = s.find('=');
     const auto colon = s.rfind(':');
@@ -388,13 +470,15 @@ void run_forces(const ForcesArgs& a) {
   if (!(a.strength_scale >= 1.0))
     throw std::invalid_argument(
         fmt::format("--strength-scale is {}, but must be >= 1", a.strength_scale));
-  const auto mixtures = resolve_mixtures(a.common);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
   const auto aggregates = resolve_aggregates(a);
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
   // kept for --resume (appkit/output_folder.h).
   OutputFolder folder(out_dir(a.common, "forces"));
   folder.keep_on_failure({"sweep.db*"});
   const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
   const double t = a.common.thickness_mm * 1e-3;
 
   std::string stats_csv =
@@ -411,175 +495,184 @@ void run_forces(const ForcesArgs& a) {
                                "applied load (kN)", "maximum internal force (N)");
   Figure cdf = make_figure("Compression forces at Case III (2 kN), all contacts", "compression (N)",
                            "cumulative share");
-  // per mixture: the normalised means of each aggregate, for the ranking (table 3.7)
-  std::map<std::string, std::vector<double>> normalised_mean;
+  // per ranking group: (aggregate, normalised mean) of its runs, for the ranking (table 3.7)
+  std::map<std::string, std::vector<std::pair<std::string, double>>> normalised_mean;
   std::vector<json> files;
 
+  // The runs: each mixture with every --aggregate, or with its own.
+  std::vector<std::pair<const Mixture*, AggregateSpec>> cells;
+  for (const auto& m : mixtures) {
+    if (aggregates.empty()) cells.emplace_back(&m, own_aggregate(m));
+    for (const auto& g : aggregates) cells.emplace_back(&m, g);
+  }
+  std::vector<std::string> aggregate_labels;
+  for (const auto& [m, g] : cells)
+    if (std::find(aggregate_labels.begin(), aggregate_labels.end(), g.label) ==
+        aggregate_labels.end())
+      aggregate_labels.push_back(g.label);
   std::size_t k = 0;
-  for (const auto& m : mixtures)
-    for (const auto& g : aggregates) {
-      ++k;
-      note(a.common, fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k,
-                                 mixtures.size() * aggregates.size()));
-      const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
-      const lab::LabResult r = lab::run_lab_test(
-          weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
-          lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
-      // Step budget of a force run to `target`: the breakable run's peak step scaled by
-      // target / peak (the strong model is elastic to a good approximation, so the load grows
-      // about linearly with the platen travel) plus 20 % and 1000 steps of margin.
-      const auto peak_step = static_cast<double>(r.curve.at(r.peak_index).step);
-      auto limit_for = [&](double target) {
-        return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) +
-               1000;
-      };
-      const LabSetup strong =
-          idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
-      const double pixel = strong.specimen.raster.pixel_size_m();
-      std::vector<StageRun> stages;
-      const std::vector<std::pair<std::string, double>> targets{
-          {"case_I_peak", r.peak_load},
-          {"case_II_half_peak", 0.5 * r.peak_load},
-          {"case_III_2kN", a.case_III_load}};
-      std::vector<double> stage_scale;  // the bond strength factor each stage was reached with
-      for (const auto& [name, target] : targets) {
-        note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
-        stages.push_back(force_stage(strong, name, target, limit_for(target), a.common));
-        // A porous specimen's load does not grow linearly from the start (the platens first seat
-        // on the few disks of its rough rim), so the scaled budget can fall short: one retry with
-        // 4 x the budget before giving up on the stage.
-        if (!stages.back().snapshot)
-          stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
-        // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
-        // x10 PFC with its design voids does). Its stage is run again with bonds 10 x stronger,
-        // up to twice: the forces of a model that stays elastic do not depend on its strengths
-        // (x10 and x100 give the same Case I and II forces, docs/analyses.md), so the stage stays
-        // comparable with the other mixtures'. The scale is reported per stage.
-        double scale = a.strength_scale;
-        for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
-          scale *= 10.0;
-          note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds",
-                                     scale / 10.0, name, scale));
-          stages.back() =
-              force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
-                          target, 4 * limit_for(target), a.common);
-        }
-        if (!stages.back().snapshot)
-          fmt::print(stderr,
-                     "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) "
-                     "within {} steps\n",
-                     m.label, g.label, scale, name, target, 4 * limit_for(target));
-        stage_scale.push_back(scale);
+  for (const auto& [mp, g] : cells) {
+    const Mixture& m = *mp;
+    ++k;
+    note(a.common,
+         fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k, cells.size()));
+    const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
+    const lab::LabResult r = lab::run_lab_test(
+        weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
+        lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
+    // Step budget of a force run to `target`: the breakable run's peak step scaled by
+    // target / peak (the strong model is elastic to a good approximation, so the load grows
+    // about linearly with the platen travel) plus 20 % and 1000 steps of margin.
+    const auto peak_step = static_cast<double>(r.curve.at(r.peak_index).step);
+    auto limit_for = [&](double target) {
+      return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) + 1000;
+    };
+    const LabSetup strong =
+        idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
+    const double pixel = strong.specimen.raster.pixel_size_m();
+    std::vector<StageRun> stages;
+    const std::vector<std::pair<std::string, double>> targets{
+        {"case_I_peak", r.peak_load},
+        {"case_II_half_peak", 0.5 * r.peak_load},
+        {"case_III_2kN", a.case_III_load}};
+    std::vector<double> stage_scale;  // the bond strength factor each stage was reached with
+    for (const auto& [name, target] : targets) {
+      note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
+      stages.push_back(force_stage(strong, name, target, limit_for(target), a.common));
+      // A porous specimen's load does not grow linearly from the start (the platens first seat
+      // on the few disks of its rough rim), so the scaled budget can fall short: one retry with
+      // 4 x the budget before giving up on the stage.
+      if (!stages.back().snapshot)
+        stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
+      // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
+      // x10 PFC with its design voids does). Its stage is run again with bonds 10 x stronger,
+      // up to twice: the forces of a model that stays elastic do not depend on its strengths
+      // (x10 and x100 give the same Case I and II forces, docs/analyses.md), so the stage stays
+      // comparable with the other mixtures'. The scale is reported per stage.
+      double scale = a.strength_scale;
+      for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
+        scale *= 10.0;
+        note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds",
+                                   scale / 10.0, name, scale));
+        stages.back() =
+            force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
+                        target, 4 * limit_for(target), a.common);
       }
-      json jr{{"mixture", m.label},
-              {"aggregate", g.label},
-              {"strength_kPa", r.strength * 1e-3},
-              {"peak_N", r.peak_load},
-              {"outcome", lab::to_string(r.outcome)},
-              {"aggregate_compressive_strength_kPa", g.strength_kpa}};
-      Series bs =
-          make_series(m.label + (aggregates.size() > 1 ? "/" + g.label : ""), SeriesStyle::line);
-      bs.x.push_back(0.0), bs.y.push_back(0.0);
-      std::array<double, 3> max_internal{};
-      an::StageForces case_III{};
-      an::NormalisedCompression norm_III;
-      for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I
-        const auto& st = stages[s];
-        if (!st.snapshot) continue;
-        const auto& snap = st.snapshot->snapshot;
-        const an::StageForces f = an::stage_forces(snap);
-        max_internal[s] = f.max_internal;
-        for (auto grp : an::all_contact_groups)
-          for (auto comp : an::all_force_components) {
-            const auto& v = f.at(grp, comp);
-            stats_csv +=
-                fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                            csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
-                            v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
-          }
-        for (const auto& c : snap.contacts)
-          if (!c.wall)
-            dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                                    dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
-        buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
-                                   csv_cell(st.snapshot->load), csv_cell(f.max_internal));
-        bs.x.push_back(st.snapshot->load * 1e-3), bs.y.push_back(f.max_internal);
-        jr[st.stage] = {
-            {"load_N", st.snapshot->load},
-            {"step", st.snapshot->step},
-            {"max_internal_N", f.max_internal},
-            {"mean_compression_N",
-             f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
-            {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
-            {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
-            {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
-            {"strength_scale", stage_scale[s]}};
-        if (st.stage == "case_III_2kN") {
-          case_III = f;
-          norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3, pixel, t);
-          for (const auto& gr : norm_III.grains)
-            grains_csv +=
-                fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
-                            csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
-          jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
-                                       {"q3", norm_III.summary.q3},
-                                       {"max", norm_III.summary.max},
-                                       {"contacts", norm_III.summary.count}};
-          auto v =
-              an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
-          std::sort(v.begin(), v.end());
-          Series cs = make_series(bs.title, SeriesStyle::steps);
-          for (std::size_t q = 0; q < v.size(); q += std::max<std::size_t>(1, v.size() / 400)) {
-            cs.x.push_back(v[q]);
-            cs.y.push_back(static_cast<double>(q + 1) / static_cast<double>(v.size()));
-          }
-          cdf.series.push_back(cs);
-          const std::string chain = fmt::format("force_chain_{}_{}.svg", m.label, g.label);
-          write_force_chain(
-              out / chain, strong.model, snap, a.chain_fraction,
-              fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
-          files.push_back(chain);
-        }
-      }
-      normalised_mean[m.label].push_back(norm_III.summary.mean);
-      {  // by applied load: Case III (2 kN) may lie above the peak of a weak mixture
-        std::vector<std::pair<double, double>> pts;
-        for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
-        std::sort(pts.begin(), pts.end());
-        for (std::size_t q = 0; q < pts.size(); ++q)
-          bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
-      }
-      buildup.series.push_back(bs);
-      summary_csv += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
-          csv_cell(r.peak_load), csv_cell(max_internal[0]), csv_cell(max_internal[1]),
-          csv_cell(max_internal[2]),
-          csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
-          csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
-          csv_cell(norm_III.summary.mean), csv_cell(norm_III.summary.q3));
-      rows.push_back(jr);
+      if (!stages.back().snapshot)
+        fmt::print(stderr,
+                   "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) "
+                   "within {} steps\n",
+                   m.label, g.label, scale, name, target, 4 * limit_for(target));
+      stage_scale.push_back(scale);
     }
+    json jr{{"mixture", m.label},
+            {"aggregate", g.label},
+            {"strength_kPa", r.strength * 1e-3},
+            {"peak_N", r.peak_load},
+            {"outcome", lab::to_string(r.outcome)},
+            {"aggregate_compressive_strength_kPa", g.strength_kpa}};
+    Series bs =
+        make_series(m.label + (aggregates.size() > 1 ? "/" + g.label : ""), SeriesStyle::line);
+    bs.x.push_back(0.0), bs.y.push_back(0.0);
+    std::array<double, 3> max_internal{};
+    an::StageForces case_III{};
+    an::NormalisedCompression norm_III;
+    for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I
+      const auto& st = stages[s];
+      if (!st.snapshot) continue;
+      const auto& snap = st.snapshot->snapshot;
+      const an::StageForces f = an::stage_forces(snap);
+      max_internal[s] = f.max_internal;
+      for (auto grp : an::all_contact_groups)
+        for (auto comp : an::all_force_components) {
+          const auto& v = f.at(grp, comp);
+          stats_csv +=
+              fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                          csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
+                          v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
+        }
+      for (const auto& c : snap.contacts)
+        if (!c.wall)
+          dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                                  dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
+      buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
+                                 csv_cell(st.snapshot->load), csv_cell(f.max_internal));
+      bs.x.push_back(st.snapshot->load * 1e-3), bs.y.push_back(f.max_internal);
+      jr[st.stage] = {
+          {"load_N", st.snapshot->load},
+          {"step", st.snapshot->step},
+          {"max_internal_N", f.max_internal},
+          {"mean_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
+          {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
+          {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
+          {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
+          {"strength_scale", stage_scale[s]}};
+      if (st.stage == "case_III_2kN") {
+        case_III = f;
+        if (g.strength_kpa > 0.0)
+          norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3, pixel, t);
+        for (const auto& gr : norm_III.grains)
+          grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
+                                    csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
+        jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
+                                     {"q3", norm_III.summary.q3},
+                                     {"max", norm_III.summary.max},
+                                     {"contacts", norm_III.summary.count}};
+        auto v = an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
+        std::sort(v.begin(), v.end());
+        Series cs = make_series(bs.title, SeriesStyle::steps);
+        for (std::size_t q = 0; q < v.size(); q += std::max<std::size_t>(1, v.size() / 400)) {
+          cs.x.push_back(v[q]);
+          cs.y.push_back(static_cast<double>(q + 1) / static_cast<double>(v.size()));
+        }
+        cdf.series.push_back(cs);
+        const std::string chain = fmt::format("force_chain_{}_{}.svg", m.label, g.label);
+        write_force_chain(
+            out / chain, strong.model, snap, a.chain_fraction,
+            fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
+        files.push_back(chain);
+      }
+    }
+    normalised_mean[ranking_group(m)].emplace_back(g.label, norm_III.summary.mean);
+    {  // by applied load: Case III (2 kN) may lie above the peak of a weak mixture
+      std::vector<std::pair<double, double>> pts;
+      for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
+      std::sort(pts.begin(), pts.end());
+      for (std::size_t q = 0; q < pts.size(); ++q) bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
+    }
+    buildup.series.push_back(bs);
+    summary_csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
+        csv_cell(r.peak_load), csv_cell(max_internal[0]), csv_cell(max_internal[1]),
+        csv_cell(max_internal[2]),
+        csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
+        csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
+        csv_cell(norm_III.summary.mean), csv_cell(norm_III.summary.q3));
+    rows.push_back(jr);
+  }
 
   // Aggregate ranking per mixture (table 3.7): 1 = the lowest mean normalised compression.
   std::string rank_csv = "mixture,aggregate,mean_normalised_case_III,rank\n";
   json ranking = json::object();
-  for (const auto& m : mixtures) {
-    const auto ranks = an::competition_rank(normalised_mean[m.label], true);
-    for (std::size_t i = 0; i < aggregates.size(); ++i) {
-      rank_csv += fmt::format("{},{},{},{}\n", m.label, aggregates[i].label,
-                              csv_cell(normalised_mean[m.label][i]), ranks[i]);
-      ranking[m.label][aggregates[i].label] = ranks[i];
+  for (const auto& [group, entries] : normalised_mean) {
+    std::vector<double> values;
+    for (const auto& e : entries) values.push_back(e.second);
+    const auto ranks = an::competition_rank(values, true);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      rank_csv +=
+          fmt::format("{},{},{},{}\n", group, entries[i].first, csv_cell(values[i]), ranks[i]);
+      ranking[group][entries[i].first] = ranks[i];
     }
   }
   // The seed's finding, per aggregate: which mixture has the highest maximum internal force at
   // equal load (Case III, 2 kN) and which the lowest strength.
   json finding = json::object();
-  for (const auto& g : aggregates) {
+  for (const auto& label : aggregate_labels) {
     std::string high, weak;
     double high_v = -1.0, weak_v = 1e300;
     json missing = json::array();  // mixtures whose strong runs never reached Case III
     for (const auto& jr : rows) {
-      if (jr["aggregate"] != g.label) continue;
+      if (jr["aggregate"] != label) continue;
       if (!jr.contains("case_III_2kN")) missing.push_back(jr["mixture"]);
       if (jr.contains("case_III_2kN") &&
           jr["case_III_2kN"]["max_internal_N"].get<double>() > high_v)
@@ -587,9 +680,9 @@ void run_forces(const ForcesArgs& a) {
       if (jr["strength_kPa"].get<double>() < weak_v)
         weak_v = jr["strength_kPa"].get<double>(), weak = jr["mixture"];
     }
-    finding[g.label] = {{"highest_max_internal_force_case_III", high},
-                        {"lowest_strength", weak},
-                        {"without_case_III", missing}};
+    finding[label] = {{"highest_max_internal_force_case_III", high},
+                      {"lowest_strength", weak},
+                      {"without_case_III", missing}};
   }
 
   write_file_atomic(out / "stage_statistics.csv", stats_csv);
@@ -619,7 +712,6 @@ void run_forces(const ForcesArgs& a) {
   for (const auto& f : files) summary["files"].push_back(f);
   json config{{"command", "forces"},
               {"mixtures", json::array()},
-              {"aggregates", json::array()},
               {"strength_scale", a.strength_scale},
               {"thickness_mm", a.common.thickness_mm},
               {"velocity_mm_per_s", a.common.velocity_mm_s},
@@ -627,11 +719,12 @@ void run_forces(const ForcesArgs& a) {
               {"chain_fraction", a.chain_fraction},
               {"case_III_load_N", a.case_III_load},
               {"out", out.string()}};
-  for (const auto& m : mixtures)
-    config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
-  for (const auto& g : aggregates)
-    config["aggregates"].push_back(
-        {{"label", g.label}, {"materials", g.materials}, {"strength_kPa", g.strength_kpa}});
+  for (const auto& [m, g] : cells)
+    config["mixtures"].push_back({{"label", m->label},
+                                  {"specimen", m->specimen},
+                                  {"aggregate", g.label},
+                                  {"materials", g.materials},
+                                  {"strength_kPa", g.strength_kpa}});
   json run = run_info(config);
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
@@ -713,10 +806,9 @@ lab::LabResult sweep_idt(const json& config, Change change) {
                                        config.at("max_steps").get<std::size_t>(), false, 1));
 }
 
-json base_config(const std::string& analysis, const Mixture& m, const std::string& materials,
-                 const CommonArgs& a) {
+json base_config(const std::string& analysis, const Mixture& m, const CommonArgs& a) {
   return {{"analysis", analysis},           {"mixture", m.label},
-          {"specimen", m.specimen},         {"materials", materials},
+          {"specimen", m.specimen},         {"materials", m.materials},
           {"thickness_mm", a.thickness_mm}, {"velocity_mm_s", a.velocity_mm_s},
           {"max_steps", a.max_steps}};
 }
@@ -736,7 +828,7 @@ struct VariabilityArgs {
   CommonArgs common;
   SweepArgs sweep;
   int repeats = 7;
-  double cov = 0.20;
+  double cov = -1.0;  // < 0: each mixture's aggregate, single-particle CoV of seed table 5.4
   std::string distribution;
   double lower_bound = 0.0;
   std::uint64_t seed = 1;
@@ -801,33 +893,49 @@ void run_variability(const VariabilityArgs& a) {
   check_common(a.common);
   if (a.repeats < 1)
     throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
-  if (!(a.cov >= 0.0) || !std::isfinite(a.cov))
+  if (!(a.cov >= 0.0 || a.cov == -1.0) || !std::isfinite(a.cov))
     throw std::invalid_argument(fmt::format("--cov is {}, but must be >= 0", a.cov));
-  const stats::Distribution multiplier =
-      a.distribution.empty()
-          ? stats::Distribution(stats::Family::normal, {1.0, std::max(a.cov, 1e-12)})
-          : parse_multiplier(a.distribution);
-  const auto mixtures = resolve_mixtures(a.common);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  // The strength multiplier of each mixture's AA bonds.
+  auto multiplier_of = [&](const Mixture& m) {
+    if (!a.distribution.empty()) return parse_multiplier(a.distribution);
+    double cov = a.cov;
+    if (cov < 0.0) {
+      const fs::path t54 = data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv";
+      const std::string rock = m.aggregate.empty() ? "hard_limestone" : m.aggregate;
+      const auto mean = find_table_value(t54, "aggregate", rock, "sample_mean");
+      const auto sd = find_table_value(t54, "aggregate", rock, "sample_sd");
+      if (!mean || !sd || !(*mean > 0.0))
+        throw std::invalid_argument(
+            fmt::format("variability: {} has no single-particle mean and sd in {}; give --cov",
+                        rock, t54.string()));
+      cov = *sd / *mean;
+    }
+    return stats::Distribution(stats::Family::normal, {1.0, std::max(cov, 1e-12)});
+  };
+  json multipliers = json::object();  // checked before the output folder is made
+  for (const auto& m : mixtures) multipliers[m.label] = distribution_json(multiplier_of(m));
   check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)",
                           mixtures.size(), a.repeats),
               static_cast<double>(mixtures.size()) * (a.repeats + 1.0), kMaxSweepRuns, "runs",
               "each run is a DEM IDT test");
-  const std::string materials = materials_path(a.common);
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
   // kept for --resume (appkit/output_folder.h).
   OutputFolder folder(out_dir(a.common, "variability"));
   folder.keep_on_failure({"sweep.db*"});
   const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
 
   std::vector<json> configs;
   for (const auto& m : mixtures) {
-    json ref = base_config("variability", m, materials, a.common);
+    json ref = base_config("variability", m, a.common);
     ref["reference"] = true;  // the constant-strength run the scatter is read against
     configs.push_back(ref);
     for (int r = 0; r < a.repeats; ++r) {
-      json c = base_config("variability", m, materials, a.common);
+      json c = base_config("variability", m, a.common);
       c["reference"] = false;
-      c["multiplier"] = distribution_json(multiplier);
+      c["multiplier"] = multipliers[m.label];
       c["lower_bound"] = a.lower_bound;
       c["repeat"] = r;
       c["seed"] = a.seed + static_cast<std::uint64_t>(r);
@@ -849,9 +957,7 @@ void run_variability(const VariabilityArgs& a) {
                 {"outcome", lab::to_string(r.outcome)},
                 {"aa_bonds_drawn", changed}};
   };
-  json description{{"command", "variability"},
-                   {"repeats", a.repeats},
-                   {"multiplier", distribution_json(multiplier)}};
+  json description{{"command", "variability"}, {"repeats", a.repeats}, {"multiplier", multipliers}};
   const sw::Sweep sweep("variability", configs, description);
   note(a.common, fmt::format("variability: {} runs ({} mixtures x ({} repeats + 1 reference))",
                              sweep.size(), mixtures.size(), a.repeats));
@@ -859,12 +965,16 @@ void run_variability(const VariabilityArgs& a) {
   if (!res.coordinator) return;
   stopped_note(res, out, "variability");
 
-  // Lab means (and sd where known): data/lab/idt_strength_hard_limestone.csv (seed table 3.3)
-  // unless --lab gives another CSV with columns mixture, mean_kPa, sd_kPa (sd may be empty).
+  // Lab means (and sd where known): --lab, a CSV with columns mixture, mean_kPa, sd_kPa (sd may be
+  // empty); without it, a default mixture's table 3.3 strength, and for a --mixture the hard
+  // limestone means of data/lab/idt_strength_hard_limestone.csv (table 3.3 too).
   const fs::path lab_file =
       a.lab_csv.empty() ? data_dir() / "lab/idt_strength_hard_limestone.csv" : fs::path(a.lab_csv);
   std::map<std::string, double> lab_mean, lab_sd;
-  {
+  if (a.lab_csv.empty())
+    for (const auto& m : mixtures)
+      if (m.lab_strength_kPa > 0.0) lab_mean[m.label] = m.lab_strength_kPa;
+  if (!a.lab_csv.empty() || lab_mean.size() < mixtures.size()) {
     CsvColumnOptions by_mixture;
     by_mixture.group_column = "mixture";
     by_mixture.skip_missing = true;
@@ -891,8 +1001,7 @@ void run_variability(const VariabilityArgs& a) {
   Series model_mean =
       make_series("model mean (sd in variability_summary.csv)", SeriesStyle::points);
   model_mean.color = "#d62728";
-  Series lab_pts =
-      make_series("lab mean (" + lab_file.filename().string() + ")", SeriesStyle::points);
+  Series lab_pts = make_series("lab mean (seed table 3.3, or --lab)", SeriesStyle::points);
   lab_pts.color = "#2ca02c";
   for (std::size_t mi = 0; mi < mixtures.size(); ++mi) {
     std::vector<double> s;
@@ -945,7 +1054,7 @@ void run_variability(const VariabilityArgs& a) {
   render_figure(fig, out / "variability");
   json summary{
       {"mixtures", rows},
-      {"multiplier", distribution_json(multiplier)},
+      {"multiplier", multipliers},
       {"note",
        "AA bond strengths (normal and shear) x one draw per bond, truncated below at lower_bound"},
       {"files",
@@ -969,10 +1078,11 @@ void run_variability(const VariabilityArgs& a) {
 struct BlendArgs {
   CommonArgs common;
   SweepArgs sweep;
-  std::string soft_materials;
-  double ratio = 2.13;
-  std::string percents = "0:100:10";
-  int repeats = 9;
+  std::string seed_table = "4.1";  // the seed's study that sets the defaults below
+  std::string soft_materials;      // empty: 4.2's soft limestone, or the ratios
+  std::string ratios;              // empty: table 4.1's 1.70,2.13
+  std::string percents;            // empty: 0:100:20 (table 4.1), 0:100:25 (table 4.2)
+  int repeats = 3;
   std::uint64_t seed = 1;
   double central_radius_mm = 25.0;
   double picture_percent = 50.0;
@@ -1026,10 +1136,10 @@ struct SoftSpec {
 
 // The soft aggregate as factors on the hard one's AA bond strengths: from a soft preset (its AA
 // strengths over the hard preset's, both as written: the same resolution conversion applies to
-// both) or from a hard/soft strength ratio R (factors 1/R).
+// both; ratio <= 0) or from a hard/soft strength ratio R > 0 (factors 1/R).
 SoftSpec soft_spec(const BlendArgs& a, const std::string& hard_materials, double ratio) {
   SoftSpec s;
-  if (!a.soft_materials.empty()) {
+  if (ratio <= 0.0) {
     const dem::Materials hard = dem::load_materials(hard_materials);
     const dem::Materials soft =
         dem::load_materials(resolve_materials(a.soft_materials, a.common.pixel_mm).string());
@@ -1137,7 +1247,33 @@ std::optional<double> interpolate(const std::vector<double>& x, const std::vecto
   return std::nullopt;
 }
 
-void run_blend(const BlendArgs& a) {
+// The seed's blend studies as defaults (docs/analyses.md): table 4.1, the model's hard/soft AA
+// strength ratios 1.70 and 2.13 at 20-80 % soft in the default mixtures; table 4.2, the lab's
+// soft limestone into sandstone at 0-100 % in steps of 25, with both aggregates' presets.
+BlendArgs with_seed_table(BlendArgs a) {
+  if (a.seed_table == "4.1") {
+    if (a.percents.empty()) a.percents = "0:100:20";
+    if (a.ratios.empty() && a.soft_materials.empty()) a.ratios = "1.70,2.13";
+  } else if (a.seed_table == "4.2") {
+    if (a.percents.empty()) a.percents = "0:100:25";
+    if (a.soft_materials.empty() && a.ratios.empty())
+      a.soft_materials = a.common.convention == "cores"
+                             ? "aggregate-soft_limestone"
+                             : "aggregate-soft_limestone-" + a.common.convention;
+    if (a.common.mixtures.empty() && a.common.materials.empty()) a.common.aggregates = "sandstone";
+  } else {
+    throw std::invalid_argument(
+        fmt::format("--seed-table is '{}', but must be 4.1 or 4.2", a.seed_table));
+  }
+  if (!a.ratios.empty() && !a.soft_materials.empty())
+    throw std::invalid_argument(
+        "--ratios and --soft-materials are two ways to give the soft "
+        "aggregate; give one");
+  return a;
+}
+
+void run_blend(const BlendArgs& given) {
+  const BlendArgs a = with_seed_table(given);
   check_common(a.common);
   if (a.repeats < 1)
     throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
@@ -1161,22 +1297,44 @@ void run_blend(const BlendArgs& a) {
   if (!a.chart_ratios.empty() && !a.soft_materials.empty())
     throw std::invalid_argument(
         "--chart-ratios sweeps hard/soft ratios, so it cannot be combined with --soft-materials");
-  const auto mixtures = resolve_mixtures(a.common);
-  check_count(fmt::format("blend: {} mixtures x {} --percents x {} --repeats (+ {} --chart-ratios "
-                          "x {} --chart-repeats)",
-                          mixtures.size(), percents.size(), a.repeats, chart_ratios.size(),
-                          a.chart_repeats),
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  // 0: the soft aggregate is --soft-materials (soft_spec).
+  const std::vector<double> ratios =
+      a.ratios.empty() ? std::vector<double>{0.0} : parse_numbers("--ratios", a.ratios);
+  for (double r : ratios)
+    if (!a.ratios.empty() && !(r > 0.0))
+      throw std::invalid_argument(fmt::format("--ratios: {} is not > 0", r));
+  check_count(fmt::format("blend: {} mixtures x {} soft aggregates x {} --percents x {} --repeats "
+                          "(+ {} --chart-ratios x {} --chart-repeats)",
+                          mixtures.size(), ratios.size(), percents.size(), a.repeats,
+                          chart_ratios.size(), a.chart_repeats),
               static_cast<double>(percents.size()) *
-                  (static_cast<double>(mixtures.size()) * a.repeats +
+                  (static_cast<double>(mixtures.size() * ratios.size()) * a.repeats +
                    static_cast<double>(chart_ratios.size()) * a.chart_repeats),
               kMaxSweepRuns, "runs", "each run is a DEM IDT test");
-  const std::string materials = materials_path(a.common);
+  // The soft aggregates of the main study, per mixture: one per ratio, or the soft preset against
+  // that mixture's own (hard) preset. A mixture's first variant holds its 0 % reference.
+  struct Variant {
+    const Mixture* mixture;
+    SoftSpec soft;
+    std::string label;  // the mixture's label, with "-r<ratio>" when it has several ratios
+  };
+  std::vector<Variant> variants;
+  std::map<std::string, double> reference_factor;
+  for (const auto& m : mixtures)
+    for (double ratio : ratios) {
+      Variant v{&m, soft_spec(a, m.materials, ratio), m.label};
+      if (ratios.size() > 1) v.label += fmt::format("-r{:g}", ratio);
+      reference_factor.emplace(m.label, v.soft.normal_factor);
+      variants.push_back(v);
+    }
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
   // kept for --resume (appkit/output_folder.h).
   OutputFolder folder(out_dir(a.common, "blend"));
   folder.keep_on_failure({"sweep.db*"});
   const fs::path& out = folder.path();
-  const SoftSpec main_soft = soft_spec(a, materials, a.ratio);
+  note_left_out(a.common, left_out);
   std::string chart_mixture = a.chart_mixture.empty() ? mixtures.front().label : a.chart_mixture;
   const auto chart_m = std::find_if(mixtures.begin(), mixtures.end(),
                                     [&](const Mixture& m) { return m.label == chart_mixture; });
@@ -1195,7 +1353,7 @@ void run_blend(const BlendArgs& a) {
       if (p == 0.0 && !with_zero) continue;
       const int n = (p == 0.0 || p == 100.0) ? 1 : repeats;
       for (int r = 0; r < n; ++r) {
-        json c = base_config("blend", m, materials, a.common);
+        json c = base_config("blend", m, a.common);
         c["study"] = study;
         c["soft_percent"] = p;
         c["repeat"] = r;
@@ -1207,28 +1365,36 @@ void run_blend(const BlendArgs& a) {
       }
     }
   };
-  for (const auto& m : mixtures) add_jobs("main", m, main_soft, a.repeats, true);
+  json softs = json::array();
+  for (const auto& v : variants) {
+    add_jobs("main", *v.mixture, v.soft, a.repeats,
+             reference_factor.at(v.mixture->label) == v.soft.normal_factor);
+    softs.push_back({{"mixture", v.label}, {"soft", v.soft.description}});
+  }
+  // The main study's factors of the chart mixture (the chart reuses those runs).
+  auto main_factor = [&](const std::string& mixture, double factor) {
+    return std::any_of(variants.begin(), variants.end(), [&](const Variant& v) {
+      return v.mixture->label == mixture && v.soft.normal_factor == factor;
+    });
+  };
   for (double ratio : chart_ratios) {
-    if (std::abs(ratio * main_soft.normal_factor - 1.0) < 1e-12) continue;  // the main study has it
-    add_jobs("chart", *chart_m, soft_spec(a, materials, ratio), a.chart_repeats, false);
+    const SoftSpec soft = soft_spec(a, chart_m->materials, ratio);
+    if (main_factor(chart_mixture, soft.normal_factor)) continue;  // the main study has it
+    add_jobs("chart", *chart_m, soft, a.chart_repeats, false);
   }
   json description{{"command", "blend"},
+                   {"seed_table", a.seed_table},
                    {"percents", percents},
                    {"repeats", a.repeats},
                    {"seed", a.seed},
-                   {"soft", main_soft.description},
+                   {"soft", softs},
                    {"chart_ratios", chart_ratios},
                    {"chart_mixture", chart_mixture},
                    {"chart_repeats", a.chart_repeats}};
   const sw::Sweep sweep("blend", configs, description);
   note(a.common,
-       fmt::format(
-           "blend: {} runs ({} mixtures x {} percentages, {} repeats; {} chart runs)", sweep.size(),
-           mixtures.size(), percents.size(), a.repeats,
-           sweep.size() - mixtures.size() *
-                              (percents.size() > 2
-                                   ? (percents.size() - 2) * static_cast<std::size_t>(a.repeats) + 2
-                                   : percents.size())));
+       fmt::format("blend: {} runs ({} mixtures x {} soft aggregates x {} percentages, {} repeats)",
+                   sweep.size(), mixtures.size(), ratios.size(), percents.size(), a.repeats));
   const sw::SweepResult res = execute_sweep(sweep, blend_run, out, a.sweep, a.common.quiet);
   if (!res.coordinator) return;
   stopped_note(res, out, "blend");
@@ -1265,16 +1431,20 @@ void run_blend(const BlendArgs& a) {
         csv_cell(s["soft_area_share"].get<double>()),
         csv_cell(s["central_soft_share"].get<double>()), s["outcome"].get<std::string>());
   }
+  // A variant's strengths at p; 0 % is the mixture's one reference.
+  auto strengths_at = [&](const std::string& study, const std::string& mixture, double factor,
+                          double p) -> const std::vector<double>& {
+    return p == 0.0 ? strengths.at(Key{"main", mixture, reference_factor.at(mixture), 0.0})
+                    : strengths.at(Key{study, mixture, factor, p});
+  };
   auto reference = [&](const std::string& mixture) {
-    return an::mean_sd(strengths.at(Key{"main", mixture, main_soft.normal_factor, 0.0})).mean;
+    return an::mean_sd(strengths_at("main", mixture, 0.0, 0.0)).mean;
   };
 
   // Mean / sd / reduction per percentage (table 4.1, figures 4.5 to 4.8).
   std::string sum_csv = "mixture,soft_pct,n,mean_kPa,sd_kPa,reduction_pct\n";
-  Figure fig =
-      make_figure(fmt::format("Blend strength against soft aggregate (hard/soft ratio {:.3g})",
-                              1.0 / main_soft.normal_factor),
-                  "soft aggregate (% of grains)", "IDT strength (kPa)");
+  Figure fig = make_figure("Blend strength against soft aggregate", "soft aggregate (% of grains)",
+                           "IDT strength (kPa)");
   Figure seg_fig =
       make_figure("Segregation: strength against soft aggregate near the centre (seed figure 4.9)",
                   "central soft share - overall soft share", "strength / mean at its percentage");
@@ -1283,54 +1453,63 @@ void run_blend(const BlendArgs& a) {
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>>
       curve;  // mixture: p, mean
   std::string seg_csv = "mixture,soft_pct,central_minus_overall_soft_share,strength_over_mean\n";
-  for (const auto& m : mixtures) {
+  for (const auto& v : variants) {
+    const Mixture& m = *v.mixture;
     const double ref = reference(m.label);
-    Series s = make_series(m.label, SeriesStyle::line);
+    Series s = make_series(v.label, SeriesStyle::line);
     Series lo = make_series("", SeriesStyle::band);
-    Series pts = make_series(m.label, SeriesStyle::points);
+    Series pts = make_series(v.label, SeriesStyle::points);
     std::vector<double> sx, sy;
     for (double p : percents) {
-      const Key k{"main", m.label, main_soft.normal_factor, p};
-      const an::MeanSd ms = an::mean_sd(strengths.at(k));
+      const Key k{"main", m.label, v.soft.normal_factor, p};
+      const an::MeanSd ms = an::mean_sd(strengths_at("main", m.label, v.soft.normal_factor, p));
       const double red = an::reduction_percent(ms.mean, ref);
-      sum_csv += fmt::format("{},{},{},{},{},{}\n", m.label, csv_cell(p), ms.n, csv_cell(ms.mean),
+      sum_csv += fmt::format("{},{},{},{},{},{}\n", v.label, csv_cell(p), ms.n, csv_cell(ms.mean),
                              csv_cell(ms.sd), csv_cell(red));
-      rows[m.label].push_back({{"soft_pct", p},
+      rows[v.label].push_back({{"soft_pct", p},
                                {"n", ms.n},
                                {"mean_kPa", ms.mean},
                                {"sd_kPa", ms.sd},
                                {"reduction_pct", red}});
       s.x.push_back(p), s.y.push_back(ms.mean);
       lo.x.push_back(p), lo.y.push_back(ms.mean + ms.sd), lo.y_low.push_back(ms.mean - ms.sd);
-      curve[m.label].first.push_back(p), curve[m.label].second.push_back(ms.mean);
+      curve[v.label].first.push_back(p), curve[v.label].second.push_back(ms.mean);
       if (p > 0.0 && p < 100.0)
-        for (const auto& [dx, v] : segregation.at(k)) {
-          sx.push_back(dx), sy.push_back(v / ms.mean);
-          seg_csv += fmt::format("{},{},{},{}\n", m.label, csv_cell(p), csv_cell(dx),
-                                 csv_cell(v / ms.mean));
+        for (const auto& [dx, strength] : segregation.at(k)) {
+          sx.push_back(dx), sy.push_back(strength / ms.mean);
+          seg_csv += fmt::format("{},{},{},{}\n", v.label, csv_cell(p), csv_cell(dx),
+                                 csv_cell(strength / ms.mean));
         }
     }
     fig.series.push_back(lo);
     fig.series.push_back(s);
     pts.x = sx, pts.y = sy;
     if (!sx.empty()) seg_fig.series.push_back(pts);  // only 0 % and 100 %: no blended run to show
-    seg_json[m.label] = {{"pearson_r", pearson(sx, sy)}, {"runs", sx.size()}};
+    seg_json[v.label] = {{"pearson_r", pearson(sx, sy)}, {"runs", sx.size()}};
   }
   fig.y_min = 0.0;
 
-  // Table 4.1 layout: reduction per soft percentage, one column per mixture.
+  // Table 4.1 layout: reduction per soft percentage and ratio, one column per mixture (empty
+  // where a mixture has no soft aggregate of that ratio).
   std::string t41 = "soft_pct,hard_to_soft_ratio";
   for (const auto& m : mixtures) t41 += "," + m.label;
   t41 += "\n";
   for (double p : percents) {
     if (p == 0.0) continue;
-    t41 += fmt::format("{},{}", csv_cell(p), csv_cell(1.0 / main_soft.normal_factor));
-    for (const auto& m : mixtures)
-      t41 += "," +
-             csv_cell(an::reduction_percent(
-                 an::mean_sd(strengths.at(Key{"main", m.label, main_soft.normal_factor, p})).mean,
-                 reference(m.label)));
-    t41 += "\n";
+    for (std::size_t r = 0; r < ratios.size(); ++r) {
+      t41 += fmt::format("{},{}", csv_cell(p),
+                         ratios[r] > 0.0 ? csv_cell(ratios[r]) : std::string("preset"));
+      for (const auto& m : mixtures) {
+        const auto v = std::find_if(variants.begin(), variants.end(),
+                                    [&](const Variant& x) { return x.mixture == &m; }) +
+                       static_cast<std::ptrdiff_t>(r);
+        t41 += ',';
+        t41 += csv_cell(an::reduction_percent(
+            an::mean_sd(strengths_at("main", m.label, v->soft.normal_factor, p)).mean,
+            reference(m.label)));
+      }
+      t41 += "\n";
+    }
   }
 
   // Lab comparison (table 4.2): percent change against the 0 % blend, model interpolated to the
@@ -1345,10 +1524,11 @@ void run_blend(const BlendArgs& a) {
   json cmp_json = json::object();
   {
     const auto header = read_csv_header(lab_file);
-    for (const auto& m : mixtures) {
+    for (const auto& v : variants) {
+      const Mixture& m = *v.mixture;
       std::string column;
       for (const auto& h : header)
-        if (lower(h) == lower(m.label)) column = h;
+        if (lower(h) == lower(m.gradation.empty() ? m.label : m.gradation)) column = h;
       if (column.empty()) continue;
       const CsvColumn pct = read_csv_column(lab_file, "soft_pct");
       const CsvColumn val = read_csv_column(lab_file, column);
@@ -1356,18 +1536,18 @@ void run_blend(const BlendArgs& a) {
       for (std::size_t i = 0; i < pct.values.size(); ++i)
         if (pct.values[i] == 0.0) lab0 = val.values[i];
       if (!(lab0 > 0.0)) continue;
-      Series ls = make_series(m.label + " lab", SeriesStyle::points);
-      Series ms = make_series(m.label + " model", SeriesStyle::line);
+      Series ls = make_series(v.label + " lab", SeriesStyle::points);
+      Series ms = make_series(v.label + " model", SeriesStyle::line);
       for (std::size_t i = 0; i < pct.values.size(); ++i) {
         const double lab_change = an::percent_change(val.values[i], lab0);
-        const auto model = interpolate(curve[m.label].first, curve[m.label].second, pct.values[i]);
+        const auto model = interpolate(curve[v.label].first, curve[v.label].second, pct.values[i]);
         const std::optional<double> model_change =
             model ? std::optional<double>(an::percent_change(*model, reference(m.label)))
                   : std::nullopt;
         cmp_csv +=
-            fmt::format("{},{},{},{}\n", m.label, csv_cell(pct.values[i]), csv_cell(lab_change),
+            fmt::format("{},{},{},{}\n", v.label, csv_cell(pct.values[i]), csv_cell(lab_change),
                         model_change ? csv_cell(*model_change) : std::string());
-        cmp_json[m.label].push_back(
+        cmp_json[v.label].push_back(
             {{"soft_pct", pct.values[i]},
              {"lab_change_pct", lab_change},
              {"model_change_pct", model_change ? json(*model_change) : json(nullptr)}});
@@ -1396,11 +1576,9 @@ void run_blend(const BlendArgs& a) {
     std::map<double, std::pair<std::vector<double>, std::vector<double>>>
         by_ratio;  // ratio: p, reduction
     for (double f : factors) {
-      const std::string study = f == main_soft.normal_factor ? "main" : "chart";
+      const std::string study = main_factor(chart_mixture, f) ? "main" : "chart";
       for (double p : percents) {
-        std::vector<double> v =
-            p == 0.0 ? strengths.at(Key{"main", chart_mixture, main_soft.normal_factor, 0.0})
-                     : strengths.at(Key{study, chart_mixture, f, p});
+        const std::vector<double>& v = strengths_at(study, chart_mixture, f, p);
         const an::MeanSd ms = an::mean_sd(v);
         const double red = an::reduction_percent(ms.mean, ref);
         chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n,
@@ -1429,7 +1607,7 @@ void run_blend(const BlendArgs& a) {
   }
 
   for (const auto& m : mixtures) {
-    json c = base_config("blend", m, materials, a.common);
+    json c = base_config("blend", m, a.common);
     c["soft_percent"] = a.picture_percent;
     c["seed"] = a.seed;
     write_blend_picture(
@@ -1458,30 +1636,25 @@ void run_blend(const BlendArgs& a) {
     render_figure(cmp_fig, out / "lab_comparison");
     files.push_back("lab_comparison.svg");
   }
-  json summary{{"soft", main_soft.description},
-               {"runs", sweep.size()},
-               {"earlier_runs", res.earlier},
-               {"mixtures", rows},
-               {"segregation", seg_json},
-               {"lab_comparison", cmp_json},
-               {"lab_file", lab_file.string()},
-               {"blend_chart", chart_json},
-               {"files", files}};
+  json summary{{"seed_table", a.seed_table}, {"soft", softs},
+               {"runs", sweep.size()},       {"earlier_runs", res.earlier},
+               {"mixtures", rows},           {"segregation", seg_json},
+               {"lab_comparison", cmp_json}, {"lab_file", lab_file.string()},
+               {"blend_chart", chart_json},  {"files", files}};
   json run_doc = run_info(description);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("strength reduction (%) against 0 % soft, hard/soft ratio {:.3g} ({}):\n",
-               1.0 / main_soft.normal_factor, main_soft.description["source"].get<std::string>());
+    fmt::print("strength reduction (%) against 0 % soft (seed table {} study):\n", a.seed_table);
     fmt::print("{:>8}", "soft_%");
-    for (const auto& m : mixtures) fmt::print(" {:>12}", m.label);
+    for (const auto& v : variants) fmt::print(" {:>18}", v.label);
     fmt::print("\n");
     for (std::size_t i = 0; i < percents.size(); ++i) {
       fmt::print("{:8g}", percents[i]);
-      for (const auto& m : mixtures)
-        fmt::print(" {:12.1f}", rows[m.label][i]["reduction_pct"].get<double>());
+      for (const auto& v : variants)
+        fmt::print(" {:18.1f}", rows[v.label][i]["reduction_pct"].get<double>());
       fmt::print("\n");
     }
     fmt::print("written to {}\n", out.string());
@@ -1524,15 +1697,53 @@ void write_crack_picture(const fs::path& path, const dem::Model& model, const de
   write_file_atomic(path, svg.finish());
 }
 
+// The seed's chapter VI figures beside the model's (docs/analyses.md): the crack split at the peak
+// of data/seed-tables/table_6_hard_limestone_crack_split_pct.csv (empty cells: not stated), and
+// the rankings of table 6.2 among the mixtures of one aggregate that the run has, re-ranked
+// within them (competition ranks, 1 = highest).
+struct SeedCracks {
+  std::map<std::pair<std::string, std::string>, json> split;  // (aggregate, mixture): percents
+  std::map<std::pair<std::string, std::string>, std::array<double, 3>> ranks;  // matrix, AM, S
+};
+
+SeedCracks read_seed_cracks() {
+  SeedCracks out;
+  const fs::path tables = data_dir() / "seed-tables";
+  const fs::path split = tables / "table_6_hard_limestone_crack_split_pct.csv";
+  for (const auto& [column, key] : {std::pair{"matrix_pct", "MM"}, std::pair{"interface_pct", "AM"},
+                                    std::pair{"aggregate_pct", "AA"}}) {
+    CsvColumnOptions o{std::string("aggregate"), true};
+    const CsvColumn by_aggregate = read_csv_column(split, column, o);
+    o.group_column = "mixture";
+    const CsvColumn by_mixture = read_csv_column(split, column, o);
+    for (std::size_t i = 0; i < by_aggregate.values.size(); ++i)
+      out.split[{by_aggregate.groups[i], by_mixture.groups[i]}][key] = by_aggregate.values[i];
+  }
+  const fs::path ranking = tables / "table_6_2_ranking_cracking_strength.csv";
+  const std::array<const char*, 3> columns{"rank_matrix_cracking", "rank_interface_cracking",
+                                           "rank_strength"};
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const CsvColumn by_aggregate =
+        read_csv_column(ranking, columns[c], CsvColumnOptions{std::string("aggregate"), false});
+    const CsvColumn by_mixture =
+        read_csv_column(ranking, columns[c], CsvColumnOptions{std::string("mixture"), false});
+    for (std::size_t i = 0; i < by_aggregate.values.size(); ++i)
+      out.ranks[{by_aggregate.groups[i], by_mixture.groups[i]}][c] = by_aggregate.values[i];
+  }
+  return out;
+}
+
 void run_cracks(const CracksArgs& a) {
   check_common(a.common);
-  const auto mixtures = resolve_mixtures(a.common);
-  const std::string materials = materials_path(a.common);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  const SeedCracks seed = read_seed_cracks();
   // Checked before any work; a failed run's files are removed again, but a sweep's database is
   // kept for --resume (appkit/output_folder.h).
   OutputFolder folder(out_dir(a.common, "cracks"));
   folder.keep_on_failure({"sweep.db*"});
   const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
   std::string stage_csv =
       "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
   json rows = json::array();
@@ -1541,7 +1752,7 @@ void run_cracks(const CracksArgs& a) {
   std::size_t k = 0;
   for (const auto& m : mixtures) {
     note(a.common, fmt::format("cracks: {} ({}/{})", m.label, ++k, mixtures.size()));
-    const LabSetup setup = idt_setup(m.specimen, materials, a.common.thickness_mm, 1.0);
+    const LabSetup setup = idt_setup(m.specimen, m.materials, a.common.thickness_mm, 1.0);
     lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
     o.progress = progress_bar(!a.common.quiet);
     const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt,
@@ -1568,10 +1779,17 @@ void run_cracks(const CracksArgs& a) {
             {"AM", c.percent_of_initial[2]}}}};
       return c;
     };
-    for (const auto& st : r.stages)
-      add_stage(std::string(lab::to_string(st.stage)), st.load, st.snapshot);
+    an::CrackCounts peak;  // Case I: the shares the seed reports
+    for (const auto& st : r.stages) {
+      const an::CrackCounts c =
+          add_stage(std::string(lab::to_string(st.stage)), st.load, st.snapshot);
+      if (st.stage == lab::LoadStage::case_I_peak) peak = c;
+    }
     const an::CrackCounts end =
         add_stage("end", r.curve.empty() ? 0.0 : r.curve.back().load, r.final_snapshot);
+    const std::string table_mixture = table_mixture_name(m);
+    if (const auto it = seed.split.find({m.aggregate, table_mixture}); it != seed.split.end())
+      jr["seed_percent_case_I"] = it->second;
     const double e =
         an::energy_to_peak(r.curve, r.peak_index, lab::LabTest::idt, setup.specimen.size_m,
                            setup.specimen.width_m, setup.model.thickness);
@@ -1580,8 +1798,8 @@ void run_cracks(const CracksArgs& a) {
                                                  : json{{"AA", r.curve.back().broken[0]},
                                                         {"MM", r.curve.back().broken[1]},
                                                         {"AM", r.curve.back().broken[2]}};
-    matrix_pct.push_back(end.percent[1]);
-    interface_pct.push_back(end.percent[2]);
+    matrix_pct.push_back(peak.percent[1]);
+    interface_pct.push_back(peak.percent[2]);
     strength.push_back(r.strength);
     energy.push_back(e);
     const std::string pic = "cracks_" + m.label + ".svg";
@@ -1591,63 +1809,139 @@ void run_cracks(const CracksArgs& a) {
     files.push_back(pic);
     rows.push_back(jr);
   }
-  // Rankings (tables 6.2 and 6.3): 1 = the highest matrix share, interface share, strength, energy.
-  const auto r_matrix = an::competition_rank(matrix_pct, false),
-             r_interface = an::competition_rank(interface_pct, false),
-             r_strength = an::competition_rank(strength, false),
-             r_energy = an::competition_rank(energy, false);
+  // Rankings (tables 6.2 and 6.3) among the mixtures of one aggregate, from the shares at the
+  // peak (Case I): 1 = the highest matrix share, interface share, strength, energy. Beside each,
+  // table 6.2's rank re-ranked among the same mixtures, and how many agree.
+  std::map<std::string, std::vector<std::size_t>> groups;  // aggregate: row indices
+  for (std::size_t i = 0; i < mixtures.size(); ++i) groups[mixtures[i].aggregate].push_back(i);
   std::string rank_csv =
-      "mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,energy_to_peak_kJ_per_m3,rank_"
-      "matrix_cracking,"
-      "rank_interface_cracking,rank_strength,rank_energy\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const double aa = rows[i]["stages"]["end"]["percent"]["AA"].get<double>();
-    rank_csv +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", rows[i]["mixture"].get<std::string>(),
-                    csv_cell(matrix_pct[i]), csv_cell(interface_pct[i]), csv_cell(aa),
-                    csv_cell(strength[i] * 1e-3), csv_cell(energy[i] * 1e-3), r_matrix[i],
-                    r_interface[i], r_strength[i], r_energy[i]);
-    rows[i]["ranks"] = {{"matrix_cracking", r_matrix[i]},
-                        {"interface_cracking", r_interface[i]},
-                        {"strength", r_strength[i]},
-                        {"energy", r_energy[i]}};
+      "aggregate,mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,"
+      "energy_to_peak_kJ_per_m3,rank_matrix_cracking,rank_interface_cracking,rank_strength,"
+      "rank_energy,seed_rank_matrix_cracking,seed_rank_interface_cracking,seed_rank_strength\n";
+  json agreement = json::object();
+  const std::array<const char*, 3> ranked{"matrix_cracking", "interface_cracking", "strength"};
+  for (const auto& [aggregate, idx] : groups) {
+    auto pick = [&](const std::vector<double>& v) {
+      std::vector<double> picked;
+      for (std::size_t i : idx) picked.push_back(v[i]);
+      return an::competition_rank(picked, false);
+    };
+    const auto r_matrix = pick(matrix_pct), r_interface = pick(interface_pct),
+               r_strength = pick(strength), r_energy = pick(energy);
+    // The seed's ranks of the same mixtures, where table 6.2 has all of them.
+    std::array<std::vector<double>, 3> seed_values;
+    bool seed_has_all = !aggregate.empty();
+    for (std::size_t i : idx) {
+      const auto it = seed.ranks.find({aggregate, table_mixture_name(mixtures[i])});
+      if (it == seed.ranks.end()) {
+        seed_has_all = false;
+        break;
+      }
+      for (std::size_t c = 0; c < 3; ++c) seed_values[c].push_back(-it->second[c]);
+    }
+    std::array<std::vector<int>, 3> seed_rank;
+    if (seed_has_all)
+      for (std::size_t c = 0; c < 3; ++c)
+        seed_rank[c] = an::competition_rank(seed_values[c], false);
+    std::array<int, 3> agree{0, 0, 0};
+    for (std::size_t j = 0; j < idx.size(); ++j) {
+      const std::size_t i = idx[j];
+      const std::array<int, 3> model{r_matrix[j], r_interface[j], r_strength[j]};
+      const json& stages = rows[i]["stages"];
+      const double aa = stages.contains("case_I_peak")
+                            ? stages["case_I_peak"]["percent"]["AA"].get<double>()
+                            : 0.0;
+      std::string seed_cells;
+      for (std::size_t c = 0; c < 3; ++c) {
+        seed_cells += ',';
+        if (seed_has_all) seed_cells += fmt::format("{}", seed_rank[c][j]);
+        if (seed_has_all && seed_rank[c][j] == model[c]) ++agree[c];
+      }
+      rank_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}{}\n", aggregate,
+                              rows[i]["mixture"].get<std::string>(), csv_cell(matrix_pct[i]),
+                              csv_cell(interface_pct[i]), csv_cell(aa),
+                              csv_cell(strength[i] * 1e-3), csv_cell(energy[i] * 1e-3), r_matrix[j],
+                              r_interface[j], r_strength[j], r_energy[j], seed_cells);
+      rows[i]["ranks"] = {{"matrix_cracking", r_matrix[j]},
+                          {"interface_cracking", r_interface[j]},
+                          {"strength", r_strength[j]},
+                          {"energy", r_energy[j]}};
+      if (seed_has_all)
+        rows[i]["seed_ranks"] = {{"matrix_cracking", seed_rank[0][j]},
+                                 {"interface_cracking", seed_rank[1][j]},
+                                 {"strength", seed_rank[2][j]}};
+    }
+    if (seed_has_all && idx.size() > 1) {
+      json g{{"mixtures", idx.size()}};
+      for (std::size_t c = 0; c < 3; ++c) g[ranked[c]] = agree[c];
+      agreement[aggregate] = g;
+    }
   }
   write_file_atomic(out / "cracks_by_stage.csv", stage_csv);
   write_file_atomic(out / "crack_rankings.csv", rank_csv);
   json summary{{"mixtures", rows},
+               {"table_6_2_agreement", agreement},
                {"definitions",
                 {{"percent", "broken bonds of a type / all broken bonds x 100 (adds to 100)"},
+                 {"ranking",
+                  "among the mixtures of one aggregate, from the shares at the peak "
+                  "(Case I); seed ranks re-ranked among the same mixtures"},
                  {"energy", "area under 2P/(pi D t) against u/D up to the peak (Case I)"},
                  {"ranks", "1 = highest"}}},
                {"files", {"cracks_by_stage.csv", "crack_rankings.csv"}}};
   for (const auto& f : files) summary["files"].push_back(f);
   json config{{"command", "cracks"},
               {"mixtures", json::array()},
-              {"materials", materials},
               {"thickness_mm", a.common.thickness_mm},
               {"velocity_mm_per_s", a.common.velocity_mm_s},
               {"max_steps", a.common.max_steps},
               {"out", out.string()}};
   for (const auto& m : mixtures)
-    config["mixtures"].push_back({{"label", m.label}, {"specimen", m.specimen}});
+    config["mixtures"].push_back(
+        {{"label", m.label}, {"specimen", m.specimen}, {"materials", m.materials}});
   json run_doc = run_info(config);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("{:<14} {:>8} {:>8} {:>8} {:>12} {:>12}  ranks(matrix,interface,strength,energy)\n",
-               "mixture", "AA_%", "MM_%", "AM_%", "strength_kPa", "energy_kJ/m3");
+    fmt::print("broken bonds at the peak (Case I), % by type; the seed's where it states them\n");
+    fmt::print(
+        "{:<22} {:>6} {:>6} {:>6} {:>17} {:>12} {:>12}  ranks (matrix, interface, "
+        "strength, energy; seed table 6.2)\n",
+        "mixture", "AA_%", "MM_%", "AM_%", "seed MM/AM/AA %", "strength_kPa", "energy_kJ/m3");
     for (const auto& r : rows) {
-      const auto& p = r["stages"]["end"]["percent"];
-      fmt::print("{:<14} {:8.1f} {:8.1f} {:8.1f} {:12.1f} {:12.4f}  {},{},{},{}\n",
-                 r["mixture"].get<std::string>(), p["AA"].get<double>(), p["MM"].get<double>(),
-                 p["AM"].get<double>(), r["strength_kPa"].get<double>(),
-                 r["energy_to_peak_kJ_per_m3"].get<double>(),
-                 r["ranks"]["matrix_cracking"].get<int>(),
-                 r["ranks"]["interface_cracking"].get<int>(), r["ranks"]["strength"].get<int>(),
-                 r["ranks"]["energy"].get<int>());
+      const json none = json::object();
+      const json& p =
+          r["stages"].contains("case_I_peak") ? r["stages"]["case_I_peak"]["percent"] : none;
+      auto pct = [](const json& j, const char* type) {
+        return j.contains(type) ? fmt::format("{:.0f}", j[type].get<double>()) : std::string("-");
+      };
+      const json& seed_pct = r.contains("seed_percent_case_I") ? r["seed_percent_case_I"] : none;
+      const std::string seed_split =
+          r.contains("seed_percent_case_I")
+              ? pct(seed_pct, "MM") + "/" + pct(seed_pct, "AM") + "/" + pct(seed_pct, "AA")
+              : std::string("-");
+      const auto& rk = r["ranks"];
+      const std::string seed_ranks =
+          r.contains("seed_ranks")
+              ? fmt::format("; {},{},{}", r["seed_ranks"]["matrix_cracking"].get<int>(),
+                            r["seed_ranks"]["interface_cracking"].get<int>(),
+                            r["seed_ranks"]["strength"].get<int>())
+              : std::string();
+      fmt::print("{:<22} {:>6} {:>6} {:>6} {:>17} {:12.1f} {:12.4f}  {},{},{},{}{}\n",
+                 r["mixture"].get<std::string>(), pct(p, "AA"), pct(p, "MM"), pct(p, "AM"),
+                 seed_split, r["strength_kPa"].get<double>(),
+                 r["energy_to_peak_kJ_per_m3"].get<double>(), rk["matrix_cracking"].get<int>(),
+                 rk["interface_cracking"].get<int>(), rk["strength"].get<int>(),
+                 rk["energy"].get<int>(), seed_ranks);
     }
+    for (const auto& [aggregate, g] : agreement.items())
+      fmt::print(
+          "table 6.2, {} ({} mixtures): ranks agree for matrix cracking {}, interface "
+          "cracking {}, strength {}\n",
+          aggregate, g["mixtures"].get<std::size_t>(), g["matrix_cracking"].get<int>(),
+          g["interface_cracking"].get<int>(), g["strength"].get<int>());
     fmt::print("written to {}\n", out.string());
   }
 }
@@ -1686,9 +1980,9 @@ void add_analysis_commands(CLI::App& app) {
     c->add_option("--repeats", a->repeats, "runs per mixture, each with its own seed")
         ->capture_default_str();
     c->add_option("--cov", a->cov,
-                  "coefficient of variation of the normal multiplier (mean 1); "
-                  "default: hard limestone tensile CoV 20 % (seed table 3.2)")
-        ->capture_default_str();
+                  "coefficient of variation of the normal multiplier (mean 1); default: the "
+                  "single-particle CoV (sd / mean, seed table 5.4) of each mixture's aggregate, "
+                  "hard limestone's for a --mixture");
     c->add_option(
         "--distribution", a->distribution,
         "FAMILY:name=value,... multiplier of the AA bond strengths instead of normal(1, cov)");
@@ -1707,15 +2001,20 @@ void add_analysis_commands(CLI::App& app) {
         app.add_subcommand("blend", "blends of a hard and a soft aggregate (seed chapter IV)");
     add_common_options(*c, a->common);
     add_sweep_options(*c, a->sweep);
+    c->add_option("--seed-table", a->seed_table,
+                  "the seed's study that sets the defaults: 4.1 (ratios 1.70 and 2.13 in the "
+                  "default mixtures) or 4.2 (soft limestone into the sandstone mixtures)")
+        ->capture_default_str();
     c->add_option("--soft-materials", a->soft_materials,
                   "materials of the soft aggregate, a TOML file or a preset name (its AA bond "
-                  "strengths are used)");
-    c->add_option(
-         "--ratio", a->ratio,
-         "hard/soft AA bond strength ratio when no --soft-materials (seed table 4.1: 1.70, 2.13)")
-        ->capture_default_str();
-    c->add_option("--percents", a->percents, "soft percentages, FROM:TO:STEP or a list")
-        ->capture_default_str();
+                  "strengths are used; default with --seed-table 4.2: aggregate-soft_limestone "
+                  "of --convention)");
+    c->add_option("--ratios", a->ratios,
+                  "hard/soft AA bond strength ratios, a list (default with --seed-table 4.1: "
+                  "1.70,2.13)");
+    c->add_option("--percents", a->percents,
+                  "soft percentages, FROM:TO:STEP or a list (default 0:100:20, or 0:100:25 with "
+                  "--seed-table 4.2)");
     c->add_option("--repeats", a->repeats, "random blends per percentage")->capture_default_str();
     c->add_option("--seed", a->seed, "seed of repeat 0 (repeat r uses seed + r)")
         ->capture_default_str();

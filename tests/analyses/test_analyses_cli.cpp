@@ -45,8 +45,8 @@ std::string pfc_2mm() {
 }
 
 std::string small_blend(const fs::path& out, const std::string& extra) {
-  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2" + fast_rate +
-         " --quiet --json --out '" + out.string() + "' " + extra;
+  return "blend --mixture " + pfc_2mm() + " --percents 0,50,100 --repeats 2 --ratios 2.13" +
+         fast_rate + " --quiet --json --out '" + out.string() + "' " + extra;
 }
 
 std::string mpirun() {
@@ -107,8 +107,8 @@ TEST_CASE(
   // on the empty figure and the command exited 1 after its sweep had run.
   ScratchDir dir;
   const auto r =
-      run_mixlab("blend --mixture " + pfc_2mm() + " --percents 0,100 --repeats 1" + fast_rate +
-                     " --quiet --json --out '" + (dir.path() / "b").string() + "'",
+      run_mixlab("blend --mixture " + pfc_2mm() + " --percents 0,100 --repeats 1 --ratios 2.13" +
+                     fast_rate + " --quiet --json --out '" + (dir.path() / "b").string() + "'",
                  dir.path());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -199,11 +199,11 @@ TEST_CASE("cracks reports shares that add to 100 % and the engine's broken-bond 
   CHECK(m["ranks"]["strength"] == 1);  // the only mixture
   CHECK(fs::exists(dir.path() / "c" / "cracks_pfc.svg"));
   CHECK(fs::exists(dir.path() / "c" / "crack_rankings.csv"));
-  // No --materials and the default --pixel-mm 1: the Superpave-C preset calibrated at 1 mm
-  // (docs/analyses.md, common options).
+  // A --mixture without --materials takes the hard-limestone Superpave-C preset of the default
+  // --convention (shares) at the default --pixel-mm 2 (docs/analyses.md, common options).
   const json run = json::parse(read_text(dir.path() / "c" / "run.json"));
-  CHECK(run["config"]["materials"].get<std::string>().ends_with(
-      "/mixture-hard_limestone-Superpave-C-1mm.toml"));
+  CHECK(run["config"]["mixtures"][0]["materials"].get<std::string>().ends_with(
+      "/mixture-hard_limestone-Superpave-C-shares.toml"));
 }
 
 TEST_CASE("variability draws per repeat and sets the model against the lab mean of table 3.3",
@@ -267,8 +267,23 @@ namespace {
 // other runner tests: the identity of the three tables does not depend on the rate, and the
 // default 3.125 mm/s would make this case take about 4 x as long.
 std::vector<std::string> full_blend_args(const fs::path& out, const std::string& extra) {
-  std::vector<std::string> a{"blend",   "--pixel-mm", "1",     "--velocity-mm-s", "50",
-                             "--quiet", "--json",     "--out", out.string()};
+  std::vector<std::string> a{"blend",
+                             "--pixel-mm",
+                             "1",
+                             "--velocity-mm-s",
+                             "50",
+                             "--materials",
+                             "hard_limestone-Superpave-C",
+                             "--ratios",
+                             "2.13",
+                             "--percents",
+                             "0:100:10",
+                             "--repeats",
+                             "9",
+                             "--quiet",
+                             "--json",
+                             "--out",
+                             out.string()};
   std::istringstream words(extra);
   for (std::string w; words >> w;) a.push_back(w);
   return a;
