@@ -45,10 +45,14 @@ void add_demo_command(CLI::App& app) {
                                              : std::filesystem::path(a->out));
     const std::filesystem::path& out = folder.path();
     if (!a->quiet)
-      fmt::print(
-          stderr,
-          "demo: synthetic Superpave-C specimen (100 mm IDT, 2 mm pixels), hard-limestone presets, "
-          "Table 5.5 strengths (mean 149 N, sd 60 N, [0, 349] N)\n");
+      fmt::print(stderr,
+                 "demo: {} (100 mm IDT, {:g} mm pixels, {:g} % voids, stone contacts {:g}) with "
+                 "{}, {:g} mm/s; Table 5.5 strengths (mean {:g} N, sd {:g} N) x AA bond / {:g} N\n",
+                 config.specimen.gradation.filename().string(), config.specimen.pixel_m * 1e3,
+                 100.0 * config.specimen.void_fraction, config.specimen.touch_probability,
+                 config.materials.filename().string(), config.loading.velocity_m_s * 1e3,
+                 config.strength.mean_n, config.strength.sd_n,
+                 config.strength.particle_load_n.value_or(1.0));
     std::function<void(const workflows::VerifyProgress&)> progress;
     if (!a->quiet) progress = workflows::progress_printer(stderr);
     nlohmann::json summary;

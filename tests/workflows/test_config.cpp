@@ -2,6 +2,7 @@
 // source, line and key.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <string>
 
 #include "mixlab/workflows/config.h"
@@ -42,9 +43,38 @@ TEST_CASE("a config with units in its key names is converted to SI once", "[work
 }
 
 TEST_CASE("the embedded default config parses against the shipped data folder", "[workflows]") {
+  // Seed table 5.5 (hard limestone Superpave-C) and table 5.4 (its mean crushing load, 171 N).
   const auto c = parse_verify_config(mixlab::workflows::default_config_text(), "embedded", kData);
   CHECK(c.strength.mean_n == 149.0);
   CHECK(c.strength.sd_n == 60.0);
+  CHECK(*c.strength.particle_load_n == 171.0);
+  // The design specimen of data/gradations/volumetrics.csv (Superpave-C) and its preset.
+  CHECK(c.specimen.void_fraction == 0.04);
+  CHECK(c.specimen.touch_probability == 0.5);
+  CHECK(c.materials.filename() == "mixture-hard_limestone-Superpave-C-shares.toml");
+}
+
+TEST_CASE("data/examples/verify/default.toml is the embedded default with paths from its folder",
+          "[workflows]") {
+  namespace fs = std::filesystem;
+  const auto embedded =
+      parse_verify_config(mixlab::workflows::default_config_text(), "embedded", kData);
+  const auto file = mixlab::workflows::load_verify_config(kData + "/examples/verify/default.toml");
+  CHECK(fs::canonical(file.specimen.gradation) == fs::canonical(embedded.specimen.gradation));
+  CHECK(fs::canonical(file.materials) == fs::canonical(embedded.materials));
+  CHECK(file.specimen.seed == embedded.specimen.seed);
+  CHECK(file.specimen.void_fraction == embedded.specimen.void_fraction);
+  CHECK(file.specimen.touch_probability == embedded.specimen.touch_probability);
+  CHECK(file.strength.mean_n == embedded.strength.mean_n);
+  CHECK(file.strength.particle_load_n == embedded.strength.particle_load_n);
+  CHECK(file.loading.velocity_m_s == embedded.loading.velocity_m_s);
+  CHECK(file.loading.max_steps == embedded.loading.max_steps);
+}
+
+TEST_CASE("particle_load_N must be a load above zero", "[workflows]") {
+  const std::string m = message_of(kGood + "particle_load_N = 0.0\n");
+  CAPTURE(m);
+  CHECK(m.find("particle_load_N") != std::string::npos);
 }
 
 TEST_CASE("an unknown key is an error naming its line and the accepted keys", "[workflows]") {

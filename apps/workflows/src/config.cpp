@@ -166,6 +166,8 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
                                     c.specimen.geometry));
   c.specimen.seed = sp.integer("seed", 7, 0);
   c.specimen.area_fraction = sp.number("area_fraction", 0.45, 0.0, true, 0.9);
+  c.specimen.void_fraction = sp.number("void_fraction", 0.0, 0.0, false, 0.5);
+  c.specimen.touch_probability = sp.number("touch_probability", 0.0, 0.0, false, 1.0);
   sp.reject_unknown();
 
   Table ma(root["materials"].as_table(), "materials", source);
@@ -192,6 +194,9 @@ VerifyConfig parse_verify_config(std::string_view toml_text, const std::string& 
   if (c.strength.min_n && c.strength.max_n && !(*c.strength.max_n > *c.strength.min_n))
     st.fail("max_N",
             fmt::format("is {}, but must be > min_N = {}", *c.strength.max_n, *c.strength.min_n));
+  c.strength.particle_load_n = st.optional_number("particle_load_N", 0.0);
+  if (c.strength.particle_load_n && !(*c.strength.particle_load_n > 0.0))
+    st.fail("particle_load_N", "is 0, but must be > 0");
   c.strength.seed = st.integer("seed", 11, 0);
   st.reject_unknown();
 
@@ -234,28 +239,39 @@ VerifyConfig load_verify_config(const fs::path& path) {
 
 std::string_view default_config_text() {
   return R"(# Embedded default of `mixlab demo`. Relative names resolve against data/.
+# The hard-limestone Superpave-C of the mixture analyses: its design specimen (seed 1, 4 % voids,
+# stone contacts as in data/gradations/volumetrics.csv) and the preset calibrated on it, in the
+# shares convention (docs/mixture-model.md).
 [specimen]
 kind = "synthetic"
 gradation = "gradations/superpave-c.csv"
-pixel_mm = 2.0          # 2 mm disks: ~2,000 disks, well under 5 minutes on 2 cores (docs/design.md: the seed's elements were a few mm)
+pixel_mm = 2.0          # 2 mm disks: ~2,000 disks (docs/design.md: the seed's elements were a few mm)
 geometry = "disk100"
-seed = 7
+seed = 1
 area_fraction = 0.45
+void_fraction = 0.04
+touch_probability = 0.5
 
 [materials]
-file = "materials/presets/mixture-hard_limestone.toml"
+file = "materials/presets/mixture-hard_limestone-Superpave-C-shares.toml"
 thickness_mm = 50.0
 
 [strength]
-# Seed Table 5.5, hard limestone, Superpave-C: normal bond-strength input of the DEM (N)
+# Seed Table 5.5, hard limestone, Superpave-C: normal bond-strength input of the DEM (N), which
+# the seed says tracks the single-particle crushing loads (table 5.4, figure 5.14). The preset's
+# AA bonds stand for hard limestone's mean crushing load, 171 N (table 5.4); h is converted to the
+# preset's resolution by the same factor (AA bond / 171 N).
 mean_N = 149.0
 sd_N = 60.0
 min_N = 0.0
 max_N = 349.0
+particle_load_N = 171.0
 seed = 11
 
 [loading]
-velocity_mm_s = 50.0
+# The preset's calibration rate (docs/analyses.md "Loading rate": converged for Superpave-C).
+velocity_mm_s = 3.125
+max_steps = 1500000
 stop_fraction = 0.7
 max_displacement_mm = 2.0
 snapshot_every = 200

@@ -87,6 +87,8 @@ json config_json(const VerifyConfig& c) {
   if (c.specimen.kind == SpecimenConfig::Kind::synthetic) {
     s["gradation"] = c.specimen.gradation.string();
     s["area_fraction"] = c.specimen.area_fraction;
+    s["void_fraction"] = c.specimen.void_fraction;
+    s["touch_probability"] = c.specimen.touch_probability;
   } else {
     s["image"] = c.specimen.image.string();
     s["aggregate_dark"] = c.specimen.aggregate_dark;
@@ -98,6 +100,7 @@ json config_json(const VerifyConfig& c) {
   } else {
     st["mean_N"] = c.strength.mean_n;
     st["sd_N"] = c.strength.sd_n;
+    if (c.strength.particle_load_n) st["particle_load_N"] = *c.strength.particle_load_n;
   }
   if (c.strength.min_n) st["min_N"] = *c.strength.min_n;
   if (c.strength.max_n) st["max_N"] = *c.strength.max_n;

@@ -60,6 +60,8 @@ sp::Raster build_raster(const SpecimenConfig& s, json& info) {
     so.geometry = sp::Geometry::disk100;
     so.pixel_size_m = s.pixel_m;
     so.target_area_fraction = s.area_fraction;
+    so.void_fraction = s.void_fraction;
+    so.touch_probability = s.touch_probability;
     std::mt19937_64 engine(s.seed);
     sp::SyntheticSpecimen synthetic = sp::synthesize_specimen(gradation, so, engine);
     info = {{"kind", "synthetic"},
@@ -67,6 +69,10 @@ sp::Raster build_raster(const SpecimenConfig& s, json& info) {
             {"target_area_fraction", s.area_fraction},
             {"achieved_area_fraction", synthetic.report.achieved_area_fraction},
             {"target_reached", synthetic.report.target_reached},
+            {"target_void_fraction", s.void_fraction},
+            {"achieved_void_fraction", synthetic.report.achieved_void_fraction},
+            {"touch_probability", s.touch_probability},
+            {"touching_pairs", synthetic.report.touching_pairs},
             {"seed", s.seed}};
     return std::move(synthetic.raster);
   }
@@ -282,8 +288,16 @@ VerifyData run_verification(const VerifyConfig& config,
   double h_min = 0.0, h_max = 0.0;
   json strength;
   std::string strengths_csv = "source,strength_N\n";
+  // h is in the seed's units (N); particle_load_N converts it like the bonds (config.h).
+  const double aa_bond = mats.contacts[AA].bond_normal;
+  const double h_factor =
+      config.strength.particle_load_n ? aa_bond / *config.strength.particle_load_n : 1.0;
+  if (config.strength.particle_load_n && !(aa_bond > 0.0))
+    throw std::runtime_error(fmt::format("verify: [strength] particle_load_N needs AA bonds in {}",
+                                         config.materials.string()));
   if (config.strength.lab_csv) {
-    const auto data = apps::read_csv_column(*config.strength.lab_csv, config.strength.column);
+    auto data = apps::read_csv_column(*config.strength.lab_csv, config.strength.column);
+    for (double& v : data.values) v *= h_factor;
     stats::FitReportOptions fr;
     fr.families = {stats::Family::normal};
     const stats::FitReport fit = stats::fit_report(data.values, fr);
@@ -292,8 +306,8 @@ VerifyData run_verification(const VerifyConfig& config,
     const auto& f = fit.fits[0];
     h = f.fit.distribution;
     const auto [lo_it, hi_it] = std::minmax_element(data.values.begin(), data.values.end());
-    h_min = config.strength.min_n.value_or(std::max(0.0, *lo_it));
-    h_max = config.strength.max_n.value_or(*hi_it);
+    h_min = config.strength.min_n ? *config.strength.min_n * h_factor : std::max(0.0, *lo_it);
+    h_max = config.strength.max_n ? *config.strength.max_n * h_factor : *hi_it;
     json cells = json::array();
     for (const auto& c : f.chi_square.cells)
       cells.push_back({{"lower", num(c.lower)},
@@ -317,9 +331,10 @@ VerifyData run_verification(const VerifyConfig& config,
                 {"ad", num(f.edf.ad)}};
     for (double v : data.values) strengths_csv += fmt::format("lab,{:.9g}\n", v);
   } else {
-    h = stats::Distribution(stats::Family::normal, {config.strength.mean_n, config.strength.sd_n});
-    h_min = config.strength.min_n.value_or(0.0);
-    h_max = config.strength.max_n.value_or(INFINITY);
+    h = stats::Distribution(stats::Family::normal,
+                            {config.strength.mean_n * h_factor, config.strength.sd_n * h_factor});
+    h_min = config.strength.min_n.value_or(0.0) * h_factor;
+    h_max = config.strength.max_n ? *config.strength.max_n * h_factor : INFINITY;
     strength = {{"source", "parameters (seed Table 5.5)"}};
   }
   const prob::StrengthModel strength_model(*h, h_min, h_max);
@@ -330,10 +345,18 @@ VerifyData run_verification(const VerifyConfig& config,
   strength["max_N"] = num(h_max);
   strength["mass_in_range"] = strength_model.mass();
   strength["seed"] = config.strength.seed;
+  strength["conversion_factor"] = h_factor;
   strength["applied_as"] =
-      "forces (N) at this model's resolution, per AA bond (normal = shear strength), drawn from h "
-      "truncated to [min, max] by inversion; the seed's element size is unknown, so no resolution "
-      "conversion is applied to them";
+      config.strength.particle_load_n
+          ? fmt::format(
+                "the given strengths x {:.6g} = the materials' AA normal bond {:.6g} N / the "
+                "crushing load {:.6g} N it stands for (the rule that made the bonds, "
+                "docs/mixture-model.md), per AA bond (normal = shear strength), drawn from h "
+                "truncated to [min, max] by inversion",
+                h_factor, aa_bond, *config.strength.particle_load_n)
+          : std::string(
+                "forces (N) as given, per AA bond (normal = shear strength), drawn from h "
+                "truncated to [min, max] by inversion; no resolution conversion");
 
   // ---- 4. breakable run ----------------------------------------------------------------------
   dem::Model breakable = lab::specimen_model(raster, mats, mo);

@@ -47,7 +47,9 @@ struct SpecimenConfig {
   double pixel_m = 1e-3;
   std::string geometry = "disk100";
   std::uint64_t seed = 7;
-  double area_fraction = 0.45;  // synthetic target
+  double area_fraction = 0.45;     // synthetic target
+  double void_fraction = 0.0;      // synthetic air voids (dem/specimen/synthetic.h)
+  double touch_probability = 0.0;  // synthetic stone-on-stone contacts
 };
 
 struct StrengthConfig {
@@ -56,6 +58,11 @@ struct StrengthConfig {
   // Table 5.5 parameters (N); with lab_csv, min/max optional (sample range by default).
   double mean_n = 0.0, sd_n = 0.0;
   std::optional<double> min_n, max_n;
+  /// The single-particle crushing load (N) that the materials' AA bonds stand for (seed table 5.4,
+  /// the particle and shares conventions, docs/mixture-model.md). Given, every strength of h (N)
+  /// is multiplied by (the materials' AA normal bond at the specimen's resolution) / this: the
+  /// rule that made the bonds from the crushing load. Absent: h is applied as given.
+  std::optional<double> particle_load_n;
   std::uint64_t seed = 11;
 };
 
