@@ -227,14 +227,83 @@ TEST_CASE("bad analysis options are refused with one line and exit code 2", "[cl
   struct Case {
     std::string args, needle;
   };
-  for (const Case& c : {Case{"blend --percents 0,120 --out x", "--percents"},
-                        Case{"blend --repeats 0 --out x", "--repeats"},
-                        Case{"forces --aggregate nocolon --out x", "--aggregate"},
-                        Case{"variability --distribution normal:mu=1 --out x", "--distribution"},
-                        Case{"cracks --mixture =x --out x", "--mixture"},
-                        Case{"cracks --pixel-mm -1 --out x", "--pixel-mm"}}) {
+  for (const Case& c :
+       {Case{"blend --percents 0,120 --out x", "--percents"},
+        Case{"blend --repeats 0 --out x", "--repeats"},
+        Case{"forces --aggregate nocolon --out x", "--aggregate"},
+        Case{"variability --distribution normal:mu=1 --out x", "--distribution"},
+        Case{"cracks --mixture =x --out x", "--mixture"},
+        Case{"cracks --pixel-mm -1 --out x", "--pixel-mm"},
+        Case{"cracks --aggregates basalt --out x", "basalt"},
+        Case{"cracks --convention rock --out x", "--convention"},
+        Case{"cracks --pixel-mm 3 --out x", "no default mixture has a shares preset"},
+        Case{"blend --seed-table 4.3 --out x", "--seed-table"},
+        Case{"blend --ratios 2 --soft-materials aggregate-soft_limestone-shares "
+             "--out x",
+             "--ratios"},
+        Case{"blend --ratios 0 --out x", "--ratios"}}) {
     require_refused(c.args, c.needle, dir.path());
   }
+}
+
+TEST_CASE(
+    "the default mixtures are the aggregate's table 3.3 rows with a preset calibrated at the pixel "
+    "size, each on its own preset",
+    "[cli]") {
+  // Seed table 3.3 has hard limestone in CMHB-C, Superpave-C and PFC; data/materials/presets has
+  // the shares-convention CMHB-C and Superpave-C at 2 mm and no PFC (docs/mixture-model.md). 200
+  // steps at 50 mm/s check the set-up only.
+  ScratchDir dir;
+  const auto r = run_mixlab(
+      "cracks --max-steps 200 --velocity-mm-s 50 --out '" + (dir.path() / "c").string() + "'",
+      dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("note: left out hard_limestone PFC: no preset hard_limestone-PFC-shares "
+                   "calibrated at 2 mm") != std::string::npos);
+  const json run = json::parse(read_text(dir.path() / "c" / "run.json"));
+  const json& m = run["config"]["mixtures"];
+  REQUIRE(m.size() == 2);
+  CHECK(m[0]["label"] == "cmhb-c");
+  CHECK(
+      m[0]["materials"].get<std::string>().ends_with("/mixture-hard_limestone-CMHB-C-shares.toml"));
+  CHECK(m[1]["label"] == "superpave-c");
+  CHECK(m[1]["materials"].get<std::string>().ends_with(
+      "/mixture-hard_limestone-Superpave-C-shares.toml"));
+  // The design volumetrics of data/gradations/volumetrics.csv, stone contacts included.
+  CHECK(m[1]["specimen"].get<std::string>().ends_with(
+      ",pixel_mm=2,seed=1,area_fraction=0.45,void_fraction=0.04,touch=0.5"));
+  // The cores convention names its presets without a tag.
+  const auto cores =
+      run_mixlab("cracks --convention cores --max-steps 200 --velocity-mm-s 50 --out '" +
+                     (dir.path() / "k").string() + "'",
+                 dir.path());
+  REQUIRE(cores.exit_code == 0);
+  const json kr = json::parse(read_text(dir.path() / "k" / "run.json"));
+  CHECK(kr["config"]["mixtures"][1]["materials"].get<std::string>().ends_with(
+      "/mixture-hard_limestone-Superpave-C.toml"));
+}
+
+TEST_CASE("variability draws each aggregate's AA bonds with its single-particle CoV by default",
+          "[cli]") {
+  // Seed table 5.4: hard limestone sd 76 N over mean 171 N; sandstone 68 / 145. 100 steps per
+  // run check the set-up only.
+  ScratchDir dir;
+  const auto r = run_mixlab(
+      "variability --aggregates hard_limestone,sandstone --repeats 1 --max-steps 100 "
+      "--velocity-mm-s 50 --quiet --json --out '" +
+          (dir.path() / "v").string() + "'",
+      dir.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["multiplier"]["hard_limestone-superpave-c"]["parameters"]["sd"].get<double>() ==
+        Approx(76.0 / 171.0).epsilon(1e-15));
+  CHECK(j["multiplier"]["sandstone-type-d"]["parameters"]["sd"].get<double>() ==
+        Approx(68.0 / 145.0).epsilon(1e-15));
+  // Each default mixture is set beside its own table 3.3 strength.
+  for (const auto& m : j["mixtures"])
+    if (m["mixture"] == "sandstone-type-d") CHECK(m["lab_mean_kPa"] == 1427.0);
 }
 
 TEST_CASE(
