@@ -612,16 +612,18 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
   struct Evaluation {
     double factor, stiffness;
     std::vector<double> strengths;
+    std::vector<std::array<std::size_t, 3>> broken_at_peak;
   };
   std::vector<Evaluation> evaluations;
   const auto strength_of = [&](double factor) {
-    Evaluation e{factor, 0.0, {}};
+    Evaluation e{factor, 0.0, {}, {}};
     double sum = 0.0;
     bool valid = true;  // every specimen reached the post-peak drop
     for (const specimen::Raster& mixture : mixtures) {
       const LabResult r = run_test(mixture, scaled(factor), LabTest::idt, options.thickness_m, 1.0,
                                    options.idt, 0.0);
       e.strengths.push_back(r.strength);
+      e.broken_at_peak.push_back(r.curve[r.peak_index].broken);
       sum += r.strength;
       e.stiffness += r.stiffness;
       valid = valid && r.outcome == Outcome::post_peak_drop;
@@ -637,7 +639,8 @@ MatrixCalibration calibrate_matrix(const std::vector<specimen::Raster>& mixtures
   out.strength = out.search.response;
   for (const Evaluation& e : evaluations)
     if (e.factor == out.search.parameter)
-      out.stiffness = e.stiffness, out.specimen_strengths = e.strengths;
+      out.stiffness = e.stiffness, out.specimen_strengths = e.strengths,
+      out.specimen_broken_at_peak = e.broken_at_peak;
   out.materials = scaled(out.search.parameter > 0.0 ? out.search.parameter : 1.0);
   return out;
 }

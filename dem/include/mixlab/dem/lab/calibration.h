@@ -37,6 +37,7 @@
 //
 // Nothing here prints: progress goes through the callbacks. A search that does not meet its
 // tolerance returns a status saying why, with the best point found; it never reports a match.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -302,6 +303,11 @@ struct MatrixCalibration {
   double stiffness = 0.0;  // N/m, IDT stiffness (linear part) of that run (mean likewise)
   /// Pa, the IDT strength of each specimen at the factor found, in the order given.
   std::vector<double> specimen_strengths;
+  /// The broken AA, MM and AM bonds (indexed like ContactType) of each specimen at its IDT peak at
+  /// the factor found: the loading curve's record at the peak (LoadPoint::broken), the counts of
+  /// LabResult::failure_at_peak's by_type without its stage re-run (the bonds of [stone_contacts],
+  /// which failure_at_peak counts apart, are AA here).
+  std::vector<std::array<std::size_t, 3>> specimen_broken_at_peak;
   std::string reason;
 };
 
