@@ -14,9 +14,13 @@
 //   mixlab calibrate cores --materials aggregate-granite.NOT-CALIBRATED.toml --friction 0.7
 //     the strength cores of one point over several vacancy seeds: per-seed UCS, tensile strength
 //     and their ratio, and the ratio of the means (how a lever moves the material's ratio).
+//   mixlab calibrate particle: the particle-convention aggregate. What the subcommands share:
+//     cmd_lab_calibrate.h.
 //
 // One line per iteration on stdout (stderr with --json). A target that is not met ends the
 // command with exit code 1, the best values achieved and the reason; no preset is written then.
+#include "cmd_lab_calibrate.h"
+
 #include "cmd_lab_shared.h"
 
 #include <algorithm>
@@ -46,49 +50,28 @@ namespace mixlab::apps {
 namespace lab = mixlab::dem::lab;
 using nlohmann::json;
 
-namespace {
+namespace calibrate {
 
-struct CalibrateArgs {
-  std::string lab_row;
-  std::string lab_table;
-  std::string materials;
-  double pixel_mm = 1.0;
-  double thickness_mm = 50.0;
-  double vacancy_fraction = 0.05;
-  std::uint64_t seed = 1;
-  std::size_t strength_seeds = 1;  // core pairs per strength evaluation (seeds seed, seed + 1, ...)
-  double start_shear_ratio = 2.0;  // s/n at the first strength evaluation
-  double tolerance = 0.02;
-  std::size_t max_iterations = 12;
-  double ucs_velocity_mm_s = 30.5;        // seed figure 3.2a
-  double brazilian_velocity_mm_s = 51.0;  // seed figure 3.2b
-  std::size_t max_steps = 400000;
-  // matrix
-  std::string mixture;
-  std::string aggregate;
-  std::string aggregate_preset;
-  std::string gradation;
-  std::string idt_table;
-  // 3.125 mm/s: where the 2 mm Superpave-C IDT peak has converged on flat strips (docs/lab.md,
-  // "Rate studies": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
-  // rate the shipped mixture preset was calibrated at.
-  double idt_velocity_mm_s = 3.125;
-  double idt_fast_velocity_mm_s = 0.0;  // quiet-interval loading of the IDT runs; 0 = off
-  std::size_t quiet_steps = 1000;
-  std::uint64_t specimen_seed = 7;
-  std::size_t specimen_seeds = 1;  // IDT specimens per evaluation (seeds specimen_seed, + 1, ...)
-  double area_fraction = 0.45;     // of the synthetic specimen (data/gradations/volumetrics.csv)
-  double void_fraction = 0.0;      // air voids of the synthetic specimen
-  double touch = 0.0;              // share of grains slid into stone-on-stone contact (synthetic.h)
-  std::string out;
-  bool json = false;
-  bool quiet = false;
-};
+namespace {
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
+
+// The raw line of `table` whose first cell is `key` (for the note of a row without values).
+std::string row_note(const std::string& table, const std::string& key) {
+  std::ifstream in(table);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + ",", 0) == 0) {
+      const auto comma = line.rfind(',');
+      return line.substr(comma + 1);
+    }
+  return {};
+}
+
+}  // namespace
 
 void check_common(const CalibrateArgs& a) {
   if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
@@ -111,19 +94,6 @@ void check_common(const CalibrateArgs& a) {
                       a.pixel_mm * 1e-3, true);
 }
 
-// The raw line of `table` whose first cell is `key` (for the note of a row without values).
-std::string row_note(const std::string& table, const std::string& key) {
-  std::ifstream in(table);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + ",", 0) == 0) {
-      const auto comma = line.rfind(',');
-      return line.substr(comma + 1);
-    }
-  return {};
-}
-
-// The same, required: std::invalid_argument naming `option`, the table and its note otherwise.
 double lab_value(const std::string& table, const std::string& key_column, const std::string& row,
                  const std::string& column, const std::string& option) {
   std::vector<std::string> rows;
@@ -143,18 +113,6 @@ json scale_step_json(const lab::ScaleStep& s) {
           {"relative_error", s.relative_error}};
 }
 
-json strength_step_json(const lab::StrengthStep& s) {
-  return {{"iteration", s.iteration},
-          {"bond_normal_N", s.bond_normal},
-          {"bond_shear_N", s.bond_shear},
-          {"ucs_Pa", s.response.compressive},
-          {"tensile_Pa", s.response.tensile},
-          {"ucs_failed", s.response.compressive_failed},
-          {"tensile_failed", s.response.tensile_failed},
-          {"ucs_relative_error", s.compressive_error},
-          {"tensile_relative_error", s.tensile_error}};
-}
-
 std::FILE* log_stream(const CalibrateArgs& a) {
   return a.json ? stderr : stdout;
 }
@@ -171,14 +129,155 @@ lab::LabOptions lab_options(const CalibrateArgs& a, double velocity_mm_s) {
   return o;
 }
 
-// The materials text with the calibration record appended to its [calibration] table as comments
-// (the materials reader accepts only pixel_mm and thickness_mm there; calibration.json has the
-// full record).
 std::string preset_text(const dem::Materials& m, const std::vector<std::string>& header,
                         const std::vector<std::string>& record) {
   std::string text = lab::materials_toml(m, header);
   for (const auto& line : record) text += "# " + line + "\n";
   return text;
+}
+
+double mixture_idt_target(const CalibrateArgs& a, std::string* table_used) {
+  const std::string table =
+      a.idt_table.empty() ? (data_dir() / "seed-tables" / "table_3_3_mixture_idt.csv").string()
+                          : a.idt_table;
+  if (table_used) *table_used = table;
+  // The table has two key columns: find the (aggregate, mixture) row.
+  CsvColumnOptions co;
+  co.group_column = "aggregate";
+  const CsvColumn strengths = read_csv_column(table, "idt_tensile_strength_kPa", co);
+  std::vector<std::string> mixtures;
+  {
+    // fast-cpp-csv-parser reads numbers only through read_csv_column: take the mixture column
+    // from the text, row by row in the same order.
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      mixtures.push_back(line.substr(c1 + 1, c2 - c1 - 1));
+    }
+  }
+  double target = 0.0;
+  std::string available;
+  for (std::size_t k = 0; k < strengths.values.size() && k < mixtures.size(); ++k) {
+    if (strengths.groups[k] == a.aggregate && mixtures[k] == a.mixture)
+      target = strengths.values[k] * 1e3;
+    if (strengths.groups[k] == a.aggregate)
+      available += (available.empty() ? "" : ", ") + mixtures[k];
+  }
+  if (!(target > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "--mixture {} --aggregate {}: {} has no such row (mixtures for {}: {})", a.mixture,
+        a.aggregate, table, a.aggregate, available.empty() ? "none" : available));
+  return target;
+}
+
+std::string mixture_gradation(const CalibrateArgs& a) {
+  const std::string gradation =
+      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string()
+                          : a.gradation;
+  if (!std::filesystem::exists(gradation))
+    throw std::invalid_argument(
+        fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
+  return gradation;
+}
+
+std::string synthetic_text(const CalibrateArgs& a, const std::string& gradation,
+                           std::uint64_t seed) {
+  std::string text =
+      fmt::format("synthetic:gradation={},pixel_mm={},seed={}", gradation, a.pixel_mm, seed);
+  // Only when asked, so a default calibration names (and rebuilds) the same specimen as before.
+  if (a.area_fraction != 0.45 || a.void_fraction != 0.0)
+    text += fmt::format(",area_fraction={},void_fraction={}", a.area_fraction, a.void_fraction);
+  if (a.touch != 0.0) text += fmt::format(",touch={}", a.touch);
+  return text;
+}
+
+ParticleAggregate particle_aggregate(const ParticleArgs& a) {
+  const std::string particles =
+      a.particle_table.empty()
+          ? (data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv").string()
+          : a.particle_table;
+  const std::string cores =
+      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
+                          : a.lab_table;
+  ParticleAggregate p;
+  p.crushing_load_N = lab_value(particles, "aggregate", a.lab_row, "sample_mean", "--lab-row");
+  p.core_tensile_Pa = 1e3 * lab_value(cores, "aggregate", a.reference_row, "tensile_strength_kPa",
+                                      "--reference-row");
+  p.reference_file = resolve_materials(a.reference_preset, a.pixel_mm).string();
+  const dem::Materials reference = dem::load_materials(p.reference_file);
+  if (!(a.multiple > 0.0 && std::isfinite(a.multiple)))
+    throw std::invalid_argument(fmt::format("--multiple is {}, but must be > 0", a.multiple));
+  p.particle_tensile_Pa =
+      a.multiple * lab::particle_tensile_strength(p.crushing_load_N, a.particle_size_mm * 1e-3);
+  dem::Materials m = lab::with_particle_strength(reference, p.core_tensile_Pa,
+                                                 p.particle_tensile_Pa, &p.strength_factor);
+  // Moduli of table 3.2 (MPa); gravel has none.
+  const double e_ref = find_table_value(cores, "aggregate", a.reference_row, "modulus_MPa")
+                           .value_or(0.0),
+               e_row = find_table_value(cores, "aggregate", a.lab_row, "modulus_MPa").value_or(0.0);
+  p.row_has_modulus = e_row > 0.0;
+  p.stiffness_factor = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
+  const auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
+  // The ball stiffnesses scaled, the contact rows' series stiffnesses derived from them.
+  p.materials = lab::with_phase_stiffness(m, dem::Phase::aggregate, agg.kn * p.stiffness_factor,
+                                          agg.ks * p.stiffness_factor);
+  return p;
+}
+
+void add_specimen_options(CLI::App* m, CalibrateArgs& a) {
+  m->add_option("--gradation", a.gradation, "gradation CSV (default data/gradations/<mixture>.csv)")
+      ->check(CLI::ExistingFile);
+  m->add_option("--idt-table", a.idt_table,
+                "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
+      ->check(CLI::ExistingFile);
+  m->add_option("--specimen-seed", a.specimen_seed, "seed of the synthetic specimen")
+      ->capture_default_str();
+  m->add_option("--area-fraction", a.area_fraction,
+                "aggregate area fraction of the synthetic specimen")
+      ->capture_default_str();
+  m->add_option(
+       "--touch", a.touch,
+       "share of the synthetic specimen's grains slid into stone-on-stone contact, in [0, 1]")
+      ->capture_default_str();
+  m->add_option("--void-fraction", a.void_fraction,
+                "air voids of the synthetic specimen (share of its area; PFC about 0.20)")
+      ->capture_default_str();
+  m->add_option("--velocity-mm-s", a.idt_velocity_mm_s, "IDT strip velocity")
+      ->capture_default_str();
+}
+
+void add_common_options(CLI::App* c, CalibrateArgs& a) {
+  c->add_option("--pixel-mm", a.pixel_mm, "disk diameter of the specimens")->capture_default_str();
+  c->add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness")->capture_default_str();
+  c->add_option("--tolerance", a.tolerance, "relative tolerance on each target")
+      ->capture_default_str();
+  c->add_option("--max-iterations", a.max_iterations, "evaluations per search")
+      ->capture_default_str();
+  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")
+      ->capture_default_str();
+  c->add_option("--out", a.out, "output folder (default out/calibrate-<kind>-<timestamp>)");
+  c->add_flag("--json", a.json, "print the result as JSON on stdout (iterations go to stderr)");
+  c->add_flag("--quiet", a.quiet, "do not print the iterations");
+}
+}  // namespace calibrate
+
+namespace {
+
+using namespace calibrate;
+
+json strength_step_json(const lab::StrengthStep& s) {
+  return {{"iteration", s.iteration},
+          {"bond_normal_N", s.bond_normal},
+          {"bond_shear_N", s.bond_shear},
+          {"ucs_Pa", s.response.compressive},
+          {"tensile_Pa", s.response.tensile},
+          {"ucs_failed", s.response.compressive_failed},
+          {"tensile_failed", s.response.tensile_failed},
+          {"ucs_relative_error", s.compressive_error},
+          {"tensile_relative_error", s.tensile_error}};
 }
 
 void run_calibrate_aggregate(const CalibrateArgs& a) {
@@ -398,44 +497,9 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
     throw std::invalid_argument(
         "calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
-  const std::string table =
-      a.idt_table.empty() ? (data_dir() / "seed-tables" / "table_3_3_mixture_idt.csv").string()
-                          : a.idt_table;
-  // The table has two key columns: find the (aggregate, mixture) row.
-  CsvColumnOptions co;
-  co.group_column = "aggregate";
-  const CsvColumn strengths = read_csv_column(table, "idt_tensile_strength_kPa", co);
-  std::vector<std::string> mixtures;
-  {
-    // fast-cpp-csv-parser reads numbers only through read_csv_column: take the mixture column
-    // from the text, row by row in the same order.
-    std::ifstream in(table);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
-      mixtures.push_back(line.substr(c1 + 1, c2 - c1 - 1));
-    }
-  }
-  double target = 0.0;
-  std::string available;
-  for (std::size_t k = 0; k < strengths.values.size() && k < mixtures.size(); ++k) {
-    if (strengths.groups[k] == a.aggregate && mixtures[k] == a.mixture)
-      target = strengths.values[k] * 1e3;
-    if (strengths.groups[k] == a.aggregate)
-      available += (available.empty() ? "" : ", ") + mixtures[k];
-  }
-  if (!(target > 0.0))
-    throw std::invalid_argument(fmt::format(
-        "--mixture {} --aggregate {}: {} has no such row (mixtures for {}: {})", a.mixture,
-        a.aggregate, table, a.aggregate, available.empty() ? "none" : available));
-  const std::string gradation =
-      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string()
-                          : a.gradation;
-  if (!std::filesystem::exists(gradation))
-    throw std::invalid_argument(
-        fmt::format("--gradation {}: file not found (give --gradation FILE)", gradation));
+  std::string table;
+  const double target = mixture_idt_target(a, &table);
+  const std::string gradation = mixture_gradation(a);
   const std::string mixture_start =
       a.materials.empty()
           ? (data_dir() / "materials" / "presets" / "mixture-hard_limestone.toml").string()
@@ -443,15 +507,7 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   if (a.specimen_seeds < 1 || a.specimen_seeds > 64)
     throw std::invalid_argument(
         fmt::format("--specimen-seeds is {}, but must be in [1, 64]", a.specimen_seeds));
-  const auto text_of_seed = [&](std::uint64_t seed) {
-    std::string text =
-        fmt::format("synthetic:gradation={},pixel_mm={},seed={}", gradation, a.pixel_mm, seed);
-    // Only when asked, so a default calibration names (and rebuilds) the same specimen as before.
-    if (a.area_fraction != 0.45 || a.void_fraction != 0.0)
-      text += fmt::format(",area_fraction={},void_fraction={}", a.area_fraction, a.void_fraction);
-    if (a.touch != 0.0) text += fmt::format(",touch={}", a.touch);
-    return text;
-  };
+  const auto text_of_seed = [&](std::uint64_t seed) { return synthetic_text(a, gradation, seed); };
   const std::string specimen_text = text_of_seed(a.specimen_seed);
   LabSpecimen specimen = make_specimen(specimen_text, lab::LabTest::idt);
   std::vector<dem::specimen::Raster> rasters{specimen.raster};
@@ -779,65 +835,20 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.json) fmt::print("{}", to_json_text(summary));
 }
 
-// mixlab calibrate particle: an aggregate preset in the particle convention
-// (docs/mixture-model.md). The lattice law (stiffness per modulus, shear/normal bond ratio, bonds
-// per MPa of tensile strength) is that of a core-calibrated reference aggregate; the row's AA bonds
-// are the reference's x sigma_p(row) / sigma_core(reference) (lab::with_particle_strength, sigma_p
-// = F / d^2 of the row's single-particle crushing load, table 5.4) and its stiffnesses the
-// reference's x E(row) / E(reference) (table 3.2; kept where the row has no modulus, as gravel).
-struct ParticleArgs {
-  std::string lab_row;
-  std::string reference_preset = "aggregate-hard_limestone";
-  std::string reference_row = "hard_limestone";
-  double pixel_mm = 2.0;       // resolves a preset name; a file is used at its own resolution
-  std::string particle_table;  // default data/seed-tables/table_5_4_single_particle_strength.csv
-  std::string lab_table;       // default data/seed-tables/table_3_2_aggregate_lab.csv
-  // The seed's particles pass the 1/2 in. (12.5 mm) sieve and are retained on the 3/8 in.
-  // (9.5 mm) one; their size is taken as the geometric mean of the two, 10.9 mm.
-  double particle_size_mm = 10.897247358851684;
-  // The aggregate's tensile strength is multiple x F / d^2; a preset made with multiple != 1 is a
-  // convention of its own, named by `tag` ("shares": the multiple fitted to the seed's crack
-  // shares).
-  double multiple = 1.0;
-  std::string tag = "particle";
-  std::string out;
-  bool json = false;
-};
-
+// mixlab calibrate particle: an aggregate preset in the particle convention (ParticleArgs in
+// cmd_lab_calibrate.h), written as aggregate-<row>-<tag>.toml.
 void run_calibrate_particle(const ParticleArgs& a) {
-  const std::string particles =
-      a.particle_table.empty()
-          ? (data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv").string()
-          : a.particle_table;
-  const std::string cores =
-      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
-                          : a.lab_table;
-  const double load_N = lab_value(particles, "aggregate", a.lab_row, "sample_mean", "--lab-row");
-  const double core_tensile = 1e3 * lab_value(cores, "aggregate", a.reference_row,
-                                              "tensile_strength_kPa", "--reference-row");
-  const std::string reference_file = resolve_materials(a.reference_preset, a.pixel_mm).string();
-  const dem::Materials reference = dem::load_materials(reference_file);
-  if (!(a.multiple > 0.0 && std::isfinite(a.multiple)))
-    throw std::invalid_argument(fmt::format("--multiple is {}, but must be > 0", a.multiple));
   if (a.tag.empty() || a.tag.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos ||
       (a.multiple != 1.0) == (a.tag == "particle"))
     throw std::invalid_argument(fmt::format(
         "--tag is '{}': lower-case letters, 'particle' exactly when --multiple is 1 (it is {})",
         a.tag, a.multiple));
-  const double particle_tensile =
-      a.multiple * lab::particle_tensile_strength(load_N, a.particle_size_mm * 1e-3);
-  double factor = 1.0;
-  dem::Materials m =
-      lab::with_particle_strength(reference, core_tensile, particle_tensile, &factor);
-  // Moduli of table 3.2 (MPa); gravel has none.
-  const double e_ref = find_table_value(cores, "aggregate", a.reference_row, "modulus_MPa")
-                           .value_or(0.0),
-               e_row = find_table_value(cores, "aggregate", a.lab_row, "modulus_MPa").value_or(0.0);
-  const double stiffness = e_ref > 0.0 && e_row > 0.0 ? e_row / e_ref : 1.0;
-  auto& agg = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
-  agg.kn *= stiffness;
-  agg.ks *= stiffness;
-  // The contact stiffnesses are the balls' series values, derived again when the file is read.
+  const ParticleAggregate p = particle_aggregate(a);
+  const dem::Materials& m = p.materials;
+  const double load_N = p.crushing_load_N, core_tensile = p.core_tensile_Pa;
+  const double particle_tensile = p.particle_tensile_Pa, factor = p.strength_factor;
+  const double stiffness = p.stiffness_factor;
+  const std::string& reference_file = p.reference_file;
   const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
   const std::vector<std::string> header{
       fmt::format(
@@ -854,8 +865,9 @@ void run_calibrate_particle(const ParticleArgs& a) {
           core_tensile * 1e-6),
       fmt::format("AA bonds = the reference's x {:.6g}; stiffness = the reference's x {:.6g} ({}).",
                   factor, stiffness,
-                  stiffness != 1.0 || e_row > 0.0 ? "table 3.2 modulus ratio"
-                                                  : "no modulus in table 3.2: the reference's"),
+                  stiffness != 1.0 || p.row_has_modulus
+                      ? "table 3.2 modulus ratio"
+                      : "no modulus in table 3.2: the reference's"),
       "Rock cores of this file are NOT at table 3.2's strengths: this convention matches the "
       "single-particle test instead."};
   const std::filesystem::path out =
@@ -892,20 +904,6 @@ void run_calibrate_particle(const ParticleArgs& a) {
         a.lab_row, particle_tensile * 1e-6, core_tensile * 1e-6, factor, aa.bond_normal,
         aa.bond_shear, stiffness, (out / name).string());
   }
-}
-
-void add_common_options(CLI::App* c, CalibrateArgs& a) {
-  c->add_option("--pixel-mm", a.pixel_mm, "disk diameter of the specimens")->capture_default_str();
-  c->add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness")->capture_default_str();
-  c->add_option("--tolerance", a.tolerance, "relative tolerance on each target")
-      ->capture_default_str();
-  c->add_option("--max-iterations", a.max_iterations, "evaluations per search")
-      ->capture_default_str();
-  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")
-      ->capture_default_str();
-  c->add_option("--out", a.out, "output folder (default out/calibrate-<kind>-<timestamp>)");
-  c->add_flag("--json", a.json, "print the result as JSON on stdout (iterations go to stderr)");
-  c->add_flag("--quiet", a.quiet, "do not print the iterations");
 }
 
 }  // namespace
@@ -984,32 +982,13 @@ void add_calibrate_command(CLI::App& app) {
        "--aggregate-preset", mx->aggregate_preset,
        "calibrated aggregate: a TOML file or a preset name (e.g. aggregate-hard_limestone)")
       ->required();
-  m->add_option("--gradation", mx->gradation,
-                "gradation CSV (default data/gradations/<mixture>.csv)")
-      ->check(CLI::ExistingFile);
   m->add_option("--materials", mx->materials,
                 "mixture start (matrix, interface, wall): a TOML file or a preset name (default "
                 "presets/mixture-hard_limestone.toml)");
-  m->add_option("--idt-table", mx->idt_table,
-                "IDT table (default data/seed-tables/table_3_3_mixture_idt.csv)")
-      ->check(CLI::ExistingFile);
-  m->add_option("--specimen-seed", mx->specimen_seed, "seed of the synthetic specimen")
-      ->capture_default_str();
+  add_specimen_options(m, *mx);
   m->add_option("--specimen-seeds", mx->specimen_seeds,
                 "specimens per evaluation, seeds --specimen-seed and the next ones; their mean IDT "
                 "strength is matched")
-      ->capture_default_str();
-  m->add_option("--area-fraction", mx->area_fraction,
-                "aggregate area fraction of the synthetic specimen")
-      ->capture_default_str();
-  m->add_option(
-       "--touch", mx->touch,
-       "share of the synthetic specimen's grains slid into stone-on-stone contact, in [0, 1]")
-      ->capture_default_str();
-  m->add_option("--void-fraction", mx->void_fraction,
-                "air voids of the synthetic specimen (share of its area; PFC about 0.20)")
-      ->capture_default_str();
-  m->add_option("--velocity-mm-s", mx->idt_velocity_mm_s, "IDT strip velocity")
       ->capture_default_str();
   m->add_option(
        "--fast-velocity-mm-s", mx->idt_fast_velocity_mm_s,
