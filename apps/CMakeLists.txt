@@ -51,6 +51,7 @@ add_library(mixlab_commands STATIC
   # virtual lab tests and calibration on specimens (dem lab)
   cmd_lab.cpp
   cmd_lab_calibrate.cpp
+  cmd_calibrate_shares.cpp
   cmd_lab_bench.cpp
   # workflows that combine the modules: verify, report, demo (apps/workflows)
   cmd_verify.cpp

@@ -14,8 +14,8 @@
 //   mixlab calibrate cores --materials aggregate-granite.NOT-CALIBRATED.toml --friction 0.7
 //     the strength cores of one point over several vacancy seeds: per-seed UCS, tensile strength
 //     and their ratio, and the ratio of the means (how a lever moves the material's ratio).
-//   mixlab calibrate particle: the particle-convention aggregate. What the subcommands share:
-//     cmd_lab_calibrate.h.
+//   mixlab calibrate particle / shares: the particle-convention aggregate; the crack-shares grid
+//     (apps/cmd_calibrate_shares.cpp). What they share with matrix: cmd_lab_calibrate.h.
 //
 // One line per iteration on stdout (stderr with --json). A target that is not met ends the
 // command with exit code 1, the best values achieved and the reason; no preset is written then.
@@ -1050,6 +1050,8 @@ void add_calibrate_command(CLI::App& app) {
     if (grain_factor->count() > 0) co->grain_bond_factor = (*given)[4];
     run_calibrate_cores(*co);
   });
+
+  calibrate::add_calibrate_shares_command(*cal);
 }
 
 }  // namespace mixlab::apps

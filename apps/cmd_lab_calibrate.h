@@ -1,7 +1,7 @@
 #pragma once
 // What the calibrate subcommands share (apps/cmd_lab_calibrate.cpp: aggregate, matrix, cores,
-// particle): the options of the mixture calibrations, the lab-table look-ups, the
-// particle-convention aggregate and the preset text.
+// particle; apps/cmd_calibrate_shares.cpp: shares): the options of the mixture calibrations, the
+// lab-table look-ups, the particle-convention aggregate and the preset text.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -131,7 +131,10 @@ struct ParticleAggregate {
 };
 
 /// The aggregate of `calibrate particle` (std::invalid_argument for a row the tables lack or a
-/// multiple not > 0).
+/// multiple not > 0). `calibrate particle` writes it; `calibrate shares` uses it for each k.
 ParticleAggregate particle_aggregate(const ParticleArgs& a);
+
+/// mixlab calibrate shares (apps/cmd_calibrate_shares.cpp).
+void add_calibrate_shares_command(CLI::App& calibrate);
 
 }  // namespace mixlab::apps::calibrate
