@@ -1,19 +1,22 @@
 // The calibration searches (calibration.h): first on closed-form responses, where the answer is
 // known exactly, then on small DEM cores (2 mm pixels: 625-disk UCS, 489-disk Brazilian), then the
-// CLI's exit codes.
+// CLI's exit codes; last the crack-shares grid (crack_shares.h, `calibrate shares`).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 #include "mixlab/dem/lab/calibration.h"
+#include "mixlab/dem/lab/crack_shares.h"
 #include "mixlab/dem/lab/specimen_model.h"
 
 namespace lab = mixlab::dem::lab;
@@ -877,6 +880,155 @@ TEST_CASE("At 1 mm calibrate particle scales the 1 mm core preset, not the 2 mm 
   const auto shipped = mixlab::dem::load_materials(
       std::string(MIXLAB_SOURCE_DIR) +
       "/data/materials/presets/aggregate-hard_limestone-shares-1mm.toml");
+  CHECK(written.contacts[ContactType::aggregate_aggregate].bond_normal ==
+        shipped.contacts[ContactType::aggregate_aggregate].bond_normal);
+}
+
+// ---- the crack-shares grid (crack_shares.h, `mixlab calibrate shares`) -------------------------
+
+TEST_CASE("crack_shares gives each contact type's percent of the bonds broken at the peak",
+          "[dem]") {
+  // The shipped hard-limestone Superpave-C shares preset breaks 24 MM, 16 AM and 1 AA bonds at its
+  // IDT peak (docs/mixture-model.md "The shares convention"): 59 / 39 / 2 %.
+  const lab::CrackShares s = lab::crack_shares({1, 24, 16});  // AA, MM, AM
+  CHECK(s.total == 41);
+  CHECK(s.matrix == Approx(100.0 * 24 / 41));
+  CHECK(s.interface == Approx(100.0 * 16 / 41));
+  CHECK(s.aggregate == Approx(100.0 * 1 / 41));
+  const lab::CrackShares none = lab::crack_shares({0, 0, 0});
+  CHECK(none.total == 0);
+  CHECK(none.matrix == 0.0);
+}
+
+TEST_CASE("shares_rms is the root mean square difference over the stated shares only", "[dem]") {
+  // The seed's hard-limestone Superpave-C split, 57 / 39 / 3 % (table 6); PFC states only
+  // matrix 69 and interface 28.
+  const lab::CrackShares s = lab::crack_shares({1, 24, 16});
+  const double dm = s.matrix - 57.0, di = s.interface - 39.0, da = s.aggregate - 3.0;
+  CHECK(lab::shares_rms(s, {57.0, 39.0, 3.0}) ==
+        Approx(std::sqrt((dm * dm + di * di + da * da) / 3.0)));
+  CHECK(lab::shares_rms(s, {69.0, 28.0, std::nullopt}) ==
+        Approx(std::sqrt((std::pow(s.matrix - 69.0, 2) + std::pow(s.interface - 28.0, 2)) / 2.0)));
+  CHECK(std::isinf(lab::shares_rms(lab::crack_shares({0, 0, 0}), {57.0, 39.0, 3.0})));
+  CHECK_THROWS_AS(lab::shares_rms(s, {}), lab::CalibrationInputError);
+}
+
+TEST_CASE("with_interface_ratio sets the AM bonds to r x the MM bonds and refuses r below 1",
+          "[dem]") {
+  // The start of the shares presets: data/materials/mixture-start-am-equal.toml (MM 25 / 50 N)
+  // with r = 1.5 is mixture-start-am-1.5.toml's AM 37.5 / 75 N, exactly.
+  const auto start = mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                                 "/data/materials/mixture-start-am-equal.toml");
+  const auto file = mixlab::dem::load_materials(std::string(MIXLAB_SOURCE_DIR) +
+                                                "/data/materials/mixture-start-am-1.5.toml");
+  const auto m = lab::with_interface_ratio(start, 1.5);
+  CHECK(m.contacts[ContactType::aggregate_matrix].bond_normal ==
+        file.contacts[ContactType::aggregate_matrix].bond_normal);
+  CHECK(m.contacts[ContactType::aggregate_matrix].bond_shear ==
+        file.contacts[ContactType::aggregate_matrix].bond_shear);
+  CHECK(m.contacts[ContactType::matrix_matrix].bond_normal == 25.0);
+  CHECK_THROWS_AS(lab::with_interface_ratio(start, 0.9), lab::CalibrationInputError);
+}
+
+namespace {
+const std::string shares_command =
+    "calibrate shares --mixture Superpave-C --aggregate hard_limestone ";
+}  // namespace
+
+TEST_CASE("calibrate shares refuses bad input with exit 2 and one line before any DEM run",
+          "[cli]") {
+  // Table 6 has no CMHB-C row for hard limestone; r < 1 contradicts the seed's interface
+  // stronger than its matrix; an empty grid; a non-number in --k-values.
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"calibrate shares --mixture CMHB-C --aggregate hard_limestone", "no crack split"},
+      {shares_command + "--r-values 1,0.8", "--r-values has 0.8"},
+      {shares_command + "--k-values ''", "--k-values"},
+      {shares_command + "--k-values 2,x", "--k-values"},
+      {shares_command + "--k-values 0", "--k-values has 0"}};
+  for (const auto& [args, says] : cases) {
+    CAPTURE(args);
+    const auto r = cli(args);
+    CHECK(r.exit_code == 2);
+    CHECK(mixlab::test::line_count(r.err) == 1);
+    CHECK(r.err.find(says) != std::string::npos);
+  }
+}
+
+TEST_CASE("calibrate shares on a 1 x 1 grid at 4 mm writes the preset, the CSV and the JSON",
+          "[cli]") {
+  // A coarse 4 mm specimen (seed 3, as the header test of calibrate matrix) at 25 mm/s: about a
+  // second. The figures are not checked here (the [slow] test pins the 2 mm point), only that the
+  // files are written and say the same.
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      shares_command +
+          "--pixel-mm 4 --velocity-mm-s 25 --specimen-seed 3 --area-fraction 0.5 "
+          "--void-fraction 0.03 --tolerance 0.05 --k-values 2 --r-values 1.5 --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  for (const char* column : {"k", "r", "MM_bond_N", "strength_kPa", "MM_%", "AM_%", "AA_%", "rms"})
+    CHECK(r.out.find(column) != std::string::npos);
+  CHECK(r.out.find("<- chosen") != std::string::npos);
+  const auto out = scratch.path() / "out";
+  const std::string csv = mixlab::test::read_file(out / "shares.csv");
+  CHECK(csv.rfind("k,r,status,MM_bond_normal_N,idt_strength_kPa,MM_pct,AM_pct,AA_pct,MM_broken,"
+                  "AM_broken,AA_broken,rms_points,chosen\n2,1.5,converged,",
+                  0) == 0);
+  std::ifstream in(out / "calibration.json");
+  const auto doc = nlohmann::json::parse(in);
+  REQUIRE(doc.at("points").size() == 1);
+  const auto& p = doc.at("points")[0];
+  CHECK(doc.at("chosen") == 0);
+  CHECK(doc.at("targets").at("shares_pct").at("matrix") == 57.0);
+  const auto& shares = p.at("shares_pct");
+  CHECK(shares.at("matrix").get<double>() + shares.at("interface").get<double>() +
+            shares.at("aggregate").get<double>() ==
+        Approx(100.0));
+  const auto preset =
+      mixlab::dem::load_materials(out / "mixture-hard_limestone-Superpave-C-shares.toml");
+  const auto& mm = preset.contacts[ContactType::matrix_matrix];
+  const auto& am = preset.contacts[ContactType::aggregate_matrix];
+  CHECK(mm.bond_normal == p.at("MM_bond_normal_N").get<double>());
+  CHECK(am.bond_normal == Approx(1.5 * mm.bond_normal).epsilon(1e-12));
+  const std::string text =
+      mixlab::test::read_file(out / "mixture-hard_limestone-Superpave-C-shares.toml");
+  CHECK(text.find("`mixlab calibrate shares --mixture Superpave-C") != std::string::npos);
+  CHECK(text.find("k = 2 ") != std::string::npos);
+  CHECK(text.find("r = 1.5 ") != std::string::npos);
+  CHECK(text.find("the lab's 57 / 39 / 3 %") != std::string::npos);
+}
+
+TEST_CASE(
+    "calibrate shares at k = 2, r = 1.5 reproduces the hand-made hard-limestone "
+    "Superpave-C shares preset",
+    "[cli][slow]") {
+  // A regression pin against the hand-run grid of docs/mixture-model.md "The shares convention"
+  // (calibrate particle --multiple 2 --tag shares, then calibrate matrix from
+  // mixture-start-am-1.5.toml, then lab idt): IDT 841.5 kPa and 24 / 16 / 1 MM / AM / AA bonds
+  // broken at the peak (59 / 39 / 2 %), the MM bond of the shipped
+  // data/materials/presets/mixture-hard_limestone-Superpave-C-shares.toml. About 15 s.
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      shares_command +
+          "--pixel-mm 2 --specimen-seed 1 --area-fraction 0.45 --void-fraction 0.04 --touch 0.5 "
+          "--k-values 2 --r-values 1.5 --quiet --json --out out",
+      scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  const auto& p = doc.at("points").at(0);
+  CHECK(p.at("status") == "converged");
+  CHECK(p.at("idt_strength_Pa").get<double>() == Approx(841.5e3).epsilon(1e-4));
+  CHECK(p.at("broken_at_peak").at("MM") == 24);
+  CHECK(p.at("broken_at_peak").at("AM") == 16);
+  CHECK(p.at("broken_at_peak").at("AA") == 1);
+  const auto shipped = mixlab::dem::load_materials(
+      std::string(MIXLAB_SOURCE_DIR) +
+      "/data/materials/presets/mixture-hard_limestone-Superpave-C-shares.toml");
+  const auto written = mixlab::dem::load_materials(
+      scratch.path() / "out" / "mixture-hard_limestone-Superpave-C-shares.toml");
+  const double shipped_mm = shipped.contacts[ContactType::matrix_matrix].bond_normal;
+  CHECK(written.contacts[ContactType::matrix_matrix].bond_normal ==
+        Approx(shipped_mm).epsilon(0.02));  // the calibration's tolerance
   CHECK(written.contacts[ContactType::aggregate_aggregate].bond_normal ==
         shipped.contacts[ContactType::aggregate_aggregate].bond_normal);
 }
