@@ -38,8 +38,8 @@ namespace {
 namespace lab = mixlab::dem::lab;
 using nlohmann::json;
 
-// A share the chosen point misses by more than this (percentage points), or a best rms above it,
-// is reported as a target the grid cannot meet.
+// A share the chosen point misses by more than this (percentage points) is reported as a target
+// the grid cannot meet; so is a best rms above it (which always has such a share).
 constexpr double share_tolerance_points = 5.0;
 
 struct SharesArgs {
