@@ -173,9 +173,10 @@ struct LabOptions {
   std::size_t confirm_records = 10;
   /// ... and for at least this fraction of the records up to the peak, in [0, 1). A skeleton of
   /// unbonded stone contacts rattles while it seats: on the touching CMHB-C (2 mm, seed 1) the
-  /// platen load swings by half its value with a period of about 3 000 steps, and one such swing
-  /// after an early break passed the 10-record rule at 13 % of the real peak (docs/lab.md).
-  double confirm_fraction = 0.1;
+  /// platen load swings by half its value with a period of about 3 000 steps, and after an early
+  /// aggregate break such a swing passed the 10-record rule at 8-13 % of the real peak; a tenth of
+  /// the records still let 4 of 14 runs with drawn aggregate strengths stop there (docs/lab.md).
+  double confirm_fraction = 0.25;
   std::size_t max_steps = 400000;
   bool stage_snapshots = true;
   double case_III_load = 2000.0;  // N
