@@ -7,6 +7,7 @@ mixlab_add_test(test_analyses
     ${CMAKE_CURRENT_SOURCE_DIR}/test_strength_field.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_cracks.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_analyses_cli.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_seed_effects.cpp
     ${PROJECT_SOURCE_DIR}/tests/cli/cli_runner.cpp
   LIBS mixlab_analyses mixlab::sweep)
 target_include_directories(test_analyses PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
