@@ -433,6 +433,9 @@ StageRun force_stage(const LabSetup& strong, const std::string& stage, double ta
                      std::size_t max_steps, const CommonArgs& a) {
   lab::LabOptions o = lab_options(a.velocity_mm_s, max_steps, true, 0);
   o.case_III_load = target;
+  // A strong model that breaks before the target is run again on stronger bonds; it must stop at
+  // its first drop, not load on past it (a later re-rise to the target would be a broken model).
+  o.confirm_fraction = 0.0;
   const lab::LabResult r = lab::run_lab_test(strong.model, lab::LabTest::idt,
                                              strong.specimen.size_m, strong.specimen.width_m, o);
   StageRun s{stage, target, std::nullopt};

@@ -348,6 +348,9 @@ TEST_CASE("A ninth-digit change of the velocity moves the split peak by less tha
   a.velocity = 0.1;
   b.velocity = 0.1 * (1.0 + 1e-9);
   a.stop_fraction = b.stop_fraction = 0.9;
+  // The 10 records alone, not a quarter of the loading as well: longer, the run goes on into the
+  // crushing re-rise, whose maximum is the second run's peak.
+  a.confirm_fraction = b.confirm_fraction = 0.0;
   a.stage_snapshots = b.stage_snapshots = false;
   const lab::LabResult ra = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, a);
   const lab::LabResult rb = lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, b);
