@@ -51,6 +51,28 @@ int broken_at_peak(const json& mixture, const char* type) {
   return mixture["stages"]["case_I_peak"]["broken"][type].get<int>();
 }
 
+// The checks both resolutions share: every table 3.3 row with a preset within the calibration
+// tolerance (validation), and aggregate bonds broken before the peak in every hard- and
+// soft-limestone mixture, more (as a share) in soft limestone (validation against the seed's
+// chapter VI finding). Returns the mixtures by label.
+std::map<std::string, json> check_defaults(const json& cracks) {
+  std::map<std::string, json> by;
+  for (const auto& m : cracks["mixtures"]) by[m["mixture"].get<std::string>()] = m;
+  for (const auto& [label, lab] : table_3_3) {
+    CAPTURE(label);
+    REQUIRE(by.count(label));
+    CHECK(std::abs(by[label]["strength_kPa"].get<double>() / lab - 1.0) < 0.025);
+  }
+  for (const char* g : {"cmhb-c", "superpave-c"}) {
+    const json& hard = by["hard_limestone-" + std::string(g)];
+    const json& soft = by["soft_limestone-" + std::string(g)];
+    CHECK(broken_at_peak(hard, "AA") > 0);
+    CHECK(broken_at_peak(soft, "AA") > 0);
+    CHECK(aa_share_at_peak(soft) > aa_share_at_peak(hard));
+  }
+  return by;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -60,23 +82,8 @@ TEST_CASE(
   ScratchDir dir;
   const json j = run_json("cracks --aggregates all", dir);
   REQUIRE(j["mixtures"].size() == table_3_3.size());
-  std::map<std::string, json> by;
-  for (const auto& m : j["mixtures"]) by[m["mixture"].get<std::string>()] = m;
-  for (const auto& [label, lab] : table_3_3) {
-    CAPTURE(label);
-    REQUIRE(by.count(label));
-    // Validation: the preset was calibrated to table 3.3 within 2 % on this specimen.
-    CHECK(std::abs(by[label]["strength_kPa"].get<double>() / lab - 1.0) < 0.025);
-  }
-  // Validation against the seed's finding (chapter VI: aggregate cracking in every hard- and
-  // soft-limestone mixture, more in soft limestone, little with gravel).
-  for (const char* g : {"cmhb-c", "superpave-c"}) {
-    const json& hard = by["hard_limestone-" + std::string(g)];
-    const json& soft = by["soft_limestone-" + std::string(g)];
-    CHECK(broken_at_peak(hard, "AA") > 0);
-    CHECK(broken_at_peak(soft, "AA") > 0);
-    CHECK(aa_share_at_peak(soft) > aa_share_at_peak(hard));
-  }
+  std::map<std::string, json> by = check_defaults(j);
+  // Little aggregate cracking with gravel (the seed's finding).
   for (const char* g : {"cmhb-c", "superpave-c", "type-d"})
     CHECK(broken_at_peak(by["gravel-" + std::string(g)], "AA") <= 2);
   // Regression pins (docs/analyses.md, cracks table): the hard-limestone Superpave-C split the
@@ -107,20 +114,7 @@ TEST_CASE(
   // none at 1 mm either (docs/mixture-model.md).
   ScratchDir dir;
   const json j = run_json("cracks --aggregates all --pixel-mm 1", dir);
-  std::map<std::string, json> by;
-  for (const auto& m : j["mixtures"]) by[m["mixture"].get<std::string>()] = m;
-  for (const auto& [label, lab] : table_3_3) {
-    CAPTURE(label);
-    REQUIRE(by.count(label));
-    CHECK(std::abs(by[label]["strength_kPa"].get<double>() / lab - 1.0) < 0.025);
-  }
-  for (const char* g : {"cmhb-c", "superpave-c"}) {
-    const json& hard = by["hard_limestone-" + std::string(g)];
-    const json& soft = by["soft_limestone-" + std::string(g)];
-    CHECK(broken_at_peak(hard, "AA") > 0);
-    CHECK(broken_at_peak(soft, "AA") > 0);
-    CHECK(aa_share_at_peak(soft) > aa_share_at_peak(hard));
-  }
+  check_defaults(j);
 }
 
 TEST_CASE("At the 2 mm defaults every mixture's strength scatters with its aggregate's variability",
