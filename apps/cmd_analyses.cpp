@@ -65,7 +65,7 @@ struct CommonArgs {
   std::vector<std::string> mixtures;  // LABEL=SPECIMEN
   // The table 3.3 aggregates of the default mixtures ("all": every one) and the convention of
   // their presets (apps/appkit/mixture_defaults.h).
-  std::string aggregates = "hard_limestone";
+  std::string aggregates;  // empty: hard_limestone (or the sandstone of blend --seed-table 4.2)
   std::string convention = "shares";
   double pixel_mm = 2.0;
   int specimen_seed = 1;
@@ -101,9 +101,10 @@ std::string table_mixture_name(const Mixture& m) {
   return {};
 }
 
-// forces ranks the aggregates of one gradation (seed table 3.7); a --mixture is its own group.
-std::string ranking_group(const Mixture& m) {
-  return m.gradation.empty() ? m.label : m.gradation;
+// forces ranks the aggregates of one gradation (seed table 3.7) when each mixture runs with its
+// own; with --aggregate, or for a --mixture, each mixture is its own group.
+std::string ranking_group(const Mixture& m, bool given_aggregates) {
+  return m.gradation.empty() || given_aggregates ? m.label : m.gradation;
 }
 
 void add_common_options(CLI::App& c, CommonArgs& a) {
@@ -113,8 +114,8 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
        "3.3 mixtures of --aggregates at their design volumetrics, each with its calibrated preset")
       ->take_all();
   c.add_option("--aggregates", a.aggregates,
-               "table 3.3 aggregates of the default mixtures, comma-separated, or 'all'")
-      ->capture_default_str();
+               "table 3.3 aggregates of the default mixtures, comma-separated, or 'all' (default "
+               "hard_limestone)");
   c.add_option("--convention", a.convention,
                "aggregate-strength convention of the default mixtures' presets: shares, particle "
                "or cores (docs/mixture-model.md)")
@@ -142,6 +143,10 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
 }
 
 void check_common(const CommonArgs& a) {
+  const auto& conventions = strength_conventions();
+  if (std::find(conventions.begin(), conventions.end(), a.convention) == conventions.end())
+    throw std::invalid_argument(fmt::format("--convention is '{}', but must be one of {}",
+                                            a.convention, fmt::join(conventions, ", ")));
   if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
     throw std::invalid_argument(fmt::format("--pixel-mm is {}, but must be > 0", a.pixel_mm));
   if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
@@ -224,7 +229,9 @@ std::vector<Mixture> default_mixtures(const CommonArgs& a, std::vector<std::stri
     return out;
   }
   const std::vector<std::string> aggregates =
-      a.aggregates == "all" ? std::vector<std::string>{} : split_commas(a.aggregates);
+      a.aggregates == "all"
+          ? std::vector<std::string>{}
+          : split_commas(a.aggregates.empty() ? std::string("hard_limestone") : a.aggregates);
   const auto rows = table_mixtures(aggregates, a.convention, a.pixel_mm);
   const bool one_aggregate = aggregates.size() == 1;
   std::vector<std::string> missing;
@@ -617,10 +624,11 @@ void run_forces(const ForcesArgs& a) {
         for (const auto& gr : norm_III.grains)
           grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
                                     csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
-        jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
-                                     {"q3", norm_III.summary.q3},
-                                     {"max", norm_III.summary.max},
-                                     {"contacts", norm_III.summary.count}};
+        if (norm_III.summary.count > 0)
+          jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
+                                       {"q3", norm_III.summary.q3},
+                                       {"max", norm_III.summary.max},
+                                       {"contacts", norm_III.summary.count}};
         auto v = an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
         std::sort(v.begin(), v.end());
         Series cs = make_series(bs.title, SeriesStyle::steps);
@@ -636,7 +644,11 @@ void run_forces(const ForcesArgs& a) {
         files.push_back(chain);
       }
     }
-    normalised_mean[ranking_group(m)].emplace_back(g.label, norm_III.summary.mean);
+    // An aggregate without a compressive strength (gravel) or a mixture without Case III has no
+    // normalised compression, so no rank.
+    if (norm_III.summary.count > 0)
+      normalised_mean[ranking_group(m, !aggregates.empty())].emplace_back(g.label,
+                                                                          norm_III.summary.mean);
     {  // by applied load: Case III (2 kN) may lie above the peak of a weak mixture
       std::vector<std::pair<double, double>> pts;
       for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
@@ -650,7 +662,8 @@ void run_forces(const ForcesArgs& a) {
         csv_cell(max_internal[2]),
         csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
         csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
-        csv_cell(norm_III.summary.mean), csv_cell(norm_III.summary.q3));
+        norm_III.summary.count > 0 ? csv_cell(norm_III.summary.mean) : std::string(),
+        norm_III.summary.count > 0 ? csv_cell(norm_III.summary.q3) : std::string());
     rows.push_back(jr);
   }
 
@@ -1263,7 +1276,8 @@ BlendArgs with_seed_table(BlendArgs a) {
       a.soft_materials = a.common.convention == "cores"
                              ? "aggregate-soft_limestone"
                              : "aggregate-soft_limestone-" + a.common.convention;
-    if (a.common.mixtures.empty() && a.common.materials.empty()) a.common.aggregates = "sandstone";
+    if (a.common.mixtures.empty() && a.common.materials.empty() && a.common.aggregates.empty())
+      a.common.aggregates = "sandstone";
   } else {
     throw std::invalid_argument(
         fmt::format("--seed-table is '{}', but must be 4.1 or 4.2", a.seed_table));
@@ -1298,16 +1312,29 @@ void run_blend(const BlendArgs& given) {
                                                ? std::vector<double>{}
                                                : parse_numbers("--chart-ratios", a.chart_ratios);
   if (!a.chart_ratios.empty() && !a.soft_materials.empty())
-    throw std::invalid_argument(
-        "--chart-ratios sweeps hard/soft ratios, so it cannot be combined with --soft-materials");
+    throw std::invalid_argument(fmt::format(
+        "--chart-ratios sweeps hard/soft ratios, so it cannot be combined with {}",
+        given.soft_materials.empty() ? "--seed-table 4.2 (a soft preset)" : "--soft-materials"));
+  for (std::size_t i = 0; i < chart_ratios.size(); ++i) {
+    if (!(chart_ratios[i] > 0.0))
+      throw std::invalid_argument(fmt::format("--chart-ratios: {} is not > 0", chart_ratios[i]));
+    for (std::size_t k = 0; k < i; ++k)
+      if (chart_ratios[k] == chart_ratios[i])
+        throw std::invalid_argument(
+            fmt::format("--chart-ratios: {} is given twice", chart_ratios[i]));
+  }
   std::vector<std::string> left_out;
   const auto mixtures = resolve_mixtures(a.common, left_out);
   // 0: the soft aggregate is --soft-materials (soft_spec).
   const std::vector<double> ratios =
       a.ratios.empty() ? std::vector<double>{0.0} : parse_numbers("--ratios", a.ratios);
-  for (double r : ratios)
-    if (!a.ratios.empty() && !(r > 0.0))
-      throw std::invalid_argument(fmt::format("--ratios: {} is not > 0", r));
+  for (std::size_t i = 0; i < ratios.size() && !a.ratios.empty(); ++i) {
+    if (!(ratios[i] > 0.0))
+      throw std::invalid_argument(fmt::format("--ratios: {} is not > 0", ratios[i]));
+    for (std::size_t k = 0; k < i; ++k)
+      if (ratios[k] == ratios[i])
+        throw std::invalid_argument(fmt::format("--ratios: {} is given twice", ratios[i]));
+  }
   check_count(fmt::format("blend: {} mixtures x {} soft aggregates x {} --percents x {} --repeats "
                           "(+ {} --chart-ratios x {} --chart-repeats)",
                           mixtures.size(), ratios.size(), percents.size(), a.repeats,
@@ -1960,8 +1987,8 @@ void add_analysis_commands(CLI::App& app) {
     c->add_option("--aggregate", a->aggregates,
                   "LABEL=MATERIALS:STRENGTH_kPa (MATERIALS a TOML file or a preset name), "
                   "repeatable: aggregates "
-                  "to rank by normalised compression "
-                  "(default hard_limestone = --materials at 71892 kPa, seed table 3.2)")
+                  "to rank by normalised compression (default: each mixture's own preset and its "
+                  "aggregate's compressive strength, seed table 3.2)")
         ->take_all();
     c->add_option("--strength-scale", a->strength_scale,
                   "bond strength factor of the force runs (the seed's x10)")

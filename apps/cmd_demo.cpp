@@ -1,7 +1,8 @@
 // mixlab demo: the main job on the embedded default. Runs `mixlab verify` on the
-// embedded config (workflows::default_config_text(): a synthetic Superpave-C specimen at 2 mm
-// pixels, the hard-limestone mixture preset, seed Table 5.5 hard limestone Superpave-C strengths)
-// and prints where the report is. Progress goes to stderr; about 30 s on two cores.
+// embedded config (workflows::default_config_text(): the hard-limestone Superpave-C design
+// specimen at 2 mm pixels on its shares preset at 3.125 mm/s, seed Table 5.5 hard limestone
+// Superpave-C strengths converted like the preset's AA bonds) and prints where the report is.
+// Progress goes to stderr; about 1.5 min (docs/verify.md).
 //
 //   mixlab demo [--out DIR] [--threads N] [--quiet]
 #include <memory>

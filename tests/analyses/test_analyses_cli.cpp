@@ -241,7 +241,11 @@ TEST_CASE("bad analysis options are refused with one line and exit code 2", "[cl
         Case{"blend --ratios 2 --soft-materials aggregate-soft_limestone-shares "
              "--out x",
              "--ratios"},
-        Case{"blend --ratios 0 --out x", "--ratios"}}) {
+        Case{"blend --ratios 0 --out x", "--ratios"},
+        Case{"blend --ratios 2,2 --out x", "given twice"},
+        Case{"blend --chart-ratios 0 --out x", "--chart-ratios"},
+        Case{"blend --seed-table 4.2 --chart-ratios 2 --out x", "--seed-table 4.2"},
+        Case{"cracks --mixture " + pfc_2mm() + " --convention rock --out x", "--convention"}}) {
     require_refused(c.args, c.needle, dir.path());
   }
 }

@@ -329,7 +329,8 @@ VerifyData run_verification(const VerifyConfig& config,
                   {"cells", cells}}},
                 {"ks", num(f.edf.ks)},
                 {"ad", num(f.edf.ad)}};
-    for (double v : data.values) strengths_csv += fmt::format("lab,{:.9g}\n", v);
+    const char* source = h_factor == 1.0 ? "lab" : "lab_converted";  // x h_factor above
+    for (double v : data.values) strengths_csv += fmt::format("{},{:.9g}\n", source, v);
   } else {
     h = stats::Distribution(stats::Family::normal,
                             {config.strength.mean_n * h_factor, config.strength.sd_n * h_factor});
