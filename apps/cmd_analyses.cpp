@@ -34,6 +34,7 @@
 #include "appkit/plot.h"
 #include "appkit/presets.h"
 #include "appkit/run_info.h"
+#include "appkit/text.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
 #include "mixlab/analyses/blend_chart.h"
@@ -91,15 +92,8 @@ struct Mixture {
   std::string aggregate;          // table 3.3 aggregate of a default mixture, else empty
   double lab_strength_kPa = 0.0;  // its table 3.3 strength, else 0
   std::string gradation;          // a default mixture's gradation (superpave-c), else empty
+  std::string table_mixture;      // its table 3.3 spelling (Superpave-C), with `aggregate`
 };
-
-// The table 3.3 spelling of a default mixture's gradation (superpave-c: Superpave-C), else empty.
-std::string table_mixture_name(const Mixture& m) {
-  if (m.gradation.empty()) return {};
-  for (const auto& r : table_mixtures({}, "cores", 1.0))
-    if (r.gradation == m.gradation) return r.mixture;
-  return {};
-}
 
 // forces ranks the aggregates of one gradation (seed table 3.7) when each mixture runs with its
 // own; with --aggregate, or for a --mixture, each mixture is its own group.
@@ -143,10 +137,7 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
 }
 
 void check_common(const CommonArgs& a) {
-  const auto& conventions = strength_conventions();
-  if (std::find(conventions.begin(), conventions.end(), a.convention) == conventions.end())
-    throw std::invalid_argument(fmt::format("--convention is '{}', but must be one of {}",
-                                            a.convention, fmt::join(conventions, ", ")));
+  check_convention(a.convention);
   if (!(a.pixel_mm > 0.0) || !std::isfinite(a.pixel_mm))
     throw std::invalid_argument(fmt::format("--pixel-mm is {}, but must be > 0", a.pixel_mm));
   if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
@@ -169,19 +160,6 @@ std::string materials_path(const CommonArgs& a) {
                                : a.materials,
                            a.pixel_mm)
       .string();
-}
-
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto comma = text.find(',', start);
-    out.push_back(
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
 }
 
 // The design volumetrics of --volumetrics; it must have a row for every shipped gradation.
@@ -225,7 +203,7 @@ std::vector<Mixture> default_mixtures(const CommonArgs& a, std::vector<std::stri
   if (!a.materials.empty()) {
     const std::string materials = materials_path(a);
     for (const auto& g : default_gradations)
-      out.push_back({g, default_specimen(a, volumetrics, g), materials, "", 0.0, g});
+      out.push_back({g, default_specimen(a, volumetrics, g), materials, "", 0.0, g, ""});
     return out;
   }
   const std::vector<std::string> aggregates =
@@ -243,7 +221,7 @@ std::vector<Mixture> default_mixtures(const CommonArgs& a, std::vector<std::stri
     }
     out.push_back({one_aggregate ? r.gradation : r.aggregate + "-" + r.gradation,
                    default_specimen(a, volumetrics, r.gradation), r.materials.string(), r.aggregate,
-                   r.lab_strength_kPa, r.gradation});
+                   r.lab_strength_kPa, r.gradation, r.mixture});
   }
   if (out.empty())
     throw std::invalid_argument(fmt::format(
@@ -276,7 +254,7 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a, std::vector<std::stri
             label));
     if (!seen.insert(label).second)
       throw std::invalid_argument(fmt::format("--mixture: label '{}' is given twice", label));
-    out.push_back({label, m.substr(eq + 1), materials, "", 0.0, ""});
+    out.push_back({label, m.substr(eq + 1), materials, "", 0.0, "", ""});
   }
   return out;
 }
@@ -859,12 +837,7 @@ stats::Distribution parse_multiplier(const std::string& text) {
         fmt::format("--distribution: '{}' is not FAMILY:name=value,...", text));
   const stats::Family family = stats::parse_family(text.substr(0, colon));
   std::map<std::string, double> given;
-  std::string rest = text.substr(colon + 1);
-  std::size_t start = 0;
-  while (start <= rest.size()) {
-    const auto comma = rest.find(',', start);
-    const std::string cell =
-        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string& cell : split_commas(text.substr(colon + 1))) {
     const auto eq = cell.find('=');
     const auto v =
         eq == std::string::npos ? std::nullopt : parse_finite_number(cell.substr(eq + 1));
@@ -872,8 +845,6 @@ stats::Distribution parse_multiplier(const std::string& text) {
       throw std::invalid_argument(
           fmt::format("--distribution {}: '{}' is not name=number", text, cell));
     given[cell.substr(0, eq)] = *v;
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   std::vector<double> p;
   for (auto name : stats::parameter_names(family)) {
@@ -1134,14 +1105,7 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
     for (std::size_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
     return out;
   }
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto comma = text.find(',', start);
-    out.push_back(
-        num(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  for (const std::string& cell : split_commas(text)) out.push_back(num(cell));
   return out;
 }
 
@@ -1246,11 +1210,6 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
     sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx),
         syy += (y[i] - my) * (y[i] - my);
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
-}
-
-std::string lower(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return s;
 }
 
 // Linear interpolation of y(x) at xq (x ascending), or nullopt outside [x0, xn].
@@ -1558,7 +1517,7 @@ void run_blend(const BlendArgs& given) {
       const Mixture& m = *v.mixture;
       std::string column;
       for (const auto& h : header)
-        if (lower(h) == lower(m.gradation.empty() ? m.label : m.gradation)) column = h;
+        if (to_lower(h) == to_lower(m.gradation.empty() ? m.label : m.gradation)) column = h;
       if (column.empty()) continue;
       const CsvColumn pct = read_csv_column(lab_file, "soft_pct");
       const CsvColumn val = read_csv_column(lab_file, column);
@@ -1817,7 +1776,7 @@ void run_cracks(const CracksArgs& a) {
     }
     const an::CrackCounts end =
         add_stage("end", r.curve.empty() ? 0.0 : r.curve.back().load, r.final_snapshot);
-    const std::string table_mixture = table_mixture_name(m);
+    const std::string& table_mixture = m.table_mixture;
     if (const auto it = seed.split.find({m.aggregate, table_mixture}); it != seed.split.end())
       jr["seed_percent_case_I"] = it->second;
     const double e =
@@ -1862,7 +1821,7 @@ void run_cracks(const CracksArgs& a) {
     std::array<std::vector<double>, 3> seed_values;
     bool seed_has_all = !aggregate.empty();
     for (std::size_t i : idx) {
-      const auto it = seed.ranks.find({aggregate, table_mixture_name(mixtures[i])});
+      const auto it = seed.ranks.find({aggregate, mixtures[i].table_mixture});
       if (it == seed.ranks.end()) {
         seed_has_all = false;
         break;

@@ -42,6 +42,7 @@
 #include "appkit/output_folder.h"
 #include "appkit/presets.h"
 #include "appkit/run_info.h"
+#include "appkit/text.h"
 #include "mixlab/dem/lab/calibration.h"
 #include "mixlab/dem/lab/specimen_model.h"
 
@@ -53,11 +54,6 @@ using nlohmann::json;
 namespace calibrate {
 
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // The raw line of `table` whose first cell is `key` (for the note of a row without values).
 std::string row_note(const std::string& table, const std::string& key) {
@@ -175,7 +171,7 @@ double mixture_idt_target(const CalibrateArgs& a, std::string* table_used) {
 
 std::string mixture_gradation(const CalibrateArgs& a) {
   const std::string gradation =
-      a.gradation.empty() ? (data_dir() / "gradations" / (lower(a.mixture) + ".csv")).string()
+      a.gradation.empty() ? (data_dir() / "gradations" / (to_lower(a.mixture) + ".csv")).string()
                           : a.gradation;
   if (!std::filesystem::exists(gradation))
     throw std::invalid_argument(

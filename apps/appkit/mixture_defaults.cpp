@@ -1,7 +1,6 @@
 #include "mixture_defaults.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +10,7 @@
 #include "csv_column.h"
 #include "presets.h"
 #include "run_info.h"
+#include "text.h"
 
 namespace mixlab::apps {
 
@@ -52,6 +52,13 @@ std::string design_specimen(const std::string& gradation, const DesignVolumetric
   return s;
 }
 
+void check_convention(const std::string& convention) {
+  const auto& conventions = strength_conventions();
+  if (std::find(conventions.begin(), conventions.end(), convention) == conventions.end())
+    throw std::invalid_argument(fmt::format("--convention is '{}', but must be one of {}",
+                                            convention, fmt::join(conventions, ", ")));
+}
+
 std::string mixture_preset_name(const std::string& aggregate, const std::string& mixture,
                                 const std::string& convention) {
   const std::string base = aggregate + "-" + mixture;
@@ -59,11 +66,6 @@ std::string mixture_preset_name(const std::string& aggregate, const std::string&
 }
 
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // The preset file of `name` calibrated at pixel_mm, or empty.
 fs::path preset_at(const std::vector<PresetInfo>& presets, const std::string& name,
@@ -79,10 +81,7 @@ fs::path preset_at(const std::vector<PresetInfo>& presets, const std::string& na
 
 std::vector<TableMixture> table_mixtures(const std::vector<std::string>& aggregates,
                                          const std::string& convention, double pixel_mm) {
-  const auto& conventions = strength_conventions();
-  if (std::find(conventions.begin(), conventions.end(), convention) == conventions.end())
-    throw std::invalid_argument(fmt::format("--convention is '{}', but must be one of {}",
-                                            convention, fmt::join(conventions, ", ")));
+  check_convention(convention);
   const fs::path table = data_dir() / "seed-tables" / "table_3_3_mixture_idt.csv";
   const CsvColumn by_aggregate = read_csv_column(table, "idt_tensile_strength_kPa",
                                                  CsvColumnOptions{std::string("aggregate"), false});
@@ -104,7 +103,7 @@ std::vector<TableMixture> table_mixtures(const std::vector<std::string>& aggrega
     TableMixture m;
     m.aggregate = aggregate;
     m.mixture = by_mixture.groups[k];
-    m.gradation = lower(m.mixture);
+    m.gradation = to_lower(m.mixture);
     if (!fs::is_regular_file(data_dir() / "gradations" / (m.gradation + ".csv"))) continue;
     m.lab_strength_kPa = by_aggregate.values[k];
     m.preset = mixture_preset_name(aggregate, m.mixture, convention);

@@ -35,6 +35,9 @@ inline const std::vector<std::string>& strength_conventions() {
   return names;
 }
 
+/// std::invalid_argument naming --convention unless it is one of strength_conventions().
+void check_convention(const std::string& convention);
+
 /// "<aggregate>-<mixture>" plus "-<convention>" unless it is "cores" (apps/appkit/presets.h).
 std::string mixture_preset_name(const std::string& aggregate, const std::string& mixture,
                                 const std::string& convention);
