@@ -36,6 +36,9 @@ add_subdirectory(workflows)
 # the CLI is cmd_analyses.cpp (forces, variability, blend, cracks; docs/analyses.md).
 add_subdirectory(analyses)
 
+# reproduce: the seed's tables beside mixlab's, with verdicts; runs mixlab commands as steps.
+add_subdirectory(reproduce)
+
 # mixlab_commands: every subcommand (cmd_*.cpp), a library so that the program (main.cpp) and the
 # Python module (python/) run the same code; documents.h is what the module calls.
 add_library(mixlab_commands STATIC
@@ -60,10 +63,13 @@ add_library(mixlab_commands STATIC
   cmd_presets.cpp
   # mixture analyses: forces, variability, blend, cracks (apps/analyses, sweeps via apps/sweep)
   cmd_analyses.cpp
+  # the reproduction report (apps/reproduce)
+  cmd_reproduce.cpp
 )
 target_include_directories(mixlab_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mixlab_commands PUBLIC mixlab_appkit mixlab_workflows mixlab::stats mixlab::prob
                                              mixlab::dem CLI11::CLI11 mixlab_analyses mixlab::sweep
+                                             mixlab_reproduce
                                       PRIVATE mixlab_warnings)
 
 add_executable(mixlab main.cpp)

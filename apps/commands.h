@@ -25,5 +25,6 @@ void add_demo_command(CLI::App& app);
 void add_presets_command(CLI::App& app);  // presets
 
 void add_analysis_commands(CLI::App& app);  // forces, variability, blend, cracks
+void add_reproduce_command(CLI::App& app);  // reproduce
 
 }  // namespace mixlab::apps

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   mixlab::apps::add_demo_command(app);
   mixlab::apps::add_presets_command(app);
   mixlab::apps::add_analysis_commands(app);
+  mixlab::apps::add_reproduce_command(app);
   CLI::App* bench = app.add_subcommand("bench", "performance benchmarks that print figures");
   bench->require_subcommand(1);
   mixlab::apps::add_bench_fit_command(*bench);

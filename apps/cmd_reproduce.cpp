@@ -1,0 +1,123 @@
+// mixlab reproduce: the seed's studies on the shipped presets and specimens, table by table, in
+// one report with a computed verdict per section (docs/reproduce.md).
+//
+//   mixlab reproduce --pixel-mm 2 --out out/r            # the quick run
+//   mixlab reproduce --pixel-mm 2 --out out/r --resume   # continue an interrupted one
+//
+// The runs are ordinary mixlab commands (apps/reproduce/plan.h) in child processes; the sections
+// and their verdicts are computed from their output folders (apps/reproduce/items.h).
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include <fmt/core.h>
+
+#include "appkit/atomic_file.h"
+#include "appkit/output_folder.h"
+#include "appkit/run_info.h"
+#include "appkit/text.h"
+#include "commands.h"
+#include "mixlab/reproduce/jobs.h"
+#include "mixlab/reproduce/plan.h"
+#include "mixlab/reproduce/report.h"
+
+namespace mixlab::apps {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ReproduceArgs {
+  double pixel_mm = 2.0;
+  std::string out;
+  bool resume = false, json = false, quiet = false;
+  unsigned threads = 0;
+  std::string steps;  // comma list of step-id prefixes; empty = every step
+};
+
+// The jobs whose id starts with one of --steps' prefixes (all without --steps); none is an error.
+std::vector<reproduce::Job> selected(std::vector<reproduce::Job> jobs, const std::string& steps) {
+  if (steps.empty()) return jobs;
+  const auto prefixes = split_commas(steps);
+  std::vector<reproduce::Job> out;
+  for (auto& j : jobs)
+    for (const auto& p : prefixes)
+      if (!p.empty() && j.id.rfind(p, 0) == 0) {
+        out.push_back(std::move(j));
+        break;
+      }
+  if (out.empty())
+    throw std::invalid_argument(
+        fmt::format("--steps {}: no step id starts with these (see report.json's steps)", steps));
+  return out;
+}
+
+void check(const ReproduceArgs& a, const fs::path& out) {
+  if (a.pixel_mm != 2.0 && a.pixel_mm != 1.0 && a.pixel_mm != 0.5)
+    throw std::invalid_argument(
+        fmt::format("--pixel-mm {}: give 2 (quick), 1 (full) or 0.5", a.pixel_mm));
+  if (a.resume && !fs::exists(out / "steps"))
+    throw std::invalid_argument(
+        fmt::format("--resume: {} holds no reproduce run (no steps/ folder)", out.string()));
+  if (!a.resume && fs::exists(out / "steps"))
+    throw std::invalid_argument(fmt::format(
+        "--out {} already holds a reproduce run: pass --resume to continue it, or choose another "
+        "folder",
+        out.string()));
+}
+
+void run_reproduce(const ReproduceArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const fs::path out_path = a.out.empty() ? default_out_dir("reproduce") : fs::path(a.out);
+  check(a, out_path);
+  OutputFolder folder(out_path);
+  folder.keep_on_failure({"steps", "inputs"});
+  const fs::path& out = folder.path();
+  reproduce::PlanOptions plan;
+  plan.pixel_mm = a.pixel_mm;
+  plan.data_dir = data_dir();
+  plan.inputs_dir = out / "inputs";
+  reproduce::prepare_inputs(plan);
+  const auto jobs = selected(reproduce::reproduce_plan(plan), a.steps);
+  reproduce::RunnerOptions runner;
+  runner.program = own_file();
+  runner.steps_dir = out / "steps";
+  runner.workers = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  runner.resume = a.resume;
+  if (!a.quiet)
+    runner.note = [](const std::string& text) { fmt::print(stderr, "reproduce: {}\n", text); };
+  const auto outcomes = reproduce::run_jobs(jobs, runner);
+  reproduce::ReportInput input{plan, jobs, outcomes, out,
+                               std::chrono::duration<double>(Clock::now() - start).count()};
+  const reproduce::Report report = reproduce::build_report(input);
+  {
+    const WritingFiles writing;
+    reproduce::write_report(report, out);
+  }
+  if (a.json)
+    fmt::print("{}", to_json_text(reproduce::report_json(report)));
+  else
+    fmt::print("{}report: {}\n", reproduce::summary_text(report), (out / "report.html").string());
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  auto a = std::make_shared<ReproduceArgs>();
+  CLI::App* c = app.add_subcommand(
+      "reproduce", "the seed's tables and figures beside mixlab's, with a verdict each");
+  c->add_option("--pixel-mm", a->pixel_mm, "pixel size of the specimens: 2 (quick), 1 (full), 0.5")
+      ->capture_default_str();
+  c->add_option("--out", a->out, "output folder (default out/reproduce-<timestamp>)");
+  c->add_flag("--resume", a->resume, "continue the run in --out (finished steps are kept)");
+  c->add_option("--threads", a->threads, "steps run at once (0 = hardware threads)")
+      ->capture_default_str();
+  c->add_option("--steps", a->steps,
+                "only the steps whose id starts with one of these (comma list, e.g. "
+                "cracks-,verify-); the other sections are not_run");
+  c->add_flag("--json", a->json, "print report.json on stdout");
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->callback([a] { run_reproduce(*a); });
+}
+
+}  // namespace mixlab::apps
