@@ -1,7 +1,10 @@
 # mixlab::stats: distributions, fitting (MLE, moments), goodness of fit.
+# mixlab_warnings includes -Wall, so -Wswitch: an enum switch without `default:` names a missing case.
 add_library(mixlab_stats
-  # distributions and estimation
+  # the families (one entry each), distributions and estimation
+  src/families.cpp
   src/distribution.cpp
+  src/estimation.cpp
   src/fit.cpp
   # goodness of fit and the fit report
   src/gof.cpp

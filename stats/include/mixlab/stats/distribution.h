@@ -6,7 +6,8 @@
 // manner of Boost.Math's distribution objects; the density, CDF and quantile are member functions
 // implemented with Boost.Math where Boost has the family. Parameters are in the data's units.
 //
-// Families and parameter order (the names are those of `mixlab fit --json`):
+// The built-in families (family.h; one entry each in stats/src/families.cpp) and their parameter
+// order (the names are those of `mixlab fit --json`):
 //   normal            mean, sd                 sd > 0
 //   lognormal         meanlog, sdlog           log X ~ normal(meanlog, sdlog)
 //   weibull           shape, scale             F = 1 - exp(-(x/scale)^shape)   (NOT GSL's order)
@@ -27,47 +28,16 @@
 #include <string_view>
 #include <vector>
 
+#include "mixlab/stats/family.h"
 #include "mixlab/stats/random.h"
 
 namespace mixlab::stats {
 
-enum class Family {
-  normal,
-  lognormal,
-  weibull,
-  gamma,
-  exponential,
-  logistic,
-  gumbel,
-  loglogistic,
-  rayleigh,
-  inverse_gaussian,
-  uniform,
-  weibull3,
-  lognormal3,
-  gamma3,
-};
-
-/// Every family, in the order above.
-std::span<const Family> all_families();
-
-/// "normal", "lognormal", ..., "gamma3": the names used on the command line and in JSON.
-std::string_view to_string(Family family);
-/// Inverse of to_string; throws InputError listing the known names.
-Family parse_family(std::string_view name);
-
-/// Parameter names of a family, in constructor order (see the table above).
-std::span<const std::string_view> parameter_names(Family family);
-/// Number of parameters of a family.
-std::size_t parameter_count(Family family);
-/// True for families whose support is x > 0 (or x >= 0) without a location parameter:
-/// lognormal, weibull, gamma, exponential, loglogistic, rayleigh, inverse_gaussian.
-bool requires_positive_data(Family family);
-
 class Distribution {
  public:
-  /// Throws InputError naming the family, the parameter and its value when a parameter is out of
-  /// range or non-finite, or when the count does not match parameter_count(family).
+  /// Throws InputError naming the family, the parameter and its value when a parameter is
+  /// non-finite or outside its FamilyTraits::parameter_kinds, or when the count does not match
+  /// parameter_count(family).
   Distribution(Family family, std::vector<double> parameters);
 
   Family family() const { return family_; }

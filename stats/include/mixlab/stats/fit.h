@@ -1,5 +1,6 @@
 #pragma once
-// Parameter estimation for the families of distribution.h.
+// Parameter estimation for the families of distribution.h, or for any family given as a
+// FamilyTraits record (family.h): the estimators are the record's mle and moments.
 //
 // Maximum likelihood (the default): closed form where one exists (normal: sd divides by n, not
 // n - 1; lognormal; exponential; rayleigh; inverse Gaussian; uniform = sample min and max),
@@ -30,13 +31,7 @@ struct FitOptions {
   int max_iterations = 500;
 };
 
-/// Why the estimator stopped, in the manner of Ceres' Solver::Summary.
-struct FitSummary {
-  bool converged = false;
-  int iterations = 0;   // 0 for closed forms
-  std::string message;  // e.g. "closed form", "converged: relative step 3e-12 < 1e-10"
-};
-
+// FitSummary (why the estimator stopped) is in family.h, next to the estimators that fill it.
 struct FitResult {
   Distribution distribution;
   std::vector<double> std_errors;  // one per parameter, NaN where undefined
