@@ -192,11 +192,8 @@ void add_fit_options(CLI::App& app, FitCommandOptions& options) {
   FitCommandOptions* o = &options;
   cmd->add_option("file", o->file, "CSV file with a header row")->required();
   cmd->add_option("--column", o->column, "name of the numeric column to fit")->required();
-  cmd->add_option(
-         "--dist", o->dists,
-         "families to fit (comma list; default all that apply): normal, lognormal, weibull, "
-         "gamma, exponential, logistic, gumbel, loglogistic, rayleigh, inverse_gaussian, "
-         "uniform, weibull3, lognormal3, gamma3")
+  cmd->add_option("--dist", o->dists,
+                  "families to fit (comma list; default all that apply): " + stats::family_names())
       ->delimiter(',');
   cmd->add_option("--method", o->method, "estimator: mle (default) or moments");
   cmd->add_option(
