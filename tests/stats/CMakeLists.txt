@@ -4,4 +4,5 @@ mixlab_add_test(test_stats
     test_fit.cpp
     test_gof.cpp
     test_fit_report.cpp
+    test_family_registry.cpp
   LIBS mixlab::stats)

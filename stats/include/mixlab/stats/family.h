@@ -52,7 +52,8 @@ struct ParameterEstimate {
 /// One family. The distribution functions take the parameters p (already checked against
 /// parameter_kinds by the Distribution constructor) and y = x - shift (y = x without a shift
 /// parameter). The Distribution members answer NaN arguments, x outside the support and the
-/// quantile at p = 0 and 1 themselves, so these see only y inside the support and q in (0, 1).
+/// quantile at p = 0 and 1 themselves, so these see only y in the support (its ends included,
+/// for pdf and log_pdf) and q in (0, 1).
 struct FamilyTraits {
   std::string_view name;                              // command line and JSON spelling
   std::span<const std::string_view> parameter_names;  // constructor order
@@ -81,7 +82,7 @@ struct FamilyTraits {
   std::vector<double> (*moments)(std::span<const double> x);
   /// Why the observed information gives no standard errors for the MLE (a non-regular model);
   /// empty when it does.
-  std::string_view standard_errors_undefined;
+  std::string_view standard_errors_undefined = {};
 
   /// True when the last parameter is a ParameterKind::shift.
   bool shifted() const {
