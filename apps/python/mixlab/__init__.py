@@ -156,9 +156,8 @@ def fit(values, dist=None, method="mle", binning="equiprobable", *, column="valu
     """Fit distributions to a sample and rank them: the ``mixlab fit --json`` document.
 
     values:  a 1-D sequence of numbers (a lab column).
-    dist:    a family name or a list of them (default: every family that applies): normal,
-             lognormal, weibull, gamma, exponential, logistic, gumbel, loglogistic, rayleigh,
-             inverse_gaussian, uniform, weibull3, lognormal3, gamma3.
+    dist:    a family name or a list of them (default: every family that applies); the names
+             are those ``mixlab fit --help`` lists under --dist (stats' family table).
     method:  "mle" or "moments";  binning: "equiprobable" or "r" (fitdistrplus' gofstat cells).
     column:  the name the document gives the sample.
     options: bins, alpha, rank_by ("aic", "bic", "chi2", "ks", "ad"), bootstrap, gof_bootstrap,
