@@ -121,6 +121,10 @@ double type7_quantile(const std::vector<double>& sorted, double p) {
 
 /// The family's method-of-moments estimate and its summary.
 ParameterEstimate fit_moments(Family family, std::span<const double> x) {
+  if (!family.traits().moments) {
+    throw InputError("fit: " + std::string(to_string(family)) +
+                     " has no method-of-moments estimator");
+  }
   FitSummary s{true, 0, "method of moments (mean, variance dividing by n"};
   s.message += family.traits().shifted() ? ", skewness m3/m2^1.5)" : ")";
   return {family.traits().moments(x), std::move(s)};

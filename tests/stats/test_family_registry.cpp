@@ -205,6 +205,18 @@ TEST_CASE("A test-only family is fitted by the method of moments", "[stats]") {
   CHECK_THAT(r.summary.message, Contains("method of moments (mean, variance dividing by n)"));
 }
 
+TEST_CASE("A family without a moment estimator says so when fitted by the method of moments",
+          "[stats]") {
+  FamilyTraits without_moments = half_normal_traits;
+  without_moments.moments = nullptr;
+  const Family family(without_moments);
+  FitOptions o;
+  o.method = FitMethod::moments;
+  CHECK_THROWS_WITH(fit(family, half_normal_sample(50, 1.0, 15), o),
+                    "fit: half_normal has no method-of-moments estimator");
+  CHECK(fit(family, half_normal_sample(50, 1.0, 15)).summary.converged);
+}
+
 TEST_CASE("A test-only family is tested for goodness of fit by chi-square and EDF statistics",
           "[stats]") {
   const auto x = half_normal_sample(300, 1.5, 13);

@@ -79,7 +79,8 @@ struct FamilyTraits {
   ParameterEstimate (*mle)(std::span<const double> x, const FitOptions& options);
   /// Method of moments for the same x: the parameters that reproduce the sample mean and
   /// variance (and skewness with a shift parameter). Throws ComputationError when none do.
-  std::vector<double> (*moments)(std::span<const double> x);
+  /// nullptr: the family has none, and fit with FitMethod::moments throws InputError.
+  std::vector<double> (*moments)(std::span<const double> x) = nullptr;
   /// Why the observed information gives no standard errors for the MLE (a non-regular model);
   /// empty when it does.
   std::string_view standard_errors_undefined = {};
