@@ -3,6 +3,7 @@ add_library(mixlab_stats
   # distributions and estimation
   src/distribution.cpp
   src/fit.cpp
+  src/quantile.cpp
   # goodness of fit and the fit report
   src/gof.cpp
   src/fit_report.cpp

@@ -19,6 +19,7 @@
 #include "boost_reason.h"
 #include "mixlab/prob/errors.h"
 #include "mixlab/prob/quadrature.h"
+#include "mixlab/stats/quantile.h"
 
 namespace mixlab::prob {
 namespace {
@@ -535,12 +536,7 @@ double force_quantile(std::span<const double> f, double q) {
   if (f.empty()) throw InputError("force_quantile: no forces");
   if (!(q >= 0.0 && q <= 1.0))
     throw InputError("force_quantile: q is " + num(q) + ", but must be in [0, 1]");
-  std::vector<double> v(f.begin(), f.end());
-  std::sort(v.begin(), v.end());
-  const double h = q * static_cast<double>(v.size() - 1);  // type 7: h = (n - 1) q, 0-based
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= v.size()) return v.back();
-  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
+  return stats::quantile_type7(std::vector<double>(f.begin(), f.end()), q);
 }
 
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper) {

@@ -7,17 +7,10 @@
 #include <boost/math/special_functions/erf.hpp>
 
 #include "mixlab/prob/errors.h"
+#include "mixlab/stats/quantile.h"
 
 namespace mixlab::prob {
 namespace {
-
-double quantile7(std::vector<double>& v, double p) {
-  std::sort(v.begin(), v.end());
-  const double h = (static_cast<double>(v.size()) - 1.0) * p;
-  const auto i = static_cast<std::size_t>(std::floor(h));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
-}
 
 // Lower Cholesky factor of a PSD matrix; a pivot <= 1e-14 of the diagonal scale is a zero column.
 std::vector<double> cholesky_psd(std::span<const double> m, std::size_t k) {
@@ -61,9 +54,10 @@ ProbabilityBand band_of(const std::vector<std::vector<double>>& curves,
   std::vector<double> column(curves.size());
   for (std::size_t j = 0; j < fbar.size(); ++j) {
     for (std::size_t i = 0; i < curves.size(); ++i) column[i] = curves[i][j];
-    band.lower.push_back(quantile7(column, o.lower_level));
-    band.median.push_back(quantile7(column, 0.5));
-    band.upper.push_back(quantile7(column, o.upper_level));
+    std::sort(column.begin(), column.end());
+    band.lower.push_back(stats::quantile_type7_sorted(column, o.lower_level));
+    band.median.push_back(stats::quantile_type7_sorted(column, 0.5));
+    band.upper.push_back(stats::quantile_type7_sorted(column, o.upper_level));
   }
   return band;
 }

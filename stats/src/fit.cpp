@@ -23,6 +23,7 @@
 #include <boost/math/tools/roots.hpp>
 
 #include "mixlab/stats/errors.h"
+#include "mixlab/stats/quantile.h"
 #include "number_text.h"
 
 namespace mixlab::stats {
@@ -823,14 +824,6 @@ std::pair<std::vector<double>, std::string> observed_information_se(Family famil
   return {se, ""};
 }
 
-/// Quantile of sorted values, R's default (type 7): linear interpolation at (n - 1) p.
-double type7_quantile(const std::vector<double>& sorted, double p) {
-  const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
-
 }  // namespace
 
 std::string_view to_string(FitMethod method) {
@@ -933,8 +926,8 @@ BootstrapIntervals bootstrap_intervals(const FitResult& fitted, std::size_t n, i
   }
   for (auto& d : draws) {
     std::sort(d.begin(), d.end());
-    out.intervals.push_back(
-        {type7_quantile(d, 0.5 * (1.0 - level)), type7_quantile(d, 0.5 * (1.0 + level))});
+    out.intervals.push_back({quantile_type7_sorted(d, 0.5 * (1.0 - level)),
+                             quantile_type7_sorted(d, 0.5 * (1.0 + level))});
   }
   return out;
 }

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include <fmt/core.h>
 
 #include "mixlab/analyses/errors.h"
+#include "mixlab/stats/quantile.h"
 
 namespace mixlab::analyses {
 
@@ -41,11 +43,7 @@ double quantile_type7(std::vector<double> values, double p) {
     throw AnalysisInputError("quantile_type7: values is empty, but needs >= 1 value");
   if (!(p >= 0.0 && p <= 1.0))
     throw AnalysisInputError(fmt::format("quantile_type7: p is {}, but must be in [0, 1]", p));
-  std::sort(values.begin(), values.end());
-  const double h = static_cast<double>(values.size() - 1) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= values.size()) return values.back();
-  return values[lo] + (h - static_cast<double>(lo)) * (values[lo + 1] - values[lo]);
+  return stats::quantile_type7(std::move(values), p);
 }
 
 ForceSummary summarise(const std::vector<double>& values) {

@@ -66,7 +66,8 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins);
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper);
 
 /// The q-quantile of f by linear interpolation between order statistics (Hyndman & Fan type 7,
-/// numpy.quantile's default). Throws InputError for an empty input or q outside [0, 1].
+/// numpy.quantile's default; stats::quantile_type7). Throws InputError for an empty input or q
+/// outside [0, 1].
 double force_quantile(std::span<const double> f, double q);
 
 struct ForceFitOptions {

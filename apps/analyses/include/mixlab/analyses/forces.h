@@ -40,8 +40,8 @@ struct ForceSummary {
   double q3 = 0.0;    // N
 };
 
-/// The type-7 quantile of `values` at probability p in [0, 1]: with the values sorted, h = (n-1)p,
-/// x[floor h] + (h - floor h)(x[floor h + 1] - x[floor h]). Throws AnalysisInputError for an empty
+/// The type-7 quantile of `values` at probability p in [0, 1] (stats::quantile_type7,
+/// mixlab/stats/quantile.h), in the unit of the values. Throws AnalysisInputError for an empty
 /// sample or p outside [0, 1].
 double quantile_type7(std::vector<double> values, double p);
 
