@@ -42,11 +42,6 @@ void check_forces(std::span<const double> f, const char* where, std::size_t at_l
                        ", but normalised maximum contact forces must be finite and >= 0");
 }
 
-// g at f without the ForcePdf checks (LM may try coefficients outside the valid range).
-double g_raw(double f, double a, double b, double c, double d) {
-  return std::exp(b * std::log(f + a) - c * f - d);
-}
-
 // ---- robust start: grid over a, linear least squares in (b, c, d) for each a ----------------
 
 struct Start {
@@ -78,7 +73,7 @@ Start linear_start(const DensityHistogram& hist) {
     if (!(p(0) > -1.0) || !(p(1) > 0.0) || !std::isfinite(p(2))) continue;
     Start s{a, p(0), p(1), p(2), 0.0};
     for (std::size_t i = 0; i < hist.centre.size(); ++i) {
-      const double e = g_raw(hist.centre[i], a, s.b, s.c, s.d) - hist.density[i];
+      const double e = g_unchecked(hist.centre[i], a, s.b, s.c, s.d) - hist.density[i];
       s.sse += e * e;
     }
     if (std::isfinite(s.sse) && s.sse < best.sse) best = s;
@@ -111,7 +106,7 @@ int nls_f(const gsl_vector* x, void* params, gsl_vector* f) {
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
     // Outside f + a > 0 the model is undefined: a huge residual makes LM reject the step.
-    const double gi = xi + a > 0.0 ? g_raw(xi, a, b, c, d) : 1e100;
+    const double gi = xi + a > 0.0 ? g_unchecked(xi, a, b, c, d) : 1e100;
     gsl_vector_set(f, i, std::isfinite(gi) ? gi - h.density[i] : 1e100);
   }
   return GSL_SUCCESS;
@@ -125,7 +120,7 @@ int nls_df(const gsl_vector* x, void* params, gsl_matrix* J) {
   const std::size_t o = data.a_fixed_at_zero ? 0 : 1;
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
-    const double gi = g_raw(xi, a, b, c, d);
+    const double gi = g_unchecked(xi, a, b, c, d);
     if (!data.a_fixed_at_zero) gsl_matrix_set(J, i, 0, gi * b / (xi + a));  // dg/da
     gsl_matrix_set(J, i, o, gi * std::log(xi + a));                         // dg/db
     gsl_matrix_set(J, i, o + 1, -gi * xi);                                  // dg/dc

@@ -173,13 +173,12 @@ ForcePdf::ForcePdf(ForcePdfCoefficients coefficients) : k_(coefficients) {
 double ForcePdf::log_pdf(double f) const {
   if (std::isnan(f)) return f;
   if (f < 0.0) return -std::numeric_limits<double>::infinity();
-  const double shifted = f + k_.a;
-  if (shifted == 0.0) {
+  if (f + k_.a == 0.0) {
     if (k_.b > 0.0) return -std::numeric_limits<double>::infinity();
     if (k_.b < 0.0) return std::numeric_limits<double>::infinity();
     return -k_.d;
   }
-  return k_.b * std::log(shifted) - k_.c * f - k_.d;
+  return log_g_unchecked(f, k_.a, k_.b, k_.c, k_.d);
 }
 
 double ForcePdf::pdf(double f) const {

@@ -21,6 +21,7 @@
 //
 // Normalised g as a distribution: f + a is a gamma variable (shape b+1, rate c) truncated below
 // at a, which is what sample() draws from (by inversion) and what the MLE fit assumes.
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -35,6 +36,19 @@ struct ForcePdfCoefficients {
   double c = 0.0;  // decay rate, c > 0
   double d = 0.0;  // log scale, any finite value
 };
+
+/// log g(f) = b log(f + a) - c f - d (the header comment's formula, f dimensionless, g per unit
+/// f) without ForcePdf's checks, for coefficients a fit is trying. Defined for f + a > 0; at
+/// f + a = 0 it is -inf (b > 0), +inf (b < 0) or NaN (b = 0), below it NaN. The one evaluation of
+/// g: ForcePdf::log_pdf and the fits call it.
+inline double log_g_unchecked(double f, double a, double b, double c, double d) {
+  return b * std::log(f + a) - c * f - d;
+}
+
+/// g(f) = exp(log_g_unchecked(f, a, b, c, d)), with the same contract.
+inline double g_unchecked(double f, double a, double b, double c, double d) {
+  return std::exp(log_g_unchecked(f, a, b, c, d));
+}
 
 class ForcePdf {
  public:
