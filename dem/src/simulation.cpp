@@ -29,6 +29,7 @@
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
 #include "mixlab/dem/laws.h"
+#include "mixlab/dem/time_step.h"
 #include "text.h"
 
 namespace mixlab::dem {
@@ -312,14 +313,16 @@ void Simulation::State::setup() {
   }
   double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
   for (const LawParams& p : params) kmax_type = std::max({kmax_type, p.normal.kn, p.shear.ks});
-  double crit = std::numeric_limits<double>::infinity();
+  std::vector<double> disk_steps;
+  disk_steps.reserve(n);
   for (std::uint32_t k = 0; k < n; ++k) {
     if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
     double ktk = kt[k], krk = kr[k];
     if (ktk == 0.0 && kmax_type > 0.0) ktk = kmax_type, krk = kmax_type * ds[k].r * ds[k].r;
-    if (ktk > 0.0) crit = std::min(crit, std::sqrt(m[k] / ktk));
-    if (krk > 0.0) crit = std::min(crit, std::sqrt(inertia[k] / krk));
+    disk_steps.push_back(disk_critical_step(m[k], ktk, inertia[k], krk));
   }
+  // The minimum: every disk is stable with its real mass (time_step.h).
+  const double crit = critical_time_step(std::move(disk_steps), StepReduction::minimum);
   if (opt.time_step > 0.0) {
     dt = opt.time_step;
   } else {

@@ -10,6 +10,7 @@
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
 #include "mixlab/dem/simulation.h"
+#include "mixlab/dem/time_step.h"
 
 namespace mixlab::dem::lab {
 namespace {
@@ -370,16 +371,13 @@ double median_critical_time_step(const Model& model, double safety) {
   for (std::size_t k = 0; k < n; ++k) {
     if (model.disks[k].fixity != Fixity::free || kt[k] <= 0.0) continue;
     const double m = model.disks[k].mass;
-    // Translation sqrt(m/k) and rotation sqrt(I/(ks r^2)) with I = m r^2 / 2 (simulation.h).
-    double c = std::sqrt(m / kt[k]);
-    if (ks[k] > 0.0) c = std::min(c, std::sqrt(0.5 * m / ks[k]));
-    crit.push_back(c);
+    // Rotation with I = m r^2 / 2 (simulation.h), I and ks r^2 both divided by r^2.
+    crit.push_back(disk_critical_step(m, kt[k], 0.5 * m, ks[k]));
   }
   if (crit.empty())
     throw DemInputError("median_critical_time_step: no free disk has a bond to estimate it from");
-  std::nth_element(crit.begin(), crit.begin() + static_cast<std::ptrdiff_t>(crit.size() / 2),
-                   crit.end());
-  return safety * crit[crit.size() / 2];
+  // The median, not the minimum: density scaling follows (time_step.h says why).
+  return safety * critical_time_step(std::move(crit), StepReduction::median);
 }
 
 namespace {

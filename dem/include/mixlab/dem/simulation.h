@@ -19,9 +19,9 @@
 //
 // Stable time step (docs/design.md "DEM contact-bond model"): dt = safety * min_i min( sqrt(m_i /
 // sum_c max(Kn_c, Ks_c)), sqrt(I_i / sum_c Ks_c r_i^2) ), over the contacts c of disk i at set-up
-// (touching or bonded), safety 0.8. Density scaling replaces every free disk's mass (and inertia)
-// by the one that makes its own stable step equal to the requested time step, for quasi-static
-// runs.
+// (touching or bonded), safety 0.8 (time_step.h). Density scaling replaces every free disk's mass
+// (and inertia) by the one that makes its own stable step equal to the requested time step, for
+// quasi-static runs.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -304,7 +304,8 @@ struct HoldCheck {
 HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptions& options,
                      const HoldOptions& hold = {});
 
-/// The quasi-static time step of a model: safety * the median real critical step (see above).
+/// The quasi-static time step of a model: safety * the median real critical step (see above;
+/// time_step.h says why the median and not the minimum).
 double median_critical_time_step(const Model& model, double safety);
 
 struct RatePoint {
