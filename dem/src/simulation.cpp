@@ -1014,12 +1014,12 @@ double Simulation::State::elastic_energy() const {
   for (std::size_t c = 0; c < ci.size(); ++c) {
     const LawParams& p = params[ctype[c]];
     const double fn = Laws::stored_normal(p, cov[c], (cflags[c] & bonded_bit) != 0);
-    e += fn * fn / (2.0 * p.normal.kn) + cfs[c] * cfs[c] / (2.0 * p.shear.ks);
+    e += Laws::spring_energy(p, fn, cfs[c]);
   }
   for (std::size_t c = 0; c < wdisk.size(); ++c) {
     const LawParams& p = wall_params[wwall[c]][phase[wdisk[c]]];
     const double fn = Laws::stored_normal(p, wov[c], false);
-    e += fn * fn / (2.0 * p.normal.kn) + wfs[c] * wfs[c] / (2.0 * p.shear.ks);
+    e += Laws::spring_energy(p, fn, wfs[c]);
   }
   return e;
 }

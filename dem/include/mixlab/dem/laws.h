@@ -111,6 +111,12 @@ struct ContactModel {
     BondOutcome broken;  // intact unless the bond broke this step
   };
 
+  /// Energy stored in the contact's springs (J): Fn^2/(2 Kn) + Fs^2/(2 Ks), fn and fs in N (see
+  /// the header comment). The one formula of the engine's energy bookkeeping.
+  static double spring_energy(const Params& p, double fn, double fs) {
+    return fn * fn / (2.0 * p.normal.kn) + fs * fs / (2.0 * p.shear.ks);
+  }
+
   /// Force of an unbonded or bonded contact from its stored overlap (for fn_old and snapshots).
   static double stored_normal(const Params& p, double overlap, bool bonded) {
     const double fn = Normal::evaluate(p.normal, overlap).fn;
@@ -147,7 +153,7 @@ struct ContactModel {
       else
         r.dissipated = cut;
     }
-    r.energy = r.fn * r.fn / (2.0 * p.normal.kn) + r.fs * r.fs / (2.0 * p.shear.ks);
+    r.energy = spring_energy(p, r.fn, r.fs);
     return r;
   }
 };
