@@ -41,6 +41,7 @@
 #include "commands.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lattice.h"
+#include "mixlab/dem/least_squares.h"
 #include "mixlab/dem/materials.h"
 #include "mixlab/dem/output.h"
 #include "mixlab/dem/simulation.h"
@@ -164,16 +165,6 @@ dem::LatticeSpec parse_lattice_spec(const std::string& text) {
     }
   }
   return spec;
-}
-
-// Least-squares slope of y on x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 void run_ucs(const UcsOptions& o) {
@@ -311,7 +302,7 @@ void run_ucs(const UcsOptions& o) {
                     "lower --velocity-mm-s "
                     "or raise --max-strain-percent",
                     fx.size()));
-  const double modulus = slope(fx, fy);
+  const double modulus = dem::least_squares_slope(fx, fy);
   const auto broken = sim.initial_bonds();
   const auto intact = sim.intact_bonds();
   std::size_t broken_total = 0;

@@ -9,6 +9,7 @@
 #include "../text.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
+#include "mixlab/dem/least_squares.h"
 #include "mixlab/dem/simulation.h"
 #include "mixlab/dem/time_step.h"
 
@@ -75,19 +76,13 @@ std::array<std::size_t, 3> broken_bonds(
 double linear_stiffness(const std::vector<LoadPoint>& curve, std::size_t peak_index, double lo,
                         double hi) {
   const double peak = curve[peak_index].load;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  std::size_t n = 0;
+  std::vector<double> u, load;
   for (std::size_t k = 0; k <= peak_index; ++k) {
     const LoadPoint& p = curve[k];
     if (p.load < lo * peak || p.load > hi * peak) continue;
-    sx += p.displacement, sy += p.load, sxx += p.displacement * p.displacement;
-    sxy += p.displacement * p.load;
-    ++n;
+    u.push_back(p.displacement), load.push_back(p.load);
   }
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  const double dn = static_cast<double>(n);
-  const double den = sxx - sx * sx / dn;
-  return den > 0.0 ? (sxy - sx * sy / dn) / den : std::numeric_limits<double>::quiet_NaN();
+  return least_squares_slope(u, load);
 }
 
 void check_options(const LabOptions& o) {
