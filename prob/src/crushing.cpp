@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <exception>
 #include <limits>
 #include <string>
@@ -11,15 +10,13 @@
 #include <boost/math/tools/roots.hpp>
 
 #include "mixlab/prob/errors.h"
+#include "number_text.h"
 
 namespace mixlab::prob {
-namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+using detail::number_text;  // numbers in messages (number_text.h)
+
+namespace {
 
 // H(max) - H(min), from the upper tail when both ends are above the median (no cancellation).
 double mass_between(const stats::Distribution& h, double lo, double hi) {
@@ -33,7 +30,7 @@ std::string parameters_text(const stats::Distribution& h) {
   std::string text = std::string(stats::to_string(h.family())) + ":";
   const auto names = stats::parameter_names(h.family());
   for (std::size_t i = 0; i < names.size(); ++i)
-    text += (i ? "," : "") + std::string(names[i]) + "=" + num(h.parameters()[i]);
+    text += (i ? "," : "") + std::string(names[i]) + "=" + number_text(h.parameters()[i]);
   return text;
 }
 
@@ -58,14 +55,15 @@ void check_representable(const stats::Distribution& h, double lo, double hi) {
   }
   if (!std::isfinite(density) || !std::isfinite(mean) || !std::isfinite(median))
     throw InputError("StrengthModel: the strength density " + parameters_text(h) + " has density " +
-                     num(density) + " at its median " + num(median) + " N and mean " + num(mean) +
+                     number_text(density) + " at its median " + number_text(median) +
+                     " N and mean " + number_text(mean) +
                      " N: beyond the double range; a parameter is too small or too large");
 }
 
 void check_fbar(double fbar) {
   if (!std::isfinite(fbar) || fbar <= 0.0)
-    throw InputError("CrushingProbability: fbar (mean maximum contact force, N) is " + num(fbar) +
-                     ", but must be finite and > 0");
+    throw InputError("CrushingProbability: fbar (mean maximum contact force, N) is " +
+                     number_text(fbar) + ", but must be finite and > 0");
 }
 
 }  // namespace
@@ -80,15 +78,15 @@ std::string_view to_string(StrengthConvention convention) {
 StrengthModel::StrengthModel(stats::Distribution h, double min, double max)
     : h_(std::move(h)), min_(min), max_(max) {
   if (!std::isfinite(min_) || min_ < 0.0)
-    throw InputError("StrengthModel: range minimum is " + num(min_) +
+    throw InputError("StrengthModel: range minimum is " + number_text(min_) +
                      " N, but must be finite and >= 0 (strengths are forces)");
   if (std::isnan(max_) || max_ <= min_)
-    throw InputError("StrengthModel: range is [" + num(min_) + ", " + num(max_) +
+    throw InputError("StrengthModel: range is [" + number_text(min_) + ", " + number_text(max_) +
                      "] N, but MIN must be < MAX");
   mass_ = mass_between(h_, min_, max_);
   if (!(mass_ > 0.0))
-    throw InputError("StrengthModel: the strength distribution has no mass on [" + num(min_) +
-                     ", " + num(max_) + "] N");
+    throw InputError("StrengthModel: the strength distribution has no mass on [" +
+                     number_text(min_) + ", " + number_text(max_) + "] N");
   check_representable(h_, min_, max_);
 }
 
@@ -174,7 +172,7 @@ double CrushingProbability::limit() const {
 
 BreakageLimit CrushingProbability::breakage_limit(double level) {
   if (!(level > 0.0 && level < 1.0))
-    throw InputError("CrushingProbability::breakage_limit: level is " + num(level) +
+    throw InputError("CrushingProbability::breakage_limit: level is " + number_text(level) +
                      ", but must be in (0, 1)");
   BreakageLimit out{level, std::nullopt};
   if (level >= limit()) return out;
@@ -187,23 +185,24 @@ BreakageLimit CrushingProbability::breakage_limit(double level) {
   for (int i = 0; i < 200 && f_hi <= 0.0; ++i) f_hi = excess(hi += std::log(4.0));
   for (int i = 0; i < 200 && f_lo >= 0.0; ++i) f_lo = excess(lo -= std::log(4.0));
   if (f_hi <= 0.0 || f_lo >= 0.0)
-    throw ComputationError(
-        "CrushingProbability::breakage_limit: could not bracket P = " + num(level) +
-        " between Fbar = " + num(std::exp(lo)) + " and " + num(std::exp(hi)) + " N");
+    throw ComputationError("CrushingProbability::breakage_limit: could not bracket P = " +
+                           number_text(level) + " between Fbar = " + number_text(std::exp(lo)) +
+                           " and " + number_text(std::exp(hi)) + " N");
   std::uintmax_t iterations = 200;
   // 40 bits: the root in log Fbar to ~1e-12, well inside P's own 1e-10 accuracy.
   const auto [a, b] = boost::math::tools::toms748_solve(
       excess, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(40), iterations);
   if (iterations >= 200)
     throw ComputationError(
-        "CrushingProbability::breakage_limit: TOMS 748 did not converge for P = " + num(level));
+        "CrushingProbability::breakage_limit: TOMS 748 did not converge for P = " +
+        number_text(level));
   out.fbar = std::exp(0.5 * (a + b));
   return out;
 }
 
 double grain_probability(double p, int contacts) {
   if (!(p >= 0.0 && p <= 1.0))
-    throw InputError("grain_probability: p is " + num(p) + ", but must be in [0, 1]");
+    throw InputError("grain_probability: p is " + number_text(p) + ", but must be in [0, 1]");
   if (contacts < 1)
     throw InputError("grain_probability: contacts is " + std::to_string(contacts) +
                      ", but must be >= 1");

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -20,17 +19,15 @@
 #include "mixlab/prob/errors.h"
 #include "mixlab/prob/quadrature.h"
 #include "mixlab/stats/quantile.h"
+#include "number_text.h"
 
 namespace mixlab::prob {
+
+using detail::number_text;  // numbers in messages (number_text.h)
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 void check_forces(std::span<const double> f, const char* where, std::size_t at_least) {
   if (f.size() < at_least)
@@ -38,7 +35,8 @@ void check_forces(std::span<const double> f, const char* where, std::size_t at_l
                      " force(s), but at least " + std::to_string(at_least) + " are needed");
   for (std::size_t i = 0; i < f.size(); ++i)
     if (!std::isfinite(f[i]) || f[i] < 0.0)
-      throw InputError(std::string(where) + ": force " + std::to_string(i) + " is " + num(f[i]) +
+      throw InputError(std::string(where) + ": force " + std::to_string(i) + " is " +
+                       number_text(f[i]) +
                        ", but normalised maximum contact forces must be finite and >= 0");
 }
 
@@ -221,11 +219,11 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
   out.summary.start =
       "grid over a in [0.01, 31.6] (121 log-spaced), count-weighted linear LS of "
       "log density for (b, c, d); best a = " +
-      num(s.a);
+      number_text(s.a);
   if (options.fit_quantile < 1.0)
-    out.summary.start += "; histogram on [0, " + num(upper) + "] = [0, quantile " +
-                         num(options.fit_quantile) + "], " + std::to_string(binned) + " of " +
-                         std::to_string(f.size()) + " forces binned";
+    out.summary.start += "; histogram on [0, " + number_text(upper) + "] = [0, quantile " +
+                         number_text(options.fit_quantile) + "], " + std::to_string(binned) +
+                         " of " + std::to_string(f.size()) + " forces binned";
   out.summary.initial_cost = 0.5 * s.sse;
   const double start[4] = {s.a, s.b, s.c, s.d};
   LmOutcome lm = run_lm(hist, false, start, options);
@@ -257,14 +255,14 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
     out.summary.termination = std::string(why) +
                               "; a on its bound 0 (the unconstrained optimum "
                               "had a = " +
-                              num(a_free) + "), b, c, d refitted with a = 0";
+                              number_text(a_free) + "), b, c, d refitted with a = 0";
   }
   out.summary.converged = true;
   const double a = lm.x[0], b = lm.x[1], c = lm.x[2], d = lm.x[3];
   if (!(a >= 0.0) || !(b > -1.0) || !(c > 0.0) || !std::isfinite(d))
-    throw ComputationError("fit_force_pdf (nls): the least-squares optimum a = " + num(a) +
-                           ", b = " + num(b) + ", c = " + num(c) + ", d = " + num(d) +
-                           " is outside a >= 0, b > -1, c > 0");
+    throw ComputationError("fit_force_pdf (nls): the least-squares optimum a = " + number_text(a) +
+                           ", b = " + number_text(b) + ", c = " + number_text(c) +
+                           ", d = " + number_text(d) + " is outside a >= 0, b > -1, c > 0");
   out.pdf = ForcePdf(a, b, c, d);
   out.sse = histogram_sse(out.pdf, hist);
   out.summary.final_cost = 0.5 * out.sse;
@@ -359,8 +357,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   out.summary.solver =
       "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
       "gradient, finite-difference Hessian)";
-  out.summary.start =
-      "histogram start as for nls: a = " + num(s.a) + ", b = " + num(s.b) + ", c = " + num(s.c);
+  out.summary.start = "histogram start as for nls: a = " + number_text(s.a) +
+                      ", b = " + number_text(s.b) + ", c = " + number_text(s.c);
   out.summary.initial_cost = mean_nll(m, s.a, s.b, s.c);
 
   ensure_gsl_errors_are_status_codes();
@@ -391,7 +389,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
     throw ComputationError(
         "fit_force_pdf (mle): the likelihood rises toward the boundary b = -1 "
         "(Nelder-Mead reached a = " +
-        num(x(0)) + ", b = " + num(x(1)) + ", c = " + num(x(2)) +
+        number_text(x(0)) + ", b = " + number_text(x(1)) + ", c = " + number_text(x(2)) +
         "): no maximum with b > -1 exists; the forces "
         "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
 
@@ -420,7 +418,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
         if (rel < options.relative_tolerance) {
           converged = true;
           out.summary.termination =
-              "Newton step < relative tolerance " + num(options.relative_tolerance);
+              "Newton step < relative tolerance " + number_text(options.relative_tolerance);
         }
         break;
       }
@@ -430,8 +428,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
       const double scaled = (grad.cwiseProduct(x)).cwiseAbs().maxCoeff();
       converged = scaled < 1e-7;
       out.summary.termination =
-          converged ? "no further decrease of -log L (scaled gradient " + num(scaled) + ")"
-                    : "line search failed with scaled gradient " + num(scaled);
+          converged ? "no further decrease of -log L (scaled gradient " + number_text(scaled) + ")"
+                    : "line search failed with scaled gradient " + number_text(scaled);
       break;
     }
   }
@@ -530,7 +528,7 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins) 
 double force_quantile(std::span<const double> f, double q) {
   if (f.empty()) throw InputError("force_quantile: no forces");
   if (!(q >= 0.0 && q <= 1.0))
-    throw InputError("force_quantile: q is " + num(q) + ", but must be in [0, 1]");
+    throw InputError("force_quantile: q is " + number_text(q) + ", but must be in [0, 1]");
   return stats::quantile_type7(std::vector<double>(f.begin(), f.end()), q);
 }
 
@@ -539,7 +537,8 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, 
     throw InputError("density_histogram: bins is " + std::to_string(bins) + ", but must be >= 2");
   check_forces(f, "density_histogram", 1);
   if (!std::isfinite(upper) || !(upper > 0.0))
-    throw InputError("density_histogram: upper is " + num(upper) + ", but must be finite and > 0");
+    throw InputError("density_histogram: upper is " + number_text(upper) +
+                     ", but must be finite and > 0");
   DensityHistogram h;
   h.n = f.size();
   h.upper = upper;
@@ -581,13 +580,13 @@ double histogram_sse(const ForcePdf& g, const DensityHistogram& histogram) {
 ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& options) {
   check_forces(f, "fit_force_pdf", 10);
   if (!(options.fit_quantile > 0.0 && options.fit_quantile <= 1.0))
-    throw InputError("fit_force_pdf: fit_quantile is " + num(options.fit_quantile) +
+    throw InputError("fit_force_pdf: fit_quantile is " + number_text(options.fit_quantile) +
                      ", but must be in (0, 1]");
   const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
   bool constant = true;
   for (double x : f) constant = constant && x == mean;
   if (constant)
-    throw InputError("fit_force_pdf: all forces equal " + num(mean) + " (zero variance)");
+    throw InputError("fit_force_pdf: all forces equal " + number_text(mean) + " (zero variance)");
   // The input is valid from here on: a domain error raised while iterating (an iterate reaching
   // b = -1 or c = 0, where g is no density) means the fit failed, not that the caller erred.
   try {

@@ -10,8 +10,12 @@
 
 #include "boost_reason.h"
 #include "mixlab/prob/errors.h"
+#include "number_text.h"
 
 namespace mixlab::prob {
+
+using detail::number_text;  // numbers in messages (number_text.h)
+
 namespace {
 
 // Boost's default policy throws on domain errors; our arguments are checked first, and an
@@ -23,15 +27,9 @@ using QuietPolicy = boost::math::policies::policy<
     boost::math::policies::underflow_error<boost::math::policies::ignore_error>,
     boost::math::policies::promote_double<false>>;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 void check_coefficients(const ForcePdfCoefficients& k) {
   auto reject = [](const char* name, double v, const char* need) {
-    throw InputError("ForcePdf: coefficient " + std::string(name) + " is " + num(v) +
+    throw InputError("ForcePdf: coefficient " + std::string(name) + " is " + number_text(v) +
                      ", but must be " + need);
   };
   if (!std::isfinite(k.a) || k.a < 0.0) reject("a", k.a, "finite and >= 0");
@@ -67,7 +65,7 @@ void check_representable(const ForcePdfCoefficients& k) {
   const double s = k.b + 1.0;
   const double lg = boost::math::lgamma(s, RangePolicy());
   if (!std::isfinite(lg))
-    throw InputError("ForcePdf: coefficient b is " + num(k.b) +
+    throw InputError("ForcePdf: coefficient b is " + number_text(k.b) +
                      ": lgamma(b+1) in the normalising constant of g is beyond the double range "
                      "(b must be below about 2.5e305)");
   const double t_ca = k.c * k.a, t_d = -k.d, t_c = -s * std::log(k.c);
@@ -94,18 +92,19 @@ void check_representable(const ForcePdfCoefficients& k) {
   };
   if (std::isnan(log_area) || log_area > kLogMax) {
     const std::string name = dominant();
-    throw InputError("ForcePdf: coefficient " + name + " is " + num(value_of(name)) + " (with " +
-                     coefficients_text(k) + "): the area of g, its normalising constant, is e^" +
-                     short_num(log_area) + ", beyond the double range (e^709)");
+    throw InputError("ForcePdf: coefficient " + name + " is " + number_text(value_of(name)) +
+                     " (with " + coefficients_text(k) +
+                     "): the area of g, its normalising constant, is e^" + short_num(log_area) +
+                     ", beyond the double range (e^709)");
   }
   // g's largest value: at its mode f = b/c - a when that is > 0, else at f = 0.
   const double mode = std::max(0.0, k.b / k.c - k.a);
   const double log_peak = (mode + k.a > 0.0 ? k.b * std::log(mode + k.a) : 0.0) - k.c * mode - k.d;
   if (std::isnan(log_peak) || log_peak > kLogMax) {
     const std::string name = k.b * std::log(mode + k.a) > -k.d ? "b" : "d";
-    throw InputError("ForcePdf: coefficient " + name + " is " + num(value_of(name)) + " (with " +
-                     coefficients_text(k) + "): g's largest value is e^" + short_num(log_peak) +
-                     ", beyond the double range (e^709)");
+    throw InputError("ForcePdf: coefficient " + name + " is " + number_text(value_of(name)) +
+                     " (with " + coefficients_text(k) + "): g's largest value is e^" +
+                     short_num(log_peak) + ", beyond the double range (e^709)");
   }
 }
 
@@ -136,9 +135,9 @@ double log_q_continued_fraction(double s, double x) {
 
 double log_gamma_q(double s, double x) {
   if (!std::isfinite(s) || s <= 0.0)
-    throw InputError("log_gamma_q: shape s is " + num(s) + ", but must be finite and > 0");
+    throw InputError("log_gamma_q: shape s is " + number_text(s) + ", but must be finite and > 0");
   if (std::isnan(x) || x < 0.0)
-    throw InputError("log_gamma_q: x is " + num(x) + ", but must be >= 0");
+    throw InputError("log_gamma_q: x is " + number_text(x) + ", but must be >= 0");
   if (std::isinf(x)) return -std::numeric_limits<double>::infinity();
   const double q = boost::math::gamma_q(s, x, QuietPolicy());
   // Below ~1e-280 gamma_q loses relative accuracy to denormals; deep in the upper tail
@@ -166,8 +165,9 @@ ForcePdf::ForcePdf(ForcePdfCoefficients coefficients) : k_(coefficients) {
         "): the area or mean of g could not be computed: " + detail::boost_reason(e));
   }
   if (!std::isfinite(mean_))
-    throw InputError("ForcePdf: with " + coefficients_text(k_) + " the mean of g is " + num(mean_) +
-                     ", beyond the double range (c is " + num(k_.c) + ")");
+    throw InputError("ForcePdf: with " + coefficients_text(k_) + " the mean of g is " +
+                     number_text(mean_) + ", beyond the double range (c is " + number_text(k_.c) +
+                     ")");
 }
 
 double ForcePdf::log_pdf(double f) const {

@@ -1,17 +1,9 @@
 #pragma once
-// Private helper of mixlab::stats: numbers in error messages, written in their shortest exact
-// decimal form (std::to_chars), so "shape is -1" reads as the caller wrote it and a value that
-// differs from a bound in the 17th digit is still shown differently from the bound.
-#include <array>
-#include <charconv>
-#include <string>
+// The name the stats sources use for number_text (mixlab/stats/number_text.h).
+#include "mixlab/stats/number_text.h"
 
 namespace mixlab::stats::detail {
 
-inline std::string number_text(double value) {
-  std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
+using mixlab::stats::number_text;
 
 }  // namespace mixlab::stats::detail

@@ -1,7 +1,7 @@
 #include "mixlab/dem/lab/protocol.h"
 
 #include <algorithm>
-#include <charconv>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -117,12 +117,10 @@ bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_ind
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
 // wall velocities set after construction are in the saved state and would silently win, and the
 // stop rule and record spacing decide which steps the run takes. Doubles in the shortest text that
-// reads back to the same bits (std::to_chars), so any difference shows. threads are not here: any
-// thread count gives the same bits.
+// reads back to the same bits (detail::double_text), so any difference shows. threads are not here:
+// any thread count gives the same bits.
 std::string exact(double v) {
-  std::array<char, 32> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), r.ptr);
+  return detail::double_text(v, detail::DoubleText::shortest);
 }
 
 std::string loading_options_text(LabTest test, const LabOptions& o) {

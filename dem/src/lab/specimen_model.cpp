@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -19,11 +18,11 @@ void check_size(const char* function, const char* argument, double value) {
         detail::format("{}: {} is {} m, but must be finite and > 0", function, argument, value));
 }
 
-// Shortest text that reads back to the same double.
+// Text that reads back to the same double, as a TOML float: 17 significant digits rather than the
+// shortest form, because the committed presets (data/materials/presets) were written so and
+// `calibrate` reproduces them byte for byte.
 std::string exact(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  std::string s(buffer);
+  std::string s = detail::double_text(v, detail::DoubleText::digits17);
   if (s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos &&
       s.find("nan") == std::string::npos)
     s += ".0";  // a TOML float, not an integer
