@@ -26,7 +26,7 @@ target_compile_definitions(mixlab_appkit PUBLIC MIXLAB_VERSION="${PROJECT_VERSIO
 target_compile_definitions(mixlab_appkit PRIVATE MIXLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                   MIXLAB_BUILD_TREE="${PROJECT_BINARY_DIR}")
 target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} mixlab_warnings)
+                      PRIVATE mixlab::dem tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} mixlab_warnings)
 
 # workflows: DEM-versus-analytic verification and its report; talks to the modules
 # through their public headers only.

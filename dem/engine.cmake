@@ -7,6 +7,7 @@ set(MIXLAB_DEM_ENGINE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/lattice.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/materials.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/output.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/checkpoint.cpp
 )

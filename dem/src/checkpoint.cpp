@@ -15,6 +15,7 @@
 
 #include <boost/crc.hpp>
 
+#include "mixlab/dem/atomic_file.h"
 #include "mixlab/dem/version.h"
 #include "text.h"
 
@@ -175,18 +176,6 @@ bool step_of(const std::string& name, std::size_t& step) {
     step = step * 10 + static_cast<std::size_t>(name[k] - '0');
   }
   return true;
-}
-
-void sync_path(const std::filesystem::path& path, int flags, const std::string& what) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0)
-    throw DemOutputError(path.string() + ": cannot open " + what +
-                         " to sync it: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0)
-    throw DemOutputError(path.string() + ": fsync of " + what + " failed: " + std::strerror(err));
 }
 
 }  // namespace
@@ -362,42 +351,6 @@ std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path&
   return out;
 }
 
-void write_file_durably(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
-  std::error_code ec;
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw DemOutputError(path.string() + ": cannot create the folder: " + ec.message());
-  const std::filesystem::path tmp =
-      path.string() + ".tmp-" + std::to_string(static_cast<long long>(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw DemOutputError(path.string() + ": cannot create " + tmp.string() + ": " +
-                         std::strerror(errno));
-  std::size_t done = 0;
-  bool ok = true;
-  while (ok && done < bytes.size()) {
-    const ::ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    ok = n > 0;
-    if (ok) done += static_cast<std::size_t>(n);
-  }
-  const int err = errno;
-  ok = ok && ::fsync(fd) == 0;
-  ok = ::close(fd) == 0 && ok;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    throw DemOutputError(path.string() + ": cannot write " + tmp.string() + ": " +
-                         std::strerror(err));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw DemOutputError(path.string() + ": cannot rename the temporary file into place");
-  }
-  // The rename is durable only once the folder's entry is on disk.
-  sync_path(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC, "the folder");
-}
-
 std::vector<std::uint8_t> encode_checkpoint(const Simulation& sim, const CheckpointData& data) {
   ByteWriter payload;
   payload.bytes(sim.save_state());
@@ -419,7 +372,9 @@ std::filesystem::path save_checkpoint(const std::filesystem::path& dir, const Si
                                       const CheckpointData& data, std::size_t keep) {
   if (keep == 0) throw DemInputError("save_checkpoint: keep is 0, but must be >= 1");
   const std::filesystem::path file = checkpoint_path(dir, sim.step_count());
-  write_file_durably(file, encode_checkpoint(sim, data));
+  const std::vector<std::uint8_t> bytes = encode_checkpoint(sim, data);
+  write_file_atomic(file,
+                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   const auto all = list_checkpoints(dir);
   std::error_code ec;
   for (std::size_t k = keep; k < all.size(); ++k)

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "mixlab/dem/atomic_file.h"
 #include "mixlab/dem/errors.h"
 
 namespace mixlab::dem {
@@ -19,28 +20,6 @@ std::ostringstream stream17() {
 }
 
 }  // namespace
-
-void write_text_atomic(const std::filesystem::path& path, const std::string& content) {
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw DemOutputError(path.string() + ": cannot create the folder: " + ec.message());
-  const std::filesystem::path tmp =
-      path.string() + ".tmp-" + std::to_string(static_cast<long long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw DemOutputError(path.string() + ": cannot write the temporary file " + tmp.string());
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw DemOutputError(path.string() + ": cannot rename the temporary file into place");
-  }
-}
 
 std::string vtp_text(const Snapshot& s) {
   auto os = stream17();
@@ -139,11 +118,11 @@ std::string time_series_csv(const TimeSeries& ts) {
 }
 
 void write_vtp(const Snapshot& snapshot, const std::filesystem::path& path) {
-  write_text_atomic(path, vtp_text(snapshot));
+  write_file_atomic(path, vtp_text(snapshot));
 }
 
 void write_time_series_csv(const TimeSeries& series, const std::filesystem::path& path) {
-  write_text_atomic(path, time_series_csv(series));
+  write_file_atomic(path, time_series_csv(series));
 }
 
 }  // namespace mixlab::dem

@@ -14,10 +14,11 @@
 //       24     8  payload size P
 //       32     P  payload (Simulation state, RunProgress, TimeSeries, context)
 //     32+P     4  CRC-32 (the zip/PNG polynomial 0x04C11DB7, reflected) of bytes [0, 32+P)
-// A file is written to a temporary name, fsync'ed, renamed into place and the folder fsync'ed,
-// so a crash at any point leaves either the old set of checkpoints or the new one, never half a
-// file under a checkpoint name. A file that is not exactly this (truncated, a flipped byte, another
-// format version or engine version, another model) is refused with a CheckpointError naming it.
+// A file is written to a temporary name, fsync'ed, renamed into place and the folder fsync'ed
+// (atomic_file.h), so a crash at any point leaves either the old set of checkpoints or the new
+// one, never half a file under a checkpoint name. A file that is not exactly this (truncated, a
+// flipped byte, another format version or engine version, another model) is refused with a
+// CheckpointError naming it.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -110,17 +111,13 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& dir, std::siz
 /// newest (highest step) first; empty if there are none or `dir` does not exist.
 std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path& dir);
 
-/// Writes `bytes` to `path` atomically: temporary file, fsync, rename, fsync of the folder.
-/// Throws DemOutputError when the folder or file cannot be written.
-void write_file_durably(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);
-
 /// Encodes sim's complete state and `data` as one checkpoint file (layout above) in memory.
 std::vector<std::uint8_t> encode_checkpoint(const Simulation& sim, const CheckpointData& data);
 
 /// Writes the checkpoint of sim after sim.step_count() steps to checkpoint_path(dir, step)
-/// (write_file_durably), then deletes all but the newest `keep` checkpoint files of `dir` (keep >=
-/// 1, so the newest complete one always survives). Returns the file written. DemOutputError if
-/// it cannot be written, DemInputError for keep = 0.
+/// (write_file_atomic, atomic_file.h), then deletes all but the newest `keep` checkpoint files of
+/// `dir` (keep >= 1, so the newest complete one always survives). Returns the file written.
+/// DemOutputError if it cannot be written, DemInputError for keep = 0.
 std::filesystem::path save_checkpoint(const std::filesystem::path& dir, const Simulation& sim,
                                       const CheckpointData& data, std::size_t keep = 2);
 

@@ -25,7 +25,4 @@ std::string time_series_csv(const TimeSeries& series);
 void write_vtp(const Snapshot& snapshot, const std::filesystem::path& path);
 void write_time_series_csv(const TimeSeries& series, const std::filesystem::path& path);
 
-/// Writes `content` to `path` atomically (temporary sibling + rename), creating parent folders.
-void write_text_atomic(const std::filesystem::path& path, const std::string& content);
-
 }  // namespace mixlab::dem
