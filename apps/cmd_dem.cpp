@@ -80,30 +80,19 @@ std::string run_context(const UcsOptions& o) {
 // std::invalid_argument when there is none or the run options differ.
 dem::CheckpointData resume_from(const std::string& dir, dem::Simulation& sim,
                                 const std::string& context) {
-  const auto files = dem::list_checkpoints(dir);
-  if (files.empty())
+  auto restored = dem::restore_newest_checkpoint(dir, sim);
+  if (!restored)
     throw std::invalid_argument(
         fmt::format("--resume {}: no checkpoint-*.bin files in this folder", dir));
-  std::optional<dem::CheckpointError> newest_refusal;
-  for (const auto& file : files) {
-    dem::CheckpointData data;
-    try {
-      data = dem::restore_checkpoint(file, sim);
-    } catch (const dem::CheckpointError& e) {
-      if (!newest_refusal) newest_refusal = e;
-      continue;
-    }
-    if (data.context != context)
-      throw std::invalid_argument(fmt::format(
-          "--resume {}: {} was written by a run with other options ({}); this command has ({}); "
-          "resume with the same options",
-          dir, file.string(), data.context, context));
-    if (newest_refusal)
-      fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
-                 newest_refusal->what(), file.string());
-    return data;
-  }
-  throw *newest_refusal;
+  if (restored->data.context != context)
+    throw std::invalid_argument(fmt::format(
+        "--resume {}: {} was written by a run with other options ({}); this command has ({}); "
+        "resume with the same options",
+        dir, restored->file.string(), restored->data.context, context));
+  if (restored->newer_refused)
+    fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
+               restored->newer_refused->what(), restored->file.string());
+  return std::move(restored->data);
 }
 
 // "lattice:nx=20,ny=20,pixel_mm=1[,phase=matrix]" -> LatticeSpec (spacing in m).

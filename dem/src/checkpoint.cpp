@@ -399,4 +399,27 @@ CheckpointData restore_checkpoint(const std::filesystem::path& file, Simulation&
   return data;
 }
 
+std::optional<RestoredCheckpoint> restore_newest_checkpoint(
+    const std::filesystem::path& dir, Simulation& sim,
+    const std::function<void(const std::filesystem::path& file, const CheckpointData& data)>&
+        accept) {
+  const auto files = list_checkpoints(dir);
+  if (files.empty()) return std::nullopt;
+  std::optional<CheckpointError> newest_refusal;
+  for (const auto& file : files) {
+    RestoredCheckpoint restored;
+    try {
+      restored.data = restore_checkpoint(file, sim);
+      if (accept) accept(file, restored.data);
+    } catch (const CheckpointError& e) {
+      if (!newest_refusal) newest_refusal = e;
+      continue;
+    }
+    restored.file = file;
+    restored.newer_refused = std::move(newest_refusal);
+    return restored;
+  }
+  throw *newest_refusal;
+}
+
 }  // namespace mixlab::dem

@@ -203,34 +203,28 @@ DecodedContext decode_context(const std::string& context, const std::filesystem:
 LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
                             const std::string& options_text, const std::string& caller,
                             LabResult& result) {
-  const auto files = list_checkpoints(dir);
-  if (files.empty())
+  // The restored checkpoint's context: set only by a decode that succeeds, the last one tried.
+  DecodedContext d;
+  const auto restored =
+      restore_newest_checkpoint(dir, sim, [&](const auto& file, const CheckpointData& data) {
+        d = decode_context(data.context, file);
+      });
+  if (!restored)
     throw CheckpointError(detail::format(
         "run_lab_test: resume from {}: no checkpoint-*.bin files in this folder", dir.string()));
-  std::optional<CheckpointError> newest_refusal;
-  for (const auto& file : files) {
-    DecodedContext d;
-    try {
-      const CheckpointData data = restore_checkpoint(file, sim);
-      d = decode_context(data.context, file);
-    } catch (const CheckpointError& e) {
-      if (!newest_refusal) newest_refusal = e;
-      continue;
-    }
-    if (d.options_text != options_text || d.caller != caller)
-      throw DemInputError(detail::format(
-          "{} was written by a run with other options ({}; {}); this run has ({}; {}); resume "
-          "with the same options",
-          file.string(), d.options_text, d.caller, options_text, caller));
-    if (d.state.curve.back().step != sim.step_count())
-      throw CheckpointError(
-          detail::format("{}: checkpoint refused: its curve ends at step {}, its state at step {}",
-                         file.string(), d.state.curve.back().step, sim.step_count()));
-    result.resumed_from = file;
-    if (newest_refusal) result.resume_note = newest_refusal->what();
-    return std::move(d.state);
-  }
-  throw *newest_refusal;
+  const std::filesystem::path& file = restored->file;
+  if (d.options_text != options_text || d.caller != caller)
+    throw DemInputError(detail::format(
+        "{} was written by a run with other options ({}; {}); this run has ({}; {}); resume "
+        "with the same options",
+        file.string(), d.options_text, d.caller, options_text, caller));
+  if (d.state.curve.back().step != sim.step_count())
+    throw CheckpointError(
+        detail::format("{}: checkpoint refused: its curve ends at step {}, its state at step {}",
+                       file.string(), d.state.curve.back().step, sim.step_count()));
+  result.resumed_from = file;
+  if (restored->newer_refused) result.resume_note = restored->newer_refused->what();
+  return std::move(d.state);
 }
 
 }  // namespace

@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,5 +128,26 @@ std::filesystem::path save_checkpoint(const std::filesystem::path& dir, const Si
 /// and returns the rest. sim must have been constructed from the same Model and options as the
 /// one that was saved. Throws CheckpointError naming the file and the problem.
 CheckpointData restore_checkpoint(const std::filesystem::path& file, Simulation& sim);
+
+/// What restore_newest_checkpoint restored.
+struct RestoredCheckpoint {
+  std::filesystem::path file;  // the checkpoint whose state sim now has
+  CheckpointData data;         // its contents (restore_checkpoint)
+  /// The refusal of the newest checkpoint when an older one was restored instead (say a disk
+  /// error corrupted the newest), for the caller to report; empty when the newest was used.
+  std::optional<CheckpointError> newer_refused;
+};
+
+/// Resumes from the newest good checkpoint of `dir`: tries its checkpoint files newest first
+/// (list_checkpoints), restoring each into sim (restore_checkpoint) and passing its data to
+/// `accept` (when given), until one is restored and accepted; a CheckpointError from either
+/// refuses that file and the next older one is tried, so finished work is not lost to one bad
+/// file. Any other exception from `accept` propagates at once. Returns std::nullopt when `dir` has
+/// no checkpoint files; when every one is refused, throws the newest one's CheckpointError. sim's
+/// state is that of the returned checkpoint (after a refusal it may hold a refused one's).
+std::optional<RestoredCheckpoint> restore_newest_checkpoint(
+    const std::filesystem::path& dir, Simulation& sim,
+    const std::function<void(const std::filesystem::path& file, const CheckpointData& data)>&
+        accept = {});
 
 }  // namespace mixlab::dem
