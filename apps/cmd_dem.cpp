@@ -41,6 +41,7 @@
 #include "commands.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/lattice.h"
+#include "mixlab/dem/least_squares.h"
 #include "mixlab/dem/materials.h"
 #include "mixlab/dem/output.h"
 #include "mixlab/dem/simulation.h"
@@ -79,30 +80,19 @@ std::string run_context(const UcsOptions& o) {
 // std::invalid_argument when there is none or the run options differ.
 dem::CheckpointData resume_from(const std::string& dir, dem::Simulation& sim,
                                 const std::string& context) {
-  const auto files = dem::list_checkpoints(dir);
-  if (files.empty())
+  auto restored = dem::restore_newest_checkpoint(dir, sim);
+  if (!restored)
     throw std::invalid_argument(
         fmt::format("--resume {}: no checkpoint-*.bin files in this folder", dir));
-  std::optional<dem::CheckpointError> newest_refusal;
-  for (const auto& file : files) {
-    dem::CheckpointData data;
-    try {
-      data = dem::restore_checkpoint(file, sim);
-    } catch (const dem::CheckpointError& e) {
-      if (!newest_refusal) newest_refusal = e;
-      continue;
-    }
-    if (data.context != context)
-      throw std::invalid_argument(fmt::format(
-          "--resume {}: {} was written by a run with other options ({}); this command has ({}); "
-          "resume with the same options",
-          dir, file.string(), data.context, context));
-    if (newest_refusal)
-      fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
-                 newest_refusal->what(), file.string());
-    return data;
-  }
-  throw *newest_refusal;
+  if (restored->data.context != context)
+    throw std::invalid_argument(fmt::format(
+        "--resume {}: {} was written by a run with other options ({}); this command has ({}); "
+        "resume with the same options",
+        dir, restored->file.string(), restored->data.context, context));
+  if (restored->newer_refused)
+    fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
+               restored->newer_refused->what(), restored->file.string());
+  return std::move(restored->data);
 }
 
 // "lattice:nx=20,ny=20,pixel_mm=1[,phase=matrix]" -> LatticeSpec (spacing in m).
@@ -164,16 +154,6 @@ dem::LatticeSpec parse_lattice_spec(const std::string& text) {
     }
   }
   return spec;
-}
-
-// Least-squares slope of y on x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 void run_ucs(const UcsOptions& o) {
@@ -311,7 +291,7 @@ void run_ucs(const UcsOptions& o) {
                     "lower --velocity-mm-s "
                     "or raise --max-strain-percent",
                     fx.size()));
-  const double modulus = slope(fx, fy);
+  const double modulus = dem::least_squares_slope(fx, fy);
   const auto broken = sim.initial_bonds();
   const auto intact = sim.intact_bonds();
   std::size_t broken_total = 0;

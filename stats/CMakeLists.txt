@@ -6,6 +6,7 @@ add_library(mixlab_stats
   src/distribution.cpp
   src/estimation.cpp
   src/fit.cpp
+  src/quantile.cpp
   # goodness of fit and the fit report
   src/gof.cpp
   src/fit_report.cpp

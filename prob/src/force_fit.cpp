@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -19,17 +18,16 @@
 #include "boost_reason.h"
 #include "mixlab/prob/errors.h"
 #include "mixlab/prob/quadrature.h"
+#include "mixlab/stats/quantile.h"
+#include "number_text.h"
 
 namespace mixlab::prob {
+
+using detail::number_text;  // numbers in messages (number_text.h)
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 void check_forces(std::span<const double> f, const char* where, std::size_t at_least) {
   if (f.size() < at_least)
@@ -37,13 +35,9 @@ void check_forces(std::span<const double> f, const char* where, std::size_t at_l
                      " force(s), but at least " + std::to_string(at_least) + " are needed");
   for (std::size_t i = 0; i < f.size(); ++i)
     if (!std::isfinite(f[i]) || f[i] < 0.0)
-      throw InputError(std::string(where) + ": force " + std::to_string(i) + " is " + num(f[i]) +
+      throw InputError(std::string(where) + ": force " + std::to_string(i) + " is " +
+                       number_text(f[i]) +
                        ", but normalised maximum contact forces must be finite and >= 0");
-}
-
-// g at f without the ForcePdf checks (LM may try coefficients outside the valid range).
-double g_raw(double f, double a, double b, double c, double d) {
-  return std::exp(b * std::log(f + a) - c * f - d);
 }
 
 // ---- robust start: grid over a, linear least squares in (b, c, d) for each a ----------------
@@ -77,7 +71,7 @@ Start linear_start(const DensityHistogram& hist) {
     if (!(p(0) > -1.0) || !(p(1) > 0.0) || !std::isfinite(p(2))) continue;
     Start s{a, p(0), p(1), p(2), 0.0};
     for (std::size_t i = 0; i < hist.centre.size(); ++i) {
-      const double e = g_raw(hist.centre[i], a, s.b, s.c, s.d) - hist.density[i];
+      const double e = g_unchecked(hist.centre[i], a, s.b, s.c, s.d) - hist.density[i];
       s.sse += e * e;
     }
     if (std::isfinite(s.sse) && s.sse < best.sse) best = s;
@@ -110,7 +104,7 @@ int nls_f(const gsl_vector* x, void* params, gsl_vector* f) {
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
     // Outside f + a > 0 the model is undefined: a huge residual makes LM reject the step.
-    const double gi = xi + a > 0.0 ? g_raw(xi, a, b, c, d) : 1e100;
+    const double gi = xi + a > 0.0 ? g_unchecked(xi, a, b, c, d) : 1e100;
     gsl_vector_set(f, i, std::isfinite(gi) ? gi - h.density[i] : 1e100);
   }
   return GSL_SUCCESS;
@@ -124,7 +118,7 @@ int nls_df(const gsl_vector* x, void* params, gsl_matrix* J) {
   const std::size_t o = data.a_fixed_at_zero ? 0 : 1;
   for (std::size_t i = 0; i < h.centre.size(); ++i) {
     const double xi = h.centre[i];
-    const double gi = g_raw(xi, a, b, c, d);
+    const double gi = g_unchecked(xi, a, b, c, d);
     if (!data.a_fixed_at_zero) gsl_matrix_set(J, i, 0, gi * b / (xi + a));  // dg/da
     gsl_matrix_set(J, i, o, gi * std::log(xi + a));                         // dg/db
     gsl_matrix_set(J, i, o + 1, -gi * xi);                                  // dg/dc
@@ -225,11 +219,11 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
   out.summary.start =
       "grid over a in [0.01, 31.6] (121 log-spaced), count-weighted linear LS of "
       "log density for (b, c, d); best a = " +
-      num(s.a);
+      number_text(s.a);
   if (options.fit_quantile < 1.0)
-    out.summary.start += "; histogram on [0, " + num(upper) + "] = [0, quantile " +
-                         num(options.fit_quantile) + "], " + std::to_string(binned) + " of " +
-                         std::to_string(f.size()) + " forces binned";
+    out.summary.start += "; histogram on [0, " + number_text(upper) + "] = [0, quantile " +
+                         number_text(options.fit_quantile) + "], " + std::to_string(binned) +
+                         " of " + std::to_string(f.size()) + " forces binned";
   out.summary.initial_cost = 0.5 * s.sse;
   const double start[4] = {s.a, s.b, s.c, s.d};
   LmOutcome lm = run_lm(hist, false, start, options);
@@ -261,14 +255,14 @@ ForceFitResult fit_nls(std::span<const double> f, const ForceFitOptions& options
     out.summary.termination = std::string(why) +
                               "; a on its bound 0 (the unconstrained optimum "
                               "had a = " +
-                              num(a_free) + "), b, c, d refitted with a = 0";
+                              number_text(a_free) + "), b, c, d refitted with a = 0";
   }
   out.summary.converged = true;
   const double a = lm.x[0], b = lm.x[1], c = lm.x[2], d = lm.x[3];
   if (!(a >= 0.0) || !(b > -1.0) || !(c > 0.0) || !std::isfinite(d))
-    throw ComputationError("fit_force_pdf (nls): the least-squares optimum a = " + num(a) +
-                           ", b = " + num(b) + ", c = " + num(c) + ", d = " + num(d) +
-                           " is outside a >= 0, b > -1, c > 0");
+    throw ComputationError("fit_force_pdf (nls): the least-squares optimum a = " + number_text(a) +
+                           ", b = " + number_text(b) + ", c = " + number_text(c) +
+                           ", d = " + number_text(d) + " is outside a >= 0, b > -1, c > 0");
   out.pdf = ForcePdf(a, b, c, d);
   out.sse = histogram_sse(out.pdf, hist);
   out.summary.final_cost = 0.5 * out.sse;
@@ -363,8 +357,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   out.summary.solver =
       "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
       "gradient, finite-difference Hessian)";
-  out.summary.start =
-      "histogram start as for nls: a = " + num(s.a) + ", b = " + num(s.b) + ", c = " + num(s.c);
+  out.summary.start = "histogram start as for nls: a = " + number_text(s.a) +
+                      ", b = " + number_text(s.b) + ", c = " + number_text(s.c);
   out.summary.initial_cost = mean_nll(m, s.a, s.b, s.c);
 
   ensure_gsl_errors_are_status_codes();
@@ -395,7 +389,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
     throw ComputationError(
         "fit_force_pdf (mle): the likelihood rises toward the boundary b = -1 "
         "(Nelder-Mead reached a = " +
-        num(x(0)) + ", b = " + num(x(1)) + ", c = " + num(x(2)) +
+        number_text(x(0)) + ", b = " + number_text(x(1)) + ", c = " + number_text(x(2)) +
         "): no maximum with b > -1 exists; the forces "
         "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
 
@@ -424,7 +418,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
         if (rel < options.relative_tolerance) {
           converged = true;
           out.summary.termination =
-              "Newton step < relative tolerance " + num(options.relative_tolerance);
+              "Newton step < relative tolerance " + number_text(options.relative_tolerance);
         }
         break;
       }
@@ -434,8 +428,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
       const double scaled = (grad.cwiseProduct(x)).cwiseAbs().maxCoeff();
       converged = scaled < 1e-7;
       out.summary.termination =
-          converged ? "no further decrease of -log L (scaled gradient " + num(scaled) + ")"
-                    : "line search failed with scaled gradient " + num(scaled);
+          converged ? "no further decrease of -log L (scaled gradient " + number_text(scaled) + ")"
+                    : "line search failed with scaled gradient " + number_text(scaled);
       break;
     }
   }
@@ -534,13 +528,8 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins) 
 double force_quantile(std::span<const double> f, double q) {
   if (f.empty()) throw InputError("force_quantile: no forces");
   if (!(q >= 0.0 && q <= 1.0))
-    throw InputError("force_quantile: q is " + num(q) + ", but must be in [0, 1]");
-  std::vector<double> v(f.begin(), f.end());
-  std::sort(v.begin(), v.end());
-  const double h = q * static_cast<double>(v.size() - 1);  // type 7: h = (n - 1) q, 0-based
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= v.size()) return v.back();
-  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
+    throw InputError("force_quantile: q is " + number_text(q) + ", but must be in [0, 1]");
+  return stats::quantile_type7(std::vector<double>(f.begin(), f.end()), q);
 }
 
 DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, double upper) {
@@ -548,7 +537,8 @@ DensityHistogram density_histogram(std::span<const double> f, std::size_t bins, 
     throw InputError("density_histogram: bins is " + std::to_string(bins) + ", but must be >= 2");
   check_forces(f, "density_histogram", 1);
   if (!std::isfinite(upper) || !(upper > 0.0))
-    throw InputError("density_histogram: upper is " + num(upper) + ", but must be finite and > 0");
+    throw InputError("density_histogram: upper is " + number_text(upper) +
+                     ", but must be finite and > 0");
   DensityHistogram h;
   h.n = f.size();
   h.upper = upper;
@@ -590,13 +580,13 @@ double histogram_sse(const ForcePdf& g, const DensityHistogram& histogram) {
 ForceFitResult fit_force_pdf(std::span<const double> f, const ForceFitOptions& options) {
   check_forces(f, "fit_force_pdf", 10);
   if (!(options.fit_quantile > 0.0 && options.fit_quantile <= 1.0))
-    throw InputError("fit_force_pdf: fit_quantile is " + num(options.fit_quantile) +
+    throw InputError("fit_force_pdf: fit_quantile is " + number_text(options.fit_quantile) +
                      ", but must be in (0, 1]");
   const double mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
   bool constant = true;
   for (double x : f) constant = constant && x == mean;
   if (constant)
-    throw InputError("fit_force_pdf: all forces equal " + num(mean) + " (zero variance)");
+    throw InputError("fit_force_pdf: all forces equal " + number_text(mean) + " (zero variance)");
   // The input is valid from here on: a domain error raised while iterating (an iterate reaching
   // b = -1 or c = 0, where g is no density) means the fit failed, not that the caller erred.
   try {

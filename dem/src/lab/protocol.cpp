@@ -1,7 +1,7 @@
 #include "mixlab/dem/lab/protocol.h"
 
 #include <algorithm>
-#include <charconv>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -9,7 +9,9 @@
 #include "../text.h"
 #include "mixlab/dem/checkpoint.h"
 #include "mixlab/dem/errors.h"
+#include "mixlab/dem/least_squares.h"
 #include "mixlab/dem/simulation.h"
+#include "mixlab/dem/time_step.h"
 
 namespace mixlab::dem::lab {
 namespace {
@@ -74,19 +76,13 @@ std::array<std::size_t, 3> broken_bonds(
 double linear_stiffness(const std::vector<LoadPoint>& curve, std::size_t peak_index, double lo,
                         double hi) {
   const double peak = curve[peak_index].load;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  std::size_t n = 0;
+  std::vector<double> u, load;
   for (std::size_t k = 0; k <= peak_index; ++k) {
     const LoadPoint& p = curve[k];
     if (p.load < lo * peak || p.load > hi * peak) continue;
-    sx += p.displacement, sy += p.load, sxx += p.displacement * p.displacement;
-    sxy += p.displacement * p.load;
-    ++n;
+    u.push_back(p.displacement), load.push_back(p.load);
   }
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  const double dn = static_cast<double>(n);
-  const double den = sxx - sx * sx / dn;
-  return den > 0.0 ? (sxy - sx * sy / dn) / den : std::numeric_limits<double>::quiet_NaN();
+  return least_squares_slope(u, load);
 }
 
 void check_options(const LabOptions& o) {
@@ -121,12 +117,10 @@ bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_ind
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
 // wall velocities set after construction are in the saved state and would silently win, and the
 // stop rule and record spacing decide which steps the run takes. Doubles in the shortest text that
-// reads back to the same bits (std::to_chars), so any difference shows. threads are not here: any
-// thread count gives the same bits.
+// reads back to the same bits (detail::double_text), so any difference shows. threads are not here:
+// any thread count gives the same bits.
 std::string exact(double v) {
-  std::array<char, 32> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), r.ptr);
+  return detail::double_text(v, detail::DoubleText::shortest);
 }
 
 std::string loading_options_text(LabTest test, const LabOptions& o) {
@@ -209,34 +203,28 @@ DecodedContext decode_context(const std::string& context, const std::filesystem:
 LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
                             const std::string& options_text, const std::string& caller,
                             LabResult& result) {
-  const auto files = list_checkpoints(dir);
-  if (files.empty())
+  // The restored checkpoint's context: set only by a decode that succeeds, the last one tried.
+  DecodedContext d;
+  const auto restored =
+      restore_newest_checkpoint(dir, sim, [&](const auto& file, const CheckpointData& data) {
+        d = decode_context(data.context, file);
+      });
+  if (!restored)
     throw CheckpointError(detail::format(
         "run_lab_test: resume from {}: no checkpoint-*.bin files in this folder", dir.string()));
-  std::optional<CheckpointError> newest_refusal;
-  for (const auto& file : files) {
-    DecodedContext d;
-    try {
-      const CheckpointData data = restore_checkpoint(file, sim);
-      d = decode_context(data.context, file);
-    } catch (const CheckpointError& e) {
-      if (!newest_refusal) newest_refusal = e;
-      continue;
-    }
-    if (d.options_text != options_text || d.caller != caller)
-      throw DemInputError(detail::format(
-          "{} was written by a run with other options ({}; {}); this run has ({}; {}); resume "
-          "with the same options",
-          file.string(), d.options_text, d.caller, options_text, caller));
-    if (d.state.curve.back().step != sim.step_count())
-      throw CheckpointError(
-          detail::format("{}: checkpoint refused: its curve ends at step {}, its state at step {}",
-                         file.string(), d.state.curve.back().step, sim.step_count()));
-    result.resumed_from = file;
-    if (newest_refusal) result.resume_note = newest_refusal->what();
-    return std::move(d.state);
-  }
-  throw *newest_refusal;
+  const std::filesystem::path& file = restored->file;
+  if (d.options_text != options_text || d.caller != caller)
+    throw DemInputError(detail::format(
+        "{} was written by a run with other options ({}; {}); this run has ({}; {}); resume "
+        "with the same options",
+        file.string(), d.options_text, d.caller, options_text, caller));
+  if (d.state.curve.back().step != sim.step_count())
+    throw CheckpointError(
+        detail::format("{}: checkpoint refused: its curve ends at step {}, its state at step {}",
+                       file.string(), d.state.curve.back().step, sim.step_count()));
+  result.resumed_from = file;
+  if (restored->newer_refused) result.resume_note = restored->newer_refused->what();
+  return std::move(d.state);
 }
 
 }  // namespace
@@ -370,16 +358,13 @@ double median_critical_time_step(const Model& model, double safety) {
   for (std::size_t k = 0; k < n; ++k) {
     if (model.disks[k].fixity != Fixity::free || kt[k] <= 0.0) continue;
     const double m = model.disks[k].mass;
-    // Translation sqrt(m/k) and rotation sqrt(I/(ks r^2)) with I = m r^2 / 2 (simulation.h).
-    double c = std::sqrt(m / kt[k]);
-    if (ks[k] > 0.0) c = std::min(c, std::sqrt(0.5 * m / ks[k]));
-    crit.push_back(c);
+    // Rotation with I = m r^2 / 2 (simulation.h), I and ks r^2 both divided by r^2.
+    crit.push_back(disk_critical_step(m, kt[k], 0.5 * m, ks[k]));
   }
   if (crit.empty())
     throw DemInputError("median_critical_time_step: no free disk has a bond to estimate it from");
-  std::nth_element(crit.begin(), crit.begin() + static_cast<std::ptrdiff_t>(crit.size() / 2),
-                   crit.end());
-  return safety * crit[crit.size() / 2];
+  // The median, not the minimum: density scaling follows (time_step.h says why).
+  return safety * critical_time_step(std::move(crit), StepReduction::median);
 }
 
 namespace {

@@ -14,13 +14,16 @@
 //       24     8  payload size P
 //       32     P  payload (Simulation state, RunProgress, TimeSeries, context)
 //     32+P     4  CRC-32 (the zip/PNG polynomial 0x04C11DB7, reflected) of bytes [0, 32+P)
-// A file is written to a temporary name, fsync'ed, renamed into place and the folder fsync'ed,
-// so a crash at any point leaves either the old set of checkpoints or the new one, never half a
-// file under a checkpoint name. A file that is not exactly this (truncated, a flipped byte, another
-// format version or engine version, another model) is refused with a CheckpointError naming it.
+// A file is written to a temporary name, fsync'ed, renamed into place and the folder fsync'ed
+// (atomic_file.h), so a crash at any point leaves either the old set of checkpoints or the new
+// one, never half a file under a checkpoint name. A file that is not exactly this (truncated, a
+// flipped byte, another format version or engine version, another model) is refused with a
+// CheckpointError naming it.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,17 +113,13 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& dir, std::siz
 /// newest (highest step) first; empty if there are none or `dir` does not exist.
 std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path& dir);
 
-/// Writes `bytes` to `path` atomically: temporary file, fsync, rename, fsync of the folder.
-/// Throws DemOutputError when the folder or file cannot be written.
-void write_file_durably(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);
-
 /// Encodes sim's complete state and `data` as one checkpoint file (layout above) in memory.
 std::vector<std::uint8_t> encode_checkpoint(const Simulation& sim, const CheckpointData& data);
 
 /// Writes the checkpoint of sim after sim.step_count() steps to checkpoint_path(dir, step)
-/// (write_file_durably), then deletes all but the newest `keep` checkpoint files of `dir` (keep >=
-/// 1, so the newest complete one always survives). Returns the file written. DemOutputError if
-/// it cannot be written, DemInputError for keep = 0.
+/// (write_file_atomic, atomic_file.h), then deletes all but the newest `keep` checkpoint files of
+/// `dir` (keep >= 1, so the newest complete one always survives). Returns the file written.
+/// DemOutputError if it cannot be written, DemInputError for keep = 0.
 std::filesystem::path save_checkpoint(const std::filesystem::path& dir, const Simulation& sim,
                                       const CheckpointData& data, std::size_t keep = 2);
 
@@ -129,5 +128,26 @@ std::filesystem::path save_checkpoint(const std::filesystem::path& dir, const Si
 /// and returns the rest. sim must have been constructed from the same Model and options as the
 /// one that was saved. Throws CheckpointError naming the file and the problem.
 CheckpointData restore_checkpoint(const std::filesystem::path& file, Simulation& sim);
+
+/// What restore_newest_checkpoint restored.
+struct RestoredCheckpoint {
+  std::filesystem::path file;  // the checkpoint whose state sim now has
+  CheckpointData data;         // its contents (restore_checkpoint)
+  /// The refusal of the newest checkpoint when an older one was restored instead (say a disk
+  /// error corrupted the newest), for the caller to report; empty when the newest was used.
+  std::optional<CheckpointError> newer_refused;
+};
+
+/// Resumes from the newest good checkpoint of `dir`: tries its checkpoint files newest first
+/// (list_checkpoints), restoring each into sim (restore_checkpoint) and passing its data to
+/// `accept` (when given), until one is restored and accepted; a CheckpointError from either
+/// refuses that file and the next older one is tried, so finished work is not lost to one bad
+/// file. Any other exception from `accept` propagates at once. Returns std::nullopt when `dir` has
+/// no checkpoint files; when every one is refused, throws the newest one's CheckpointError. sim's
+/// state is that of the returned checkpoint (after a refusal it may hold a refused one's).
+std::optional<RestoredCheckpoint> restore_newest_checkpoint(
+    const std::filesystem::path& dir, Simulation& sim,
+    const std::function<void(const std::filesystem::path& file, const CheckpointData& data)>&
+        accept = {});
 
 }  // namespace mixlab::dem
