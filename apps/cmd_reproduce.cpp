@@ -7,6 +7,7 @@
 // The runs are ordinary mixlab commands (apps/reproduce/plan.h) in child processes; the sections
 // and their verdicts are computed from their output folders (apps/reproduce/items.h).
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -65,20 +66,35 @@ void check(const ReproduceArgs& a, const fs::path& out) {
         out.string()));
 }
 
+// OUT/plan.json records the pixel size of a run; a run is continued only at the same size.
+void check_same_plan(const ReproduceArgs& a, const fs::path& out) {
+  const fs::path file = out / "plan.json";
+  if (!a.resume || !fs::exists(file)) return;
+  std::ifstream in(file);
+  const auto doc = nlohmann::json::parse(in, nullptr, false);
+  const double pixel = doc.is_object() ? doc.value("pixel_mm", 0.0) : 0.0;
+  if (pixel != a.pixel_mm)
+    throw std::invalid_argument(fmt::format(
+        "--resume: {} was run at --pixel-mm {}; continue it with that size", out.string(), pixel));
+}
+
 void run_reproduce(const ReproduceArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const fs::path out_path = a.out.empty() ? default_out_dir("reproduce") : fs::path(a.out);
   check(a, out_path);
-  OutputFolder folder(out_path);
-  folder.keep_on_failure({"steps", "inputs"});
-  const fs::path& out = folder.path();
+  check_same_plan(a, out_path);
   reproduce::PlanOptions plan;
   plan.pixel_mm = a.pixel_mm;
   plan.data_dir = data_dir();
-  plan.inputs_dir = out / "inputs";
-  reproduce::prepare_inputs(plan);
+  plan.inputs_dir = out_path / "inputs";
   const auto jobs = selected(reproduce::reproduce_plan(plan), a.steps);
+  // Checked before any run; a failed run keeps its steps for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_path);
+  folder.keep_on_failure({"steps", "inputs", "plan.json"});
+  const fs::path& out = folder.path();
+  write_file_atomic(out / "plan.json", to_json_text({{"pixel_mm", a.pixel_mm}}));
+  reproduce::prepare_inputs(plan);
   reproduce::RunnerOptions runner;
   runner.program = own_file();
   runner.steps_dir = out / "steps";

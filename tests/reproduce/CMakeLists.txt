@@ -6,9 +6,11 @@ mixlab_add_test(test_reproduce
     ${CMAKE_CURRENT_SOURCE_DIR}/test_runner.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_items.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_reproduce_run.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_readme_status.cpp
     ${PROJECT_SOURCE_DIR}/tests/cli/cli_runner.cpp
-  LIBS mixlab_reproduce mixlab_appkit mixlab::dem)
+  LIBS mixlab_reproduce mixlab_appkit mixlab::dem fmt::fmt)
 target_include_directories(test_reproduce PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_compile_definitions(test_reproduce PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>"
-                                                   MIXLAB_DATA="${PROJECT_SOURCE_DIR}/data")
+                                                   MIXLAB_DATA="${PROJECT_SOURCE_DIR}/data"
+                                                   MIXLAB_SOURCE="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_reproduce mixlab)

@@ -126,3 +126,23 @@ TEST_CASE("the report page renders in headless Chromium to a picture that is not
   CHECK(static_cast<double>(inked) / static_cast<double>(image.values.size()) > 0.01);
   CHECK(levels.size() > 20);
 }
+
+TEST_CASE("reproduce refuses bad input in one line with exit code 2 before any run",
+          "[reproduce][cli]") {
+  ScratchDir dir;
+  auto check_error = [&](const std::string& args, const std::string& says) {
+    const auto r = run_mixlab("reproduce --quiet " + args, dir.path());
+    INFO(args << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(mixlab::test::line_count(r.err) == 1);
+    CHECK(r.err.find(says) != std::string::npos);
+    CHECK(r.out.empty());
+  };
+  check_error("--pixel-mm 3 --out a", "--pixel-mm 3: give 2 (quick), 1 (full) or 0.5");
+  check_error("--out b --resume", "--resume: ");
+  check_error("--out c --steps nosuch", "--steps nosuch: no step id starts with these");
+  CHECK_FALSE(fs::exists(dir.path() / "a"));
+  CHECK_FALSE(fs::exists(dir.path() / "c"));
+  fs::create_directories(dir.path() / "d" / "steps");
+  check_error("--out d", "already holds a reproduce run");
+}

@@ -7,19 +7,14 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.h"
 #include "mixlab/reproduce/jobs.h"
 
 namespace fs = std::filesystem;
 namespace rp = mixlab::reproduce;
+using mixlab::test::read_file;
 
 namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A folder with a stand-in program: `prog ID CODE --out DIR --json --quiet [--resume]` appends
 // its arguments to calls.txt, creates DIR, prints {"id": ID} and exits CODE (after a message on
@@ -74,11 +69,12 @@ TEST_CASE("every job runs once with its arguments and its stdout becomes its doc
     CHECK(out[i].id == jobs[i].id);
     CHECK(out[i].finished);
     CHECK_FALSE(out[i].skipped);
-    CHECK(read(b.dir / "steps" / (jobs[i].id + ".json")) == "{\"id\": \"" + jobs[i].id + "\"}\n");
+    CHECK(read_file(b.dir / "steps" / (jobs[i].id + ".json")) ==
+          "{\"id\": \"" + jobs[i].id + "\"}\n");
     CHECK(fs::exists(b.dir / "steps" / (jobs[i].id + ".done")));
   }
   CHECK(b.calls() == 3);
-  CHECK(read(b.dir / "calls.txt")
+  CHECK(read_file(b.dir / "calls.txt")
             .find("a 0 --out " + (b.dir / "steps" / "a").string() + " --json --quiet") !=
         std::string::npos);
 }
@@ -118,7 +114,7 @@ TEST_CASE("an unfinished sweep continues its database with --resume, another job
   std::ofstream(steps / "plain" / "half-written.csv") << "1,2";
   rp::run_jobs({{"sweep", {"sweep", "0"}, true, 1.0}, {"plain", {"plain", "0"}, false, 1.0}},
                b.options(true));
-  const std::string calls = read(b.dir / "calls.txt");
+  const std::string calls = read_file(b.dir / "calls.txt");
   CHECK(calls.find("sweep 0 --out " + (steps / "sweep").string() + " --json --quiet --resume") !=
         std::string::npos);
   CHECK(calls.find("plain 0 --out " + (steps / "plain").string() + " --json --quiet\n") !=
@@ -127,8 +123,9 @@ TEST_CASE("an unfinished sweep continues its database with --resume, another job
   CHECK_FALSE(fs::exists(steps / "plain" / "half-written.csv"));
 }
 
-TEST_CASE("a job's command is written with data paths relative to data/ and quoted for a shell",
-          "[reproduce]") {
+TEST_CASE(
+    "a job's command names data and output files from data/ and OUT/ and is quoted for a shell",
+    "[reproduce]") {
   const rp::Job j{
       "v", {"verify", "--config", "/x/data/examples/a.toml", "--note", "two words"}, false, 1.0};
   CHECK(rp::job_command(j, "/x/data") ==

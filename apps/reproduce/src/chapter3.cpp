@@ -172,6 +172,7 @@ Item stage_force_table(
   std::map<Key, MixtureRow> runs;
   for (auto& m : mixture_rows(steps, "forces-")) runs[{m.aggregate, m.mixture}] = m;
   int rows = 0, within = 0, ordered = 0;
+  std::vector<double> ratios;  // model / seed over every cell
   std::vector<std::string> not_run;
   for (const auto& r : read_rows(steps.seed_table(table))) {
     const Key k{r.at("aggregate"), r.at("mixture")};
@@ -191,6 +192,7 @@ Item stage_force_table(
       seed.push_back(s);
       mine.push_back(m.value_or(std::nan("")));
       all = all && m.has_value();
+      if (m && s > 0.0) ratios.push_back(*m / s);
       close = close && m && std::abs(*m - s) <= tolerance_pct / 100.0 * s;
     }
     ++rows;
@@ -202,6 +204,17 @@ Item stage_force_table(
   item.data["rows_within_tolerance"] = within;
   item.data["rows_in_seed_order"] = ordered;
   item.data["not_run"] = not_run;
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    const double median = ratios[ratios.size() / 2];
+    item.data["median_model_over_seed"] = median;
+    item.notes.push_back(fmt::format(
+        "mixlab / seed over all cells: median {:.2f} (from {:.2f} to {:.2f}). At a given stress a "
+        "contact force scales with the contact width d and the thickness t (docs/design.md); the "
+        "seed's d and t are not those of these specimens, so a common factor is expected and the "
+        "order within each row is the comparable part.",
+        median, ratios.front(), ratios.back()));
+  }
   const std::string missing =
       not_run.empty() ? "" : fmt::format(" Not run (no preset): {}.", fmt::join(not_run, ", "));
   if (rows == 0) return not_run_item("", "", "no row of the seed's table was run." + missing);
@@ -356,6 +369,8 @@ Item figure_3_10(const StepOutputs& steps) {
                    it == lab.end() ? "-" : percent_difference(mean, it->second)});
   }
   if (rows == 0) return not_run_item("", "", "no variability step finished");
+  for (const auto& id : steps.finished_with("variability-"))
+    item.figures.push_back(steps.file(id, "variability.svg"));
   if (scatter == rows && close == rows) {
     item.verdict = Verdict::reproduced;
   } else {

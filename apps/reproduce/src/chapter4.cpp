@@ -90,6 +90,8 @@ Item table_4_1(const StepOutputs& steps) {
   }
   if (cells.empty()) return not_run_item("", "", "no blend cell of table 4.1 was run");
   decide(item, cells, "reduction");
+  for (const auto& id : steps.finished_with("blend-4.1-"))
+    item.figures.push_back(steps.file(id, "blend_strength.svg"));
   item.notes.push_back(
       "Seed table 4.1's PFC and Type-D columns have no hard-limestone preset "
       "(docs/mixture-model.md).");
@@ -118,6 +120,7 @@ Item table_4_2(const StepOutputs& steps) {
     }
   if (cells.empty()) return not_run_item("", "", "no mixture of table 4.2 has a sandstone preset");
   decide(item, cells, "change");
+  item.figures.push_back(steps.file("blend-4.2", "lab_comparison.svg"));
   return item;
 }
 

@@ -254,6 +254,8 @@ Item table_5_5(const StepOutputs& steps) {
     fit54[r.at("aggregate")] = r;
   const auto cases = chapter5_cases(steps);
   int n = 0, close = 0, means = 0;
+  std::string nearest_case, widest_case;
+  double nearest_bound_sd = 1e300, widest_gap_pct = 0.0;
   for (const auto& id : steps.finished_with("verify-")) {
     const std::string c = id.substr(7);
     if (!cases.count(c)) continue;
@@ -270,6 +272,8 @@ Item table_5_5(const StepOutputs& steps) {
     const auto [lo, hi] = std::minmax_element(drawn.begin(), drawn.end());
     const double sm = need(seed, "strength_mean_N"), ss = need(seed, "strength_sd_N"),
                  smin = need(seed, "strength_min_N"), smax = need(seed, "strength_max_N");
+    const double bound_sd = std::min(sm - smin, smax - sm) / ss;
+    if (bound_sd < nearest_bound_sd) nearest_bound_sd = bound_sd, nearest_case = c;
     const bool mean_ok = std::abs(mean - sm) <= tolerance_pct / 100.0 * sm;
     const bool all_ok = mean_ok && std::abs(sd - ss) <= tolerance_pct / 100.0 * ss &&
                         *lo >= smin - 1e-9 && *hi <= smax + 1e-9;
@@ -277,6 +281,11 @@ Item table_5_5(const StepOutputs& steps) {
     means += mean_ok ? 1 : 0;
     close += all_ok ? 1 : 0;
     const auto f = fit54.find(seed.at("aggregate"));
+    if (f != fit54.end()) {
+      const double fit_mean = need(f->second, "normal_fit_mean");
+      const double gap = 100.0 * std::abs(sm - fit_mean) / fit_mean;
+      if (gap > widest_gap_pct) widest_gap_pct = gap, widest_case = c;
+    }
     add_row(item,
             {c, fmt::format("{:.0f} / {:.0f} / {:.0f} / {:.0f}", sm, ss, smin, smax),
              fmt::format("{:.1f} / {:.1f} / {:.1f} / {:.1f}", mean, sd, *lo, *hi), fixed(factor, 3),
@@ -285,17 +294,21 @@ Item table_5_5(const StepOutputs& steps) {
                                             need(f->second, "normal_fit_sd"))});
   }
   if (n == 0) return not_run_item("", "", "no verify step finished");
-  item.notes.push_back(
-      "Table 5.5's means differ from table 5.4's normal fits of the same aggregates (e.g. gravel "
-      "600 against 393 N); the seed does not say how one was made from the other.");
+  if (!widest_case.empty())
+    item.notes.push_back(fmt::format(
+        "Table 5.5's means differ from table 5.4's normal fits of the same aggregates by up to "
+        "{:.0f} % ({}); the seed does not say how one was made from the other.",
+        widest_gap_pct, widest_case));
   if (close == n) {
     item.verdict = Verdict::reproduced;
   } else {
     item.verdict = means == n ? Verdict::partly : Verdict::not_reproduced;
     item.reason = fmt::format(
-        "{} of {} samples match mean, sd and range; {} of {} the mean. The "
-        "truncation to [min, max] lowers the sd below the normal's.",
-        close, n, means, n);
+        "{} of {} samples match mean, sd and range; {} of {} the mean. mixlab draws from the "
+        "normal with table 5.5's mean and sd truncated to its [min, max]; the truncation moves "
+        "the sample's moments from the normal's where a bound is near the mean (nearest: {}, "
+        "{:.2f} sd from the mean).",
+        close, n, means, n, nearest_case, nearest_bound_sd);
   }
   return item;
 }
@@ -305,8 +318,8 @@ Item figure_5_15(const StepOutputs& steps) {
   item.rule =
       "For each case, the DEM's broken fraction of AA bonds against P(Fbar) from g fitted to the "
       "same run's forces and h (verify). reproduced when in every case they agree within the "
-      "config's parting tolerance up to at least the analytic 5 % breakage limit; partly when "
-      "they do in at least half of the cases; else not_reproduced.";
+      "config's parting tolerance up to at least the analytic 5 % breakage limit (P(Fbar) = "
+      "0.05); partly when they do in at least half of the cases; else not_reproduced.";
   item.csv_name = "figure_5_15.csv";
   item.table.header = {"case",
                        "agree up to Fbar N",
@@ -315,7 +328,7 @@ Item figure_5_15(const StepOutputs& steps) {
                        "DEM 0.05 at Fbar N",
                        "largest difference (at Fbar N)"};
   nlohmann::json cases = nlohmann::json::array();
-  int n = 0, agree = 0;
+  int n = 0, agree = 0, short_range = 0;
   for (const auto& id : steps.finished_with("verify-")) {
     const auto report = verify_report(steps, id);
     const auto& cmp = report.at("comparison");
@@ -332,11 +345,15 @@ Item figure_5_15(const StepOutputs& steps) {
       }
     const auto upto = opt(c.at("agreement_upto_fbar_N"));
     const auto parting = opt(c.at("parting_fbar_N"));
-    const bool ok = !parting || (limit && upto && *upto >= *limit);
+    const double dem_end = cmp.at("fbar_range_N").at(1).get<double>();
+    const bool ok = limit && upto && *upto >= *limit;
     ++n;
     agree += ok ? 1 : 0;
+    // Not agreeing to the limit: the curves part before it, or the DEM's loading ends first.
+    if (!ok && limit && !(parting && *parting < *limit) && dem_end < *limit) ++short_range;
     const std::string name = id.substr(7);
-    add_row(item, {name, fixed(upto, 1), fixed(parting, 1), fixed(limit, 1), fixed(dem_limit, 1),
+    add_row(item, {name, fixed(upto, 1), fixed(parting, 1), fixed(dem_end, 1), fixed(limit, 1),
+                   fixed(dem_limit, 1),
                    fmt::format("{:+.3f} ({:.1f})", c.at("largest_difference_signed").get<double>(),
                                c.at("largest_difference_fbar_N").get<double>())});
     cases.push_back(
@@ -349,14 +366,15 @@ Item figure_5_15(const StepOutputs& steps) {
   }
   if (n == 0) return not_run_item("", "", "no verify step finished");
   item.data["cases"] = cases;
+  item.data["cases_agreeing_to_limit"] = agree;
   if (agree == n) {
     item.verdict = Verdict::reproduced;
   } else {
     item.verdict = 2 * agree >= n ? Verdict::partly : Verdict::not_reproduced;
     item.reason = fmt::format(
-        "in {} of {} cases DEM and P part before the analytic 5 % breakage limit (see each case's "
-        "parting force)",
-        n - agree, n);
+        "in {} of {} cases DEM and P part before the analytic 5 % breakage limit; in {} more the "
+        "DEM run ends (its last rising Fbar) below that limit, so the agreement there is untested",
+        n - agree - short_range, n, short_range);
   }
   return item;
 }
@@ -425,6 +443,8 @@ Item figure_5_16(const StepOutputs& steps) {
         source, *by_aggregate, fixed(hard, 1), fixed(sand, 1)));
   }
   if (sources == 0) return not_run_item("", "", "too few breakage limits to compare");
+  for (const char* group : {"superpave", "hard_limestone", "sandstone"})
+    item.figures.push_back(steps.file("crush", std::string(group) + ".svg"));
   if (holds == 2) {
     item.verdict = Verdict::reproduced;
   } else {

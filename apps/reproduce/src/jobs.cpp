@@ -66,7 +66,8 @@ std::vector<std::string> child_environment() {
 std::vector<std::string> child_arguments(const Job& job, const RunnerOptions& o, bool resume) {
   std::vector<std::string> argv{o.program.string()};
   argv.insert(argv.end(), job.args.begin(), job.args.end());
-  argv.insert(argv.end(), {"--out", (o.steps_dir / job.id).string(), "--json", "--quiet"});
+  argv.insert(argv.end(), {"--out", (o.steps_dir / job.id).string(), "--json"});
+  if (job.quiet) argv.push_back("--quiet");
   if (resume) argv.push_back("--resume");
   return argv;
 }
@@ -110,12 +111,14 @@ int exit_code_of(int status) {
 
 }  // namespace
 
-std::string job_command(const Job& job, const fs::path& data_dir) {
+std::string job_command(const Job& job, const fs::path& data_dir, const fs::path& out_dir) {
   std::string text = "mixlab";
-  const std::string prefix = data_dir.string() + "/";
+  const std::pair<std::string, std::string> prefixes[] = {{data_dir.string() + "/", "data/"},
+                                                          {out_dir.string() + "/", "OUT/"}};
   for (std::string a : job.args) {
-    for (std::size_t at; (at = a.find(prefix)) != std::string::npos;)
-      a.replace(at, prefix.size(), "data/");
+    for (const auto& [prefix, short_form] : prefixes)
+      for (std::size_t at; (at = a.find(prefix)) != std::string::npos;)
+        a.replace(at, prefix.size(), short_form);
     // Quoted for a POSIX shell unless every character is one a shell leaves alone.
     const bool plain = !a.empty() && a.find_first_not_of(
                                          "abcdefghijklmnopqrstuvwxyz"

@@ -58,6 +58,36 @@ std::vector<std::string> verify_cases(const fs::path& data_dir) {
   return cases;
 }
 
+// "<stem>-<P>mm" beside `preset` (e.g. mixture-granite-Superpave-C-shares-1mm.toml at 1 mm), or
+// `preset` itself when there is none: verify then converts it to the specimen's pixel size.
+fs::path preset_at(const fs::path& preset, double pixel_mm) {
+  const fs::path own =
+      preset.parent_path() / fmt::format("{}-{}mm.toml", preset.stem().string(), pixel_mm);
+  return fs::exists(own) ? own : preset;
+}
+
+// A chapter V verify config at `pixel_mm`: the shipped one with its relative paths made absolute,
+// [specimen] pixel_mm replaced and the preset of that pixel size where there is one.
+std::string verify_config_at(const fs::path& shipped, double pixel_mm) {
+  std::ifstream in(shipped);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot read", shipped.string()));
+  std::string out = fmt::format("# {} at {} mm pixels (written by mixlab reproduce)\n",
+                                shipped.filename().string(), pixel_mm);
+  for (std::string line; std::getline(in, line);) {
+    const auto quote = line.find("= \"../");
+    if (line.rfind("pixel_mm =", 0) == 0) {
+      line = fmt::format("pixel_mm = {}", pixel_mm);
+    } else if (quote != std::string::npos) {
+      const std::string relative = line.substr(quote + 3, line.size() - quote - 4);
+      fs::path file = fs::weakly_canonical(shipped.parent_path() / relative);
+      if (line.rfind("file =", 0) == 0) file = preset_at(file, pixel_mm);
+      line = line.substr(0, quote) + "= \"" + file.string() + "\"";
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> table_aggregates() {
@@ -81,6 +111,11 @@ std::vector<std::string> prepare_inputs(const PlanOptions& options) {
     throw std::runtime_error(
         fmt::format("no hard_limestone-Superpave-C-{} preset calibrated at {} mm", convention,
                     pixel_text(options.pixel_mm)));
+  for (const auto& c : verify_cases(options.data_dir))
+    apps::write_file_atomic(
+        options.inputs_dir / ("verify-" + c + ".toml"),
+        verify_config_at(options.data_dir / "examples" / "verify" / (c + ".toml"),
+                         options.pixel_mm));
   const toml::table matrix = read_toml(base->materials);
   std::vector<std::string> written;
   for (const auto& [aggregate, rows] : by_aggregate) {
@@ -143,26 +178,34 @@ std::vector<Job> reproduce_plan(const PlanOptions& options) {
       {"crush",
        {"crush", "--cases", (options.data_dir / "examples" / "chapter5-cases.csv").string()},
        false,
-       0.1});
+       0.1,
+       false});
   for (const auto& c : verify_cases(options.data_dir))
-    jobs.push_back({"verify-" + c,
-                    {"verify", "--config",
-                     (options.data_dir / "examples" / "verify" / (c + ".toml")).string()},
-                    false,
-                    3.0});
-  const auto& hard = by_aggregate.count("hard_limestone") ? by_aggregate.at("hard_limestone")
-                                                          : std::vector<apps::TableMixture>{};
+    jobs.push_back(
+        {"verify-" + c,
+         {"verify", "--config", (options.inputs_dir / ("verify-" + c + ".toml")).string()},
+         false,
+         3.0});
+  // The swapped-aggregate runs: prepare_inputs() writes their materials for each aggregate with a
+  // Superpave-C preset, when hard limestone has one.
+  auto has_superpave = [&](const std::string& aggregate) {
+    const auto it = by_aggregate.find(aggregate);
+    return it != by_aggregate.end() &&
+           std::any_of(it->second.begin(), it->second.end(),
+                       [](const apps::TableMixture& m) { return m.mixture == "Superpave-C"; });
+  };
+  const auto vol = apps::read_volumetrics(options.data_dir / "gradations" / "volumetrics.csv");
   for (const auto& [aggregate, rows] : by_aggregate) {
-    if (aggregate == "hard_limestone" || hard.empty()) continue;
-    const fs::path file = options.inputs_dir / ("predicted-" + aggregate + ".toml");
-    if (!fs::exists(file)) continue;
-    const auto vol = apps::read_volumetrics(options.data_dir / "gradations" / "volumetrics.csv");
+    if (aggregate == "hard_limestone" || !has_superpave("hard_limestone") ||
+        !has_superpave(aggregate))
+      continue;
     jobs.push_back(
         {"predicted-" + aggregate,
          {"lab", "idt", "--specimen",
           apps::design_specimen("superpave-c", vol.at("superpave-c"), options.pixel_mm, 1),
-          "--materials", file.string(), "--velocity-mm-s", velocity, "--max-steps", max_steps,
-          "--no-stages", "--no-vtk", "--threads", "1"},
+          "--materials", (options.inputs_dir / ("predicted-" + aggregate + ".toml")).string(),
+          "--velocity-mm-s", velocity, "--max-steps", max_steps, "--no-stages", "--no-vtk",
+          "--threads", "1"},
          false,
          1.0});
   }

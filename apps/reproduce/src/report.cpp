@@ -82,7 +82,12 @@ std::string item_html(const Item& item, const nlohmann::json& steps) {
     b += "<p class=\"note\"><b>Reason.</b> " + apps::html_escape(item.reason) + "</p>\n";
   if (!item.rule.empty()) b += "<p><b>Rule.</b> " + apps::html_escape(item.rule) + "</p>\n";
   if (!item.table.header.empty()) b += apps::html_table(item.table.header, item.table.rows);
-  if (!item.svg.empty()) b += "<div class=\"figure\">" + item.svg + "</div>\n";
+  if (!item.figures.empty()) {
+    b += "<div class=\"figures\">\n";
+    for (const auto& f : item.figures)
+      if (fs::exists(f)) b += apps::inline_svg(f);
+    b += "</div>\n";
+  }
   for (const auto& n : item.notes) b += "<p>" + apps::html_escape(n) + "</p>\n";
   if (!item.steps.empty()) {
     b += "<p>Computed from:</p>\n<ul>\n";
@@ -98,12 +103,14 @@ std::string item_html(const Item& item, const nlohmann::json& steps) {
 std::string report_html(const Report& r) {
   std::string b = "<h1>mixlab reproduce: the seed, table by table</h1>\n";
   b += fmt::format(
-      "<p>Specimens at {} mm pixels, shares-convention presets (docs/mixture-model.md). Seed: "
-      "<i>Image-based discrete element modeling of aggregate fracture in asphalt mixtures</i> "
-      "(Texas A&amp;M University, 2009). Wall time {:.0f} s (steps {:.0f} s).</p>\n",
+      "<p>Specimens at {} mm pixels, shares-convention presets (docs/mixture-model.md). The seed: "
+      "E. M. A. Mahmoud, <i>Discrete Element Modeling of Influences of Aggregate Gradation and "
+      "Aggregate Properties on Fracture in Asphalt Mixes</i>, PhD thesis, Texas A&amp;M "
+      "University, 2009. Wall time {:.0f} s (the steps' own times add to {:.0f} s).</p>\n",
       r.pixel_mm, r.wall_s, r.steps_wall_s);
   std::vector<std::vector<std::string>> rows;
-  for (const auto& [v, n] : counts(r)) rows.push_back({v, std::to_string(n)});
+  const auto c = counts(r);
+  for (Verdict v : all_verdicts) rows.push_back({to_string(v), std::to_string(c.at(to_string(v)))});
   b += apps::html_table({"verdict", "items"}, rows);
   rows.clear();
   for (const auto& item : r.items) rows.push_back({item.id, item.title, to_string(item.verdict)});
@@ -124,7 +131,7 @@ Report build_report(const ReportInput& in) {
     finished[o.id] = o.finished;
     r.steps_wall_s += o.wall_s;
     r.steps.push_back({{"id", o.id},
-                       {"command", job_command(in.jobs[i], in.plan.data_dir)},
+                       {"command", job_command(in.jobs[i], in.plan.data_dir, in.out_dir)},
                        {"finished", o.finished},
                        {"wall_s", o.wall_s}});
   }

@@ -8,6 +8,7 @@
 //   not_reproduced  neither
 //   not_run         the section could not be computed; `reason` says what is missing
 // Every verdict other than `reproduced` carries a reason measured in the section (or cited).
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,7 @@ struct Item {
   std::vector<std::string> notes;  // findings worth a sentence (computed, not written by hand)
   Table table;                     // seed beside mixlab, with the differences
   std::string csv_name;            // the table's CSV in the output folder (e.g. table_3_3.csv)
-  std::string svg;                 // an inline SVG figure, or empty
+  std::vector<std::filesystem::path> figures;      // SVG files of the steps, inlined in the page
   nlohmann::json data = nlohmann::json::object();  // the item's numbers for report.json
 };
 

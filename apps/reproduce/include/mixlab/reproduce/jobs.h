@@ -1,7 +1,7 @@
 #pragma once
 // Runs the jobs of a plan (plan.h) as child processes of the mixlab program, `workers` at a time.
 //
-// Job J runs `PROGRAM J.args... --out STEPS/J.id --json --quiet` with OMP_NUM_THREADS=1 (the
+// Job J runs `PROGRAM J.args... --out STEPS/J.id --json [--quiet]` with OMP_NUM_THREADS=1 (the
 // pool parallelises over jobs, not inside them), stdout into STEPS/J.id.json and stderr into
 // STEPS/J.id.log. A job that exits 0 is marked finished by STEPS/J.id.done (its wall seconds),
 // written atomically after its output. With `resume`, finished jobs are skipped; an unfinished
@@ -39,7 +39,8 @@ struct RunnerOptions {
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& options);
 
 /// The command line of a job for the report: program name "mixlab", paths inside `data_dir`
-/// written as data/... (as typed in the source tree).
-std::string job_command(const Job& job, const std::filesystem::path& data_dir);
+/// written as data/... (as typed in the source tree) and paths inside `out_dir` as OUT/...
+std::string job_command(const Job& job, const std::filesystem::path& data_dir,
+                        const std::filesystem::path& out_dir);
 
 }  // namespace mixlab::reproduce

@@ -14,6 +14,7 @@ struct Job {
   std::vector<std::string> args;  // mixlab arguments, without --out, --json, --quiet
   bool sweep = false;             // a sweep: an unfinished one continues with --resume
   double cost = 1.0;              // expected IDT runs (scheduling only: longest first)
+  bool quiet = true;              // the command takes --quiet (crush prints no progress)
 };
 
 struct PlanOptions {
@@ -27,10 +28,13 @@ struct PlanOptions {
 /// The aggregates of seed table 3.3, in its order.
 std::vector<std::string> table_aggregates();
 
-/// The jobs of a report at `options.pixel_mm`. Uses the files prepare_inputs() wrote.
+/// The jobs of a report at `options.pixel_mm`. Their inputs are the files prepare_inputs() writes
+/// into options.inputs_dir (run it before the jobs).
 std::vector<Job> reproduce_plan(const PlanOptions& options);
 
-/// Writes the generated inputs into options.inputs_dir: for each aggregate other than hard
+/// Writes the generated inputs into options.inputs_dir: `verify-<case>.toml`, each chapter V
+/// verify config (data/examples/verify/) at options.pixel_mm with the preset calibrated there (the
+/// 2 mm preset, converted, where there is none); and for each aggregate other than hard
 /// limestone, `predicted-<aggregate>.toml`, the hard-limestone Superpave-C preset with its
 /// aggregate (stiffness, density and AA contact) replaced by that aggregate's preset: the matrix
 /// calibrated once, the aggregate swapped alone. Returns the aggregates written. Throws
