@@ -16,6 +16,7 @@
 
 #include "appkit/run_info.h"
 #include "commands.h"
+#include "lattice_bench.h"
 #include "mixlab/dem/benchmark.h"
 #include "mixlab/dem/simulation.h"
 
@@ -29,45 +30,61 @@ struct BenchDemOptions {
   bool json = false;
 };
 
-void run_bench_dem(const BenchDemOptions& o) {
-  if (o.size < 2 || o.size > 5000)
-    throw std::invalid_argument(fmt::format("--size is {}, but must be in [2, 5000]", o.size));
-  if (o.steps < 1) throw std::invalid_argument("--steps is 0, but must be >= 1");
-  if (!(o.damping >= 0.0 && o.damping < 1.0))
-    throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", o.damping));
-  dem::BenchmarkProblem problem = dem::reference_benchmark(o.size);
+}  // namespace
+
+LatticeTiming time_reference_lattice(std::size_t size, std::size_t steps, double damping,
+                                     int threads) {
+  if (size < 2 || size > 5000)
+    throw std::invalid_argument(fmt::format("--size is {}, but must be in [2, 5000]", size));
+  if (steps < 1) throw std::invalid_argument("--steps is 0, but must be >= 1");
+  if (!(damping >= 0.0 && damping < 1.0))
+    throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", damping));
+  dem::BenchmarkProblem problem = dem::reference_benchmark(size);
   dem::SimulationOptions opt;
   opt.time_step = problem.time_step;
-  opt.damping = o.damping;
+  opt.damping = damping;
+  opt.threads = threads;
   dem::Simulation sim(std::move(problem.model), opt);
   const std::clock_t cpu0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
-  sim.step(o.steps);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  const std::size_t particles = sim.model().disks.size();
-  const double rate = static_cast<double>(particles) * static_cast<double>(o.steps) / wall_s;
-  const int threads =
-      sim.model().disks.size() >= opt.min_parallel_disks ? dem::openmp_max_threads() : 1;
-  nlohmann::json result = {{"particles", particles},
-                           {"contacts", sim.contact_count()},
-                           {"steps", o.steps},
-                           {"threads", threads},
-                           {"wall_s", wall_s},
-                           {"particle_steps_per_s", rate},
-                           {"cpu_s", cpu_s},
+  sim.step(steps);
+  LatticeTiming t;
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  t.particles = sim.model().disks.size();
+  t.contacts = sim.contact_count();
+  t.steps = steps;
+  t.particle_steps_per_s = static_cast<double>(t.particles) * static_cast<double>(steps) / t.wall_s;
+  t.threads = t.particles < opt.min_parallel_disks ? 1
+              : threads > 0                        ? threads
+                                                   : dem::openmp_max_threads();
+  t.neighbour_builds = sim.neighbour_builds();
+  t.intact_bonds = sim.intact_bonds()[1];
+  return t;
+}
+
+namespace {
+
+void run_bench_dem(const BenchDemOptions& o) {
+  const LatticeTiming t = time_reference_lattice(o.size, o.steps, o.damping, 0);
+  nlohmann::json result = {{"particles", t.particles},
+                           {"contacts", t.contacts},
+                           {"steps", t.steps},
+                           {"threads", t.threads},
+                           {"wall_s", t.wall_s},
+                           {"particle_steps_per_s", t.particle_steps_per_s},
+                           {"cpu_s", t.cpu_s},
                            {"damping", o.damping},
-                           {"neighbour_builds", sim.neighbour_builds()},
-                           {"intact_bonds", sim.intact_bonds()[1]}};
+                           {"neighbour_builds", t.neighbour_builds},
+                           {"intact_bonds", t.intact_bonds}};
   if (o.json) {
     fmt::print("{}", to_json_text(result));
     return;
   }
   fmt::print("bench dem: {} x {} lattice, {} disks, {} contacts, damping {}, {} thread(s)\n",
-             o.size, o.size, particles, sim.contact_count(), o.damping, threads);
+             o.size, o.size, t.particles, t.contacts, o.damping, t.threads);
   fmt::print("  {} steps in {:.3f} s wall ({:.3f} s CPU): {:.3g} particle-steps/s\n", o.steps,
-             wall_s, cpu_s, rate);
+             t.wall_s, t.cpu_s, t.particle_steps_per_s);
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 // without the stage re-run, at the velocity where the rate study of docs/lab.md shows this
 // specimen's peak converged;
 // prints the wall time of the loading run (the target is under 30 s on the 2-core
-// machine), what it computed, and the platen imbalance at the peak (the quasi-static check).
+// machine), what it computed, and the platen imbalance at the peak (the quasi-static check);
+// then times `bench dem`'s workload (the reference lattice, damping 0) on the same threads and
+// prints both rates in particle-steps/s with their ratio.
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -19,6 +21,7 @@
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
 #include "commands.h"
+#include "lattice_bench.h"
 
 namespace mixlab::apps {
 namespace {
@@ -35,6 +38,7 @@ struct BenchLabArgs {
   std::size_t max_steps =
       5000000;  // 1 725 020 at the default rate; a small value checks the set-up
   std::string materials;
+  std::size_t lattice_steps = 2000;  // steps of the reference lattice; 0 = not timed
   int threads = 0;
   bool json = false;
   bool quiet = false;
@@ -68,6 +72,18 @@ void run_bench_lab(const BenchLabArgs& a) {
   if (!a.quiet) fmt::print(stderr, "\n");
   // The timing counts only when the run reached 70 % post-peak (not --max-steps first).
   const bool completed = r.outcome == lab::Outcome::post_peak_drop;
+  // The run's rate, over its whole wall time (the Simulation's set-up included).
+  const double lab_rate =
+      static_cast<double>(r.disks) * static_cast<double>(r.steps) / r.run_seconds;
+  nlohmann::json lattice = nullptr, ratio = nullptr;
+  LatticeTiming lt;
+  if (a.lattice_steps > 0) {
+    lt = time_reference_lattice(200, a.lattice_steps, 0.0, a.threads);
+    lattice = {{"particles", lt.particles}, {"steps", lt.steps},
+               {"threads", lt.threads},     {"damping", 0.0},
+               {"wall_s", lt.wall_s},       {"particle_steps_per_s", lt.particle_steps_per_s}};
+    ratio = lab_rate / lt.particle_steps_per_s;
+  }
   nlohmann::json doc{
       {"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
       {"pixel_mm", a.pixel_mm},
@@ -87,6 +103,9 @@ void run_bench_lab(const BenchLabArgs& a) {
       {"specimen_build_s", build_s},
       {"wall_s", r.run_seconds},
       {"steps_per_s", static_cast<double>(r.steps) / r.run_seconds},
+      {"particle_steps_per_s", lab_rate},
+      {"lattice", lattice},
+      {"lab_to_lattice", ratio},
       {"target_s", 30.0},
       {"target_met", completed ? nlohmann::json(r.run_seconds < 30.0) : nlohmann::json(nullptr)}};
   if (a.json) {
@@ -114,6 +133,12 @@ void run_bench_lab(const BenchLabArgs& a) {
       !completed             ? "not judged (stopped at --max-steps)"
       : r.run_seconds < 30.0 ? "met"
                              : "NOT met");
+  fmt::print("  {:.3g} particle-steps/s", lab_rate);
+  if (a.lattice_steps > 0)
+    fmt::print(
+        "; bench dem's lattice ({} disks, damping 0, {} step(s), {} thread(s)) {:.3g}: {:.1f} %",
+        lt.particles, lt.steps, lt.threads, lt.particle_steps_per_s, 100.0 * ratio.get<double>());
+  fmt::print("\n");
 }
 
 }  // namespace
@@ -135,6 +160,10 @@ void add_bench_lab_command(CLI::App& bench) {
   c->add_option("--materials", a->materials,
                 "materials: a TOML file or a preset name (default: hard_limestone-Superpave-C, the "
                 "preset calibrated nearest to --pixel-mm)");
+  c->add_option("--lattice-steps", a->lattice_steps,
+                "steps of bench dem's reference lattice timed after the run on the same threads, "
+                "for the ratio of the rates (0 = not timed)")
+      ->capture_default_str();
   c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_flag("--json", a->json, "print the figures as JSON");
   c->add_flag("--quiet", a->quiet, "no progress bar");
