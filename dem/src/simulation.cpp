@@ -66,13 +66,34 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
 
+#if !defined(__SSE2__)
 // 1, -1 or 0 (also for NaN), without branches: the signs of vibrating disks' velocities are
 // unpredictable, and the damped disk loop takes three per disk.
 double sign_of(double v) {
   return static_cast<double>(static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0));
 }
+#else
+// The signs 1, -1 or 0 (also for NaN) of two lanes at once, without branches (the signs of
+// vibrating disks' velocities are unpredictable): 1.0 - 0.0, 0.0 - 1.0 or 0.0 - 0.0, the same
+// bits as the int difference converted to double (the non-SSE2 sign_of).
+__m128d sign_of2(__m128d v) {
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+  return _mm_sub_pd(_mm_and_pd(_mm_cmpgt_pd(v, zero), one), _mm_and_pd(_mm_cmplt_pd(v, zero), one));
+}
 
-#if defined(__SSE2__)
+// The local damping forces -alpha |F| sign(v) of (fx, fy) with velocity (vx, vy) at v, and of the
+// torque tq with spin w: the scalar expressions lane by lane (fewer instructions than three
+// scalar signs).
+void damping_forces(double alpha, double fx, double fy, double tq, const double* v, double w,
+                    double& dfx, double& dfy, double& dtq) {
+  const __m128d na = _mm_set1_pd(-alpha), mag = _mm_set1_pd(-0.0);
+  const __m128d d =
+      _mm_mul_pd(_mm_mul_pd(na, _mm_andnot_pd(mag, _mm_set_pd(fy, fx))), sign_of2(_mm_load_pd(v)));
+  dfx = _mm_cvtsd_f64(d);
+  dfy = _mm_cvtsd_f64(_mm_unpackhi_pd(d, d));
+  dtq = -alpha * std::abs(tq) * _mm_cvtsd_f64(sign_of2(_mm_set_sd(w)));
+}
+
 // The widest fast path the options allow and the CPU has.
 Simd simd_level(Simd wanted) {
   Simd have = Simd::sse2;
@@ -965,9 +986,13 @@ void Simulation::State::integrate(double& max_shared) {
     if (fixity[k] == static_cast<std::uint8_t>(Fixity::free)) {
       double dfx = 0.0, dfy = 0.0, dtq = 0.0;
       if constexpr (Damped) {
+#if defined(__SSE2__)
+        damping_forces(alpha, fx, fy, tq, &ds[k].vx, ds[k].w, dfx, dfy, dtq);
+#else
         dfx = -alpha * std::abs(fx) * sign_of(ds[k].vx);
         dfy = -alpha * std::abs(fy) * sign_of(ds[k].vy);
         dtq = -alpha * std::abs(tq) * sign_of(ds[k].w);
+#endif
       }
       const double vxn = ds[k].vx + h * (fx + dfx) * ds[k].inv_m;
       const double vyn = ds[k].vy + h * (fy + dfy) * ds[k].inv_m;
@@ -1112,8 +1137,8 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-void Simulation::step(std::size_t count) {
-  state_->advance(count, true);
+void Simulation::step(std::size_t count, bool measure_last) {
+  state_->advance(count, measure_last);
 }
 
 void Simulation::State::advance(std::size_t count, bool measure_last) {

@@ -102,7 +102,11 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   /// Advances n steps. Throws DemInstabilityError on a non-finite state or energy growth.
-  void step(std::size_t n = 1);
+  /// The energies are measured at the last of them, and every options.check_every steps (where
+  /// the stability check runs); with measure_last false only at the latter, so energies() and the
+  /// energies of snapshot() and record() are those of the last such step (a measured step costs an
+  /// O(contacts) sweep). The motion is the same bits either way.
+  void step(std::size_t n = 1, bool measure_last = true);
   /// Advances until max_steps or a stop trigger; appends rows to `series` if given.
   RunSummary run(const RunOptions& options, TimeSeries* series = nullptr);
 
