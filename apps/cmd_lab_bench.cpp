@@ -72,9 +72,10 @@ void run_bench_lab(const BenchLabArgs& a) {
   if (!a.quiet) fmt::print(stderr, "\n");
   // The timing counts only when the run reached 70 % post-peak (not --max-steps first).
   const bool completed = r.outcome == lab::Outcome::post_peak_drop;
-  // The run's rate, over its whole wall time (the Simulation's set-up included).
+  // The stepping rate of the loading loop (without the Simulation's set-up and final snapshot,
+  // which take about a second at 0.5 mm and would dominate a short --max-steps run).
   const double lab_rate =
-      static_cast<double>(r.disks) * static_cast<double>(r.steps) / r.run_seconds;
+      static_cast<double>(r.disks) * static_cast<double>(r.loop_steps) / r.loop_seconds;
   nlohmann::json lattice = nullptr, ratio = nullptr;
   LatticeTiming lt;
   if (a.lattice_steps > 0) {
@@ -103,6 +104,7 @@ void run_bench_lab(const BenchLabArgs& a) {
       {"specimen_build_s", build_s},
       {"wall_s", r.run_seconds},
       {"steps_per_s", static_cast<double>(r.steps) / r.run_seconds},
+      {"loop_wall_s", r.loop_seconds},
       {"particle_steps_per_s", lab_rate},
       {"lattice", lattice},
       {"lab_to_lattice", ratio},

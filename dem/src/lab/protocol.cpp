@@ -417,7 +417,7 @@ bool replay_loading(Simulation& sim, const std::vector<LoadPoint>& curve, std::s
   while (sim.step_count() < target) {
     while (curve[next_point].step <= sim.step_count()) ++next_point;
     sim.set_wall_velocity(1, {0.0, -curve[next_point].velocity});
-    sim.step(std::min(record_every, target - sim.step_count()));
+    sim.step(std::min(record_every, target - sim.step_count()), false);
     if (after_chunk && after_chunk()) return false;
   }
   return true;
@@ -482,9 +482,17 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     speed = schedule.next(curve[k]);
   }
   const bool resumed_done = st.done;
+  const auto loop_start = std::chrono::steady_clock::now();
+  const std::size_t loop_first_step = sim.step_count();
+  const auto end_loop = [&] {
+    result.loop_seconds = seconds_since(loop_start);
+    result.loop_steps = sim.step_count() - loop_first_step;
+  };
   while (!st.done && sim.step_count() < options.max_steps) {
     sim.set_wall_velocity(1, {0.0, -speed});
-    sim.step(std::min(options.record_every, options.max_steps - sim.step_count()));
+    // Unmeasured chunks: a LoadPoint reads loads and bonds, not energies (the replays step the same
+    // way, and the motion does not depend on it).
+    sim.step(std::min(options.record_every, options.max_steps - sim.step_count()), false);
     LoadPoint p = read_point(sim, initial);
     p.velocity = speed;
     speed = schedule.next(p);
@@ -509,6 +517,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
                      (ck.every_seconds > 0.0 && seconds_since(last_saved_time) >= ck.every_seconds);
     if (due || (stop && last_saved_step != sim.step_count())) save();
     if (stop) {
+      end_loop();
       result.paused = true;
       result.steps = sim.step_count();
       result.run_seconds = seconds_since(start);
@@ -516,6 +525,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
       return result;
     }
   }
+  end_loop();
   result.outcome =
       drop_confirmed(options, below, peak_index) ? Outcome::post_peak_drop : Outcome::max_steps;
   // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take
@@ -638,7 +648,7 @@ HoldCheck hold_check(const Model& model, const LabResult& result, const LabOptio
   out.curve.push_back(first);
   sim.set_wall_velocity(1, {0.0, 0.0});
   while (sim.step_count() < end) {
-    sim.step(std::min(options.record_every, end - sim.step_count()));
+    sim.step(std::min(options.record_every, end - sim.step_count()), false);
     LoadPoint p = read_point(sim, initial);
     p.velocity = 0.0;
     out.min_load = std::min(out.min_load, p.load);

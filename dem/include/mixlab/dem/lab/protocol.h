@@ -218,7 +218,11 @@ struct LabResult {
   std::optional<FailureMode> failure_at_peak;  // from the Case I snapshot
   std::vector<StageSnapshot> stages;           // in LoadStage order, those that were reached
   Snapshot final_snapshot;
-  double run_seconds = 0.0;    // wall time of the loading run in this call (since a resume)
+  double run_seconds = 0.0;  // wall time of the loading run in this call (since a resume)
+  // The loading loop alone in this call (stepping, LoadPoints, checkpoints; no Simulation set-up,
+  // resume or final snapshot): its wall time and the steps it took, for a stepping rate.
+  double loop_seconds = 0.0;
+  std::size_t loop_steps = 0;
   double rerun_seconds = 0.0;  // wall time of the stage re-run
   /// LabCheckpoints::stop asked to stop. During the loading run: it paused after writing
   /// last_checkpoint, and only test, size ... velocity, curve and steps are set. During the stage
