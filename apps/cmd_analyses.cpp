@@ -450,7 +450,7 @@ void write_force_chain(const fs::path& path, const dem::Model& model, const dem:
   write_file_atomic(path, svg.finish());
 }
 
-void run_forces(const ForcesArgs& a) {
+void check_forces_args(const ForcesArgs& a) {
   check_common(a.common);
   if (!(a.case_III_load > 0.0) || !std::isfinite(a.case_III_load))
     throw std::invalid_argument(
@@ -458,16 +458,123 @@ void run_forces(const ForcesArgs& a) {
   if (!(a.strength_scale >= 1.0))
     throw std::invalid_argument(
         fmt::format("--strength-scale is {}, but must be >= 1", a.strength_scale));
-  std::vector<std::string> left_out;
-  const auto mixtures = resolve_mixtures(a.common, left_out);
-  const auto aggregates = resolve_aggregates(a);
-  // Checked before any work; a failed run's files are removed again, but a sweep's database is
-  // kept for --resume (appkit/output_folder.h).
-  OutputFolder folder(out_dir(a.common, "forces"));
-  folder.keep_on_failure({"sweep.db*"});
-  const fs::path& out = folder.path();
-  note_left_out(a.common, left_out);
-  const double t = a.common.thickness_mm * 1e-3;
+}
+
+using ForceCell = std::pair<const Mixture*, AggregateSpec>;
+
+// The runs: each mixture with every --aggregate, or with its own.
+std::vector<ForceCell> force_cells(const std::vector<Mixture>& mixtures,
+                                   const std::vector<AggregateSpec>& aggregates) {
+  std::vector<ForceCell> cells;
+  for (const auto& m : mixtures) {
+    if (aggregates.empty()) cells.emplace_back(&m, own_aggregate(m));
+    for (const auto& g : aggregates) cells.emplace_back(&m, g);
+  }
+  return cells;
+}
+
+// The strong runs of one mixture and aggregate, one per stage (Case I, II, III), with the bond
+// strength factor each stage was reached with.
+struct ForceStages {
+  std::vector<StageRun> stages;
+  std::vector<double> scale;
+};
+
+ForceStages run_force_stages(const Mixture& m, const AggregateSpec& g, const lab::LabResult& r,
+                             const LabSetup& strong, const ForcesArgs& a) {
+  // Step budget of a force run to `target`: the breakable run's peak step scaled by
+  // target / peak (the strong model is elastic to a good approximation, so the load grows
+  // about linearly with the platen travel) plus 20 % and 1000 steps of margin.
+  const auto peak_step = static_cast<double>(r.curve.at(r.peak_index).step);
+  auto limit_for = [&](double target) {
+    return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) + 1000;
+  };
+  ForceStages out;
+  std::vector<StageRun>& stages = out.stages;
+  const std::vector<std::pair<std::string, double>> targets{
+      {"case_I_peak", r.peak_load},
+      {"case_II_half_peak", 0.5 * r.peak_load},
+      {"case_III_2kN", a.case_III_load}};
+  for (const auto& [name, target] : targets) {
+    note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
+    stages.push_back(force_stage(strong, name, target, limit_for(target), a.common));
+    // A porous specimen's load does not grow linearly from the start (the platens first seat
+    // on the few disks of its rough rim), so the scaled budget can fall short: one retry with
+    // 4 x the budget before giving up on the stage.
+    if (!stages.back().snapshot)
+      stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
+    // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
+    // x10 PFC with its design voids does). Its stage is run again with bonds 10 x stronger,
+    // up to twice: the forces of a model that stays elastic do not depend on its strengths
+    // (x10 and x100 give the same Case I and II forces, docs/analyses.md), so the stage stays
+    // comparable with the other mixtures'. The scale is reported per stage.
+    double scale = a.strength_scale;
+    for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
+      scale *= 10.0;
+      note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds", scale / 10.0,
+                                 name, scale));
+      stages.back() = force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale),
+                                  name, target, 4 * limit_for(target), a.common);
+    }
+    if (!stages.back().snapshot)
+      fmt::print(stderr,
+                 "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) "
+                 "within {} steps\n",
+                 m.label, g.label, scale, name, target, 4 * limit_for(target));
+    out.scale.push_back(scale);
+  }
+  return out;
+}
+
+// The stage JSON of one forces run.
+json stage_json(const StageRun& st, const an::StageForces& f, double strength_scale) {
+  return {{"load_N", st.snapshot->load},
+          {"step", st.snapshot->step},
+          {"max_internal_N", f.max_internal},
+          {"mean_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
+          {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
+          {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
+          {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
+          {"strength_scale", strength_scale}};
+}
+
+// The cumulative distribution of a snapshot's compression forces (at most about 400 points).
+Series compression_cdf(const dem::Snapshot& snap, const std::string& title) {
+  auto v = an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
+  std::sort(v.begin(), v.end());
+  Series cs = make_series(title, SeriesStyle::steps);
+  for (std::size_t q = 0; q < v.size(); q += std::max<std::size_t>(1, v.size() / 400)) {
+    cs.x.push_back(v[q]);
+    cs.y.push_back(static_cast<double>(q + 1) / static_cast<double>(v.size()));
+  }
+  return cs;
+}
+
+// Sorts a series' points by x (by applied load: Case III (2 kN) may lie above the peak of a weak
+// mixture).
+void sort_by_x(Series& s) {
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t q = 0; q < s.x.size(); ++q) pts.emplace_back(s.x[q], s.y[q]);
+  std::sort(pts.begin(), pts.end());
+  for (std::size_t q = 0; q < pts.size(); ++q) s.x[q] = pts[q].first, s.y[q] = pts[q].second;
+}
+
+// The aggregate ranking per mixture (table 3.7) and the seed's finding per aggregate.
+struct ForcesVerdict {
+  std::string rank_csv;
+  json ranking = json::object();
+  json finding = json::object();
+};
+
+// mixlab forces after its checks: the tables, figures and JSON that the runs of each mixture and
+// aggregate add to, and the files they are written to.
+struct ForcesRun {
+  const ForcesArgs& a;
+  fs::path out;
+  std::vector<ForceCell> cells;
+  bool given_aggregates;  // --aggregate given
+  bool several_aggregates;
+  double t;  // thickness (m)
 
   std::string stats_csv =
       "mixture,aggregate,stage,load_N,group,component,count,max_N,mean_N,q3_N\n";
@@ -487,180 +594,149 @@ void run_forces(const ForcesArgs& a) {
   std::map<std::string, std::vector<std::pair<std::string, double>>> normalised_mean;
   std::vector<json> files;
 
-  // The runs: each mixture with every --aggregate, or with its own.
-  std::vector<std::pair<const Mixture*, AggregateSpec>> cells;
-  for (const auto& m : mixtures) {
-    if (aggregates.empty()) cells.emplace_back(&m, own_aggregate(m));
-    for (const auto& g : aggregates) cells.emplace_back(&m, g);
+  ForcesRun(const ForcesArgs& args, fs::path dir, std::vector<ForceCell> c, bool given,
+            bool several)
+      : a(args),
+        out(std::move(dir)),
+        cells(std::move(c)),
+        given_aggregates(given),
+        several_aggregates(several),
+        t(args.common.thickness_mm * 1e-3) {}
+
+  void run_cell(std::size_t k);
+  void add_stage(const Mixture& m, const AggregateSpec& g, const StageRun& st,
+                 const an::StageForces& f);
+  an::NormalisedCompression add_case_III(const Mixture& m, const AggregateSpec& g,
+                                         const LabSetup& strong, const StageRun& st,
+                                         const std::string& title, json& jr);
+  ForcesVerdict verdict() const;
+  json write_files(const ForcesVerdict& v);
+  void print(const json& summary, const ForcesVerdict& v) const;
+};
+
+// The breakable run of cell k (numbered from 0), its strong stage runs, and their rows.
+void ForcesRun::run_cell(std::size_t k) {
+  const Mixture& m = *cells[k].first;
+  const AggregateSpec& g = cells[k].second;
+  note(a.common, fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k + 1,
+                             cells.size()));
+  const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
+  const lab::LabResult r =
+      lab::run_lab_test(weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
+                        lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
+  const LabSetup strong =
+      idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
+  const ForceStages runs = run_force_stages(m, g, r, strong, a);
+  const std::vector<StageRun>& stages = runs.stages;
+  json jr{{"mixture", m.label},
+          {"aggregate", g.label},
+          {"strength_kPa", r.strength * 1e-3},
+          {"peak_N", r.peak_load},
+          {"outcome", lab::to_string(r.outcome)},
+          {"aggregate_compressive_strength_kPa", g.strength_kpa}};
+  Series bs = make_series(m.label + (several_aggregates ? "/" + g.label : ""), SeriesStyle::line);
+  bs.x.push_back(0.0), bs.y.push_back(0.0);
+  std::array<double, 3> max_internal{};
+  an::StageForces case_III{};
+  an::NormalisedCompression norm_III;
+  for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I
+    const auto& st = stages[s];
+    if (!st.snapshot) continue;
+    const an::StageForces f = an::stage_forces(st.snapshot->snapshot);
+    max_internal[s] = f.max_internal;
+    add_stage(m, g, st, f);
+    bs.x.push_back(st.snapshot->load * 1e-3), bs.y.push_back(f.max_internal);
+    jr[st.stage] = stage_json(st, f, runs.scale[s]);
+    if (st.stage == "case_III_2kN") {
+      case_III = f;
+      norm_III = add_case_III(m, g, strong, st, bs.title, jr);
+    }
+  }
+  // An aggregate without a compressive strength (gravel) or a mixture without Case III has no
+  // normalised compression, so no rank.
+  if (norm_III.summary.count > 0)
+    normalised_mean[ranking_group(m, given_aggregates)].emplace_back(g.label,
+                                                                     norm_III.summary.mean);
+  sort_by_x(bs);
+  buildup.series.push_back(bs);
+  summary_csv += fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
+      csv_cell(r.peak_load), csv_cell(max_internal[0]), csv_cell(max_internal[1]),
+      csv_cell(max_internal[2]),
+      csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
+      csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
+      norm_III.summary.count > 0 ? csv_cell(norm_III.summary.mean) : std::string(),
+      norm_III.summary.count > 0 ? csv_cell(norm_III.summary.q3) : std::string());
+  rows.push_back(jr);
+}
+
+// One reached stage's rows of stage_statistics.csv, force_distributions.csv and
+// force_buildup.csv.
+void ForcesRun::add_stage(const Mixture& m, const AggregateSpec& g, const StageRun& st,
+                          const an::StageForces& f) {
+  for (auto grp : an::all_contact_groups)
+    for (auto comp : an::all_force_components) {
+      const auto& v = f.at(grp, comp);
+      stats_csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                               csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
+                               v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
+    }
+  for (const auto& c : st.snapshot->snapshot.contacts)
+    if (!c.wall)
+      dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
+                              dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
+  buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
+                             csv_cell(st.snapshot->load), csv_cell(f.max_internal));
+}
+
+// Case III of one run: its normalised compression (grains, JSON), its compression distribution
+// and its force-chain figure.
+an::NormalisedCompression ForcesRun::add_case_III(const Mixture& m, const AggregateSpec& g,
+                                                  const LabSetup& strong, const StageRun& st,
+                                                  const std::string& title, json& jr) {
+  const auto& snap = st.snapshot->snapshot;
+  an::NormalisedCompression norm_III;
+  if (g.strength_kpa > 0.0)
+    norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3,
+                                          strong.specimen.raster.pixel_size_m(), t);
+  for (const auto& gr : norm_III.grains)
+    grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
+                              csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
+  if (norm_III.summary.count > 0)
+    jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
+                                 {"q3", norm_III.summary.q3},
+                                 {"max", norm_III.summary.max},
+                                 {"contacts", norm_III.summary.count}};
+  cdf.series.push_back(compression_cdf(snap, title));
+  const std::string chain = fmt::format("force_chain_{}_{}.svg", m.label, g.label);
+  write_force_chain(
+      out / chain, strong.model, snap, a.chain_fraction,
+      fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
+  files.push_back(chain);
+  return norm_III;
+}
+
+ForcesVerdict ForcesRun::verdict() const {
+  ForcesVerdict v;
+  // Aggregate ranking per mixture (table 3.7): 1 = the lowest mean normalised compression.
+  v.rank_csv = "mixture,aggregate,mean_normalised_case_III,rank\n";
+  for (const auto& [group, entries] : normalised_mean) {
+    std::vector<double> values;
+    for (const auto& e : entries) values.push_back(e.second);
+    const auto ranks = an::competition_rank(values, true);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      v.rank_csv +=
+          fmt::format("{},{},{},{}\n", group, entries[i].first, csv_cell(values[i]), ranks[i]);
+      v.ranking[group][entries[i].first] = ranks[i];
+    }
   }
   std::vector<std::string> aggregate_labels;
   for (const auto& [m, g] : cells)
     if (std::find(aggregate_labels.begin(), aggregate_labels.end(), g.label) ==
         aggregate_labels.end())
       aggregate_labels.push_back(g.label);
-  std::size_t k = 0;
-  for (const auto& [mp, g] : cells) {
-    const Mixture& m = *mp;
-    ++k;
-    note(a.common,
-         fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k, cells.size()));
-    const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
-    const lab::LabResult r = lab::run_lab_test(
-        weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
-        lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
-    // Step budget of a force run to `target`: the breakable run's peak step scaled by
-    // target / peak (the strong model is elastic to a good approximation, so the load grows
-    // about linearly with the platen travel) plus 20 % and 1000 steps of margin.
-    const auto peak_step = static_cast<double>(r.curve.at(r.peak_index).step);
-    auto limit_for = [&](double target) {
-      return static_cast<std::size_t>(1.2 * peak_step * std::max(1.0, target / r.peak_load)) + 1000;
-    };
-    const LabSetup strong =
-        idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
-    const double pixel = strong.specimen.raster.pixel_size_m();
-    std::vector<StageRun> stages;
-    const std::vector<std::pair<std::string, double>> targets{
-        {"case_I_peak", r.peak_load},
-        {"case_II_half_peak", 0.5 * r.peak_load},
-        {"case_III_2kN", a.case_III_load}};
-    std::vector<double> stage_scale;  // the bond strength factor each stage was reached with
-    for (const auto& [name, target] : targets) {
-      note(a.common, fmt::format("  x{} bonds to {} = {:.0f} N", a.strength_scale, name, target));
-      stages.push_back(force_stage(strong, name, target, limit_for(target), a.common));
-      // A porous specimen's load does not grow linearly from the start (the platens first seat
-      // on the few disks of its rough rim), so the scaled budget can fall short: one retry with
-      // 4 x the budget before giving up on the stage.
-      if (!stages.back().snapshot)
-        stages.back() = force_stage(strong, name, target, 4 * limit_for(target), a.common);
-      // A weak mixture's strong model can still break before a fixed load (Case III, 2 kN: the
-      // x10 PFC with its design voids does). Its stage is run again with bonds 10 x stronger,
-      // up to twice: the forces of a model that stays elastic do not depend on its strengths
-      // (x10 and x100 give the same Case I and II forces, docs/analyses.md), so the stage stays
-      // comparable with the other mixtures'. The scale is reported per stage.
-      double scale = a.strength_scale;
-      for (int more = 0; more < 2 && !stages.back().snapshot; ++more) {
-        scale *= 10.0;
-        note(a.common, fmt::format("  x{} bonds broke before {}; again with x{} bonds",
-                                   scale / 10.0, name, scale));
-        stages.back() =
-            force_stage(idt_setup(m.specimen, g.materials, a.common.thickness_mm, scale), name,
-                        target, 4 * limit_for(target), a.common);
-      }
-      if (!stages.back().snapshot)
-        fmt::print(stderr,
-                   "mixlab forces: warning: {} / {}: the x{} run did not reach {} ({:.0f} N) "
-                   "within {} steps\n",
-                   m.label, g.label, scale, name, target, 4 * limit_for(target));
-      stage_scale.push_back(scale);
-    }
-    json jr{{"mixture", m.label},
-            {"aggregate", g.label},
-            {"strength_kPa", r.strength * 1e-3},
-            {"peak_N", r.peak_load},
-            {"outcome", lab::to_string(r.outcome)},
-            {"aggregate_compressive_strength_kPa", g.strength_kpa}};
-    Series bs =
-        make_series(m.label + (aggregates.size() > 1 ? "/" + g.label : ""), SeriesStyle::line);
-    bs.x.push_back(0.0), bs.y.push_back(0.0);
-    std::array<double, 3> max_internal{};
-    an::StageForces case_III{};
-    an::NormalisedCompression norm_III;
-    for (std::size_t s = stages.size(); s-- > 0;) {  // III, II, I
-      const auto& st = stages[s];
-      if (!st.snapshot) continue;
-      const auto& snap = st.snapshot->snapshot;
-      const an::StageForces f = an::stage_forces(snap);
-      max_internal[s] = f.max_internal;
-      for (auto grp : an::all_contact_groups)
-        for (auto comp : an::all_force_components) {
-          const auto& v = f.at(grp, comp);
-          stats_csv +=
-              fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                          csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
-                          v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
-        }
-      for (const auto& c : snap.contacts)
-        if (!c.wall)
-          dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                                  dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
-      buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
-                                 csv_cell(st.snapshot->load), csv_cell(f.max_internal));
-      bs.x.push_back(st.snapshot->load * 1e-3), bs.y.push_back(f.max_internal);
-      jr[st.stage] = {
-          {"load_N", st.snapshot->load},
-          {"step", st.snapshot->step},
-          {"max_internal_N", f.max_internal},
-          {"mean_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).mean},
-          {"mean_shear_N", f.at(an::ContactGroup::all, an::ForceComponent::shear).mean},
-          {"mean_tension_N", f.at(an::ContactGroup::all, an::ForceComponent::tension).mean},
-          {"q3_compression_N", f.at(an::ContactGroup::all, an::ForceComponent::compression).q3},
-          {"strength_scale", stage_scale[s]}};
-      if (st.stage == "case_III_2kN") {
-        case_III = f;
-        if (g.strength_kpa > 0.0)
-          norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3, pixel, t);
-        for (const auto& gr : norm_III.grains)
-          grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
-                                    csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
-        if (norm_III.summary.count > 0)
-          jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
-                                       {"q3", norm_III.summary.q3},
-                                       {"max", norm_III.summary.max},
-                                       {"contacts", norm_III.summary.count}};
-        auto v = an::component_values(snap, an::ContactGroup::all, an::ForceComponent::compression);
-        std::sort(v.begin(), v.end());
-        Series cs = make_series(bs.title, SeriesStyle::steps);
-        for (std::size_t q = 0; q < v.size(); q += std::max<std::size_t>(1, v.size() / 400)) {
-          cs.x.push_back(v[q]);
-          cs.y.push_back(static_cast<double>(q + 1) / static_cast<double>(v.size()));
-        }
-        cdf.series.push_back(cs);
-        const std::string chain = fmt::format("force_chain_{}_{}.svg", m.label, g.label);
-        write_force_chain(
-            out / chain, strong.model, snap, a.chain_fraction,
-            fmt::format("{} / {} at Case III ({:.0f} N)", m.label, g.label, st.snapshot->load));
-        files.push_back(chain);
-      }
-    }
-    // An aggregate without a compressive strength (gravel) or a mixture without Case III has no
-    // normalised compression, so no rank.
-    if (norm_III.summary.count > 0)
-      normalised_mean[ranking_group(m, !aggregates.empty())].emplace_back(g.label,
-                                                                          norm_III.summary.mean);
-    {  // by applied load: Case III (2 kN) may lie above the peak of a weak mixture
-      std::vector<std::pair<double, double>> pts;
-      for (std::size_t q = 0; q < bs.x.size(); ++q) pts.emplace_back(bs.x[q], bs.y[q]);
-      std::sort(pts.begin(), pts.end());
-      for (std::size_t q = 0; q < pts.size(); ++q) bs.x[q] = pts[q].first, bs.y[q] = pts[q].second;
-    }
-    buildup.series.push_back(bs);
-    summary_csv += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
-        csv_cell(r.peak_load), csv_cell(max_internal[0]), csv_cell(max_internal[1]),
-        csv_cell(max_internal[2]),
-        csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
-        csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
-        norm_III.summary.count > 0 ? csv_cell(norm_III.summary.mean) : std::string(),
-        norm_III.summary.count > 0 ? csv_cell(norm_III.summary.q3) : std::string());
-    rows.push_back(jr);
-  }
-
-  // Aggregate ranking per mixture (table 3.7): 1 = the lowest mean normalised compression.
-  std::string rank_csv = "mixture,aggregate,mean_normalised_case_III,rank\n";
-  json ranking = json::object();
-  for (const auto& [group, entries] : normalised_mean) {
-    std::vector<double> values;
-    for (const auto& e : entries) values.push_back(e.second);
-    const auto ranks = an::competition_rank(values, true);
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      rank_csv +=
-          fmt::format("{},{},{},{}\n", group, entries[i].first, csv_cell(values[i]), ranks[i]);
-      ranking[group][entries[i].first] = ranks[i];
-    }
-  }
   // The seed's finding, per aggregate: which mixture has the highest maximum internal force at
   // equal load (Case III, 2 kN) and which the lowest strength.
-  json finding = json::object();
   for (const auto& label : aggregate_labels) {
     std::string high, weak;
     double high_v = -1.0, weak_v = 1e300;
@@ -674,16 +750,20 @@ void run_forces(const ForcesArgs& a) {
       if (jr["strength_kPa"].get<double>() < weak_v)
         weak_v = jr["strength_kPa"].get<double>(), weak = jr["mixture"];
     }
-    finding[label] = {{"highest_max_internal_force_case_III", high},
-                      {"lowest_strength", weak},
-                      {"without_case_III", missing}};
+    v.finding[label] = {{"highest_max_internal_force_case_III", high},
+                        {"lowest_strength", weak},
+                        {"without_case_III", missing}};
   }
+  return v;
+}
 
+// Writes the tables, figures and run.json; returns the summary.
+json ForcesRun::write_files(const ForcesVerdict& v) {
   write_file_atomic(out / "stage_statistics.csv", stats_csv);
   write_file_atomic(out / "force_distributions.csv", dist_csv);
   write_file_atomic(out / "force_buildup.csv", buildup_csv);
   write_file_atomic(out / "normalised_compression_grains.csv", grains_csv);
-  write_file_atomic(out / "aggregate_ranking.csv", rank_csv);
+  write_file_atomic(out / "aggregate_ranking.csv", v.rank_csv);
   write_file_atomic(out / "mixtures.csv", summary_csv);
   buildup.x_min = 0.0, buildup.y_min = 0.0;
   render_figure(buildup, out / "force_buildup");
@@ -691,8 +771,8 @@ void run_forces(const ForcesArgs& a) {
   if (!cdf.series.empty()) render_figure(cdf, out / "compression_cdf_case_III");
   json summary{
       {"mixtures", rows},
-      {"ranking", ranking},
-      {"finding", finding},
+      {"ranking", v.ranking},
+      {"finding", v.finding},
       {"definitions",
        {{"max_internal", "max over disk-disk contacts of max(|Fn|, |Fs|)"},
         {"q3", "type-7 quantile (R default)"},
@@ -722,30 +802,52 @@ void run_forces(const ForcesArgs& a) {
   json run = run_info(config);
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
+  return summary;
+}
+
+void ForcesRun::print(const json& summary, const ForcesVerdict& v) const {
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
-  } else {
-    fmt::print(
-        "mixture / aggregate      strength_kPa  max_internal_N (I / II / III)   mean_comp_III_N\n");
-    for (const auto& jr : rows) {
-      auto stage_v = [&](const char* s) {
-        return jr.contains(s) ? fmt::format("{:.0f}", jr[s]["max_internal_N"].get<double>())
-                              : std::string("-");
-      };
-      fmt::print("{:<24} {:12.0f}  {:>8} / {:>8} / {:>8}   {:>8}\n",
-                 jr["mixture"].get<std::string>() + " / " + jr["aggregate"].get<std::string>(),
-                 jr["strength_kPa"].get<double>(), stage_v("case_I_peak"),
-                 stage_v("case_II_half_peak"), stage_v("case_III_2kN"),
-                 jr.contains("case_III_2kN")
-                     ? fmt::format("{:.1f}", jr["case_III_2kN"]["mean_compression_N"].get<double>())
-                     : std::string("-"));
-    }
-    for (const auto& [agg, f] : finding.items())
-      fmt::print("{}: highest max internal force at 2 kN: {}; lowest strength: {}\n", agg,
-                 f["highest_max_internal_force_case_III"].get<std::string>(),
-                 f["lowest_strength"].get<std::string>());
-    fmt::print("written to {}\n", out.string());
+    return;
   }
+  fmt::print(
+      "mixture / aggregate      strength_kPa  max_internal_N (I / II / III)   mean_comp_III_N\n");
+  for (const auto& jr : rows) {
+    auto stage_v = [&](const char* s) {
+      return jr.contains(s) ? fmt::format("{:.0f}", jr[s]["max_internal_N"].get<double>())
+                            : std::string("-");
+    };
+    fmt::print("{:<24} {:12.0f}  {:>8} / {:>8} / {:>8}   {:>8}\n",
+               jr["mixture"].get<std::string>() + " / " + jr["aggregate"].get<std::string>(),
+               jr["strength_kPa"].get<double>(), stage_v("case_I_peak"),
+               stage_v("case_II_half_peak"), stage_v("case_III_2kN"),
+               jr.contains("case_III_2kN")
+                   ? fmt::format("{:.1f}", jr["case_III_2kN"]["mean_compression_N"].get<double>())
+                   : std::string("-"));
+  }
+  for (const auto& [agg, f] : v.finding.items())
+    fmt::print("{}: highest max internal force at 2 kN: {}; lowest strength: {}\n", agg,
+               f["highest_max_internal_force_case_III"].get<std::string>(),
+               f["lowest_strength"].get<std::string>());
+  fmt::print("written to {}\n", out.string());
+}
+
+void run_forces(const ForcesArgs& a) {
+  check_forces_args(a);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  const auto aggregates = resolve_aggregates(a);
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "forces"));
+  folder.keep_on_failure({"sweep.db*"});
+  note_left_out(a.common, left_out);
+  ForcesRun run(a, folder.path(), force_cells(mixtures, aggregates), !aggregates.empty(),
+                aggregates.size() > 1);
+  for (std::size_t k = 0; k < run.cells.size(); ++k) run.run_cell(k);
+  const ForcesVerdict v = run.verdict();
+  const json summary = run.write_files(v);
+  run.print(summary, v);
 }
 
 // --- sweeps (variability, blend) ---------------------------------------------------------------
@@ -876,44 +978,35 @@ stats::Distribution distribution_from_json(const json& j) {
   return stats::Distribution(f, p);
 }
 
-void run_variability(const VariabilityArgs& a) {
+void check_variability_args(const VariabilityArgs& a) {
   check_common(a.common);
   if (a.repeats < 1)
     throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
   if (!(a.cov >= 0.0 || a.cov == -1.0) || !std::isfinite(a.cov))
     throw std::invalid_argument(fmt::format("--cov is {}, but must be >= 0", a.cov));
-  std::vector<std::string> left_out;
-  const auto mixtures = resolve_mixtures(a.common, left_out);
-  // The strength multiplier of each mixture's AA bonds.
-  auto multiplier_of = [&](const Mixture& m) {
-    if (!a.distribution.empty()) return parse_multiplier(a.distribution);
-    double cov = a.cov;
-    if (cov < 0.0) {
-      const fs::path t54 = data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv";
-      const std::string rock = m.aggregate.empty() ? "hard_limestone" : m.aggregate;
-      const auto mean = find_table_value(t54, "aggregate", rock, "sample_mean");
-      const auto sd = find_table_value(t54, "aggregate", rock, "sample_sd");
-      if (!mean || !sd || !(*mean > 0.0))
-        throw std::invalid_argument(
-            fmt::format("variability: {} has no single-particle mean and sd in {}; give --cov",
-                        rock, t54.string()));
-      cov = *sd / *mean;
-    }
-    return stats::Distribution(stats::Family::normal, {1.0, std::max(cov, 1e-12)});
-  };
-  json multipliers = json::object();  // checked before the output folder is made
-  for (const auto& m : mixtures) multipliers[m.label] = distribution_json(multiplier_of(m));
-  check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)",
-                          mixtures.size(), a.repeats),
-              static_cast<double>(mixtures.size()) * (a.repeats + 1.0), kMaxSweepRuns, "runs",
-              "each run is a DEM IDT test");
-  // Checked before any work; a failed run's files are removed again, but a sweep's database is
-  // kept for --resume (appkit/output_folder.h).
-  OutputFolder folder(out_dir(a.common, "variability"));
-  folder.keep_on_failure({"sweep.db*"});
-  const fs::path& out = folder.path();
-  note_left_out(a.common, left_out);
+}
 
+// The strength multiplier of a mixture's AA bonds.
+stats::Distribution multiplier_of(const Mixture& m, const VariabilityArgs& a) {
+  if (!a.distribution.empty()) return parse_multiplier(a.distribution);
+  double cov = a.cov;
+  if (cov < 0.0) {
+    const fs::path t54 = data_dir() / "seed-tables" / "table_5_4_single_particle_strength.csv";
+    const std::string rock = m.aggregate.empty() ? "hard_limestone" : m.aggregate;
+    const auto mean = find_table_value(t54, "aggregate", rock, "sample_mean");
+    const auto sd = find_table_value(t54, "aggregate", rock, "sample_sd");
+    if (!mean || !sd || !(*mean > 0.0))
+      throw std::invalid_argument(
+          fmt::format("variability: {} has no single-particle mean and sd in {}; give --cov", rock,
+                      t54.string()));
+    cov = *sd / *mean;
+  }
+  return stats::Distribution(stats::Family::normal, {1.0, std::max(cov, 1e-12)});
+}
+
+// The sweep's runs: per mixture one reference run and --repeats runs with drawn strengths.
+std::vector<json> variability_configs(const std::vector<Mixture>& mixtures,
+                                      const VariabilityArgs& a, const json& multipliers) {
   std::vector<json> configs;
   for (const auto& m : mixtures) {
     json ref = base_config("variability", m, a.common);
@@ -929,54 +1022,60 @@ void run_variability(const VariabilityArgs& a) {
       configs.push_back(c);
     }
   }
-  const sw::RunFunction run = [](const json& config, const sw::RunContext&) {
-    std::size_t changed = 0;
-    const lab::LabResult r = sweep_idt(config, [&](dem::Model& model) {
-      if (config.at("reference").get<bool>()) return;
-      stats::Engine engine(config.at("seed").get<std::uint64_t>());
-      changed =
-          an::draw_aggregate_bond_strengths(model, distribution_from_json(config.at("multiplier")),
-                                            config.at("lower_bound").get<double>(), engine);
-    });
-    return json{{"strength_kPa", r.strength * 1e-3},
-                {"peak_N", r.peak_load},
-                {"steps", r.steps},
-                {"outcome", lab::to_string(r.outcome)},
-                {"aa_bonds_drawn", changed}};
-  };
-  json description{{"command", "variability"}, {"repeats", a.repeats}, {"multiplier", multipliers}};
-  const sw::Sweep sweep("variability", configs, description);
-  note(a.common, fmt::format("variability: {} runs ({} mixtures x ({} repeats + 1 reference))",
-                             sweep.size(), mixtures.size(), a.repeats));
-  const sw::SweepResult res = execute_sweep(sweep, run, out, a.sweep, a.common.quiet);
-  if (!res.coordinator) return;
-  stopped_note(res, out, "variability");
+  return configs;
+}
 
-  // Lab means (and sd where known): --lab, a CSV with columns mixture, mean_kPa, sd_kPa (sd may be
-  // empty); without it, a default mixture's table 3.3 strength, and for a --mixture the hard
-  // limestone means of data/lab/idt_strength_hard_limestone.csv (table 3.3 too).
+// One variability run: the IDT with its AA bond strengths drawn (none for the reference).
+json run_variability_config(const json& config, const sw::RunContext&) {
+  std::size_t changed = 0;
+  const lab::LabResult r = sweep_idt(config, [&](dem::Model& model) {
+    if (config.at("reference").get<bool>()) return;
+    stats::Engine engine(config.at("seed").get<std::uint64_t>());
+    changed =
+        an::draw_aggregate_bond_strengths(model, distribution_from_json(config.at("multiplier")),
+                                          config.at("lower_bound").get<double>(), engine);
+  });
+  return json{{"strength_kPa", r.strength * 1e-3},
+              {"peak_N", r.peak_load},
+              {"steps", r.steps},
+              {"outcome", lab::to_string(r.outcome)},
+              {"aa_bonds_drawn", changed}};
+}
+
+struct LabStrengths {
+  std::map<std::string, double> mean, sd;
+};
+
+// Lab means (and sd where known): --lab, a CSV with columns mixture, mean_kPa, sd_kPa (sd may be
+// empty); without it, a default mixture's table 3.3 strength, and for a --mixture the hard
+// limestone means of data/lab/idt_strength_hard_limestone.csv (table 3.3 too).
+LabStrengths read_lab_strengths(const VariabilityArgs& a, const std::vector<Mixture>& mixtures) {
   const fs::path lab_file =
       a.lab_csv.empty() ? data_dir() / "lab/idt_strength_hard_limestone.csv" : fs::path(a.lab_csv);
-  std::map<std::string, double> lab_mean, lab_sd;
+  LabStrengths lab;
   if (a.lab_csv.empty())
     for (const auto& m : mixtures)
-      if (m.lab_strength_kPa > 0.0) lab_mean[m.label] = m.lab_strength_kPa;
-  if (!a.lab_csv.empty() || lab_mean.size() < mixtures.size()) {
+      if (m.lab_strength_kPa > 0.0) lab.mean[m.label] = m.lab_strength_kPa;
+  if (!a.lab_csv.empty() || lab.mean.size() < mixtures.size()) {
     CsvColumnOptions by_mixture;
     by_mixture.group_column = "mixture";
     by_mixture.skip_missing = true;
     const CsvColumn means = read_csv_column(lab_file, "mean_kPa", by_mixture);
     for (std::size_t i = 0; i < means.values.size(); ++i)
-      lab_mean[means.groups[i]] = means.values[i];
+      lab.mean[means.groups[i]] = means.values[i];
     // An sd column whose cells are all empty (the seed tabulates no lab scatter) means "not
     // known"; any other problem with it is bad input as usual.
     try {
       const CsvColumn sds = read_csv_column(lab_file, "sd_kPa", by_mixture);
-      for (std::size_t i = 0; i < sds.values.size(); ++i) lab_sd[sds.groups[i]] = sds.values[i];
+      for (std::size_t i = 0; i < sds.values.size(); ++i) lab.sd[sds.groups[i]] = sds.values[i];
     } catch (const std::invalid_argument& e) {
       if (std::string(e.what()).find("has no values") == std::string::npos) throw;
     }
   }
+  return lab;
+}
+
+struct VariabilityTables {
   std::string runs_csv = "mixture,reference,repeat,seed,strength_kPa,peak_N,outcome\n";
   std::string sum_csv =
       "mixture,reference_strength_kPa,n,mean_kPa,sd_kPa,cov_pct,lab_mean_kPa,lab_sd_kPa\n";
@@ -984,6 +1083,13 @@ void run_variability(const VariabilityArgs& a) {
   Figure fig =
       make_figure("Mixture strength with variable aggregate bond strength (seed figure 3.10)",
                   "mixture", "IDT strength (kPa)");
+};
+
+// The runs and summary tables, their rows and the figure, from the sweep's results.
+VariabilityTables variability_tables(const sw::Sweep& sweep, const sw::SweepResult& res,
+                                     const std::vector<Mixture>& mixtures,
+                                     const LabStrengths& lab) {
+  VariabilityTables t;
   Series model_pts = make_series("model repeats", SeriesStyle::points);
   Series model_mean =
       make_series("model mean (sd in variability_summary.csv)", SeriesStyle::points);
@@ -997,11 +1103,11 @@ void run_variability(const VariabilityArgs& a) {
       const json c = sweep.config(rec.index);
       if (c["mixture"] != mixtures[mi].label) continue;
       const double v = rec.summary.at("strength_kPa").get<double>();
-      runs_csv += fmt::format("{},{},{},{},{},{},{}\n", mixtures[mi].label,
-                              c["reference"].get<bool>() ? 1 : 0, c.value("repeat", -1),
-                              c.value("seed", std::uint64_t{0}), csv_cell(v),
-                              csv_cell(rec.summary.at("peak_N").get<double>()),
-                              rec.summary.at("outcome").get<std::string>());
+      t.runs_csv += fmt::format("{},{},{},{},{},{},{}\n", mixtures[mi].label,
+                                c["reference"].get<bool>() ? 1 : 0, c.value("repeat", -1),
+                                c.value("seed", std::uint64_t{0}), csv_cell(v),
+                                csv_cell(rec.summary.at("peak_N").get<double>()),
+                                rec.summary.at("outcome").get<std::string>());
       if (c["reference"].get<bool>()) {
         ref = v;
       } else {
@@ -1012,35 +1118,42 @@ void run_variability(const VariabilityArgs& a) {
     }
     const an::MeanSd ms = an::mean_sd(s);
     model_mean.x.push_back(static_cast<double>(mi + 1)), model_mean.y.push_back(ms.mean);
-    const auto lm = lab_mean.find(mixtures[mi].label);
-    const auto ls = lab_sd.find(mixtures[mi].label);
-    sum_csv += fmt::format("{},{},{},{},{},{},{},{}\n", mixtures[mi].label, csv_cell(ref), ms.n,
-                           csv_cell(ms.mean), csv_cell(ms.sd), csv_cell(100.0 * ms.sd / ms.mean),
-                           lm == lab_mean.end() ? "" : csv_cell(lm->second),
-                           ls == lab_sd.end() ? "" : csv_cell(ls->second));
+    const auto lm = lab.mean.find(mixtures[mi].label);
+    const auto ls = lab.sd.find(mixtures[mi].label);
+    t.sum_csv += fmt::format("{},{},{},{},{},{},{},{}\n", mixtures[mi].label, csv_cell(ref), ms.n,
+                             csv_cell(ms.mean), csv_cell(ms.sd), csv_cell(100.0 * ms.sd / ms.mean),
+                             lm == lab.mean.end() ? "" : csv_cell(lm->second),
+                             ls == lab.sd.end() ? "" : csv_cell(ls->second));
     json row{{"mixture", mixtures[mi].label},
              {"reference_strength_kPa", ref},
              {"n", ms.n},
              {"mean_kPa", ms.mean},
              {"sd_kPa", ms.sd},
              {"cov_pct", 100.0 * ms.sd / ms.mean},
-             {"lab_mean_kPa", lm == lab_mean.end() ? json(nullptr) : json(lm->second)},
-             {"lab_sd_kPa", ls == lab_sd.end() ? json(nullptr) : json(ls->second)}};
-    if (lm != lab_mean.end()) {
+             {"lab_mean_kPa", lm == lab.mean.end() ? json(nullptr) : json(lm->second)},
+             {"lab_sd_kPa", ls == lab.sd.end() ? json(nullptr) : json(ls->second)}};
+    if (lm != lab.mean.end()) {
       lab_pts.x.push_back(static_cast<double>(mi + 1) + 0.15), lab_pts.y.push_back(lm->second);
     }
-    rows.push_back(row);
+    t.rows.push_back(row);
   }
+  Figure& fig = t.fig;
   fig.series = {model_pts, model_mean};
   if (!lab_pts.x.empty()) fig.series.push_back(lab_pts);
   fig.x_min = 0.5, fig.x_max = static_cast<double>(mixtures.size()) + 0.5, fig.y_min = 0.0;
   for (std::size_t mi = 0; mi < mixtures.size(); ++mi)
     fig.x_tic_labels.emplace_back(static_cast<double>(mi + 1), mixtures[mi].label);
-  write_file_atomic(out / "variability_runs.csv", runs_csv);
-  write_file_atomic(out / "variability_summary.csv", sum_csv);
-  render_figure(fig, out / "variability");
+  return t;
+}
+
+// Writes the tables, the figure and run.json; returns the summary.
+json write_variability(const fs::path& out, const VariabilityTables& t, const json& multipliers,
+                       const json& description) {
+  write_file_atomic(out / "variability_runs.csv", t.runs_csv);
+  write_file_atomic(out / "variability_summary.csv", t.sum_csv);
+  render_figure(t.fig, out / "variability");
   json summary{
-      {"mixtures", rows},
+      {"mixtures", t.rows},
       {"multiplier", multipliers},
       {"note",
        "AA bond strengths (normal and shear) x one draw per bond, truncated below at lower_bound"},
@@ -1049,15 +1162,51 @@ void run_variability(const VariabilityArgs& a) {
   json run_doc = run_info(description);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
-  if (a.common.json) {
+  return summary;
+}
+
+void print_variability(const CommonArgs& a, const json& summary, const fs::path& out) {
+  if (a.json) {
     fmt::print("{}", to_json_text(summary));
-  } else {
-    for (const auto& r : rows)
-      fmt::print("{:<14} reference {:7.1f} kPa   mean {:7.1f} kPa  sd {:6.1f} kPa (n = {})\n",
-                 r["mixture"].get<std::string>(), r["reference_strength_kPa"].get<double>(),
-                 r["mean_kPa"].get<double>(), r["sd_kPa"].get<double>(), r["n"].get<std::size_t>());
-    fmt::print("written to {}\n", out.string());
+    return;
   }
+  for (const auto& r : summary["mixtures"])
+    fmt::print("{:<14} reference {:7.1f} kPa   mean {:7.1f} kPa  sd {:6.1f} kPa (n = {})\n",
+               r["mixture"].get<std::string>(), r["reference_strength_kPa"].get<double>(),
+               r["mean_kPa"].get<double>(), r["sd_kPa"].get<double>(), r["n"].get<std::size_t>());
+  fmt::print("written to {}\n", out.string());
+}
+
+void run_variability(const VariabilityArgs& a) {
+  check_variability_args(a);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  json multipliers = json::object();  // checked before the output folder is made
+  for (const auto& m : mixtures) multipliers[m.label] = distribution_json(multiplier_of(m, a));
+  check_count(fmt::format("variability: {} mixtures x ({} --repeats + 1 reference)",
+                          mixtures.size(), a.repeats),
+              static_cast<double>(mixtures.size()) * (a.repeats + 1.0), kMaxSweepRuns, "runs",
+              "each run is a DEM IDT test");
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "variability"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
+
+  json description{{"command", "variability"}, {"repeats", a.repeats}, {"multiplier", multipliers}};
+  const sw::Sweep sweep("variability", variability_configs(mixtures, a, multipliers), description);
+  note(a.common, fmt::format("variability: {} runs ({} mixtures x ({} repeats + 1 reference))",
+                             sweep.size(), mixtures.size(), a.repeats));
+  const sw::SweepResult res =
+      execute_sweep(sweep, run_variability_config, out, a.sweep, a.common.quiet);
+  if (!res.coordinator) return;
+  stopped_note(res, out, "variability");
+
+  const LabStrengths lab = read_lab_strengths(a, mixtures);
+  const VariabilityTables t = variability_tables(sweep, res, mixtures, lab);
+  const json summary = write_variability(out, t, multipliers, description);
+  print_variability(a.common, summary, out);
 }
 
 // --- blend -------------------------------------------------------------------------------------
@@ -1248,8 +1397,7 @@ BlendArgs with_seed_table(BlendArgs a) {
   return a;
 }
 
-void run_blend(const BlendArgs& given) {
-  const BlendArgs a = with_seed_table(given);
+void check_blend_args(const BlendArgs& a) {
   check_common(a.common);
   if (a.repeats < 1)
     throw std::invalid_argument(fmt::format("--repeats is {}, but must be >= 1", a.repeats));
@@ -1259,6 +1407,10 @@ void run_blend(const BlendArgs& given) {
   if (!(a.central_radius_mm > 0.0))
     throw std::invalid_argument(
         fmt::format("--central-radius-mm is {}, but must be > 0", a.central_radius_mm));
+}
+
+// --percents, sorted, without repeats and with 0 (the reference of every reduction).
+std::vector<double> blend_percents(const BlendArgs& a) {
   std::vector<double> percents = parse_numbers("--percents", a.percents);
   std::sort(percents.begin(), percents.end());
   percents.erase(std::unique(percents.begin(), percents.end()), percents.end());
@@ -1267,6 +1419,22 @@ void run_blend(const BlendArgs& given) {
       throw std::invalid_argument(fmt::format("--percents: {} is not in [0, 100]", p));
   if (percents.front() != 0.0)
     percents.insert(percents.begin(), 0.0);  // the reference of every reduction
+  return percents;
+}
+
+// Refuses a value of `option` (a list of ratios) that is not > 0 or is given twice.
+void check_ratio_list(const std::string& option, const std::vector<double>& ratios) {
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    if (!(ratios[i] > 0.0))
+      throw std::invalid_argument(fmt::format("{}: {} is not > 0", option, ratios[i]));
+    for (std::size_t k = 0; k < i; ++k)
+      if (ratios[k] == ratios[i])
+        throw std::invalid_argument(fmt::format("{}: {} is given twice", option, ratios[i]));
+  }
+}
+
+// --chart-ratios (`given`: the options as given, before --seed-table's defaults).
+std::vector<double> blend_chart_ratios(const BlendArgs& a, const BlendArgs& given) {
   const std::vector<double> chart_ratios = a.chart_ratios.empty()
                                                ? std::vector<double>{}
                                                : parse_numbers("--chart-ratios", a.chart_ratios);
@@ -1274,26 +1442,110 @@ void run_blend(const BlendArgs& given) {
     throw std::invalid_argument(fmt::format(
         "--chart-ratios sweeps hard/soft ratios, so it cannot be combined with {}",
         given.soft_materials.empty() ? "--seed-table 4.2 (a soft preset)" : "--soft-materials"));
-  for (std::size_t i = 0; i < chart_ratios.size(); ++i) {
-    if (!(chart_ratios[i] > 0.0))
-      throw std::invalid_argument(fmt::format("--chart-ratios: {} is not > 0", chart_ratios[i]));
-    for (std::size_t k = 0; k < i; ++k)
-      if (chart_ratios[k] == chart_ratios[i])
-        throw std::invalid_argument(
-            fmt::format("--chart-ratios: {} is given twice", chart_ratios[i]));
-  }
-  std::vector<std::string> left_out;
-  const auto mixtures = resolve_mixtures(a.common, left_out);
-  // 0: the soft aggregate is --soft-materials (soft_spec).
+  check_ratio_list("--chart-ratios", chart_ratios);
+  return chart_ratios;
+}
+
+// --ratios; {0} without it: the soft aggregate is --soft-materials (soft_spec).
+std::vector<double> blend_ratios(const BlendArgs& a) {
   const std::vector<double> ratios =
       a.ratios.empty() ? std::vector<double>{0.0} : parse_numbers("--ratios", a.ratios);
-  for (std::size_t i = 0; i < ratios.size() && !a.ratios.empty(); ++i) {
-    if (!(ratios[i] > 0.0))
-      throw std::invalid_argument(fmt::format("--ratios: {} is not > 0", ratios[i]));
-    for (std::size_t k = 0; k < i; ++k)
-      if (ratios[k] == ratios[i])
-        throw std::invalid_argument(fmt::format("--ratios: {} is given twice", ratios[i]));
+  if (!a.ratios.empty()) check_ratio_list("--ratios", ratios);
+  return ratios;
+}
+
+// A soft aggregate of the main study for one mixture.
+struct BlendVariant {
+  const Mixture* mixture;
+  SoftSpec soft;
+  std::string label;  // the mixture's label, with "-r<ratio>" when it has several ratios
+};
+
+// Per (study, ratio, mixture, percentage): strengths.
+struct BlendKey {
+  std::string study, mixture;
+  double factor, percent;
+  bool operator<(const BlendKey& o) const {
+    return std::tie(study, mixture, factor, percent) <
+           std::tie(o.study, o.mixture, o.factor, o.percent);
   }
+};
+
+// Mean / sd / reduction per percentage (table 4.1, figures 4.5 to 4.8) and segregation (4.9).
+struct BlendSummary {
+  std::string sum_csv = "mixture,soft_pct,n,mean_kPa,sd_kPa,reduction_pct\n";
+  Figure fig = make_figure("Blend strength against soft aggregate", "soft aggregate (% of grains)",
+                           "IDT strength (kPa)");
+  Figure seg_fig =
+      make_figure("Segregation: strength against soft aggregate near the centre (seed figure 4.9)",
+                  "central soft share - overall soft share", "strength / mean at its percentage");
+  json rows = json::object();
+  json seg_json = json::object();
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>>
+      curve;  // mixture: p, mean
+  std::string seg_csv = "mixture,soft_pct,central_minus_overall_soft_share,strength_over_mean\n";
+};
+
+// Lab comparison (table 4.2).
+struct BlendLabComparison {
+  fs::path lab_file;
+  std::string cmp_csv = "mixture,soft_pct,lab_change_pct,model_change_pct\n";
+  Figure cmp_fig =
+      make_figure("Change in IDT strength against the 0 % blend: lab (table 4.2) and model",
+                  "soft aggregate (%)", "change (%)");
+  json cmp_json = json::object();
+};
+
+// mixlab blend after its options are checked: the study's variants, its sweep's results, and
+// the tables, figures and JSON made from them. Holds pointers into `mixtures`: not copied.
+struct BlendRun {
+  const BlendArgs& a;
+  std::vector<double> percents, chart_ratios;
+  std::vector<Mixture> mixtures;
+  std::vector<double> ratios;
+  std::vector<BlendVariant> variants;
+  std::map<std::string, double> reference_factor;
+  std::string chart_mixture;
+  const Mixture* chart_m = nullptr;  // null when chart_mixture is none of the mixtures
+  json softs = json::array();
+  std::map<BlendKey, std::vector<double>> strengths;
+  std::map<BlendKey, std::vector<std::pair<double, double>>>
+      segregation;  // (central - area share, strength)
+  std::string runs_csv =
+      "study,mixture,hard_to_soft_ratio,soft_pct,repeat,seed,strength_kPa,peak_N,grains,soft_"
+      "grains,"
+      "soft_area_share,central_soft_share,outcome\n";
+
+  BlendRun(const BlendArgs& args, const BlendArgs& given, std::vector<std::string>& left_out)
+      : a(args),
+        percents(blend_percents(args)),
+        chart_ratios(blend_chart_ratios(args, given)),
+        mixtures(resolve_mixtures(args.common, left_out)),
+        ratios(blend_ratios(args)) {}  // in this order: the order of their checks
+  BlendRun(const BlendRun&) = delete;
+  BlendRun& operator=(const BlendRun&) = delete;
+
+  void check_run_count() const;
+  void make_variants();
+  void find_chart_mixture();
+  bool main_factor(const std::string& mixture, double factor) const;
+  std::vector<json> configs();
+  json description() const;
+  void collect(const sw::Sweep& sweep, const sw::SweepResult& res);
+  const std::vector<double>& strengths_at(const std::string& study, const std::string& mixture,
+                                          double factor, double p) const;
+  double reference(const std::string& mixture) const;
+  BlendSummary summarise() const;
+  std::string table_4_1() const;
+  BlendLabComparison compare_lab(const BlendSummary& s) const;
+  json chart(const fs::path& out) const;
+  json write_files(const fs::path& out, const BlendSummary& s, const std::string& t41,
+                   const BlendLabComparison& cmp, const json& chart_json, const sw::Sweep& sweep,
+                   const sw::SweepResult& res) const;
+  void print(const json& summary, const BlendSummary& s, const fs::path& out) const;
+};
+
+void BlendRun::check_run_count() const {
   check_count(fmt::format("blend: {} mixtures x {} soft aggregates x {} --percents x {} --repeats "
                           "(+ {} --chart-ratios x {} --chart-repeats)",
                           mixtures.size(), ratios.size(), percents.size(), a.repeats,
@@ -1302,39 +1554,42 @@ void run_blend(const BlendArgs& given) {
                   (static_cast<double>(mixtures.size() * ratios.size()) * a.repeats +
                    static_cast<double>(chart_ratios.size()) * a.chart_repeats),
               kMaxSweepRuns, "runs", "each run is a DEM IDT test");
-  // The soft aggregates of the main study, per mixture: one per ratio, or the soft preset against
-  // that mixture's own (hard) preset. A mixture's first variant holds its 0 % reference.
-  struct Variant {
-    const Mixture* mixture;
-    SoftSpec soft;
-    std::string label;  // the mixture's label, with "-r<ratio>" when it has several ratios
-  };
-  std::vector<Variant> variants;
-  std::map<std::string, double> reference_factor;
+}
+
+// The soft aggregates of the main study, per mixture: one per ratio, or the soft preset against
+// that mixture's own (hard) preset. A mixture's first variant holds its 0 % reference.
+void BlendRun::make_variants() {
   for (const auto& m : mixtures)
     for (double ratio : ratios) {
-      Variant v{&m, soft_spec(a, m.materials, ratio), m.label};
+      BlendVariant v{&m, soft_spec(a, m.materials, ratio), m.label};
       if (ratios.size() > 1) v.label += fmt::format("-r{:g}", ratio);
       reference_factor.emplace(m.label, v.soft.normal_factor);
       variants.push_back(v);
     }
-  // Checked before any work; a failed run's files are removed again, but a sweep's database is
-  // kept for --resume (appkit/output_folder.h).
-  OutputFolder folder(out_dir(a.common, "blend"));
-  folder.keep_on_failure({"sweep.db*"});
-  const fs::path& out = folder.path();
-  note_left_out(a.common, left_out);
-  std::string chart_mixture = a.chart_mixture.empty() ? mixtures.front().label : a.chart_mixture;
-  const auto chart_m = std::find_if(mixtures.begin(), mixtures.end(),
-                                    [&](const Mixture& m) { return m.label == chart_mixture; });
-  if (!chart_ratios.empty() && chart_m == mixtures.end())
+}
+
+void BlendRun::find_chart_mixture() {
+  chart_mixture = a.chart_mixture.empty() ? mixtures.front().label : a.chart_mixture;
+  const auto it = std::find_if(mixtures.begin(), mixtures.end(),
+                               [&](const Mixture& m) { return m.label == chart_mixture; });
+  if (!chart_ratios.empty() && it == mixtures.end())
     throw std::invalid_argument(
         fmt::format("--chart-mixture '{}' is not one of the mixtures", chart_mixture));
+  chart_m = it == mixtures.end() ? nullptr : &*it;
+}
 
-  // Jobs. Repeat r draws its soft grains with seed + r: a partial Fisher-Yates shuffle whose first
-  // s picks are the soft grains, so with the same seed the soft set at a lower percentage is a
-  // subset of the one at a higher percentage (common random numbers: the curve of one repeat is
-  // smooth). 0 % and 100 % have a single possible blend, so they run once.
+// The main study's factors of the chart mixture (the chart reuses those runs).
+bool BlendRun::main_factor(const std::string& mixture, double factor) const {
+  return std::any_of(variants.begin(), variants.end(), [&](const BlendVariant& v) {
+    return v.mixture->label == mixture && v.soft.normal_factor == factor;
+  });
+}
+
+// Jobs. Repeat r draws its soft grains with seed + r: a partial Fisher-Yates shuffle whose first
+// s picks are the soft grains, so with the same seed the soft set at a lower percentage is a
+// subset of the one at a higher percentage (common random numbers: the curve of one repeat is
+// smooth). 0 % and 100 % have a single possible blend, so they run once. Fills `softs`.
+std::vector<json> BlendRun::configs() {
   std::vector<json> configs;
   auto add_jobs = [&](const std::string& study, const Mixture& m, const SoftSpec& soft, int repeats,
                       bool with_zero) {
@@ -1354,60 +1609,37 @@ void run_blend(const BlendArgs& given) {
       }
     }
   };
-  json softs = json::array();
   for (const auto& v : variants) {
     add_jobs("main", *v.mixture, v.soft, a.repeats,
              reference_factor.at(v.mixture->label) == v.soft.normal_factor);
     softs.push_back({{"mixture", v.label}, {"soft", v.soft.description}});
   }
-  // The main study's factors of the chart mixture (the chart reuses those runs).
-  auto main_factor = [&](const std::string& mixture, double factor) {
-    return std::any_of(variants.begin(), variants.end(), [&](const Variant& v) {
-      return v.mixture->label == mixture && v.soft.normal_factor == factor;
-    });
-  };
   for (double ratio : chart_ratios) {
     const SoftSpec soft = soft_spec(a, chart_m->materials, ratio);
     if (main_factor(chart_mixture, soft.normal_factor)) continue;  // the main study has it
     add_jobs("chart", *chart_m, soft, a.chart_repeats, false);
   }
-  json description{{"command", "blend"},
-                   {"seed_table", a.seed_table},
-                   {"percents", percents},
-                   {"repeats", a.repeats},
-                   {"seed", a.seed},
-                   {"soft", softs},
-                   {"chart_ratios", chart_ratios},
-                   {"chart_mixture", chart_mixture},
-                   {"chart_repeats", a.chart_repeats}};
-  const sw::Sweep sweep("blend", configs, description);
-  note(a.common,
-       fmt::format("blend: {} runs ({} mixtures x {} soft aggregates x {} percentages, {} repeats)",
-                   sweep.size(), mixtures.size(), ratios.size(), percents.size(), a.repeats));
-  const sw::SweepResult res = execute_sweep(sweep, blend_run, out, a.sweep, a.common.quiet);
-  if (!res.coordinator) return;
-  stopped_note(res, out, "blend");
+  return configs;
+}
 
-  // Per (study, ratio, mixture, percentage): strengths.
-  struct Key {
-    std::string study, mixture;
-    double factor, percent;
-    bool operator<(const Key& o) const {
-      return std::tie(study, mixture, factor, percent) <
-             std::tie(o.study, o.mixture, o.factor, o.percent);
-    }
-  };
-  std::map<Key, std::vector<double>> strengths;
-  std::map<Key, std::vector<std::pair<double, double>>>
-      segregation;  // (central - area share, strength)
-  std::string runs_csv =
-      "study,mixture,hard_to_soft_ratio,soft_pct,repeat,seed,strength_kPa,peak_N,grains,soft_"
-      "grains,"
-      "soft_area_share,central_soft_share,outcome\n";
+json BlendRun::description() const {
+  return {{"command", "blend"},
+          {"seed_table", a.seed_table},
+          {"percents", percents},
+          {"repeats", a.repeats},
+          {"seed", a.seed},
+          {"soft", softs},
+          {"chart_ratios", chart_ratios},
+          {"chart_mixture", chart_mixture},
+          {"chart_repeats", a.chart_repeats}};
+}
+
+// The sweep's strengths and segregation per key, and blend_runs.csv.
+void BlendRun::collect(const sw::Sweep& sweep, const sw::SweepResult& res) {
   for (const auto& rec : res.runs) {
     const json& c = sweep.config(rec.index);
     const json& s = rec.summary;
-    const Key k{c["study"], c["mixture"], c["soft_normal_factor"], c["soft_percent"]};
+    const BlendKey k{c["study"], c["mixture"], c["soft_normal_factor"], c["soft_percent"]};
     strengths[k].push_back(s["strength_kPa"].get<double>());
     segregation[k].emplace_back(
         s["central_soft_share"].get<double>() - s["soft_area_share"].get<double>(),
@@ -1420,28 +1652,22 @@ void run_blend(const BlendArgs& given) {
         csv_cell(s["soft_area_share"].get<double>()),
         csv_cell(s["central_soft_share"].get<double>()), s["outcome"].get<std::string>());
   }
-  // A variant's strengths at p; 0 % is the mixture's one reference.
-  auto strengths_at = [&](const std::string& study, const std::string& mixture, double factor,
-                          double p) -> const std::vector<double>& {
-    return p == 0.0 ? strengths.at(Key{"main", mixture, reference_factor.at(mixture), 0.0})
-                    : strengths.at(Key{study, mixture, factor, p});
-  };
-  auto reference = [&](const std::string& mixture) {
-    return an::mean_sd(strengths_at("main", mixture, 0.0, 0.0)).mean;
-  };
+}
 
-  // Mean / sd / reduction per percentage (table 4.1, figures 4.5 to 4.8).
-  std::string sum_csv = "mixture,soft_pct,n,mean_kPa,sd_kPa,reduction_pct\n";
-  Figure fig = make_figure("Blend strength against soft aggregate", "soft aggregate (% of grains)",
-                           "IDT strength (kPa)");
-  Figure seg_fig =
-      make_figure("Segregation: strength against soft aggregate near the centre (seed figure 4.9)",
-                  "central soft share - overall soft share", "strength / mean at its percentage");
-  json rows = json::object();
-  json seg_json = json::object();
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>>
-      curve;  // mixture: p, mean
-  std::string seg_csv = "mixture,soft_pct,central_minus_overall_soft_share,strength_over_mean\n";
+// A variant's strengths at p; 0 % is the mixture's one reference.
+const std::vector<double>& BlendRun::strengths_at(const std::string& study,
+                                                  const std::string& mixture, double factor,
+                                                  double p) const {
+  return p == 0.0 ? strengths.at(BlendKey{"main", mixture, reference_factor.at(mixture), 0.0})
+                  : strengths.at(BlendKey{study, mixture, factor, p});
+}
+
+double BlendRun::reference(const std::string& mixture) const {
+  return an::mean_sd(strengths_at("main", mixture, 0.0, 0.0)).mean;
+}
+
+BlendSummary BlendRun::summarise() const {
+  BlendSummary t;
   for (const auto& v : variants) {
     const Mixture& m = *v.mixture;
     const double ref = reference(m.label);
@@ -1450,36 +1676,39 @@ void run_blend(const BlendArgs& given) {
     Series pts = make_series(v.label, SeriesStyle::points);
     std::vector<double> sx, sy;
     for (double p : percents) {
-      const Key k{"main", m.label, v.soft.normal_factor, p};
+      const BlendKey k{"main", m.label, v.soft.normal_factor, p};
       const an::MeanSd ms = an::mean_sd(strengths_at("main", m.label, v.soft.normal_factor, p));
       const double red = an::reduction_percent(ms.mean, ref);
-      sum_csv += fmt::format("{},{},{},{},{},{}\n", v.label, csv_cell(p), ms.n, csv_cell(ms.mean),
-                             csv_cell(ms.sd), csv_cell(red));
-      rows[v.label].push_back({{"soft_pct", p},
-                               {"n", ms.n},
-                               {"mean_kPa", ms.mean},
-                               {"sd_kPa", ms.sd},
-                               {"reduction_pct", red}});
+      t.sum_csv += fmt::format("{},{},{},{},{},{}\n", v.label, csv_cell(p), ms.n, csv_cell(ms.mean),
+                               csv_cell(ms.sd), csv_cell(red));
+      t.rows[v.label].push_back({{"soft_pct", p},
+                                 {"n", ms.n},
+                                 {"mean_kPa", ms.mean},
+                                 {"sd_kPa", ms.sd},
+                                 {"reduction_pct", red}});
       s.x.push_back(p), s.y.push_back(ms.mean);
       lo.x.push_back(p), lo.y.push_back(ms.mean + ms.sd), lo.y_low.push_back(ms.mean - ms.sd);
-      curve[v.label].first.push_back(p), curve[v.label].second.push_back(ms.mean);
+      t.curve[v.label].first.push_back(p), t.curve[v.label].second.push_back(ms.mean);
       if (p > 0.0 && p < 100.0)
         for (const auto& [dx, strength] : segregation.at(k)) {
           sx.push_back(dx), sy.push_back(strength / ms.mean);
-          seg_csv += fmt::format("{},{},{},{}\n", v.label, csv_cell(p), csv_cell(dx),
-                                 csv_cell(strength / ms.mean));
+          t.seg_csv += fmt::format("{},{},{},{}\n", v.label, csv_cell(p), csv_cell(dx),
+                                   csv_cell(strength / ms.mean));
         }
     }
-    fig.series.push_back(lo);
-    fig.series.push_back(s);
+    t.fig.series.push_back(lo);
+    t.fig.series.push_back(s);
     pts.x = sx, pts.y = sy;
-    if (!sx.empty()) seg_fig.series.push_back(pts);  // only 0 % and 100 %: no blended run to show
-    seg_json[v.label] = {{"pearson_r", pearson(sx, sy)}, {"runs", sx.size()}};
+    if (!sx.empty()) t.seg_fig.series.push_back(pts);  // only 0 % and 100 %: no blended run
+    t.seg_json[v.label] = {{"pearson_r", pearson(sx, sy)}, {"runs", sx.size()}};
   }
-  fig.y_min = 0.0;
+  t.fig.y_min = 0.0;
+  return t;
+}
 
-  // Table 4.1 layout: reduction per soft percentage and ratio, one column per mixture (empty
-  // where a mixture has no soft aggregate of that ratio).
+// Table 4.1 layout: reduction per soft percentage and ratio, one column per mixture (empty
+// where a mixture has no soft aggregate of that ratio).
+std::string BlendRun::table_4_1() const {
   std::string t41 = "soft_pct,hard_to_soft_ratio";
   for (const auto& m : mixtures) t41 += "," + m.label;
   t41 += "\n";
@@ -1490,7 +1719,7 @@ void run_blend(const BlendArgs& given) {
                          ratios[r] > 0.0 ? csv_cell(ratios[r]) : std::string("preset"));
       for (const auto& m : mixtures) {
         const auto v = std::find_if(variants.begin(), variants.end(),
-                                    [&](const Variant& x) { return x.mixture == &m; }) +
+                                    [&](const BlendVariant& x) { return x.mixture == &m; }) +
                        static_cast<std::ptrdiff_t>(r);
         t41 += ',';
         t41 += csv_cell(an::reduction_percent(
@@ -1500,101 +1729,108 @@ void run_blend(const BlendArgs& given) {
       t41 += "\n";
     }
   }
+  return t41;
+}
 
-  // Lab comparison (table 4.2): percent change against the 0 % blend, model interpolated to the
-  // lab's percentages.
-  const fs::path lab_file = a.lab_csv.empty()
-                                ? data_dir() / "seed-tables/table_4_2_lab_blend_idt_psi.csv"
-                                : fs::path(a.lab_csv);
-  std::string cmp_csv = "mixture,soft_pct,lab_change_pct,model_change_pct\n";
-  Figure cmp_fig =
-      make_figure("Change in IDT strength against the 0 % blend: lab (table 4.2) and model",
-                  "soft aggregate (%)", "change (%)");
-  json cmp_json = json::object();
-  {
-    const auto header = read_csv_header(lab_file);
-    for (const auto& v : variants) {
-      const Mixture& m = *v.mixture;
-      std::string column;
-      for (const auto& h : header)
-        if (to_lower(h) == to_lower(m.gradation.empty() ? m.label : m.gradation)) column = h;
-      if (column.empty()) continue;
-      const CsvColumn pct = read_csv_column(lab_file, "soft_pct");
-      const CsvColumn val = read_csv_column(lab_file, column);
-      double lab0 = 0.0;
-      for (std::size_t i = 0; i < pct.values.size(); ++i)
-        if (pct.values[i] == 0.0) lab0 = val.values[i];
-      if (!(lab0 > 0.0)) continue;
-      Series ls = make_series(v.label + " lab", SeriesStyle::points);
-      Series ms = make_series(v.label + " model", SeriesStyle::line);
-      for (std::size_t i = 0; i < pct.values.size(); ++i) {
-        const double lab_change = an::percent_change(val.values[i], lab0);
-        const auto model = interpolate(curve[v.label].first, curve[v.label].second, pct.values[i]);
-        const std::optional<double> model_change =
-            model ? std::optional<double>(an::percent_change(*model, reference(m.label)))
-                  : std::nullopt;
-        cmp_csv +=
-            fmt::format("{},{},{},{}\n", v.label, csv_cell(pct.values[i]), csv_cell(lab_change),
-                        model_change ? csv_cell(*model_change) : std::string());
-        cmp_json[v.label].push_back(
-            {{"soft_pct", pct.values[i]},
-             {"lab_change_pct", lab_change},
-             {"model_change_pct", model_change ? json(*model_change) : json(nullptr)}});
-        ls.x.push_back(pct.values[i]), ls.y.push_back(lab_change);
-        if (model_change) ms.x.push_back(pct.values[i]), ms.y.push_back(*model_change);
-      }
-      cmp_fig.series.push_back(ls);
-      cmp_fig.series.push_back(ms);
+// Lab comparison (table 4.2): percent change against the 0 % blend, model interpolated to the
+// lab's percentages.
+BlendLabComparison BlendRun::compare_lab(const BlendSummary& s) const {
+  BlendLabComparison c;
+  c.lab_file = a.lab_csv.empty() ? data_dir() / "seed-tables/table_4_2_lab_blend_idt_psi.csv"
+                                 : fs::path(a.lab_csv);
+  const fs::path& lab_file = c.lab_file;
+  const auto header = read_csv_header(lab_file);
+  for (const auto& v : variants) {
+    const Mixture& m = *v.mixture;
+    std::string column;
+    for (const auto& h : header)
+      if (to_lower(h) == to_lower(m.gradation.empty() ? m.label : m.gradation)) column = h;
+    if (column.empty()) continue;
+    const CsvColumn pct = read_csv_column(lab_file, "soft_pct");
+    const CsvColumn val = read_csv_column(lab_file, column);
+    double lab0 = 0.0;
+    for (std::size_t i = 0; i < pct.values.size(); ++i)
+      if (pct.values[i] == 0.0) lab0 = val.values[i];
+    if (!(lab0 > 0.0)) continue;
+    Series ls = make_series(v.label + " lab", SeriesStyle::points);
+    Series ms = make_series(v.label + " model", SeriesStyle::line);
+    const auto& curve = s.curve.at(v.label);
+    for (std::size_t i = 0; i < pct.values.size(); ++i) {
+      const double lab_change = an::percent_change(val.values[i], lab0);
+      const auto model = interpolate(curve.first, curve.second, pct.values[i]);
+      const std::optional<double> model_change =
+          model ? std::optional<double>(an::percent_change(*model, reference(m.label)))
+                : std::nullopt;
+      c.cmp_csv +=
+          fmt::format("{},{},{},{}\n", v.label, csv_cell(pct.values[i]), csv_cell(lab_change),
+                      model_change ? csv_cell(*model_change) : std::string());
+      c.cmp_json[v.label].push_back(
+          {{"soft_pct", pct.values[i]},
+           {"lab_change_pct", lab_change},
+           {"model_change_pct", model_change ? json(*model_change) : json(nullptr)}});
+      ls.x.push_back(pct.values[i]), ls.y.push_back(lab_change);
+      if (model_change) ms.x.push_back(pct.values[i]), ms.y.push_back(*model_change);
     }
+    c.cmp_fig.series.push_back(ls);
+    c.cmp_fig.series.push_back(ms);
   }
+  return c;
+}
 
-  // Blending chart (figure 4.21): reduction over soft percentage x hard/soft ratio, drawn as
-  // iso-reduction lines (the soft percentage at which each ratio's mean curve first reaches the
-  // level, first_crossing).
+// Blending chart (figure 4.21): reduction over soft percentage x hard/soft ratio, drawn as
+// iso-reduction lines (the soft percentage at which each ratio's mean curve first reaches the
+// level, first_crossing). Writes blend_chart.csv and .svg; returns the chart's JSON (null without
+// --chart-ratios).
+json BlendRun::chart(const fs::path& out) const {
   json chart_json = nullptr;
   std::string chart_csv = "hard_to_soft_ratio,soft_pct,n,mean_kPa,reduction_pct\n";
-  if (!chart_ratios.empty()) {
-    std::vector<double> factors;
-    for (const auto& [k, v] : strengths)
-      if (k.mixture == chart_mixture && (k.study == "chart" || k.study == "main"))
-        factors.push_back(k.factor);
-    std::sort(factors.begin(), factors.end());
-    factors.erase(std::unique(factors.begin(), factors.end()), factors.end());
-    std::sort(factors.begin(), factors.end(), [](double x, double y) { return 1 / x < 1 / y; });
-    const double ref = reference(chart_mixture);
-    std::map<double, std::pair<std::vector<double>, std::vector<double>>>
-        by_ratio;  // ratio: p, reduction
-    for (double f : factors) {
-      const std::string study = main_factor(chart_mixture, f) ? "main" : "chart";
-      for (double p : percents) {
-        const std::vector<double>& v = strengths_at(study, chart_mixture, f, p);
-        const an::MeanSd ms = an::mean_sd(v);
-        const double red = an::reduction_percent(ms.mean, ref);
-        chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n,
-                                 csv_cell(ms.mean), csv_cell(red));
-        by_ratio[1.0 / f].first.push_back(p), by_ratio[1.0 / f].second.push_back(red);
-      }
+  if (chart_ratios.empty()) return chart_json;
+  std::vector<double> factors;
+  for (const auto& [k, v] : strengths)
+    if (k.mixture == chart_mixture && (k.study == "chart" || k.study == "main"))
+      factors.push_back(k.factor);
+  std::sort(factors.begin(), factors.end());
+  factors.erase(std::unique(factors.begin(), factors.end()), factors.end());
+  std::sort(factors.begin(), factors.end(), [](double x, double y) { return 1 / x < 1 / y; });
+  const double ref = reference(chart_mixture);
+  std::map<double, std::pair<std::vector<double>, std::vector<double>>>
+      by_ratio;  // ratio: p, reduction
+  for (double f : factors) {
+    const std::string study = main_factor(chart_mixture, f) ? "main" : "chart";
+    for (double p : percents) {
+      const std::vector<double>& v = strengths_at(study, chart_mixture, f, p);
+      const an::MeanSd ms = an::mean_sd(v);
+      const double red = an::reduction_percent(ms.mean, ref);
+      chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n,
+                               csv_cell(ms.mean), csv_cell(red));
+      by_ratio[1.0 / f].first.push_back(p), by_ratio[1.0 / f].second.push_back(red);
     }
-    Figure chart = make_figure(
-        fmt::format("Blending chart ({}): iso-lines of strength reduction (seed figure 4.21)",
-                    chart_mixture),
-        "soft aggregate (%)", "hard/soft strength ratio");
-    chart_json = json::object();
-    for (double level : {5.0, 10.0, 20.0, 30.0, 40.0, 50.0}) {
-      Series iso = make_series(fmt::format("{:g} % reduction", level), SeriesStyle::line);
-      for (const auto& [ratio, pr] : by_ratio) {
-        const auto p = an::first_crossing(pr.first, pr.second, level);
-        if (p) iso.x.push_back(*p), iso.y.push_back(ratio);
-        chart_json[fmt::format("{:g}", level)].push_back(
-            {{"ratio", ratio}, {"soft_pct", p ? json(*p) : json(nullptr)}});
-      }
-      if (iso.x.size() >= 1) chart.series.push_back(iso);
-    }
-    chart.x_min = 0.0, chart.x_max = 100.0;
-    write_file_atomic(out / "blend_chart.csv", chart_csv);
-    if (!chart.series.empty()) render_figure(chart, out / "blend_chart");
   }
+  Figure chart = make_figure(
+      fmt::format("Blending chart ({}): iso-lines of strength reduction (seed figure 4.21)",
+                  chart_mixture),
+      "soft aggregate (%)", "hard/soft strength ratio");
+  chart_json = json::object();
+  for (double level : {5.0, 10.0, 20.0, 30.0, 40.0, 50.0}) {
+    Series iso = make_series(fmt::format("{:g} % reduction", level), SeriesStyle::line);
+    for (const auto& [ratio, pr] : by_ratio) {
+      const auto p = an::first_crossing(pr.first, pr.second, level);
+      if (p) iso.x.push_back(*p), iso.y.push_back(ratio);
+      chart_json[fmt::format("{:g}", level)].push_back(
+          {{"ratio", ratio}, {"soft_pct", p ? json(*p) : json(nullptr)}});
+    }
+    if (iso.x.size() >= 1) chart.series.push_back(iso);
+  }
+  chart.x_min = 0.0, chart.x_max = 100.0;
+  write_file_atomic(out / "blend_chart.csv", chart_csv);
+  if (!chart.series.empty()) render_figure(chart, out / "blend_chart");
+  return chart_json;
+}
 
+// Writes the pictures, tables, figures and run.json; returns the summary.
+json BlendRun::write_files(const fs::path& out, const BlendSummary& s, const std::string& t41,
+                           const BlendLabComparison& cmp, const json& chart_json,
+                           const sw::Sweep& sweep, const sw::SweepResult& res) const {
   for (const auto& m : mixtures) {
     json c = base_config("blend", m, a.common);
     c["soft_percent"] = a.picture_percent;
@@ -1604,11 +1840,11 @@ void run_blend(const BlendArgs& given) {
         fmt::format("{}: {:g} % soft grains (seed {})", m.label, a.picture_percent, a.seed));
   }
   write_file_atomic(out / "blend_runs.csv", runs_csv);
-  write_file_atomic(out / "blend_summary.csv", sum_csv);
+  write_file_atomic(out / "blend_summary.csv", s.sum_csv);
   write_file_atomic(out / "strength_reduction_table_4_1.csv", t41);
-  write_file_atomic(out / "segregation.csv", seg_csv);
-  write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp_csv);
-  render_figure(fig, out / "blend_strength");
+  write_file_atomic(out / "segregation.csv", s.seg_csv);
+  write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp.cmp_csv);
+  render_figure(s.fig, out / "blend_strength");
   // A figure without a point is not drawn (gnuplot refuses an empty range) and not listed.
   json files{"blend_runs.csv",
              "blend_summary.csv",
@@ -1617,37 +1853,79 @@ void run_blend(const BlendArgs& given) {
              "lab_comparison_table_4_2.csv",
              "blend_strength.svg",
              "sweep.db"};
-  if (!seg_fig.series.empty()) {
-    render_figure(seg_fig, out / "segregation");
+  if (!s.seg_fig.series.empty()) {
+    render_figure(s.seg_fig, out / "segregation");
     files.push_back("segregation.svg");
   }
-  if (!cmp_fig.series.empty()) {
-    render_figure(cmp_fig, out / "lab_comparison");
+  if (!cmp.cmp_fig.series.empty()) {
+    render_figure(cmp.cmp_fig, out / "lab_comparison");
     files.push_back("lab_comparison.svg");
   }
-  json summary{{"seed_table", a.seed_table}, {"soft", softs},
-               {"runs", sweep.size()},       {"earlier_runs", res.earlier},
-               {"mixtures", rows},           {"segregation", seg_json},
-               {"lab_comparison", cmp_json}, {"lab_file", lab_file.string()},
-               {"blend_chart", chart_json},  {"files", files}};
-  json run_doc = run_info(description);
+  json summary{{"seed_table", a.seed_table},
+               {"soft", softs},
+               {"runs", sweep.size()},
+               {"earlier_runs", res.earlier},
+               {"mixtures", s.rows},
+               {"segregation", s.seg_json},
+               {"lab_comparison", cmp.cmp_json},
+               {"lab_file", cmp.lab_file.string()},
+               {"blend_chart", chart_json},
+               {"files", files}};
+  json run_doc = run_info(description());
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
+  return summary;
+}
+
+void BlendRun::print(const json& summary, const BlendSummary& s, const fs::path& out) const {
   if (a.common.json) {
     fmt::print("{}", to_json_text(summary));
-  } else {
-    fmt::print("strength reduction (%) against 0 % soft (seed table {} study):\n", a.seed_table);
-    fmt::print("{:>8}", "soft_%");
-    for (const auto& v : variants) fmt::print(" {:>18}", v.label);
-    fmt::print("\n");
-    for (std::size_t i = 0; i < percents.size(); ++i) {
-      fmt::print("{:8g}", percents[i]);
-      for (const auto& v : variants)
-        fmt::print(" {:18.1f}", rows[v.label][i]["reduction_pct"].get<double>());
-      fmt::print("\n");
-    }
-    fmt::print("written to {}\n", out.string());
+    return;
   }
+  fmt::print("strength reduction (%) against 0 % soft (seed table {} study):\n", a.seed_table);
+  fmt::print("{:>8}", "soft_%");
+  for (const auto& v : variants) fmt::print(" {:>18}", v.label);
+  fmt::print("\n");
+  for (std::size_t i = 0; i < percents.size(); ++i) {
+    fmt::print("{:8g}", percents[i]);
+    for (const auto& v : variants)
+      fmt::print(" {:18.1f}", s.rows[v.label][i]["reduction_pct"].get<double>());
+    fmt::print("\n");
+  }
+  fmt::print("written to {}\n", out.string());
+}
+
+void run_blend(const BlendArgs& given) {
+  const BlendArgs a = with_seed_table(given);
+  check_blend_args(a);
+  std::vector<std::string> left_out;
+  BlendRun b(a, given, left_out);
+  b.check_run_count();
+  b.make_variants();
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "blend"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
+  b.find_chart_mixture();
+
+  const std::vector<json> configs = b.configs();
+  const sw::Sweep sweep("blend", configs, b.description());
+  note(a.common,
+       fmt::format("blend: {} runs ({} mixtures x {} soft aggregates x {} percentages, {} repeats)",
+                   sweep.size(), b.mixtures.size(), b.ratios.size(), b.percents.size(), a.repeats));
+  const sw::SweepResult res = execute_sweep(sweep, blend_run, out, a.sweep, a.common.quiet);
+  if (!res.coordinator) return;
+  stopped_note(res, out, "blend");
+
+  b.collect(sweep, res);
+  const BlendSummary s = b.summarise();
+  const std::string t41 = b.table_4_1();
+  const BlendLabComparison cmp = b.compare_lab(s);
+  const json chart_json = b.chart(out);
+  const json summary = b.write_files(out, s, t41, cmp, chart_json, sweep, res);
+  b.print(summary, s, out);
 }
 
 // --- cracks ------------------------------------------------------------------------------------
@@ -1722,92 +2000,101 @@ SeedCracks read_seed_cracks() {
   return out;
 }
 
-void run_cracks(const CracksArgs& a) {
-  check_common(a.common);
-  std::vector<std::string> left_out;
-  const auto mixtures = resolve_mixtures(a.common, left_out);
-  const SeedCracks seed = read_seed_cracks();
-  // Checked before any work; a failed run's files are removed again, but a sweep's database is
-  // kept for --resume (appkit/output_folder.h).
-  OutputFolder folder(out_dir(a.common, "cracks"));
-  folder.keep_on_failure({"sweep.db*"});
-  const fs::path& out = folder.path();
-  note_left_out(a.common, left_out);
+// The per-mixture results of mixlab cracks, in the order of the mixtures.
+struct CracksTables {
   std::string stage_csv =
       "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
   json rows = json::array();
   std::vector<double> matrix_pct, interface_pct, strength, energy;
   std::vector<std::string> files;
-  std::size_t k = 0;
-  for (const auto& m : mixtures) {
-    note(a.common, fmt::format("cracks: {} ({}/{})", m.label, ++k, mixtures.size()));
-    const LabSetup setup = idt_setup(m.specimen, m.materials, a.common.thickness_mm, 1.0);
-    lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
-    o.progress = progress_bar(!a.common.quiet);
-    const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt,
-                                               setup.specimen.size_m, setup.specimen.width_m, o);
-    if (!a.common.quiet) fmt::print(stderr, "\n");
-    json jr{{"mixture", m.label},
-            {"strength_kPa", r.strength * 1e-3},
-            {"peak_N", r.peak_load},
-            {"outcome", lab::to_string(r.outcome)}};
-    auto add_stage = [&](const std::string& name, double load, const dem::Snapshot& snap) {
-      const an::CrackCounts c = an::count_cracks(setup.model, snap);
-      stage_csv +=
-          fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, name, csv_cell(load), c.broken[0],
-                      c.broken[1], c.broken[2], c.total_broken, csv_cell(c.percent[0]),
-                      csv_cell(c.percent[1]), csv_cell(c.percent[2]));
-      jr["stages"][name] = {
-          {"load_N", load},
-          {"broken", {{"AA", c.broken[0]}, {"MM", c.broken[1]}, {"AM", c.broken[2]}}},
-          {"total", c.total_broken},
-          {"percent", {{"AA", c.percent[0]}, {"MM", c.percent[1]}, {"AM", c.percent[2]}}},
-          {"percent_of_initial",
-           {{"AA", c.percent_of_initial[0]},
-            {"MM", c.percent_of_initial[1]},
-            {"AM", c.percent_of_initial[2]}}}};
-      return c;
-    };
-    an::CrackCounts peak;  // Case I: the shares the seed reports
-    for (const auto& st : r.stages) {
-      const an::CrackCounts c =
-          add_stage(std::string(lab::to_string(st.stage)), st.load, st.snapshot);
-      if (st.stage == lab::LoadStage::case_I_peak) peak = c;
-    }
-    const an::CrackCounts end =
-        add_stage("end", r.curve.empty() ? 0.0 : r.curve.back().load, r.final_snapshot);
-    const std::string& table_mixture = m.table_mixture;
-    if (const auto it = seed.split.find({m.aggregate, table_mixture}); it != seed.split.end())
-      jr["seed_percent_case_I"] = it->second;
-    const double e =
-        an::energy_to_peak(r.curve, r.peak_index, lab::LabTest::idt, setup.specimen.size_m,
-                           setup.specimen.width_m, setup.model.thickness);
-    jr["energy_to_peak_kJ_per_m3"] = e * 1e-3;
-    jr["engine_broken_at_end"] = r.curve.empty() ? json(nullptr)
-                                                 : json{{"AA", r.curve.back().broken[0]},
-                                                        {"MM", r.curve.back().broken[1]},
-                                                        {"AM", r.curve.back().broken[2]}};
-    matrix_pct.push_back(peak.percent[1]);
-    interface_pct.push_back(peak.percent[2]);
-    strength.push_back(r.strength);
-    energy.push_back(e);
-    const std::string pic = "cracks_" + m.label + ".svg";
-    write_crack_picture(
-        out / pic, setup.model, r.final_snapshot,
-        fmt::format("{}: cracks at the end ({} broken bonds)", m.label, end.total_broken));
-    files.push_back(pic);
-    rows.push_back(jr);
+};
+
+// One stage's row of cracks_by_stage.csv and its JSON in jr["stages"].
+an::CrackCounts add_crack_stage(CracksTables& t, const std::string& mixture,
+                                const dem::Model& model, const std::string& name, double load,
+                                const dem::Snapshot& snap, json& jr) {
+  const an::CrackCounts c = an::count_cracks(model, snap);
+  t.stage_csv +=
+      fmt::format("{},{},{},{},{},{},{},{},{},{}\n", mixture, name, csv_cell(load), c.broken[0],
+                  c.broken[1], c.broken[2], c.total_broken, csv_cell(c.percent[0]),
+                  csv_cell(c.percent[1]), csv_cell(c.percent[2]));
+  jr["stages"][name] = {
+      {"load_N", load},
+      {"broken", {{"AA", c.broken[0]}, {"MM", c.broken[1]}, {"AM", c.broken[2]}}},
+      {"total", c.total_broken},
+      {"percent", {{"AA", c.percent[0]}, {"MM", c.percent[1]}, {"AM", c.percent[2]}}},
+      {"percent_of_initial",
+       {{"AA", c.percent_of_initial[0]},
+        {"MM", c.percent_of_initial[1]},
+        {"AM", c.percent_of_initial[2]}}}};
+  return c;
+}
+
+// The IDT of mixture m (the k-th of n): its stages' cracks, its energy to the peak and its crack
+// picture.
+void run_crack_mixture(CracksTables& t, const Mixture& m, std::size_t k, std::size_t n,
+                       const CracksArgs& a, const SeedCracks& seed, const fs::path& out) {
+  note(a.common, fmt::format("cracks: {} ({}/{})", m.label, k, n));
+  const LabSetup setup = idt_setup(m.specimen, m.materials, a.common.thickness_mm, 1.0);
+  lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
+  o.progress = progress_bar(!a.common.quiet);
+  const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
+                                             setup.specimen.width_m, o);
+  if (!a.common.quiet) fmt::print(stderr, "\n");
+  json jr{{"mixture", m.label},
+          {"strength_kPa", r.strength * 1e-3},
+          {"peak_N", r.peak_load},
+          {"outcome", lab::to_string(r.outcome)}};
+  an::CrackCounts peak;  // Case I: the shares the seed reports
+  for (const auto& st : r.stages) {
+    const an::CrackCounts c = add_crack_stage(
+        t, m.label, setup.model, std::string(lab::to_string(st.stage)), st.load, st.snapshot, jr);
+    if (st.stage == lab::LoadStage::case_I_peak) peak = c;
   }
-  // Rankings (tables 6.2 and 6.3) among the mixtures of one aggregate, from the shares at the
-  // peak (Case I): 1 = the highest matrix share, interface share, strength, energy. Beside each,
-  // table 6.2's rank re-ranked among the same mixtures, and how many agree.
-  std::map<std::string, std::vector<std::size_t>> groups;  // aggregate: row indices
-  for (std::size_t i = 0; i < mixtures.size(); ++i) groups[mixtures[i].aggregate].push_back(i);
+  const an::CrackCounts end =
+      add_crack_stage(t, m.label, setup.model, "end", r.curve.empty() ? 0.0 : r.curve.back().load,
+                      r.final_snapshot, jr);
+  const std::string& table_mixture = m.table_mixture;
+  if (const auto it = seed.split.find({m.aggregate, table_mixture}); it != seed.split.end())
+    jr["seed_percent_case_I"] = it->second;
+  const double e =
+      an::energy_to_peak(r.curve, r.peak_index, lab::LabTest::idt, setup.specimen.size_m,
+                         setup.specimen.width_m, setup.model.thickness);
+  jr["energy_to_peak_kJ_per_m3"] = e * 1e-3;
+  jr["engine_broken_at_end"] = r.curve.empty() ? json(nullptr)
+                                               : json{{"AA", r.curve.back().broken[0]},
+                                                      {"MM", r.curve.back().broken[1]},
+                                                      {"AM", r.curve.back().broken[2]}};
+  t.matrix_pct.push_back(peak.percent[1]);
+  t.interface_pct.push_back(peak.percent[2]);
+  t.strength.push_back(r.strength);
+  t.energy.push_back(e);
+  const std::string pic = "cracks_" + m.label + ".svg";
+  write_crack_picture(
+      out / pic, setup.model, r.final_snapshot,
+      fmt::format("{}: cracks at the end ({} broken bonds)", m.label, end.total_broken));
+  t.files.push_back(pic);
+  t.rows.push_back(jr);
+}
+
+struct CrackRanking {
   std::string rank_csv =
       "aggregate,mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,"
       "energy_to_peak_kJ_per_m3,rank_matrix_cracking,rank_interface_cracking,rank_strength,"
       "rank_energy,seed_rank_matrix_cracking,seed_rank_interface_cracking,seed_rank_strength\n";
   json agreement = json::object();
+};
+
+// Rankings (tables 6.2 and 6.3) among the mixtures of one aggregate, from the shares at the
+// peak (Case I): 1 = the highest matrix share, interface share, strength, energy. Beside each,
+// table 6.2's rank re-ranked among the same mixtures, and how many agree. Adds the ranks to the
+// rows of t.
+CrackRanking rank_cracks(CracksTables& t, const std::vector<Mixture>& mixtures,
+                         const SeedCracks& seed) {
+  CrackRanking out;
+  json& rows = t.rows;
+  std::map<std::string, std::vector<std::size_t>> groups;  // aggregate: row indices
+  for (std::size_t i = 0; i < mixtures.size(); ++i) groups[mixtures[i].aggregate].push_back(i);
   const std::array<const char*, 3> ranked{"matrix_cracking", "interface_cracking", "strength"};
   for (const auto& [aggregate, idx] : groups) {
     auto pick = [&](const std::vector<double>& v) {
@@ -1815,8 +2102,8 @@ void run_cracks(const CracksArgs& a) {
       for (std::size_t i : idx) picked.push_back(v[i]);
       return an::competition_rank(picked, false);
     };
-    const auto r_matrix = pick(matrix_pct), r_interface = pick(interface_pct),
-               r_strength = pick(strength), r_energy = pick(energy);
+    const auto r_matrix = pick(t.matrix_pct), r_interface = pick(t.interface_pct),
+               r_strength = pick(t.strength), r_energy = pick(t.energy);
     // The seed's ranks of the same mixtures, where table 6.2 has all of them.
     std::array<std::vector<double>, 3> seed_values;
     bool seed_has_all = !aggregate.empty();
@@ -1846,11 +2133,11 @@ void run_cracks(const CracksArgs& a) {
         if (seed_has_all) seed_cells += fmt::format("{}", seed_rank[c][j]);
         if (seed_has_all && seed_rank[c][j] == model[c]) ++agree[c];
       }
-      rank_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}{}\n", aggregate,
-                              rows[i]["mixture"].get<std::string>(), csv_cell(matrix_pct[i]),
-                              csv_cell(interface_pct[i]), csv_cell(aa),
-                              csv_cell(strength[i] * 1e-3), csv_cell(energy[i] * 1e-3), r_matrix[j],
-                              r_interface[j], r_strength[j], r_energy[j], seed_cells);
+      out.rank_csv += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{},{}{}\n", aggregate, rows[i]["mixture"].get<std::string>(),
+          csv_cell(t.matrix_pct[i]), csv_cell(t.interface_pct[i]), csv_cell(aa),
+          csv_cell(t.strength[i] * 1e-3), csv_cell(t.energy[i] * 1e-3), r_matrix[j], r_interface[j],
+          r_strength[j], r_energy[j], seed_cells);
       rows[i]["ranks"] = {{"matrix_cracking", r_matrix[j]},
                           {"interface_cracking", r_interface[j]},
                           {"strength", r_strength[j]},
@@ -1863,13 +2150,19 @@ void run_cracks(const CracksArgs& a) {
     if (seed_has_all && idx.size() > 1) {
       json g{{"mixtures", idx.size()}};
       for (std::size_t c = 0; c < 3; ++c) g[ranked[c]] = agree[c];
-      agreement[aggregate] = g;
+      out.agreement[aggregate] = g;
     }
   }
-  write_file_atomic(out / "cracks_by_stage.csv", stage_csv);
-  write_file_atomic(out / "crack_rankings.csv", rank_csv);
-  json summary{{"mixtures", rows},
-               {"table_6_2_agreement", agreement},
+  return out;
+}
+
+// Writes the tables and run.json; returns the summary.
+json write_cracks(const fs::path& out, const CracksTables& t, const CrackRanking& rk,
+                  const std::vector<Mixture>& mixtures, const CracksArgs& a) {
+  write_file_atomic(out / "cracks_by_stage.csv", t.stage_csv);
+  write_file_atomic(out / "crack_rankings.csv", rk.rank_csv);
+  json summary{{"mixtures", t.rows},
+               {"table_6_2_agreement", rk.agreement},
                {"definitions",
                 {{"percent", "broken bonds of a type / all broken bonds x 100 (adds to 100)"},
                  {"ranking",
@@ -1878,7 +2171,7 @@ void run_cracks(const CracksArgs& a) {
                  {"energy", "area under 2P/(pi D t) against u/D up to the peak (Case I)"},
                  {"ranks", "1 = highest"}}},
                {"files", {"cracks_by_stage.csv", "crack_rankings.csv"}}};
-  for (const auto& f : files) summary["files"].push_back(f);
+  for (const auto& f : t.files) summary["files"].push_back(f);
   json config{{"command", "cracks"},
               {"mixtures", json::array()},
               {"thickness_mm", a.common.thickness_mm},
@@ -1891,48 +2184,74 @@ void run_cracks(const CracksArgs& a) {
   json run_doc = run_info(config);
   run_doc["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run_doc));
-  if (a.common.json) {
+  return summary;
+}
+
+// One mixture's line of the cracks table.
+void print_crack_row(const json& r) {
+  const json none = json::object();
+  const json& p =
+      r["stages"].contains("case_I_peak") ? r["stages"]["case_I_peak"]["percent"] : none;
+  auto pct = [](const json& j, const char* type) {
+    return j.contains(type) ? fmt::format("{:.0f}", j[type].get<double>()) : std::string("-");
+  };
+  const json& seed_pct = r.contains("seed_percent_case_I") ? r["seed_percent_case_I"] : none;
+  const std::string seed_split =
+      r.contains("seed_percent_case_I")
+          ? pct(seed_pct, "MM") + "/" + pct(seed_pct, "AM") + "/" + pct(seed_pct, "AA")
+          : std::string("-");
+  const auto& rk = r["ranks"];
+  const std::string seed_ranks =
+      r.contains("seed_ranks")
+          ? fmt::format("; {},{},{}", r["seed_ranks"]["matrix_cracking"].get<int>(),
+                        r["seed_ranks"]["interface_cracking"].get<int>(),
+                        r["seed_ranks"]["strength"].get<int>())
+          : std::string();
+  fmt::print("{:<22} {:>6} {:>6} {:>6} {:>17} {:12.1f} {:12.4f}  {},{},{},{}{}\n",
+             r["mixture"].get<std::string>(), pct(p, "AA"), pct(p, "MM"), pct(p, "AM"), seed_split,
+             r["strength_kPa"].get<double>(), r["energy_to_peak_kJ_per_m3"].get<double>(),
+             rk["matrix_cracking"].get<int>(), rk["interface_cracking"].get<int>(),
+             rk["strength"].get<int>(), rk["energy"].get<int>(), seed_ranks);
+}
+
+void print_cracks(const CommonArgs& a, const json& summary, const CracksTables& t,
+                  const CrackRanking& rk, const fs::path& out) {
+  if (a.json) {
     fmt::print("{}", to_json_text(summary));
-  } else {
-    fmt::print("broken bonds at the peak (Case I), % by type; the seed's where it states them\n");
-    fmt::print(
-        "{:<22} {:>6} {:>6} {:>6} {:>17} {:>12} {:>12}  ranks (matrix, interface, "
-        "strength, energy; seed table 6.2)\n",
-        "mixture", "AA_%", "MM_%", "AM_%", "seed MM/AM/AA %", "strength_kPa", "energy_kJ/m3");
-    for (const auto& r : rows) {
-      const json none = json::object();
-      const json& p =
-          r["stages"].contains("case_I_peak") ? r["stages"]["case_I_peak"]["percent"] : none;
-      auto pct = [](const json& j, const char* type) {
-        return j.contains(type) ? fmt::format("{:.0f}", j[type].get<double>()) : std::string("-");
-      };
-      const json& seed_pct = r.contains("seed_percent_case_I") ? r["seed_percent_case_I"] : none;
-      const std::string seed_split =
-          r.contains("seed_percent_case_I")
-              ? pct(seed_pct, "MM") + "/" + pct(seed_pct, "AM") + "/" + pct(seed_pct, "AA")
-              : std::string("-");
-      const auto& rk = r["ranks"];
-      const std::string seed_ranks =
-          r.contains("seed_ranks")
-              ? fmt::format("; {},{},{}", r["seed_ranks"]["matrix_cracking"].get<int>(),
-                            r["seed_ranks"]["interface_cracking"].get<int>(),
-                            r["seed_ranks"]["strength"].get<int>())
-              : std::string();
-      fmt::print("{:<22} {:>6} {:>6} {:>6} {:>17} {:12.1f} {:12.4f}  {},{},{},{}{}\n",
-                 r["mixture"].get<std::string>(), pct(p, "AA"), pct(p, "MM"), pct(p, "AM"),
-                 seed_split, r["strength_kPa"].get<double>(),
-                 r["energy_to_peak_kJ_per_m3"].get<double>(), rk["matrix_cracking"].get<int>(),
-                 rk["interface_cracking"].get<int>(), rk["strength"].get<int>(),
-                 rk["energy"].get<int>(), seed_ranks);
-    }
-    for (const auto& [aggregate, g] : agreement.items())
-      fmt::print(
-          "table 6.2, {} ({} mixtures): ranks agree for matrix cracking {}, interface "
-          "cracking {}, strength {}\n",
-          aggregate, g["mixtures"].get<std::size_t>(), g["matrix_cracking"].get<int>(),
-          g["interface_cracking"].get<int>(), g["strength"].get<int>());
-    fmt::print("written to {}\n", out.string());
+    return;
   }
+  fmt::print("broken bonds at the peak (Case I), % by type; the seed's where it states them\n");
+  fmt::print(
+      "{:<22} {:>6} {:>6} {:>6} {:>17} {:>12} {:>12}  ranks (matrix, interface, "
+      "strength, energy; seed table 6.2)\n",
+      "mixture", "AA_%", "MM_%", "AM_%", "seed MM/AM/AA %", "strength_kPa", "energy_kJ/m3");
+  for (const auto& r : t.rows) print_crack_row(r);
+  for (const auto& [aggregate, g] : rk.agreement.items())
+    fmt::print(
+        "table 6.2, {} ({} mixtures): ranks agree for matrix cracking {}, interface "
+        "cracking {}, strength {}\n",
+        aggregate, g["mixtures"].get<std::size_t>(), g["matrix_cracking"].get<int>(),
+        g["interface_cracking"].get<int>(), g["strength"].get<int>());
+  fmt::print("written to {}\n", out.string());
+}
+
+void run_cracks(const CracksArgs& a) {
+  check_common(a.common);
+  std::vector<std::string> left_out;
+  const auto mixtures = resolve_mixtures(a.common, left_out);
+  const SeedCracks seed = read_seed_cracks();
+  // Checked before any work; a failed run's files are removed again, but a sweep's database is
+  // kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(out_dir(a.common, "cracks"));
+  folder.keep_on_failure({"sweep.db*"});
+  const fs::path& out = folder.path();
+  note_left_out(a.common, left_out);
+  CracksTables t;
+  for (std::size_t k = 0; k < mixtures.size(); ++k)
+    run_crack_mixture(t, mixtures[k], k + 1, mixtures.size(), a, seed, out);
+  const CrackRanking rk = rank_cracks(t, mixtures, seed);
+  const json summary = write_cracks(out, t, rk, mixtures, a);
+  print_cracks(a.common, summary, t, rk, out);
 }
 
 }  // namespace
