@@ -117,39 +117,91 @@ struct BreakRecord {
   double fraction = 0.0;
 };
 
-}  // namespace
-
-VerifyData run_verification(const VerifyConfig& config,
-                            const std::function<void(const VerifyProgress&)>& progress) {
-  const auto t_start = std::chrono::steady_clock::now();
-  auto report = [&](VerifyProgress p) {
-    if (progress) progress(p);
-  };
+// The six steps of run_verification and what they hand each other. Holds pointers into itself
+// (g_fit, the progress callback of lo): not copied.
+struct Verification {
+  const VerifyConfig& config;
+  const std::function<void(const VerifyProgress&)>& progress;
   VerifyData out;
   json& doc = out.report;
-  doc["schema"] = "mixlab-verify/1";
-  doc["inputs"] = config_json(config);
 
-  // ---- 1. specimen, materials, unbreakable IDT ---------------------------------------------
+  std::optional<sp::Raster> raster;
+  dem::Materials mats;
+  lab::SpecimenModelOptions mo;
+  lab::LabOptions lo;
+  std::string curve_csv = "run,step,displacement_mm,load_N\n";
+  std::string forces_csv = "stage,max_force_N,normalised,fn_N,fs_N,x_mm,y_mm,nx,ny,same_grain\n";
+  std::string strengths_csv = "source,strength_N\n";
+  std::string breakage_csv = "step,displacement_mm,load_N,fbar_N,broken_AA,broken_fraction\n";
+  std::string analytic_csv;
+
+  // step 1: the AA contact forces at the load stages of the unbreakable run
+  std::vector<double> forces;
+  std::vector<std::string> labels;
+  std::vector<std::string> force_details;  // fn, fs, contact point, normal, same grain
+  // step 2
+  std::vector<double> normalised;
+  std::optional<prob::ForceFitResult> fits[2];
+  const prob::ForceFitResult* g_fit = nullptr;
+  // step 3
+  std::optional<stats::Distribution> h;
+  double h_min = 0.0, h_max = 0.0;
+  json strength;
+  std::optional<prob::StrengthModel> strength_model;
+  // step 4
+  std::vector<BreakRecord> records;
+  // steps 5 and 6
+  std::vector<double> fb, dem_frac, sorted_f;
+  double phi_hi = 0.0;
+  std::optional<prob::CrushingProbability> p_given, p_norm;
+  std::vector<double> a_given, a_norm, a_emp;
+
+  Verification(const VerifyConfig& c, const std::function<void(const VerifyProgress&)>& p)
+      : config(c), progress(p) {}
+  Verification(const Verification&) = delete;
+  Verification& operator=(const Verification&) = delete;
+
+  void report(const VerifyProgress& p) const {
+    if (progress) progress(p);
+  }
+  void specimen();
+  void materials();
+  void unbreakable_run();
+  void collect_stage_forces(const lab::LabResult& r1);
+  void fit_forces();
+  json fit_context(const prob::ForceFitOptions& fo, const prob::DensityHistogram& histogram,
+                   double hist_upper, std::size_t binned) const;
+  void strength_distribution();
+  void lab_strength(double h_factor);
+  void breakable_run();
+  void draw_strengths(dem::Model& breakable);
+  void analytic();
+  double p_empirical(double fbar) const;
+  json comparison_json(const std::vector<double>& a) const;
+  void compare();
+};
+
+// ---- 1. specimen, materials, unbreakable IDT ---------------------------------------------
+void Verification::specimen() {
   report({"specimen"});
   json specimen_info;
-  const sp::Raster raster = build_raster(config.specimen, specimen_info);
-  const sp::PhaseCounts counts = sp::count_phases(raster);
-  specimen_info["pixel_mm"] = raster.pixel_size_m() * 1e3;
+  raster.emplace(build_raster(config.specimen, specimen_info));
+  const sp::PhaseCounts counts = sp::count_phases(*raster);
+  specimen_info["pixel_mm"] = raster->pixel_size_m() * 1e3;
   specimen_info["geometry"] = "disk100";
   specimen_info["diameter_mm"] = sp::geometry_size_m(sp::Geometry::disk100) * 1e3;
-  specimen_info["grains"] = raster.grain_count();
+  specimen_info["grains"] = raster->grain_count();
   specimen_info["aggregate_fraction"] = counts.aggregate_fraction();
   specimen_info["disks"] = counts.aggregate + counts.matrix;
-  const int scale = std::clamp(static_cast<int>(std::lround(400.0 / raster.width())), 1, 16);
-  out.specimen_png = sp::encode_grain_picture_png(raster, scale);
+  const int scale = std::clamp(static_cast<int>(std::lround(400.0 / raster->width())), 1, 16);
+  out.specimen_png = sp::encode_grain_picture_png(*raster, scale);
   doc["specimen"] = specimen_info;
+}
 
-  const double size_m = sp::geometry_size_m(sp::Geometry::disk100);
+void Verification::materials() {
   const dem::Materials raw = dem::load_materials(config.materials);
   lab::ResolutionConversion conv;
-  const dem::Materials mats =
-      lab::at_resolution(raw, raster.pixel_size_m(), config.thickness_m, &conv);
+  mats = lab::at_resolution(raw, raster->pixel_size_m(), config.thickness_m, &conv);
   doc["materials"] = {{"file", config.materials.string()},
                       {"thickness_mm", config.thickness_m * 1e3},
                       {"calibrated", conv.calibrated},
@@ -158,37 +210,42 @@ VerifyData run_verification(const VerifyConfig& config,
                       {"rule",
                        "materials strengths x (d/d0)(t/t0), stiffnesses x (t/t0) "
                        "(lab/specimen_model.h)"}};
+}
 
-  lab::SpecimenModelOptions mo;
+void Verification::unbreakable_run() {
+  const double size_m = sp::geometry_size_m(sp::Geometry::disk100);
   mo.thickness_m = config.thickness_m;
   mo.strength_scale = config.loading.unbreakable_factor;
-  dem::Model unbreakable = lab::specimen_model(raster, mats, mo);
+  dem::Model unbreakable = lab::specimen_model(*raster, mats, mo);
   lab::add_loading_walls(unbreakable, lab::LabTest::idt, mats);
 
-  lab::LabOptions lo;
   lo.velocity = config.loading.velocity_m_s;
   lo.stop_fraction = config.loading.stop_fraction;
   lo.record_every = config.loading.record_every;
   lo.max_steps = config.loading.max_steps;
   lo.threads = config.loading.threads;
   lo.max_force_definition = config.analysis.max_force;
-  lo.progress = [&](const lab::Progress& p) {
+  lo.progress = [this](const lab::Progress& p) {
     VerifyProgress v{p.rerun ? "stages" : "unbreakable"};
     v.step = p.step, v.load_n = p.load, v.peak_n = p.peak, v.displacement_m = p.displacement;
     report(v);
   };
   const lab::LabResult r1 = lab::run_lab_test(unbreakable, lab::LabTest::idt, size_m, size_m, lo);
 
-  std::string curve_csv = "run,step,displacement_mm,load_N\n";
   for (const auto& p : r1.curve)
     curve_csv +=
         fmt::format("unbreakable,{},{:.9g},{:.9g}\n", p.step, p.displacement * 1e3, p.load);
+  collect_stage_forces(r1);
+  if (forces.size() < 10)
+    throw std::runtime_error(fmt::format(
+        "verify: only {} AA contact forces at the load stages (the specimen has too few aggregate "
+        "contacts, or the unbreakable run reached no stage)",
+        forces.size()));
+}
 
-  std::vector<double> forces;
-  std::vector<std::string> labels;
+// The forces of the initially bonded AA contacts at each stage of r1, and doc's unbreakable_run.
+void Verification::collect_stage_forces(const lab::LabResult& r1) {
   json stages = json::array();
-  std::string forces_csv = "stage,max_force_N,normalised,fn_N,fs_N,x_mm,y_mm,nx,ny,same_grain\n";
-  std::vector<std::string> force_details;  // fn, fs, contact point, normal, same grain
   for (const auto& s : r1.stages) {
     double sum = 0.0;
     std::size_t n = 0;
@@ -222,15 +279,12 @@ VerifyData run_verification(const VerifyConfig& config,
                             {"tensile_strength_kPa", r1.strength * 1e-3},
                             {"stages", stages},
                             {"run_s", r1.run_seconds + r1.rerun_seconds}};
-  if (forces.size() < 10)
-    throw std::runtime_error(fmt::format(
-        "verify: only {} AA contact forces at the load stages (the specimen has too few aggregate "
-        "contacts, or the unbreakable run reached no stage)",
-        forces.size()));
+}
 
-  // ---- 2. g by NLS and MLE ----------------------------------------------------------------
+// ---- 2. g by NLS and MLE ----------------------------------------------------------------
+void Verification::fit_forces() {
   report({"fit"});
-  const std::vector<double> normalised = prob::normalize_by_stage_mean(forces, labels);
+  normalised = prob::normalize_by_stage_mean(forces, labels);
   for (std::size_t i = 0; i < forces.size(); ++i)
     forces_csv +=
         fmt::format("{},{:.9g},{:.9g},{}\n", labels[i], forces[i], normalised[i], force_details[i]);
@@ -240,7 +294,6 @@ VerifyData run_verification(const VerifyConfig& config,
   fo.max_iterations = 5000;
   // A method that fails (e.g. Levenberg-Marquardt without convergence) is reported, not fatal,
   // as long as the other one succeeds; the analytic curve uses NLS when it converged, else MLE.
-  std::optional<prob::ForceFitResult> fits[2];
   // The histogram the NLS regresses on (and the report plots): equal-width bins on [0, the
   // force_fit_quantile quantile], density = count / (all n * width) (prob/force_fit.h).
   const double hist_upper = fo.fit_quantile < 1.0
@@ -250,20 +303,7 @@ VerifyData run_verification(const VerifyConfig& config,
       normalised.begin(), normalised.end(), [&](double x) { return x <= hist_upper; }));
   const prob::DensityHistogram histogram = prob::density_histogram(
       normalised, fo.bins ? fo.bins : prob::default_force_bins(binned), hist_upper);
-  json fit_doc = {
-      {"n", normalised.size()},
-      {"normalisation", "each stage's forces / that stage's mean, then pooled"},
-      {"force_measure", std::string(dem::to_string(config.analysis.max_force))},
-      {"contacts",
-       "every initially bonded aggregate-aggregate contact at Case I, II, III "
-       "of the unbreakable run"},
-      {"histogram_rule",
-       fmt::format("{} equal-width bins on [0, {:.4g}] (the {} quantile); density = count / "
-                   "(n width) with all n, so the {} forces above are outside the bins",
-                   histogram.centre.size(), hist_upper, fo.fit_quantile,
-                   normalised.size() - binned)},
-      {"histogram_upper", hist_upper},
-      {"forces_above_histogram", normalised.size() - binned}};
+  json fit_doc = fit_context(fo, histogram, hist_upper, binned);
   const prob::ForceFitMethod methods[2] = {prob::ForceFitMethod::nls, prob::ForceFitMethod::mle};
   for (int m = 0; m < 2; ++m) {
     fo.method = methods[m];
@@ -277,17 +317,34 @@ VerifyData run_verification(const VerifyConfig& config,
       fit_doc[name] = {{"method", name}, {"failed", e.what()}};
     }
   }
-  const prob::ForceFitResult* g_fit = fits[0] ? &*fits[0] : fits[1] ? &*fits[1] : nullptr;
+  g_fit = fits[0] ? &*fits[0] : fits[1] ? &*fits[1] : nullptr;
   fit_doc["histogram"] = {
       {"centre", histogram.centre}, {"density", histogram.density}, {"width", histogram.width}};
   fit_doc["used_for_P"] = g_fit ? std::string(prob::to_string(g_fit->method)) : std::string("none");
   doc["force_fit"] = fit_doc;
+}
 
-  // ---- 3. h ----------------------------------------------------------------------------------
-  std::optional<stats::Distribution> h;
-  double h_min = 0.0, h_max = 0.0;
-  json strength;
-  std::string strengths_csv = "source,strength_N\n";
+// What force_fit's fits were made on.
+json Verification::fit_context(const prob::ForceFitOptions& fo,
+                               const prob::DensityHistogram& histogram, double hist_upper,
+                               std::size_t binned) const {
+  return {{"n", normalised.size()},
+          {"normalisation", "each stage's forces / that stage's mean, then pooled"},
+          {"force_measure", std::string(dem::to_string(config.analysis.max_force))},
+          {"contacts",
+           "every initially bonded aggregate-aggregate contact at Case I, II, III "
+           "of the unbreakable run"},
+          {"histogram_rule",
+           fmt::format("{} equal-width bins on [0, {:.4g}] (the {} quantile); density = count / "
+                       "(n width) with all n, so the {} forces above are outside the bins",
+                       histogram.centre.size(), hist_upper, fo.fit_quantile,
+                       normalised.size() - binned)},
+          {"histogram_upper", hist_upper},
+          {"forces_above_histogram", normalised.size() - binned}};
+}
+
+// ---- 3. h ----------------------------------------------------------------------------------
+void Verification::strength_distribution() {
   // h is in the seed's units (N); particle_load_N converts it like the bonds (config.h).
   const double aa_bond = mats.contacts[AA].bond_normal;
   const double h_factor =
@@ -296,41 +353,7 @@ VerifyData run_verification(const VerifyConfig& config,
     throw std::runtime_error(fmt::format("verify: [strength] particle_load_N needs AA bonds in {}",
                                          config.materials.string()));
   if (config.strength.lab_csv) {
-    auto data = apps::read_csv_column(*config.strength.lab_csv, config.strength.column);
-    for (double& v : data.values) v *= h_factor;
-    stats::FitReportOptions fr;
-    fr.families = {stats::Family::normal};
-    const stats::FitReport fit = stats::fit_report(data.values, fr);
-    if (fit.fits.empty())
-      throw std::runtime_error("verify: the normal fit of the strength sample failed");
-    const auto& f = fit.fits[0];
-    h = f.fit.distribution;
-    const auto [lo_it, hi_it] = std::minmax_element(data.values.begin(), data.values.end());
-    h_min = config.strength.min_n ? *config.strength.min_n * h_factor : std::max(0.0, *lo_it);
-    h_max = config.strength.max_n ? *config.strength.max_n * h_factor : *hi_it;
-    json cells = json::array();
-    for (const auto& c : f.chi_square.cells)
-      cells.push_back({{"lower", num(c.lower)},
-                       {"upper", num(c.upper)},
-                       {"observed", c.observed},
-                       {"expected", c.expected}});
-    strength = {{"source", "lab_csv"},
-                {"file", config.strength.lab_csv->string()},
-                {"column", config.strength.column},
-                {"n", data.values.size()},
-                {"std_errors", {num(f.fit.std_errors[0]), num(f.fit.std_errors[1])}},
-                {"log_likelihood", num(f.fit.log_likelihood)},
-                {"chi_square",
-                 {{"statistic", num(f.chi_square.statistic)},
-                  {"df", f.chi_square.df},
-                  {"p_value", num(f.chi_square.p_value)},
-                  {"critical_value", num(f.chi_square.critical_value)},
-                  {"rejected", f.chi_square.rejected},
-                  {"cells", cells}}},
-                {"ks", num(f.edf.ks)},
-                {"ad", num(f.edf.ad)}};
-    const char* source = h_factor == 1.0 ? "lab" : "lab_converted";  // x h_factor above
-    for (double v : data.values) strengths_csv += fmt::format("{},{:.9g}\n", source, v);
+    lab_strength(h_factor);
   } else {
     h = stats::Distribution(stats::Family::normal,
                             {config.strength.mean_n * h_factor, config.strength.sd_n * h_factor});
@@ -338,13 +361,13 @@ VerifyData run_verification(const VerifyConfig& config,
     h_max = config.strength.max_n ? *config.strength.max_n * h_factor : INFINITY;
     strength = {{"source", "parameters (seed Table 5.5)"}};
   }
-  const prob::StrengthModel strength_model(*h, h_min, h_max);
+  strength_model.emplace(*h, h_min, h_max);
   strength["family"] = "normal";
   strength["mean_N"] = h->parameter("mean");
   strength["sd_N"] = h->parameter("sd");
   strength["min_N"] = h_min;
   strength["max_N"] = num(h_max);
-  strength["mass_in_range"] = strength_model.mass();
+  strength["mass_in_range"] = strength_model->mass();
   strength["seed"] = config.strength.seed;
   strength["conversion_factor"] = h_factor;
   strength["applied_as"] =
@@ -358,9 +381,50 @@ VerifyData run_verification(const VerifyConfig& config,
           : std::string(
                 "forces (N) as given, per AA bond (normal = shear strength), drawn from h "
                 "truncated to [min, max] by inversion; no resolution conversion");
+}
 
-  // ---- 4. breakable run ----------------------------------------------------------------------
-  dem::Model breakable = lab::specimen_model(raster, mats, mo);
+// h fitted (normal) to the lab sample of [strength] lab_csv, x h_factor.
+void Verification::lab_strength(double h_factor) {
+  auto data = apps::read_csv_column(*config.strength.lab_csv, config.strength.column);
+  for (double& v : data.values) v *= h_factor;
+  stats::FitReportOptions fr;
+  fr.families = {stats::Family::normal};
+  const stats::FitReport fit = stats::fit_report(data.values, fr);
+  if (fit.fits.empty())
+    throw std::runtime_error("verify: the normal fit of the strength sample failed");
+  const auto& f = fit.fits[0];
+  h = f.fit.distribution;
+  const auto [lo_it, hi_it] = std::minmax_element(data.values.begin(), data.values.end());
+  h_min = config.strength.min_n ? *config.strength.min_n * h_factor : std::max(0.0, *lo_it);
+  h_max = config.strength.max_n ? *config.strength.max_n * h_factor : *hi_it;
+  json cells = json::array();
+  for (const auto& c : f.chi_square.cells)
+    cells.push_back({{"lower", num(c.lower)},
+                     {"upper", num(c.upper)},
+                     {"observed", c.observed},
+                     {"expected", c.expected}});
+  strength = {{"source", "lab_csv"},
+              {"file", config.strength.lab_csv->string()},
+              {"column", config.strength.column},
+              {"n", data.values.size()},
+              {"std_errors", {num(f.fit.std_errors[0]), num(f.fit.std_errors[1])}},
+              {"log_likelihood", num(f.fit.log_likelihood)},
+              {"chi_square",
+               {{"statistic", num(f.chi_square.statistic)},
+                {"df", f.chi_square.df},
+                {"p_value", num(f.chi_square.p_value)},
+                {"critical_value", num(f.chi_square.critical_value)},
+                {"rejected", f.chi_square.rejected},
+                {"cells", cells}}},
+              {"ks", num(f.edf.ks)},
+              {"ad", num(f.edf.ad)}};
+  const char* source = h_factor == 1.0 ? "lab" : "lab_converted";  // x h_factor above
+  for (double v : data.values) strengths_csv += fmt::format("{},{:.9g}\n", source, v);
+}
+
+// ---- 4. breakable run ----------------------------------------------------------------------
+// Every AA bond's strength drawn from h truncated to [h_min, h_max], by inversion.
+void Verification::draw_strengths(dem::Model& breakable) {
   std::mt19937_64 engine(config.strength.seed);
   const double lo_cdf = h->cdf(h_min);
   const double hi_cdf = std::isfinite(h_max) ? h->cdf(h_max) : 1.0;
@@ -380,6 +444,11 @@ VerifyData run_verification(const VerifyConfig& config,
   for (double v : drawn) drawn_mean += v;
   if (!drawn.empty()) drawn_mean /= static_cast<double>(drawn.size());
   strength["drawn"] = {{"n", drawn.size()}, {"mean_N", drawn_mean}};
+}
+
+void Verification::breakable_run() {
+  dem::Model breakable = lab::specimen_model(*raster, mats, mo);
+  draw_strengths(breakable);
   doc["strength"] = strength;
   lab::add_loading_walls(breakable, lab::LabTest::idt, mats);
 
@@ -395,7 +464,6 @@ VerifyData run_verification(const VerifyConfig& config,
   sim.set_wall_velocity(1, {0.0, -config.loading.velocity_m_s});
   const std::size_t initial_aa = sim.initial_bonds()[static_cast<std::size_t>(AA)];
   if (initial_aa == 0) throw std::runtime_error("verify: the specimen has no AA bond");
-  std::vector<BreakRecord> records;
   auto record = [&]() {
     const dem::Snapshot snap = sim.snapshot(config.analysis.max_force);
     BreakRecord r;
@@ -437,7 +505,6 @@ VerifyData run_verification(const VerifyConfig& config,
       break;
     }
   }
-  std::string breakage_csv = "step,displacement_mm,load_N,fbar_N,broken_AA,broken_fraction\n";
   for (const auto& r : records)
     breakage_csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{},{:.9g}\n", r.step, r.displacement * 1e3,
                                 r.load, r.fbar, r.broken, r.fraction);
@@ -450,10 +517,30 @@ VerifyData run_verification(const VerifyConfig& config,
                           {"peak_load_N", peak},
                           {"final_broken_fraction", records.back().fraction},
                           {"run_s", seconds_since(t_break)}};
+}
 
-  // ---- 5. analytic P on the DEM's loading branch ----------------------------------------------
+// ---- 5. analytic P on the DEM's loading branch ----------------------------------------------
+// The empirical curve: eq. 5.8 with T replaced by the survival function of the pooled
+// normalised forces, S(x) = #{f_k > x} / n, by the trapezoid rule over phi (2,001 points on
+// [min, max]; h is smooth there). It needs no parametric g, so it exists even when neither fit
+// of g converges (g's shape cannot follow every force network, e.g. a decreasing PDF with a heavy
+// tail), and it separates "g does not fit" from "the independence assumption fails".
+double Verification::p_empirical(double fbar) const {
+  const int m = 2000;
+  const double w = (phi_hi - h_min) / m;
+  double sum = 0.0;
+  for (int k = 0; k <= m; ++k) {
+    const double phi = h_min + w * k;
+    const auto above =
+        sorted_f.end() - std::upper_bound(sorted_f.begin(), sorted_f.end(), phi / fbar);
+    const double surv = static_cast<double>(above) / static_cast<double>(sorted_f.size());
+    sum += (k == 0 || k == m ? 0.5 : 1.0) * h->pdf(phi) * surv;
+  }
+  return sum * w;
+}
+
+void Verification::analytic() {
   report({"analytic"});
-  std::vector<double> fb, dem_frac;
   for (const auto& r : records)
     if (r.fbar > 0.0 && (fb.empty() || r.fbar > fb.back())) {
       fb.push_back(r.fbar);
@@ -461,38 +548,18 @@ VerifyData run_verification(const VerifyConfig& config,
     }
   if (fb.size() < 2)
     throw std::runtime_error("verify: the breakable run recorded fewer than 2 rising Fbar values");
-  // The empirical curve: eq. 5.8 with T replaced by the survival function of the pooled
-  // normalised forces, S(x) = #{f_k > x} / n, by the trapezoid rule over phi (2,001 points on
-  // [min, max]; h is smooth there). It needs no parametric g, so it exists even when neither fit
-  // of g converges (g's shape cannot follow every force network, e.g. a decreasing PDF with a heavy
-  // tail), and it separates "g does not fit" from "the independence assumption fails".
-  std::vector<double> sorted_f = normalised;
+  sorted_f = normalised;
   std::sort(sorted_f.begin(), sorted_f.end());
-  const double phi_hi = std::isfinite(h_max) ? h_max : h->quantile(1.0 - 1e-12);
-  auto p_empirical = [&](double fbar) {
-    const int m = 2000;
-    const double w = (phi_hi - h_min) / m;
-    double sum = 0.0;
-    for (int k = 0; k <= m; ++k) {
-      const double phi = h_min + w * k;
-      const auto above =
-          sorted_f.end() - std::upper_bound(sorted_f.begin(), sorted_f.end(), phi / fbar);
-      const double surv = static_cast<double>(above) / static_cast<double>(sorted_f.size());
-      sum += (k == 0 || k == m ? 0.5 : 1.0) * h->pdf(phi) * surv;
-    }
-    return sum * w;
-  };
-  std::optional<prob::CrushingProbability> p_given, p_norm;
+  phi_hi = std::isfinite(h_max) ? h_max : h->quantile(1.0 - 1e-12);
   if (g_fit) {
-    prob::CrushingModel cm{g_fit->pdf, strength_model, prob::ForcePdfConvention::as_given,
+    prob::CrushingModel cm{g_fit->pdf, *strength_model, prob::ForcePdfConvention::as_given,
                            prob::StrengthConvention::truncated};
     p_given.emplace(cm);
     cm.force_convention = prob::ForcePdfConvention::normalized;
     p_norm.emplace(cm);
   }
-  std::vector<double> a_given, a_norm, a_emp;
-  std::string analytic_csv = std::string("fbar_N,dem_broken_fraction,P_empirical") +
-                             (g_fit ? ",P_as_given,P_normalized" : "") + "\n";
+  analytic_csv = std::string("fbar_N,dem_broken_fraction,P_empirical") +
+                 (g_fit ? ",P_as_given,P_normalized" : "") + "\n";
   for (std::size_t i = 0; i < fb.size(); ++i) {
     a_emp.push_back(p_empirical(fb[i]));
     analytic_csv += fmt::format("{:.9g},{:.9g},{:.9g}", fb[i], dem_frac[i], a_emp[i]);
@@ -511,27 +578,30 @@ VerifyData run_verification(const VerifyConfig& config,
       {"limit_as_given", p_given ? num(p_given->limit()) : json(nullptr)},
       {"limit_normalized", p_norm ? num(p_norm->limit()) : json(nullptr)},
       {"points", fb.size()}};
+}
 
-  // ---- 6. comparison ----------------------------------------------------------------------
-  auto comparison_json = [&](const std::vector<double>& a) {
-    const CurveComparison c = compare_curves(fb, dem_frac, a, config.analysis.parting_tolerance);
-    // "Low force": up to half the parting force (half the recorded range when they never part),
-    // where the seed found the curves to agree; the largest signed DEM - P there.
-    const double low_upto = 0.5 * c.parting_fbar.value_or(fb.back());
-    double low = 0.0;
-    for (std::size_t i = 0; i < fb.size() && fb[i] <= low_upto; ++i)
-      if (std::fabs(dem_frac[i] - a[i]) > std::fabs(low)) low = dem_frac[i] - a[i];
-    return json{{"tolerance", c.tolerance},
-                {"low_force_upto_fbar_N", low_upto},
-                {"low_force_largest_difference_signed", low},
-                {"largest_agreement_difference", c.largest_agreement_difference},
-                {"largest_agreement_signed", c.largest_agreement_signed},
-                {"agreement_upto_fbar_N", opt(c.agreement_upto_fbar)},
-                {"parting_fbar_N", opt(c.parting_fbar)},
-                {"largest_difference", c.largest_difference},
-                {"largest_difference_signed", c.largest_difference_signed},
-                {"largest_difference_fbar_N", c.largest_difference_fbar}};
-  };
+// ---- 6. comparison ----------------------------------------------------------------------
+json Verification::comparison_json(const std::vector<double>& a) const {
+  const CurveComparison c = compare_curves(fb, dem_frac, a, config.analysis.parting_tolerance);
+  // "Low force": up to half the parting force (half the recorded range when they never part),
+  // where the seed found the curves to agree; the largest signed DEM - P there.
+  const double low_upto = 0.5 * c.parting_fbar.value_or(fb.back());
+  double low = 0.0;
+  for (std::size_t i = 0; i < fb.size() && fb[i] <= low_upto; ++i)
+    if (std::fabs(dem_frac[i] - a[i]) > std::fabs(low)) low = dem_frac[i] - a[i];
+  return json{{"tolerance", c.tolerance},
+              {"low_force_upto_fbar_N", low_upto},
+              {"low_force_largest_difference_signed", low},
+              {"largest_agreement_difference", c.largest_agreement_difference},
+              {"largest_agreement_signed", c.largest_agreement_signed},
+              {"agreement_upto_fbar_N", opt(c.agreement_upto_fbar)},
+              {"parting_fbar_N", opt(c.parting_fbar)},
+              {"largest_difference", c.largest_difference},
+              {"largest_difference_signed", c.largest_difference_signed},
+              {"largest_difference_fbar_N", c.largest_difference_fbar}};
+}
+
+void Verification::compare() {
   json comparison = {{"empirical", comparison_json(a_emp)},
                      {"fbar_range_N", {fb.front(), fb.back()}},
                      {"difference", "DEM broken fraction - P"}};
@@ -555,14 +625,33 @@ VerifyData run_verification(const VerifyConfig& config,
          {"analytic_empirical_N", opt(first_crossing(grid, p_grid, q))},
          {"dem_N", opt(first_crossing(fb, dem_frac, q))}});
   doc["breakage_limits"] = limits;
-  doc["run_s"] = seconds_since(t_start);
+}
 
-  out.load_curve_csv = std::move(curve_csv);
-  out.forces_csv = std::move(forces_csv);
-  out.breakage_csv = std::move(breakage_csv);
-  out.analytic_csv = std::move(analytic_csv);
-  out.strengths_csv = std::move(strengths_csv);
-  return out;
+}  // namespace
+
+VerifyData run_verification(const VerifyConfig& config,
+                            const std::function<void(const VerifyProgress&)>& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Verification v(config, progress);
+  v.doc["schema"] = "mixlab-verify/1";
+  v.doc["inputs"] = config_json(config);
+  v.specimen();
+  v.materials();
+  v.unbreakable_run();
+  v.fit_forces();
+  v.strength_distribution();
+  v.breakable_run();
+  v.analytic();
+  v.compare();
+  v.doc["run_s"] = seconds_since(t_start);
+
+  VerifyData& out = v.out;
+  out.load_curve_csv = std::move(v.curve_csv);
+  out.forces_csv = std::move(v.forces_csv);
+  out.breakage_csv = std::move(v.breakage_csv);
+  out.analytic_csv = std::move(v.analytic_csv);
+  out.strengths_csv = std::move(v.strengths_csv);
+  return std::move(out);
 }
 
 }  // namespace mixlab::workflows
