@@ -139,172 +139,182 @@ void write_verification(const fs::path& dir, VerifyData data, const json& proven
   apps::write_file_atomic(dir / "report.json", apps::to_json_text(data.report));
 }
 
-fs::path build_report(const fs::path& dir) {
-  const fs::path json_file = dir / "report.json";
-  json doc;
-  try {
-    doc = json::parse(read_text(json_file));
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(
-        fmt::format("{}: not valid JSON ({})", json_file.string(), e.what()));
-  }
-  const json& specimen = section(doc, "specimen", json_file);
-  const json& materials = section(doc, "materials", json_file);
-  const json& run1 = section(doc, "unbreakable_run", json_file);
-  const json& ff = section(doc, "force_fit", json_file);
-  const json& st = section(doc, "strength", json_file);
-  const json& run2 = section(doc, "breakable_run", json_file);
-  const json& an = section(doc, "analytic", json_file);
-  const json& cmp = section(doc, "comparison", json_file);
-  const json& limits = section(doc, "breakage_limits", json_file);
-  const json& inputs = section(doc, "inputs", json_file);
-  const json& prov = section(doc, "provenance", json_file);
-  const fs::path fig = dir / "figures";
+namespace {
+
+// The sections of report.json a report is built from (each one required).
+struct ReportSections {
+  const json& doc;
+  const fs::path& file;
+  const json& specimen = section(doc, "specimen", file);
+  const json& materials = section(doc, "materials", file);
+  const json& run1 = section(doc, "unbreakable_run", file);
+  const json& ff = section(doc, "force_fit", file);
+  const json& st = section(doc, "strength", file);
+  const json& run2 = section(doc, "breakable_run", file);
+  const json& an = section(doc, "analytic", file);
+  const json& cmp = section(doc, "comparison", file);
+  const json& limits = section(doc, "breakage_limits", file);
+  const json& inputs = section(doc, "inputs", file);
+  const json& prov = section(doc, "provenance", file);
   // The comparison the summary leads with: the fitted g as given when a fit converged, else the
   // empirical force distribution.
   const std::string primary = cmp.contains("as_given") ? "as_given" : "empirical";
+};
 
-  // Force-displacement with the stages.
-  {
-    apps::CsvColumnOptions g;
-    g.group_column = "run";
-    const auto u = apps::read_csv_column(dir / "load_curve.csv", "displacement_mm", g);
-    const auto p = apps::read_csv_column(dir / "load_curve.csv", "load_N", g);
-    Figure f = apps::make_figure("IDT force-displacement", "strip closure (mm)", "load P (N)");
-    Series a =
-        line("unbreakable bonds (x" + n3(run1.at("strength_factor")) + ")", {}, {}, "#1f77b4");
-    Series b =
-        line("AA bonds from h, MM/AM x" + n3(run2.at("MM_AM_strength_factor")), {}, {}, "#d62728");
-    for (std::size_t i = 0; i < u.values.size(); ++i)
-      (u.groups[i] == "unbreakable" ? a : b).x.push_back(u.values[i]),
-          (u.groups[i] == "unbreakable" ? a : b).y.push_back(p.values[i]);
-    Series s = line("load stages (I peak, II 50 % of peak, III 2 kN)", {}, {}, "#000000",
-                    SeriesStyle::points);
-    for (const auto& stg : run1.at("stages")) {
-      s.x.push_back(stg.at("displacement_mm").get<double>());
-      s.y.push_back(stg.at("load_N").get<double>());
-    }
-    f.series = {a, b};
-    if (!s.x.empty()) f.series.push_back(s);
-    f.x_min = 0.0;
-    apps::render_figure(f, fig / "force_displacement");
-  }
-  // Histogram of normalised forces with g.
-  {
-    Figure f =
-        apps::make_figure("Normalised maximum AA contact forces, all stages pooled",
-                          "f = max contact force / stage mean (-)", "probability density (-)");
-    Series h = line("DEM (n = " + std::to_string(ff.at("n").get<std::size_t>()) + ")",
-                    ff.at("histogram").at("centre").get<std::vector<double>>(),
-                    ff.at("histogram").at("density").get<std::vector<double>>(), "#999999",
-                    SeriesStyle::boxes);
-    h.box_width = ff.at("histogram").at("width").get<double>();
-    f.series.push_back(h);
-    const double top = h.x.empty() ? 4.0 : h.x.back() + h.box_width;
-    for (const char* m : {"nls", "mle"}) {
-      const json& k = ff.at(m);
-      if (k.contains("failed")) continue;
-      const prob::ForcePdf g(k.at("a").get<double>(), k.at("b").get<double>(),
-                             k.at("c").get<double>(), k.at("d").get<double>());
-      Series s = line(fmt::format("g, {} (area {:.3f})", m, g.area()), {}, {},
-                      std::string(m) == "nls" ? "#1f77b4" : "#ff7f0e");
-      for (int i = 0; i <= 300; ++i) {
-        const double x = top * i / 300.0;
-        s.x.push_back(x);
-        s.y.push_back(g.pdf(x));
-      }
-      f.series.push_back(s);
-    }
-    f.x_min = 0.0;
-    apps::render_figure(f, fig / "force_histogram");
-  }
-  // Strength distribution.
-  {
-    apps::CsvColumnOptions g;
-    g.group_column = "source";
-    const auto v = apps::read_csv_column(dir / "strengths.csv", "strength_N", g);
-    const double lo = st.at("min_N").get<double>();
-    const double hi = st.at("max_N").is_number()
-                          ? st.at("max_N").get<double>()
-                          : *std::max_element(v.values.begin(), v.values.end());
-    Figure f = apps::make_figure("Aggregate bond strength h (normal, truncated)",
-                                 "bond strength (N)", "probability density (1/N)");
-    const bool lab = st.at("source") == "lab_csv";
-    std::vector<double> sample;
-    for (std::size_t i = 0; i < v.values.size(); ++i)
-      if (v.groups[i] == (lab ? "lab" : "drawn")) sample.push_back(v.values[i]);
-    const int bins = 20;
-    const double w = (hi - lo) / bins;
-    Series hist = line(lab ? "lab sample" : "strengths drawn for the AA bonds", {}, {}, "#bbbbbb",
-                       SeriesStyle::boxes);
-    hist.box_width = w;
-    std::vector<double> count(bins, 0.0);
-    for (double x : sample) {
-      const int k = std::clamp(static_cast<int>((x - lo) / w), 0, bins - 1);
-      count[static_cast<std::size_t>(k)] += 1.0;
-    }
-    for (int k = 0; k < bins; ++k) {
-      hist.x.push_back(lo + (k + 0.5) * w);
-      hist.y.push_back(count[static_cast<std::size_t>(k)] /
-                       (static_cast<double>(sample.size()) * w));
-    }
-    const stats::Distribution h(stats::Family::normal,
-                                {st.at("mean_N").get<double>(), st.at("sd_N").get<double>()});
-    Series pdf = line(fmt::format("h: normal mean {:.1f} N, sd {:.1f} N on [{:.0f}, {:.0f}] N",
-                                  h.parameter("mean"), h.parameter("sd"), lo, hi),
-                      {}, {}, "#2ca02c");
-    for (int i = 0; i <= 200; ++i) {
-      const double x = lo + (hi - lo) * i / 200.0;
-      pdf.x.push_back(x);
-      pdf.y.push_back(h.pdf(x));
-    }
-    f.series = {hist, pdf};
-    apps::render_figure(f, fig / "strength");
-  }
-  // P(Fbar) against the DEM.
-  {
-    const fs::path a = dir / "analytic.csv";
-    const auto fb = apps::read_csv_column(a, "fbar_N").values;
-    Figure f = apps::make_figure("Fracture probability: DEM against analytic (seed eq. 5.8)",
-                                 "mean max AA contact force Fbar (N)",
-                                 "broken AA bonds / initial AA bonds, P(Fbar) (-)");
-    f.series = {
-        line("DEM: broken AA fraction", fb, apps::read_csv_column(a, "dem_broken_fraction").values,
-             "#d62728", SeriesStyle::points),
-        line("P, empirical force distribution, h truncated", fb,
-             apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
-    if (cmp.contains("as_given")) {
-      // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on
-      // top.
-      const std::string used = ff.at("used_for_P").get<std::string>();
-      f.series.push_back(line(fmt::format("P, g as fitted (as given, area {:.3f}), h truncated",
-                                          ff.at(used).at("area").get<double>()),
-                              fb, apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
-      f.series.push_back(line("P, g normalised, h truncated", fb,
-                              apps::read_csv_column(a, "P_normalized").values, "#2ca02c"));
-    }
-    const json& part = cmp.at(primary).at("parting_fbar_N");
-    if (part.is_number()) {
-      double top = 0.0;
-      for (const auto& s : f.series) top = std::max(top, *std::max_element(s.y.begin(), s.y.end()));
-      f.series.push_back(
-          line(fmt::format("curves part ({}): Fbar = {:.1f} N", primary, part.get<double>()),
-               {part.get<double>(), part.get<double>()}, {0.0, top}, "#555555"));
-    }
-    f.x_min = 0.0;
-    f.y_min = 0.0;
-    // Head room for the five-entry legend (gnuplot puts it top left/right, over the data
-    // otherwise).
-    double y_top = 0.0;
-    for (const auto& s : f.series)
-      for (double y : s.y) y_top = std::max(y_top, y);
-    if (y_top > 0.0) f.y_max = 1.5 * y_top;
-    apps::render_figure(f, fig / "probability");
-  }
+using apps::html_escape;
+using apps::html_table;
 
-  // ---- HTML -----------------------------------------------------------------------------------
-  using apps::html_escape;
-  using apps::html_table;
+// Force-displacement with the stages.
+void figure_force_displacement(const fs::path& dir, const fs::path& fig,
+                               const ReportSections& sec) {
+  const json& run1 = sec.run1;
+  const json& run2 = sec.run2;
+  apps::CsvColumnOptions g;
+  g.group_column = "run";
+  const auto u = apps::read_csv_column(dir / "load_curve.csv", "displacement_mm", g);
+  const auto p = apps::read_csv_column(dir / "load_curve.csv", "load_N", g);
+  Figure f = apps::make_figure("IDT force-displacement", "strip closure (mm)", "load P (N)");
+  Series a = line("unbreakable bonds (x" + n3(run1.at("strength_factor")) + ")", {}, {}, "#1f77b4");
+  Series b =
+      line("AA bonds from h, MM/AM x" + n3(run2.at("MM_AM_strength_factor")), {}, {}, "#d62728");
+  for (std::size_t i = 0; i < u.values.size(); ++i)
+    (u.groups[i] == "unbreakable" ? a : b).x.push_back(u.values[i]),
+        (u.groups[i] == "unbreakable" ? a : b).y.push_back(p.values[i]);
+  Series s = line("load stages (I peak, II 50 % of peak, III 2 kN)", {}, {}, "#000000",
+                  SeriesStyle::points);
+  for (const auto& stg : run1.at("stages")) {
+    s.x.push_back(stg.at("displacement_mm").get<double>());
+    s.y.push_back(stg.at("load_N").get<double>());
+  }
+  f.series = {a, b};
+  if (!s.x.empty()) f.series.push_back(s);
+  f.x_min = 0.0;
+  apps::render_figure(f, fig / "force_displacement");
+}
+
+// Histogram of normalised forces with g.
+void figure_force_histogram(const fs::path& fig, const ReportSections& sec) {
+  const json& ff = sec.ff;
+  Figure f = apps::make_figure("Normalised maximum AA contact forces, all stages pooled",
+                               "f = max contact force / stage mean (-)", "probability density (-)");
+  Series h = line("DEM (n = " + std::to_string(ff.at("n").get<std::size_t>()) + ")",
+                  ff.at("histogram").at("centre").get<std::vector<double>>(),
+                  ff.at("histogram").at("density").get<std::vector<double>>(), "#999999",
+                  SeriesStyle::boxes);
+  h.box_width = ff.at("histogram").at("width").get<double>();
+  f.series.push_back(h);
+  const double top = h.x.empty() ? 4.0 : h.x.back() + h.box_width;
+  for (const char* m : {"nls", "mle"}) {
+    const json& k = ff.at(m);
+    if (k.contains("failed")) continue;
+    const prob::ForcePdf g(k.at("a").get<double>(), k.at("b").get<double>(),
+                           k.at("c").get<double>(), k.at("d").get<double>());
+    Series s = line(fmt::format("g, {} (area {:.3f})", m, g.area()), {}, {},
+                    std::string(m) == "nls" ? "#1f77b4" : "#ff7f0e");
+    for (int i = 0; i <= 300; ++i) {
+      const double x = top * i / 300.0;
+      s.x.push_back(x);
+      s.y.push_back(g.pdf(x));
+    }
+    f.series.push_back(s);
+  }
+  f.x_min = 0.0;
+  apps::render_figure(f, fig / "force_histogram");
+}
+
+// Strength distribution.
+void figure_strength(const fs::path& dir, const fs::path& fig, const ReportSections& sec) {
+  const json& st = sec.st;
+  apps::CsvColumnOptions g;
+  g.group_column = "source";
+  const auto v = apps::read_csv_column(dir / "strengths.csv", "strength_N", g);
+  const double lo = st.at("min_N").get<double>();
+  const double hi = st.at("max_N").is_number()
+                        ? st.at("max_N").get<double>()
+                        : *std::max_element(v.values.begin(), v.values.end());
+  Figure f = apps::make_figure("Aggregate bond strength h (normal, truncated)", "bond strength (N)",
+                               "probability density (1/N)");
+  const bool lab = st.at("source") == "lab_csv";
+  std::vector<double> sample;
+  for (std::size_t i = 0; i < v.values.size(); ++i)
+    if (v.groups[i] == (lab ? "lab" : "drawn")) sample.push_back(v.values[i]);
+  const int bins = 20;
+  const double w = (hi - lo) / bins;
+  Series hist = line(lab ? "lab sample" : "strengths drawn for the AA bonds", {}, {}, "#bbbbbb",
+                     SeriesStyle::boxes);
+  hist.box_width = w;
+  std::vector<double> count(bins, 0.0);
+  for (double x : sample) {
+    const int k = std::clamp(static_cast<int>((x - lo) / w), 0, bins - 1);
+    count[static_cast<std::size_t>(k)] += 1.0;
+  }
+  for (int k = 0; k < bins; ++k) {
+    hist.x.push_back(lo + (k + 0.5) * w);
+    hist.y.push_back(count[static_cast<std::size_t>(k)] / (static_cast<double>(sample.size()) * w));
+  }
+  const stats::Distribution h(stats::Family::normal,
+                              {st.at("mean_N").get<double>(), st.at("sd_N").get<double>()});
+  Series pdf = line(fmt::format("h: normal mean {:.1f} N, sd {:.1f} N on [{:.0f}, {:.0f}] N",
+                                h.parameter("mean"), h.parameter("sd"), lo, hi),
+                    {}, {}, "#2ca02c");
+  for (int i = 0; i <= 200; ++i) {
+    const double x = lo + (hi - lo) * i / 200.0;
+    pdf.x.push_back(x);
+    pdf.y.push_back(h.pdf(x));
+  }
+  f.series = {hist, pdf};
+  apps::render_figure(f, fig / "strength");
+}
+
+// P(Fbar) against the DEM.
+void figure_probability(const fs::path& dir, const fs::path& fig, const ReportSections& sec) {
+  const json& ff = sec.ff;
+  const json& cmp = sec.cmp;
+  const std::string& primary = sec.primary;
+  const fs::path a = dir / "analytic.csv";
+  const auto fb = apps::read_csv_column(a, "fbar_N").values;
+  Figure f = apps::make_figure("Fracture probability: DEM against analytic (seed eq. 5.8)",
+                               "mean max AA contact force Fbar (N)",
+                               "broken AA bonds / initial AA bonds, P(Fbar) (-)");
+  f.series = {
+      line("DEM: broken AA fraction", fb, apps::read_csv_column(a, "dem_broken_fraction").values,
+           "#d62728", SeriesStyle::points),
+      line("P, empirical force distribution, h truncated", fb,
+           apps::read_csv_column(a, "P_empirical").values, "#9467bd")};
+  if (cmp.contains("as_given")) {
+    // Drawn first so that, when g's area is ~1 and the two coincide, the normalised one is on
+    // top.
+    const std::string used = ff.at("used_for_P").get<std::string>();
+    f.series.push_back(line(fmt::format("P, g as fitted (as given, area {:.3f}), h truncated",
+                                        ff.at(used).at("area").get<double>()),
+                            fb, apps::read_csv_column(a, "P_as_given").values, "#1f77b4"));
+    f.series.push_back(line("P, g normalised, h truncated", fb,
+                            apps::read_csv_column(a, "P_normalized").values, "#2ca02c"));
+  }
+  const json& part = cmp.at(primary).at("parting_fbar_N");
+  if (part.is_number()) {
+    double top = 0.0;
+    for (const auto& s : f.series) top = std::max(top, *std::max_element(s.y.begin(), s.y.end()));
+    f.series.push_back(
+        line(fmt::format("curves part ({}): Fbar = {:.1f} N", primary, part.get<double>()),
+             {part.get<double>(), part.get<double>()}, {0.0, top}, "#555555"));
+  }
+  f.x_min = 0.0;
+  f.y_min = 0.0;
+  // Head room for the five-entry legend (gnuplot puts it top left/right, over the data
+  // otherwise).
+  double y_top = 0.0;
+  for (const auto& s : f.series)
+    for (double y : s.y) y_top = std::max(y_top, y);
+  if (y_top > 0.0) f.y_max = 1.5 * y_top;
+  apps::render_figure(f, fig / "probability");
+}
+
+// The page's heading and summary.
+std::string html_summary(const ReportSections& sec) {
+  const json& cmp = sec.cmp;
+  const json& ff = sec.ff;
+  const std::string& primary = sec.primary;
   std::string b;
   b += "<h1>mixlab verify: DEM against the analytic fracture probability</h1>\n";
   const json& ca = cmp.at(primary);
@@ -339,7 +349,18 @@ fs::path build_report(const fs::path& dir) {
            pct(ce.at("largest_agreement_difference")), n3(ce.at("agreement_upto_fbar_N")),
            n3(ce.at("parting_fbar_N"))) +
        "</p>\n";
+  return b;
+}
 
+std::string html_inputs(const ReportSections& sec) {
+  const json& inputs = sec.inputs;
+  const json& run1 = sec.run1;
+  const json& run2 = sec.run2;
+  const json& st = sec.st;
+  const json& ff = sec.ff;
+  const json& an = sec.an;
+  const json& materials = sec.materials;
+  std::string b;
   b += "<h2>Inputs and conventions</h2>\n";
   std::vector<std::vector<std::string>> rows;
   for (const auto& [table, values] : inputs.items()) {
@@ -394,7 +415,12 @@ fs::path build_report(const fs::path& dir) {
       "</code>, converted to the specimen's resolution (bond strengths x" +
       n3(materials.at("bond_strength_factor")) + ", stiffnesses x" +
       n3(materials.at("stiffness_factor")) + ").</li></ul>\n";
+  return b;
+}
 
+std::string html_specimen(const fs::path& dir, const ReportSections& sec) {
+  const json& specimen = sec.specimen;
+  std::string b;
   b += "<h2>Specimen</h2>\n<div class=\"figures\"><img alt=\"specimen\" style=\"max-width:400px\" "
        "src=\"data:image/png;base64," +
        base64(read_text(dir / "specimen.png")) + "\"></div>\n";
@@ -406,10 +432,16 @@ fs::path build_report(const fs::path& dir) {
            n3(specimen.at("pixel_mm")), specimen.at("disks").get<std::size_t>(),
            specimen.at("grains").get<int>(), specimen.at("aggregate_fraction").get<double>())) +
        "</p>\n";
+  return b;
+}
 
+std::string html_runs(const fs::path& fig, const ReportSections& sec) {
+  const json& run1 = sec.run1;
+  const json& run2 = sec.run2;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>Force-displacement and load stages</h2>\n<div class=\"figures\">" +
        apps::inline_svg(fig / "force_displacement.svg") + "</div>\n";
-  rows.clear();
   for (const auto& s : run1.at("stages"))
     rows.push_back(
         {s.at("stage").get<std::string>(), std::to_string(s.at("step").get<std::size_t>()),
@@ -427,10 +459,16 @@ fs::path build_report(const fs::path& dir) {
            n3(run2.at("peak_load_N")), run2.at("stopped_by").get<std::string>(),
            run2.at("steps").get<std::size_t>(), pct(run2.at("final_broken_fraction")))) +
        "</p>\n";
+  return b;
+}
 
+std::string html_force_fit(const fs::path& fig, const ReportSections& sec) {
+  const json& ff = sec.ff;
+  const json& inputs = sec.inputs;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>Internal-force PDF g</h2>\n<div class=\"figures\">" +
        apps::inline_svg(fig / "force_histogram.svg") + "</div>\n";
-  rows.clear();
   std::string fit_notes;
   for (const char* m : {"nls", "mle"}) {
     const json& k = ff.at(m);
@@ -474,7 +512,13 @@ fs::path build_report(const fs::path& dir) {
        "mean of g "
        "over [0, inf) (the seed's Table 5.2 fits have area 0.05-0.21 and mean 0.69-0.86).</p>\n";
   if (!fit_notes.empty()) b += "<ul>" + fit_notes + "</ul>\n";
+  return b;
+}
 
+std::string html_strength(const fs::path& fig, const ReportSections& sec) {
+  const json& st = sec.st;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>Strength distribution h</h2>\n<div class=\"figures\">" +
        apps::inline_svg(fig / "strength.svg") + "</div>\n";
   b += "<p>" +
@@ -501,10 +545,15 @@ fs::path build_report(const fs::path& dir) {
   } else {
     b += "<p>Parameters given (no lab sample, so no goodness-of-fit test).</p>\n";
   }
+  return b;
+}
 
+std::string html_probability(const fs::path& fig, const ReportSections& sec) {
+  const json& cmp = sec.cmp;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>P(Fbar) against the DEM broken-bond fraction</h2>\n<div class=\"figures\">" +
        apps::inline_svg(fig / "probability.svg") + "</div>\n";
-  rows.clear();
   for (const char* conv : {"as_given", "normalized", "empirical"}) {
     if (!cmp.contains(conv)) continue;
     const json& c = cmp.at(conv);
@@ -521,9 +570,14 @@ fs::path build_report(const fs::path& dir) {
       {"force distribution in P", "DEM - P at low force", "largest |DEM - P| before parting",
        "agreement up to Fbar (N)", "parting Fbar (N)", "largest DEM - P", "at Fbar (N)"},
       rows);
+  return b;
+}
 
+std::string html_limits(const ReportSections& sec) {
+  const json& limits = sec.limits;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>Breakage limits</h2>\n";
-  rows.clear();
   for (const auto& l : limits)
     rows.push_back({pct(l.at("level")), n3(l.at("analytic_as_given_N")),
                     n3(l.at("analytic_normalized_N")), n3(l.at("analytic_empirical_N")),
@@ -535,9 +589,15 @@ fs::path build_report(const fs::path& dir) {
   b += "<p>Analytic: the Fbar where P reaches the level (prob breakage_limit; n/a when the level "
        "is above the "
        "limit of P). DEM: linear interpolation of the recorded curve at its first crossing.</p>\n";
+  return b;
+}
 
+std::string html_provenance(const fs::path& dir, const ReportSections& sec) {
+  const json& doc = sec.doc;
+  const json& prov = sec.prov;
+  std::vector<std::vector<std::string>> rows;
+  std::string b;
   b += "<h2>Provenance</h2>\n";
-  rows.clear();
   for (const auto& [k, v] : prov.items())
     rows.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
   rows.push_back({"verification run time (s)", n3(doc.at("run_s"))});
@@ -547,6 +607,36 @@ fs::path build_report(const fs::path& dir) {
        "every number in report.json; figures in figures/ (SVG and PNG). Rebuild with <code>mixlab "
        "report " +
        html_escape(dir.string()) + "</code>.</p>\n";
+  return b;
+}
+
+}  // namespace
+
+fs::path build_report(const fs::path& dir) {
+  const fs::path json_file = dir / "report.json";
+  json doc;
+  try {
+    doc = json::parse(read_text(json_file));
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(
+        fmt::format("{}: not valid JSON ({})", json_file.string(), e.what()));
+  }
+  const ReportSections sec{doc, json_file};
+  const fs::path fig = dir / "figures";
+  figure_force_displacement(dir, fig, sec);
+  figure_force_histogram(fig, sec);
+  figure_strength(dir, fig, sec);
+  figure_probability(dir, fig, sec);
+
+  std::string b = html_summary(sec);
+  b += html_inputs(sec);
+  b += html_specimen(dir, sec);
+  b += html_runs(fig, sec);
+  b += html_force_fit(fig, sec);
+  b += html_strength(fig, sec);
+  b += html_probability(fig, sec);
+  b += html_limits(sec);
+  b += html_provenance(dir, sec);
   const fs::path html = dir / "report.html";
   apps::write_file_atomic(html, apps::html_page("mixlab verify report", b));
   return html;
