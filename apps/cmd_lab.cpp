@@ -116,14 +116,23 @@ void check_specimen_fits(const std::string& what, sp::Geometry geometry, double 
   check_specimen_size(what, estimate_specimen(n, n, disk ? M_PI / 4.0 : 1.0, dem));
 }
 
-LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
-  const std::string option = "--specimen";
-  const std::size_t colon = text.find(':');
-  const std::string kind = text.substr(0, colon);
-  const std::string rest = colon == std::string::npos ? std::string() : text.substr(colon + 1);
-  std::string positional;
-  auto kv = parse_keyvalues(option, rest, kind == "image" ? &positional : nullptr);
-  auto take = [&](const std::string& key, std::optional<std::string> fallback = std::nullopt) {
+namespace {
+
+// The KEY=VALUE cells of a --specimen text, taken one by one by the kind that reads them.
+struct SpecimenText {
+  std::string option = "--specimen";
+  std::string text;
+  std::string kind;
+  std::string positional;  // image:FILE
+  std::map<std::string, std::string> kv;
+
+  explicit SpecimenText(const std::string& t) : text(t) {
+    const std::size_t colon = text.find(':');
+    kind = text.substr(0, colon);
+    const std::string rest = colon == std::string::npos ? std::string() : text.substr(colon + 1);
+    kv = parse_keyvalues(option, rest, kind == "image" ? &positional : nullptr);
+  }
+  std::string take(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
     auto it = kv.find(key);
     if (it == kv.end()) {
       if (fallback) return *fallback;
@@ -133,146 +142,168 @@ LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
     std::string v = it->second;
     kv.erase(it);
     return v;
-  };
-  auto finish = [&] {
+  }
+  void finish() const {
     if (!kv.empty())
       throw std::invalid_argument(fmt::format("{} {}: unknown key '{}' for a {} specimen", option,
                                               text, kv.begin()->first, kind));
-  };
-  auto pixel = [&] {
+  }
+  double pixel() {
     const double mm = number(option, "pixel_mm", take("pixel_mm"));
     if (!(mm > 0.0))
       throw std::invalid_argument(fmt::format("{}: pixel_mm is {}, but must be > 0", option, mm));
     return mm * 1e-3;
-  };
+  }
+};
+
+void lattice_specimen(SpecimenText& t, lab::LabTest test, LabSpecimen& s) {
+  const std::string& option = t.option;
+  const double nx = number(option, "nx", t.take("nx")), ny = number(option, "ny", t.take("ny"));
+  const double p = t.pixel();
+  const std::string phase = t.take("phase", std::string("matrix"));
+  t.finish();
+  if (nx < 1 || ny < 1 || nx != std::floor(nx) || ny != std::floor(ny) || nx > 4000 || ny > 4000)
+    throw std::invalid_argument(
+        fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
+  check_specimen_size(option + " " + t.text, estimate_specimen(nx, ny, 1.0, true));
+  if (phase != "matrix" && phase != "aggregate")
+    throw std::invalid_argument(
+        fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
+  s.raster = lab::uniform_raster(static_cast<int>(nx), static_cast<int>(ny), p,
+                                 phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
+  s.size_m = ny * p;
+  s.width_m = nx * p;
+  s.description = {
+      {"kind", "lattice"}, {"nx", nx}, {"ny", ny}, {"pixel_mm", p * 1e3}, {"phase", phase}};
+  if (test != lab::LabTest::ucs)
+    throw std::invalid_argument(
+        fmt::format("{}: a lattice specimen is a rectangle, for lab ucs only", option));
+}
+
+void uniform_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
+  const std::string& option = t.option;
+  const double p = t.pixel();
+  const std::string phase = t.take("phase", std::string("matrix"));
+  t.finish();
+  if (phase != "matrix" && phase != "aggregate")
+    throw std::invalid_argument(
+        fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
+  const int n = sp::geometry_box_pixels(geometry, p);
+  const auto mask = sp::geometry_mask(geometry, n, n);
+  std::vector<sp::Phase> phases(mask.size());
+  for (std::size_t k = 0; k < mask.size(); ++k)
+    phases[k] = !mask[k] ? sp::Phase::outside
+                         : (phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
+  s.raster = sp::Raster(n, n, p, std::move(phases));
+  s.description = {{"kind", "uniform"},
+                   {"pixel_mm", p * 1e3},
+                   {"phase", phase},
+                   {"geometry", sp::to_string(geometry)}};
+}
+
+void synthetic_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
+  const std::string& option = t.option;
+  const std::string file = t.take("gradation");
+  sp::SynthesisOptions o;
+  o.geometry = geometry;
+  o.pixel_size_m = t.pixel();
+  const double seed = number(option, "seed", t.take("seed", std::string("1")));
+  o.target_area_fraction =
+      number(option, "area_fraction", t.take("area_fraction", std::string("0.45")));
+  o.cutoff_m = 1e-3 * number(option, "cutoff_mm", t.take("cutoff_mm", std::string("2.36")));
+  o.void_fraction = number(option, "void_fraction", t.take("void_fraction", std::string("0")));
+  o.touch_probability = number(option, "touch", t.take("touch", std::string("0")));
+  o.void_cluster_diameter_m =
+      1e-3 * number(option, "void_cluster_mm", t.take("void_cluster_mm", std::string("3")));
+  const std::string placement = t.take("void_placement", std::string("interstitial"));
+  if (placement != "interstitial" && placement != "clustered")
+    throw std::invalid_argument(fmt::format(
+        "{}: void_placement is '{}', but must be interstitial or clustered", option, placement));
+  o.void_placement =
+      placement == "clustered" ? sp::VoidPlacement::clustered : sp::VoidPlacement::interstitial;
+  t.finish();
+  const sp::Gradation g = read_gradation(file);
+  std::mt19937_64 engine(static_cast<std::uint64_t>(seed));
+  try {
+    sp::SyntheticSpecimen syn = sp::synthesize_specimen(g, o, engine);
+    s.raster = std::move(syn.raster);
+    s.description = {{"kind", "synthetic"},
+                     {"gradation", file},
+                     {"pixel_mm", o.pixel_size_m * 1e3},
+                     {"seed", seed},
+                     {"target_area_fraction", o.target_area_fraction},
+                     {"achieved_area_fraction", syn.report.achieved_area_fraction},
+                     {"grains", syn.report.grains},
+                     {"geometry", sp::to_string(geometry)},
+                     {"touch_probability", o.touch_probability},
+                     {"touching_pairs", syn.report.touching_pairs},
+                     {"contacts_per_grain", syn.report.contacts_per_grain},
+                     {"contact_length_mm", syn.report.contact_length_m * 1e3},
+                     {"target_void_fraction", o.void_fraction},
+                     {"achieved_void_fraction", syn.report.achieved_void_fraction},
+                     {"void_placement", placement},
+                     {"void_cluster_mm", o.void_cluster_diameter_m * 1e3}};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{} {}: {}", option, t.text, e.what()));
+  }
+}
+
+void image_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
+  const std::string file = t.positional.empty() ? t.take("file") : t.positional;
+  sp::ImageOptions o;
+  o.pixel_size_m = t.pixel();
+  o.geometry = geometry;
+  const std::string labels_file = t.take("labels", std::string());
+  t.finish();
+  const sp::GreyImage image = sp::read_grey_image(file);
+  std::optional<sp::GreyImage> labels;
+  if (!labels_file.empty()) labels = sp::read_grey_image(labels_file);
+  try {
+    s.raster = sp::raster_from_image(image, o, labels ? &*labels : nullptr).raster;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{} {}: {}", t.option, t.text, e.what()));
+  }
+  s.description = {{"kind", "image"},
+                   {"image", file},
+                   {"pixel_mm", o.pixel_size_m * 1e3},
+                   {"threshold", "otsu"},
+                   {"geometry", sp::to_string(geometry)},
+                   {"grain_labels", labels_file}};
+}
+
+}  // namespace
+
+LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
+  SpecimenText t(text);
+  const std::string& option = t.option;
+  const std::string& kind = t.kind;
   const sp::Geometry geometry = geometry_of(test);
   const double size = sp::geometry_size_m(geometry);
   // Every specimen but the lattice fills the test's geometry box at its pixel size: its size is
   // known from the text alone, and checked before a file is read or a pixel allocated.
   if (kind == "uniform" || kind == "synthetic" || kind == "image") {
-    const auto it = kv.find("pixel_mm");
-    const auto mm = it == kv.end() ? std::nullopt : parse_finite_number(it->second);
+    const auto it = t.kv.find("pixel_mm");
+    const auto mm = it == t.kv.end() ? std::nullopt : parse_finite_number(it->second);
     if (mm && *mm > 0.0) check_specimen_fits(option + " " + text, geometry, *mm * 1e-3, true);
   }
   LabSpecimen s{sp::Raster(1, 1, 1.0, {sp::Phase::matrix}), size, size, {}};
   if (kind == "lattice") {
-    const double nx = number(option, "nx", take("nx")), ny = number(option, "ny", take("ny"));
-    const double p = pixel();
-    const std::string phase = take("phase", std::string("matrix"));
-    finish();
-    if (nx < 1 || ny < 1 || nx != std::floor(nx) || ny != std::floor(ny) || nx > 4000 || ny > 4000)
-      throw std::invalid_argument(
-          fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
-    check_specimen_size(option + " " + text, estimate_specimen(nx, ny, 1.0, true));
-    if (phase != "matrix" && phase != "aggregate")
-      throw std::invalid_argument(
-          fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
-    s.raster = lab::uniform_raster(static_cast<int>(nx), static_cast<int>(ny), p,
-                                   phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
-    s.size_m = ny * p;
-    s.width_m = nx * p;
-    s.description = {
-        {"kind", "lattice"}, {"nx", nx}, {"ny", ny}, {"pixel_mm", p * 1e3}, {"phase", phase}};
-    if (test != lab::LabTest::ucs)
-      throw std::invalid_argument(
-          fmt::format("{}: a lattice specimen is a rectangle, for lab ucs only", option));
-    return s;
+    lattice_specimen(t, test, s);
+  } else if (kind == "uniform") {
+    uniform_specimen(t, geometry, s);
+  } else if (kind == "synthetic") {
+    synthetic_specimen(t, geometry, s);
+  } else if (kind == "image") {
+    image_specimen(t, geometry, s);
+  } else {
+    throw std::invalid_argument(fmt::format(
+        "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
+        "aggregate] | "
+        "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
+        "image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]",
+        option, text));
   }
-  if (kind == "uniform") {
-    const double p = pixel();
-    const std::string phase = take("phase", std::string("matrix"));
-    finish();
-    if (phase != "matrix" && phase != "aggregate")
-      throw std::invalid_argument(
-          fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
-    const int n = sp::geometry_box_pixels(geometry, p);
-    const auto mask = sp::geometry_mask(geometry, n, n);
-    std::vector<sp::Phase> phases(mask.size());
-    for (std::size_t k = 0; k < mask.size(); ++k)
-      phases[k] = !mask[k] ? sp::Phase::outside
-                           : (phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
-    s.raster = sp::Raster(n, n, p, std::move(phases));
-    s.description = {{"kind", "uniform"},
-                     {"pixel_mm", p * 1e3},
-                     {"phase", phase},
-                     {"geometry", sp::to_string(geometry)}};
-    return s;
-  }
-  if (kind == "synthetic") {
-    const std::string file = take("gradation");
-    sp::SynthesisOptions o;
-    o.geometry = geometry;
-    o.pixel_size_m = pixel();
-    const double seed = number(option, "seed", take("seed", std::string("1")));
-    o.target_area_fraction =
-        number(option, "area_fraction", take("area_fraction", std::string("0.45")));
-    o.cutoff_m = 1e-3 * number(option, "cutoff_mm", take("cutoff_mm", std::string("2.36")));
-    o.void_fraction = number(option, "void_fraction", take("void_fraction", std::string("0")));
-    o.touch_probability = number(option, "touch", take("touch", std::string("0")));
-    o.void_cluster_diameter_m =
-        1e-3 * number(option, "void_cluster_mm", take("void_cluster_mm", std::string("3")));
-    const std::string placement = take("void_placement", std::string("interstitial"));
-    if (placement != "interstitial" && placement != "clustered")
-      throw std::invalid_argument(fmt::format(
-          "{}: void_placement is '{}', but must be interstitial or clustered", option, placement));
-    o.void_placement =
-        placement == "clustered" ? sp::VoidPlacement::clustered : sp::VoidPlacement::interstitial;
-    finish();
-    const sp::Gradation g = read_gradation(file);
-    std::mt19937_64 engine(static_cast<std::uint64_t>(seed));
-    try {
-      sp::SyntheticSpecimen syn = sp::synthesize_specimen(g, o, engine);
-      s.raster = std::move(syn.raster);
-      s.description = {{"kind", "synthetic"},
-                       {"gradation", file},
-                       {"pixel_mm", o.pixel_size_m * 1e3},
-                       {"seed", seed},
-                       {"target_area_fraction", o.target_area_fraction},
-                       {"achieved_area_fraction", syn.report.achieved_area_fraction},
-                       {"grains", syn.report.grains},
-                       {"geometry", sp::to_string(geometry)},
-                       {"touch_probability", o.touch_probability},
-                       {"touching_pairs", syn.report.touching_pairs},
-                       {"contacts_per_grain", syn.report.contacts_per_grain},
-                       {"contact_length_mm", syn.report.contact_length_m * 1e3},
-                       {"target_void_fraction", o.void_fraction},
-                       {"achieved_void_fraction", syn.report.achieved_void_fraction},
-                       {"void_placement", placement},
-                       {"void_cluster_mm", o.void_cluster_diameter_m * 1e3}};
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("{} {}: {}", option, text, e.what()));
-    }
-    return s;
-  }
-  if (kind == "image") {
-    const std::string file = positional.empty() ? take("file") : positional;
-    sp::ImageOptions o;
-    o.pixel_size_m = pixel();
-    o.geometry = geometry;
-    const std::string labels_file = take("labels", std::string());
-    finish();
-    const sp::GreyImage image = sp::read_grey_image(file);
-    std::optional<sp::GreyImage> labels;
-    if (!labels_file.empty()) labels = sp::read_grey_image(labels_file);
-    try {
-      s.raster = sp::raster_from_image(image, o, labels ? &*labels : nullptr).raster;
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("{} {}: {}", option, text, e.what()));
-    }
-    s.description = {{"kind", "image"},
-                     {"image", file},
-                     {"pixel_mm", o.pixel_size_m * 1e3},
-                     {"threshold", "otsu"},
-                     {"geometry", sp::to_string(geometry)},
-                     {"grain_labels", labels_file}};
-    return s;
-  }
-  throw std::invalid_argument(fmt::format(
-      "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
-      "aggregate] | "
-      "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
-      "image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]",
-      option, text));
+  return s;
 }
 
 namespace {
@@ -482,7 +513,8 @@ Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test)
   return f;
 }
 
-json run_lab_impl(lab::LabTest test, const LabArgs& a) {
+// Checks the options of mixlab lab before any work; returns the --rate-study velocities (mm/s).
+std::vector<double> check_lab_args(const LabArgs& a) {
   if (a.specimen.empty()) throw std::invalid_argument("lab needs --specimen SPEC");
   if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
     throw std::invalid_argument(
@@ -519,16 +551,12 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
   if (checkpointing && a.out.empty() && a.resume.empty())
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
+  return rates;
+}
 
-  const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
-  // The output folder is checked before any work; a failed run's files are removed again, but
-  // its checkpoints are kept for --resume (appkit/output_folder.h).
-  OutputFolder folder(!a.out.empty()      ? std::filesystem::path(a.out)
-                      : !a.resume.empty() ? std::filesystem::path(a.resume)
-                                          : default_out_dir(default_name));
-  folder.keep_on_failure({"checkpoint-*"});
-  const std::filesystem::path& out = folder.path();
-  LabSetup setup = prepare_lab(a.specimen, a.materials, test, a.thickness_mm, 1.0);
+// The loading options of the options; checkpoints into `out` when asked for.
+lab::LabOptions lab_run_options(lab::LabTest test, const LabArgs& a,
+                                const std::filesystem::path& out) {
   lab::LabOptions o;
   o.velocity = a.velocity_mm_s * 1e-3;
   o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
@@ -549,9 +577,7 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     throw std::invalid_argument(std::string("--strip-face: ") + e.what());
   }
   o.progress = progress_bar(!a.quiet);
-  if (const std::string caveat = resolution_caveat(setup); !caveat.empty() && !a.quiet)
-    fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
-  std::optional<StopSignals> signals;
+  const bool checkpointing = a.checkpoint_every > 0 || a.checkpoint_seconds > 0.0;
   if (checkpointing || !a.resume.empty()) {
     o.checkpoints.dir = out;
     o.checkpoints.every_steps = a.checkpoint_every;
@@ -560,110 +586,139 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
     o.checkpoints.context = lab_context(test, a);
     o.checkpoints.stop = [] { return stop_signal() != 0; };
   }
+  return o;
+}
 
-  json config{{"test", lab::to_string(test)},
-              {"specimen", a.specimen},
-              {"specimen_resolved", setup.specimen.description},
-              {"materials", a.materials},
-              {"materials_file", setup.materials_file},
-              {"materials_resolution", conversion_json(setup)},
-              {"thickness_mm", a.thickness_mm},
-              {"velocity_mm_per_s", a.velocity_mm_s},
-              {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
-              {"quiet_steps", a.quiet_steps},
-              {"stop_fraction", a.stop_fraction},
-              {"max_steps", a.max_steps},
-              {"record_every", a.record_every},
-              {"damping", a.damping},
-              {"safety", a.safety},
-              {"density_scaling", !a.no_density_scaling},
-              {"time_step_s_requested", a.time_step_s},
-              {"strip_width_mm", a.strip_width_mm},
-              {"strip_face", a.strip_face},
-              {"threads", a.threads},
-              {"hold_check", a.hold_check},
-              {"hold_steps", a.hold_steps},
-              {"out", out.string()}};
+json lab_config(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
+                const std::filesystem::path& out) {
+  return {{"test", lab::to_string(test)},
+          {"specimen", a.specimen},
+          {"specimen_resolved", setup.specimen.description},
+          {"materials", a.materials},
+          {"materials_file", setup.materials_file},
+          {"materials_resolution", conversion_json(setup)},
+          {"thickness_mm", a.thickness_mm},
+          {"velocity_mm_per_s", a.velocity_mm_s},
+          {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
+          {"quiet_steps", a.quiet_steps},
+          {"stop_fraction", a.stop_fraction},
+          {"max_steps", a.max_steps},
+          {"record_every", a.record_every},
+          {"damping", a.damping},
+          {"safety", a.safety},
+          {"density_scaling", !a.no_density_scaling},
+          {"time_step_s_requested", a.time_step_s},
+          {"strip_width_mm", a.strip_width_mm},
+          {"strip_face", a.strip_face},
+          {"threads", a.threads},
+          {"hold_check", a.hold_check},
+          {"hold_steps", a.hold_steps},
+          {"out", out.string()}};
+}
 
-  if (!rates.empty()) {
-    std::vector<double> v;
-    for (double mm : rates) v.push_back(mm * 1e-3);
-    if (!a.quiet) fmt::print(stderr, "rate study: {} velocities\n", v.size());
-    std::vector<lab::RatePoint> points;
-    json rows = json::array();
-    std::string csv =
-        "velocity_mm_per_s,peak_load_N,strength_Pa,displacement_at_peak_mm,imbalance_at_peak,steps,"
-        "outcome,wall_s\n";
-    // Velocities are printed as given, to 12 significant digits: two runs whose velocities differ
-    // in the ninth digit are the same test, repeated to show the path scatter (docs/lab.md).
-    for (std::size_t k = 0; k < v.size(); ++k) {
-      const double vel = v[k], vel_mm = rates[k];
-      auto p = lab::rate_study(setup.model, setup.materials, test, setup.specimen.size_m,
-                               setup.specimen.width_m, {vel}, o)
-                   .front();
-      if (!a.quiet)
-        fmt::print(stderr, "\r  v = {:.12g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
-                   vel_mm, p.peak_load * 1e-3, p.steps, p.seconds, "");
-      points.push_back(p);
-      rows.push_back({{"velocity_mm_per_s", vel_mm},
-                      {"peak_load_N", p.peak_load},
-                      {"strength_Pa", p.strength},
-                      {"displacement_at_peak_mm", p.displacement_at_peak * 1e3},
-                      {"imbalance_at_peak", p.imbalance_at_peak},
-                      {"steps", p.steps},
-                      {"outcome", lab::to_string(p.outcome)},
-                      {"wall_s", p.seconds}});
-      csv += fmt::format("{:.12g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel_mm, p.peak_load,
-                         p.strength, p.displacement_at_peak * 1e3, p.imbalance_at_peak, p.steps,
-                         lab::to_string(p.outcome), p.seconds);
-    }
-    write_file_atomic(out / "rate_study.csv", csv);
-    render_figure(rate_figure(points, test), out / "rate_study");
-    const lab::RateReadingOptions rule;
-    const lab::RateReading reading = lab::read_rate_study(points, rule);
-    // The converged velocity as the user gave it (it is one of v, exactly).
-    double converged_mm = 0.0;
-    for (std::size_t k = 0; k < v.size(); ++k)
-      if (v[k] == reading.converged_velocity) converged_mm = rates[k];
-    json summary{{"rate_study", rows},
-                 {"disks", setup.model.disks.size()},
-                 {"bonds", setup.model.bonds.size()},
-                 {"converged_velocity_mm_per_s",
-                  reading.converged_velocity > 0.0 ? json(converged_mm) : json(nullptr)},
-                 {"convergence_rule", rate_rule_text(rule)}};
-    json run = run_info(config);
-    run["summary"] = summary;
-    write_file_atomic(out / "run.json", to_json_text(run));
-    if (!a.print_result) {
-      // the caller has the document
-    } else if (a.json) {
-      fmt::print("{}", to_json_text(summary));
-    } else {
-      fmt::print("rate study ({}), peak load against platen velocity:\n", lab::to_string(test));
-      // The change of the peak from the previous (faster) velocity: the convergence to read.
-      fmt::print("  velocity_mm_s  peak_kN  change  imbalance   steps  outcome\n");
-      for (std::size_t k = 0; k < points.size(); ++k) {
-        const auto& p = points[k];
-        const std::string change =
-            k == 0
-                ? std::string("     ")
-                : fmt::format("{:+5.1f}%", 100.0 * (p.peak_load / points[k - 1].peak_load - 1.0));
-        fmt::print("  {:13.12g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", rates[k], p.peak_load * 1e-3,
-                   change, 100.0 * p.imbalance_at_peak, p.steps, lab::to_string(p.outcome));
-      }
-      if (reading.converged_velocity > 0.0)
-        fmt::print(
-            "converged: {:.12g} mm/s, the fastest whose peak the {} slower ones match within "
-            "{:.2f}% ({})\n",
-            converged_mm, reading.slower_points, 100.0 * reading.spread_below,
-            rate_rule_text(rule));
-      else
-        fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));
-      fmt::print("written to {}\n", out.string());
-    }
-    return summary;
+// The runs of a rate study, one per velocity.
+struct RateRuns {
+  std::vector<lab::RatePoint> points;
+  json rows = json::array();
+  std::string csv =
+      "velocity_mm_per_s,peak_load_N,strength_Pa,displacement_at_peak_mm,imbalance_at_peak,steps,"
+      "outcome,wall_s\n";
+};
+
+RateRuns run_rates(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
+                   const lab::LabOptions& o, const std::vector<double>& rates) {
+  std::vector<double> v;
+  for (double mm : rates) v.push_back(mm * 1e-3);
+  if (!a.quiet) fmt::print(stderr, "rate study: {} velocities\n", v.size());
+  RateRuns out;
+  // Velocities are printed as given, to 12 significant digits: two runs whose velocities differ
+  // in the ninth digit are the same test, repeated to show the path scatter (docs/lab.md).
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const double vel = v[k], vel_mm = rates[k];
+    auto p = lab::rate_study(setup.model, setup.materials, test, setup.specimen.size_m,
+                             setup.specimen.width_m, {vel}, o)
+                 .front();
+    if (!a.quiet)
+      fmt::print(stderr, "\r  v = {:.12g} mm/s: peak {:.4f} kN after {} steps ({:.1f} s){:40}\n",
+                 vel_mm, p.peak_load * 1e-3, p.steps, p.seconds, "");
+    out.points.push_back(p);
+    out.rows.push_back({{"velocity_mm_per_s", vel_mm},
+                        {"peak_load_N", p.peak_load},
+                        {"strength_Pa", p.strength},
+                        {"displacement_at_peak_mm", p.displacement_at_peak * 1e3},
+                        {"imbalance_at_peak", p.imbalance_at_peak},
+                        {"steps", p.steps},
+                        {"outcome", lab::to_string(p.outcome)},
+                        {"wall_s", p.seconds}});
+    out.csv += fmt::format("{:.12g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel_mm,
+                           p.peak_load, p.strength, p.displacement_at_peak * 1e3,
+                           p.imbalance_at_peak, p.steps, lab::to_string(p.outcome), p.seconds);
   }
+  return out;
+}
 
+void print_rate_study(lab::LabTest test, const std::vector<double>& rates, const RateRuns& runs,
+                      const lab::RateReading& reading, double converged_mm,
+                      const lab::RateReadingOptions& rule, const std::filesystem::path& out) {
+  const auto& points = runs.points;
+  fmt::print("rate study ({}), peak load against platen velocity:\n", lab::to_string(test));
+  // The change of the peak from the previous (faster) velocity: the convergence to read.
+  fmt::print("  velocity_mm_s  peak_kN  change  imbalance   steps  outcome\n");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    const std::string change =
+        k == 0 ? std::string("     ")
+               : fmt::format("{:+5.1f}%", 100.0 * (p.peak_load / points[k - 1].peak_load - 1.0));
+    fmt::print("  {:13.12g}  {:7.4f}  {}  {:8.1f}%  {:6}  {}\n", rates[k], p.peak_load * 1e-3,
+               change, 100.0 * p.imbalance_at_peak, p.steps, lab::to_string(p.outcome));
+  }
+  if (reading.converged_velocity > 0.0)
+    fmt::print(
+        "converged: {:.12g} mm/s, the fastest whose peak the {} slower ones match within "
+        "{:.2f}% ({})\n",
+        converged_mm, reading.slower_points, 100.0 * reading.spread_below, rate_rule_text(rule));
+  else
+    fmt::print("converged: none ({}); run slower velocities\n", rate_rule_text(rule));
+  fmt::print("written to {}\n", out.string());
+}
+
+// --rate-study: one test per velocity, its table and figure, and the converged velocity.
+json run_lab_rate_study(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
+                        const lab::LabOptions& o, const std::vector<double>& rates,
+                        const json& config, const std::filesystem::path& out) {
+  const RateRuns runs = run_rates(test, a, setup, o, rates);
+  write_file_atomic(out / "rate_study.csv", runs.csv);
+  render_figure(rate_figure(runs.points, test), out / "rate_study");
+  const lab::RateReadingOptions rule;
+  const lab::RateReading reading = lab::read_rate_study(runs.points, rule);
+  // The converged velocity as the user gave it (it is one of the velocities, exactly).
+  double converged_mm = 0.0;
+  for (std::size_t k = 0; k < rates.size(); ++k)
+    if (rates[k] * 1e-3 == reading.converged_velocity) converged_mm = rates[k];
+  json summary{{"rate_study", runs.rows},
+               {"disks", setup.model.disks.size()},
+               {"bonds", setup.model.bonds.size()},
+               {"converged_velocity_mm_per_s",
+                reading.converged_velocity > 0.0 ? json(converged_mm) : json(nullptr)},
+               {"convergence_rule", rate_rule_text(rule)}};
+  json run = run_info(config);
+  run["summary"] = summary;
+  write_file_atomic(out / "run.json", to_json_text(run));
+  if (!a.print_result) {
+    // the caller has the document
+  } else if (a.json) {
+    fmt::print("{}", to_json_text(summary));
+  } else {
+    print_rate_study(test, rates, runs, reading, converged_mm, rule, out);
+  }
+  return summary;
+}
+
+// The loading run of one test (resumed from a checkpoint with --resume); refuses a run stopped
+// by a signal.
+lab::LabResult run_lab_loading(lab::LabTest test, const LabArgs& a, LabSetup& setup,
+                               const lab::LabOptions& o, const std::filesystem::path& out) {
+  std::optional<StopSignals> signals;
   lab::add_loading_walls(setup.model, test, setup.materials, o.strip_width, o.strip_face);
   if (o.checkpoints.stop) signals.emplace();
   // A refused checkpoint (dem::CheckpointError, a std::invalid_argument: exit 2) names its file.
@@ -684,23 +739,11 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
                "mixlab lab: warning: the load did not fall below {} of its peak within {} steps; "
                "the peak may not have been reached (raise --max-steps or --velocity-mm-s)\n",
                a.stop_fraction, a.max_steps);
+  return r;
+}
 
-  json files{{"force_displacement", "force_displacement.csv"},
-             {"figure", {"force_displacement.svg", "force_displacement.png"}},
-             {"result", "result.json"},
-             {"run", "run.json"}};
-  std::optional<lab::HoldCheck> hold;
-  if (a.hold_check > 0.0) {
-    lab::HoldOptions ho;
-    ho.fraction = a.hold_check;
-    ho.steps = a.hold_steps;
-    hold = lab::hold_check(setup.model, r, o, ho);
-    if (!a.quiet) fmt::print(stderr, "\n");
-    write_file_atomic(out / "hold.csv", curve_csv(hold->curve));
-    files["hold"] = "hold.csv";
-  }
-  write_file_atomic(out / "force_displacement.csv", curve_csv(r.curve));
-  render_figure(curve_figure(r), out / "force_displacement");
+// Writes the stages' contacts (and .vtp snapshots); returns their JSON.
+json write_lab_stages(const lab::LabResult& r, const LabArgs& a, const std::filesystem::path& out) {
   json stages = json::array();
   for (const auto& s : r.stages) {
     const std::string name(lab::to_string(s.stage));
@@ -713,10 +756,11 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
                       {"contacts", "contacts_" + name + ".csv"},
                       {"vtk", a.no_vtk ? "" : "stage_" + name + ".vtp"}});
   }
-  if (!a.no_vtk) {
-    dem::write_vtp(r.final_snapshot, out / "final.vtp");
-    files["final_vtk"] = "final.vtp";
-  }
+  return stages;
+}
+
+json lab_summary(lab::LabTest test, const lab::LabResult& r, const json& stages,
+                 const std::optional<lab::HoldCheck>& hold, const json& files) {
   const double wall_s = r.run_seconds + r.rerun_seconds;
   json summary{
       {"test", lab::to_string(test)},
@@ -752,6 +796,63 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
         {"tolerance", hold->tolerance},   {"holds", hold->holds},
         {"wall_s", hold->seconds}};
   summary["files"] = files;
+  return summary;
+}
+
+void print_lab_result(lab::LabTest test, const lab::LabResult& r,
+                      const std::optional<lab::HoldCheck>& hold, const std::filesystem::path& out) {
+  const double wall_s = r.run_seconds + r.rerun_seconds;
+  fmt::print(
+      "{} on {} disks: peak {:.4f} kN at u = {:.4f} mm, strength {:.4g} kPa, modulus {:.4g} MPa, "
+      "{} steps ({}), {:.1f} s\n",
+      lab::to_string(test), r.disks, r.peak_load * 1e-3, r.displacement_at_peak * 1e3,
+      r.strength * 1e-3, r.modulus * 1e-6, r.steps, lab::to_string(r.outcome), wall_s);
+  const auto& f = r.failure_at_peak ? *r.failure_at_peak : r.failure_at_end;
+  fmt::print(
+      "  failure ({}): {} broken bonds ({} tension, {} shear; AA {}, MM {}, AM {}); "
+      "near platens {}, central {}, axial band {} -> {}\n",
+      r.failure_at_peak ? "at the peak" : "at the end", f.all.total(), f.all.tension, f.all.shear,
+      f.by_type[0].total(), f.by_type[1].total(), f.by_type[2].total(), f.near_platens.total(),
+      f.central.total(), f.axial_band.total(), lab::to_string(f.pattern));
+  if (hold)
+    fmt::print(
+        "  hold check: platen stopped at {:.0f} % of the peak (step {}, {:.4f} kN) for {} "
+        "steps: {:.4f} kN ({:+.2f} %), {} bonds broke -> {} (tolerance {:.0f} %), {:.1f} s\n",
+        100.0 * hold->fraction, hold->start.step, hold->start.load * 1e-3,
+        hold->end.step - hold->start.step, hold->end.load * 1e-3, 100.0 * hold->change,
+        hold->broken_during,
+        hold->holds ? "holds (the peak is quasi-static)"
+                    : "does not hold (the loading outran the specimen; slow it down)",
+        100.0 * hold->tolerance, hold->seconds);
+  fmt::print("written to {}\n", out.string());
+}
+
+// One test: the loading run, the hold check, and their files.
+json run_lab_single(lab::LabTest test, const LabArgs& a, LabSetup& setup, const lab::LabOptions& o,
+                    const json& config, const std::filesystem::path& out) {
+  const lab::LabResult r = run_lab_loading(test, a, setup, o, out);
+  json files{{"force_displacement", "force_displacement.csv"},
+             {"figure", {"force_displacement.svg", "force_displacement.png"}},
+             {"result", "result.json"},
+             {"run", "run.json"}};
+  std::optional<lab::HoldCheck> hold;
+  if (a.hold_check > 0.0) {
+    lab::HoldOptions ho;
+    ho.fraction = a.hold_check;
+    ho.steps = a.hold_steps;
+    hold = lab::hold_check(setup.model, r, o, ho);
+    if (!a.quiet) fmt::print(stderr, "\n");
+    write_file_atomic(out / "hold.csv", curve_csv(hold->curve));
+    files["hold"] = "hold.csv";
+  }
+  write_file_atomic(out / "force_displacement.csv", curve_csv(r.curve));
+  render_figure(curve_figure(r), out / "force_displacement");
+  const json stages = write_lab_stages(r, a, out);
+  if (!a.no_vtk) {
+    dem::write_vtp(r.final_snapshot, out / "final.vtp");
+    files["final_vtk"] = "final.vtp";
+  }
+  const json summary = lab_summary(test, r, stages, hold, files);
   write_file_atomic(out / "result.json", to_json_text(summary));
   json run = run_info(config);
   run["summary"] = summary;
@@ -761,31 +862,28 @@ json run_lab_impl(lab::LabTest test, const LabArgs& a) {
   } else if (a.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print(
-        "{} on {} disks: peak {:.4f} kN at u = {:.4f} mm, strength {:.4g} kPa, modulus {:.4g} MPa, "
-        "{} steps ({}), {:.1f} s\n",
-        lab::to_string(test), r.disks, r.peak_load * 1e-3, r.displacement_at_peak * 1e3,
-        r.strength * 1e-3, r.modulus * 1e-6, r.steps, lab::to_string(r.outcome), wall_s);
-    const auto& f = r.failure_at_peak ? *r.failure_at_peak : r.failure_at_end;
-    fmt::print(
-        "  failure ({}): {} broken bonds ({} tension, {} shear; AA {}, MM {}, AM {}); "
-        "near platens {}, central {}, axial band {} -> {}\n",
-        r.failure_at_peak ? "at the peak" : "at the end", f.all.total(), f.all.tension, f.all.shear,
-        f.by_type[0].total(), f.by_type[1].total(), f.by_type[2].total(), f.near_platens.total(),
-        f.central.total(), f.axial_band.total(), lab::to_string(f.pattern));
-    if (hold)
-      fmt::print(
-          "  hold check: platen stopped at {:.0f} % of the peak (step {}, {:.4f} kN) for {} "
-          "steps: {:.4f} kN ({:+.2f} %), {} bonds broke -> {} (tolerance {:.0f} %), {:.1f} s\n",
-          100.0 * hold->fraction, hold->start.step, hold->start.load * 1e-3,
-          hold->end.step - hold->start.step, hold->end.load * 1e-3, 100.0 * hold->change,
-          hold->broken_during,
-          hold->holds ? "holds (the peak is quasi-static)"
-                      : "does not hold (the loading outran the specimen; slow it down)",
-          100.0 * hold->tolerance, hold->seconds);
-    fmt::print("written to {}\n", out.string());
+    print_lab_result(test, r, hold, out);
   }
   return summary;
+}
+
+json run_lab_impl(lab::LabTest test, const LabArgs& a) {
+  const std::vector<double> rates = check_lab_args(a);
+  const std::string default_name = std::string("lab-") + std::string(lab::to_string(test));
+  // The output folder is checked before any work; a failed run's files are removed again, but
+  // its checkpoints are kept for --resume (appkit/output_folder.h).
+  OutputFolder folder(!a.out.empty()      ? std::filesystem::path(a.out)
+                      : !a.resume.empty() ? std::filesystem::path(a.resume)
+                                          : default_out_dir(default_name));
+  folder.keep_on_failure({"checkpoint-*"});
+  const std::filesystem::path& out = folder.path();
+  LabSetup setup = prepare_lab(a.specimen, a.materials, test, a.thickness_mm, 1.0);
+  const lab::LabOptions o = lab_run_options(test, a, out);
+  if (const std::string caveat = resolution_caveat(setup); !caveat.empty() && !a.quiet)
+    fmt::print(stderr, "note: {}: {}\n", a.materials, caveat);
+  const json config = lab_config(test, a, setup, out);
+  if (!rates.empty()) return run_lab_rate_study(test, a, setup, o, rates, config, out);
+  return run_lab_single(test, a, setup, o, config, out);
 }
 
 void add_lab_test(CLI::App& lab_cmd, lab::LabTest test, const std::string& help) {
