@@ -128,7 +128,9 @@ Figure gradation_figure(const std::vector<sp::SieveRow>& rows, const std::string
   return figure;
 }
 
-json run_specimen_impl(const SpecimenArgs& args) {
+// Checks the options before anything is read; returns the geometry (--geometry, else full for an
+// image and disk100 for a gradation).
+sp::Geometry check_specimen_args(const SpecimenArgs& args) {
   if (!(args.pixel_mm > 0.0) || !std::isfinite(args.pixel_mm)) {
     throw std::invalid_argument(
         fmt::format("--pixel-mm is {}, but must be a pixel size in mm > 0", args.pixel_mm));
@@ -149,50 +151,50 @@ json run_specimen_impl(const SpecimenArgs& args) {
       throw std::invalid_argument(fmt::format("--geometry: {}", e.what()));
     }
   }();
-  const double pixel_m = args.pixel_mm * 1e-3;
-  const double cutoff_m = args.cutoff_mm * 1e-3;
   // The size of a specimen with a geometry of its own is known now, before anything is read or
   // allocated (an image with geometry full is as large as the image: its decoder's limit holds).
   if (geometry != sp::Geometry::full)
     check_specimen_fits(
         fmt::format("--pixel-mm {} --geometry {}", args.pixel_mm, sp::to_string(geometry)),
-        geometry, pixel_m, false);
-  // The output folder is checked before any work; a failed run's files are removed again.
-  const OutputFolder folder(args.out.empty() ? default_out_dir("specimen")
-                                             : std::filesystem::path(args.out));
-  std::optional<sp::Gradation> gradation;
-  if (!args.gradation.empty()) gradation = read_gradation(args.gradation);
+        geometry, args.pixel_mm * 1e-3, false);
+  return geometry;
+}
 
+// The specimen's raster and where it came from.
+struct BuiltSpecimen {
   json source;
-  json synthesis;
+  json synthesis;  // null for an image
   std::optional<sp::Raster> raster;
   std::optional<sp::GreyImage> ct_like;
-  if (from_image) {
-    if (args.ct_like) throw std::invalid_argument("--ct-like only applies to synthetic specimens");
-    if (args.touch != 0.0)
-      throw std::invalid_argument(
-          "--touch only applies to synthetic specimens (an image's stones touch where they do)");
-    if (args.void_fraction != 0.0)
-      throw std::invalid_argument(
-          "--void-fraction only applies to synthetic specimens (an image has its own voids)");
-    const sp::GreyImage image = sp::read_grey_image(args.image);
-    std::optional<sp::GreyImage> labels;
-    if (!args.grain_labels.empty()) labels = sp::read_grey_image(args.grain_labels);
-    sp::ImageOptions options;
-    options.pixel_size_m = pixel_m;
-    options.geometry = geometry;
-    options.threshold = parse_threshold(args.threshold);
-    options.aggregate_dark = args.aggregate_dark;
-    sp::ImageSpecimen specimen = [&] {
-      try {
-        return sp::raster_from_image(image, options, labels ? &*labels : nullptr);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(fmt::format("image {} (--threshold {}, --geometry {}): {}",
-                                                args.image, args.threshold, sp::to_string(geometry),
-                                                e.what()));
-      }
-    }();
-    source = {{"kind", "image"},
+};
+
+BuiltSpecimen specimen_from_image(const SpecimenArgs& args, sp::Geometry geometry) {
+  if (args.ct_like) throw std::invalid_argument("--ct-like only applies to synthetic specimens");
+  if (args.touch != 0.0)
+    throw std::invalid_argument(
+        "--touch only applies to synthetic specimens (an image's stones touch where they do)");
+  if (args.void_fraction != 0.0)
+    throw std::invalid_argument(
+        "--void-fraction only applies to synthetic specimens (an image has its own voids)");
+  const sp::GreyImage image = sp::read_grey_image(args.image);
+  std::optional<sp::GreyImage> labels;
+  if (!args.grain_labels.empty()) labels = sp::read_grey_image(args.grain_labels);
+  sp::ImageOptions options;
+  options.pixel_size_m = args.pixel_mm * 1e-3;
+  options.geometry = geometry;
+  options.threshold = parse_threshold(args.threshold);
+  options.aggregate_dark = args.aggregate_dark;
+  sp::ImageSpecimen specimen = [&] {
+    try {
+      return sp::raster_from_image(image, options, labels ? &*labels : nullptr);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("image {} (--threshold {}, --geometry {}): {}",
+                                              args.image, args.threshold, sp::to_string(geometry),
+                                              e.what()));
+    }
+  }();
+  BuiltSpecimen b;
+  b.source = {{"kind", "image"},
               {"image", args.image},
               {"image_px", {image.width, image.height}},
               {"bit_depth", image.bit_depth},
@@ -200,119 +202,152 @@ json run_specimen_impl(const SpecimenArgs& args) {
               {"aggregate", args.aggregate_dark ? "dark" : "bright"},
               {"crop_px", {specimen.crop_col, specimen.crop_row}},
               {"grain_labels", args.grain_labels}};
-    raster = std::move(specimen.raster);
-  } else {
-    sp::SynthesisOptions options;
-    options.geometry = geometry;
-    options.pixel_size_m = pixel_m;
-    options.target_area_fraction = args.area_fraction;
-    options.cutoff_m = cutoff_m;
-    options.void_fraction = args.void_fraction;
-    options.touch_probability = args.touch;
-    options.void_cluster_diameter_m = args.void_cluster_mm * 1e-3;
-    options.void_placement = args.void_placement == "clustered" ? sp::VoidPlacement::clustered
-                                                                : sp::VoidPlacement::interstitial;
-    std::mt19937_64 engine(args.seed);
-    if (!gradation) throw std::invalid_argument("a synthetic specimen needs --gradation FILE");
-    sp::SyntheticSpecimen specimen = [&] {
-      try {
-        return sp::synthesize_specimen(*gradation, options, engine);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(
-            fmt::format("synthetic specimen (--area-fraction {}, --cutoff-mm {}, --geometry {}, "
-                        "--void-fraction {}, --void-cluster-mm {}): {}",
-                        args.area_fraction, args.cutoff_mm, sp::to_string(geometry),
-                        args.void_fraction, args.void_cluster_mm, e.what()));
-      }
-    }();
-    const auto& report = specimen.report;
-    source = {{"kind", "synthetic"},
+  b.raster = std::move(specimen.raster);
+  return b;
+}
+
+json synthesis_json(const sp::SynthesisReport& report, const sp::SynthesisOptions& options,
+                    const SpecimenArgs& args) {
+  json intervals = json::array();
+  for (const auto& interval : report.intervals) {
+    intervals.push_back({{"upper_mm", interval.upper_m * 1e3},
+                         {"lower_mm", interval.lower_m * 1e3},
+                         {"target_area_mm2", interval.target_area_m2 * 1e6},
+                         {"placed_area_mm2", interval.placed_area_m2 * 1e6},
+                         {"grains", interval.grains},
+                         {"failed_polygons", interval.failed_polygons}});
+  }
+  return {{"target_area_fraction", report.target_area_fraction},
+          {"achieved_area_fraction", report.achieved_area_fraction},
+          {"area_fraction_tolerance", options.area_fraction_tolerance},
+          {"target_reached", report.target_reached},
+          {"shortfall", std::max(0.0, report.target_area_fraction - report.achieved_area_fraction)},
+          {"cutoff_mm", args.cutoff_mm},
+          {"vertices", {options.min_vertices, options.max_vertices}},
+          {"max_elongation", options.max_elongation},
+          {"intervals", intervals},
+          {"target_void_fraction", report.target_void_fraction},
+          {"achieved_void_fraction", report.achieved_void_fraction},
+          {"void_fraction_tolerance", options.void_fraction_tolerance},
+          {"void_target_reached", report.void_target_reached},
+          {"void_placement", args.void_placement},
+          {"void_cluster_mm", args.void_cluster_mm},
+          {"void_clusters", report.void_clusters},
+          {"touch_probability", options.touch_probability},
+          {"void_pores", report.void_pores}};
+}
+
+void warn_targets_missed(const sp::SynthesisReport& report) {
+  if (!report.target_reached) {
+    fmt::print(stderr,
+               "mixlab specimen: warning: target aggregate area fraction {:.3f} not reached: "
+               "achieved {:.4f} (shortfall {:.4f}); the polygons no longer fit\n",
+               report.target_area_fraction, report.achieved_area_fraction,
+               report.target_area_fraction - report.achieved_area_fraction);
+  }
+  if (!report.void_target_reached) {
+    fmt::print(stderr,
+               "mixlab specimen: warning: target void fraction {:.3f} not reached: achieved "
+               "{:.4f}; no further matrix pixel can become void without cutting the specimen "
+               "apart\n",
+               report.target_void_fraction, report.achieved_void_fraction);
+  }
+}
+
+BuiltSpecimen specimen_from_gradation(const SpecimenArgs& args, sp::Geometry geometry,
+                                      const std::optional<sp::Gradation>& gradation) {
+  sp::SynthesisOptions options;
+  options.geometry = geometry;
+  options.pixel_size_m = args.pixel_mm * 1e-3;
+  options.target_area_fraction = args.area_fraction;
+  options.cutoff_m = args.cutoff_mm * 1e-3;
+  options.void_fraction = args.void_fraction;
+  options.touch_probability = args.touch;
+  options.void_cluster_diameter_m = args.void_cluster_mm * 1e-3;
+  options.void_placement = args.void_placement == "clustered" ? sp::VoidPlacement::clustered
+                                                              : sp::VoidPlacement::interstitial;
+  std::mt19937_64 engine(args.seed);
+  if (!gradation) throw std::invalid_argument("a synthetic specimen needs --gradation FILE");
+  sp::SyntheticSpecimen specimen = [&] {
+    try {
+      return sp::synthesize_specimen(*gradation, options, engine);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          fmt::format("synthetic specimen (--area-fraction {}, --cutoff-mm {}, --geometry {}, "
+                      "--void-fraction {}, --void-cluster-mm {}): {}",
+                      args.area_fraction, args.cutoff_mm, sp::to_string(geometry),
+                      args.void_fraction, args.void_cluster_mm, e.what()));
+    }
+  }();
+  BuiltSpecimen b;
+  b.source = {{"kind", "synthetic"},
               {"gradation", args.gradation},
               {"seed", args.seed},
               {"engine", "std::mt19937_64"}};
-    json intervals = json::array();
-    for (const auto& interval : report.intervals) {
-      intervals.push_back({{"upper_mm", interval.upper_m * 1e3},
-                           {"lower_mm", interval.lower_m * 1e3},
-                           {"target_area_mm2", interval.target_area_m2 * 1e6},
-                           {"placed_area_mm2", interval.placed_area_m2 * 1e6},
-                           {"grains", interval.grains},
-                           {"failed_polygons", interval.failed_polygons}});
-    }
-    synthesis = {
-        {"target_area_fraction", report.target_area_fraction},
-        {"achieved_area_fraction", report.achieved_area_fraction},
-        {"area_fraction_tolerance", options.area_fraction_tolerance},
-        {"target_reached", report.target_reached},
-        {"shortfall", std::max(0.0, report.target_area_fraction - report.achieved_area_fraction)},
-        {"cutoff_mm", args.cutoff_mm},
-        {"vertices", {options.min_vertices, options.max_vertices}},
-        {"max_elongation", options.max_elongation},
-        {"intervals", intervals},
-        {"target_void_fraction", report.target_void_fraction},
-        {"achieved_void_fraction", report.achieved_void_fraction},
-        {"void_fraction_tolerance", options.void_fraction_tolerance},
-        {"void_target_reached", report.void_target_reached},
-        {"void_placement", args.void_placement},
-        {"void_cluster_mm", args.void_cluster_mm},
-        {"void_clusters", report.void_clusters},
-        {"touch_probability", options.touch_probability},
-        {"void_pores", report.void_pores}};
-    if (!report.target_reached) {
-      fmt::print(stderr,
-                 "mixlab specimen: warning: target aggregate area fraction {:.3f} not reached: "
-                 "achieved {:.4f} (shortfall {:.4f}); the polygons no longer fit\n",
-                 report.target_area_fraction, report.achieved_area_fraction,
-                 report.target_area_fraction - report.achieved_area_fraction);
-    }
-    if (!report.void_target_reached) {
-      fmt::print(stderr,
-                 "mixlab specimen: warning: target void fraction {:.3f} not reached: achieved "
-                 "{:.4f}; no further matrix pixel can become void without cutting the specimen "
-                 "apart\n",
-                 report.target_void_fraction, report.achieved_void_fraction);
-    }
-    if (args.ct_like) ct_like = sp::ct_like_image(specimen.raster, 12, engine);
-    raster = std::move(specimen.raster);
-  }
+  b.synthesis = synthesis_json(specimen.report, options, args);
+  warn_targets_missed(specimen.report);
+  if (args.ct_like) b.ct_like = sp::ct_like_image(specimen.raster, 12, engine);
+  b.raster = std::move(specimen.raster);
+  return b;
+}
 
-  const sp::PhaseCounts counts = sp::count_phases(*raster);
-  const std::vector<sp::GrainSize> grains = sp::grain_sizes(*raster);
-  // Stone-on-stone contacts among the coarse grains (equivalent diameter >= the cut-off sieve).
-  const sp::GrainContacts contacts = sp::grain_contacts(*raster);
-  std::vector<bool> coarse(grains.size(), false);
+// What the summary and the printout say of the raster.
+struct SpecimenMeasures {
+  sp::PhaseCounts counts;
+  std::vector<sp::GrainSize> grains;
+  sp::GrainContacts contacts;
   std::size_t coarse_count = 0;
-  for (std::size_t k = 0; k < grains.size(); ++k) {
-    coarse[k] = grains[k].equivalent_diameter_m >= cutoff_m * (1.0 - 1e-12);
-    coarse_count += coarse[k] ? 1 : 0;
+  double contacts_per_coarse = 0.0;
+};
+
+SpecimenMeasures measure_specimen(const sp::Raster& raster, double cutoff_m) {
+  // contacts: stone-on-stone, counted among the coarse grains (equivalent diameter >= the cut-off
+  // sieve)
+  SpecimenMeasures m{sp::count_phases(raster), sp::grain_sizes(raster), sp::grain_contacts(raster),
+                     0, 0.0};
+  std::vector<bool> coarse(m.grains.size(), false);
+  for (std::size_t k = 0; k < m.grains.size(); ++k) {
+    coarse[k] = m.grains[k].equivalent_diameter_m >= cutoff_m * (1.0 - 1e-12);
+    m.coarse_count += coarse[k] ? 1 : 0;
   }
-  const double contacts_per_coarse = contacts.mean_contacts(coarse);
-  json summary{
-      {"geometry",
-       {{"name", sp::to_string(geometry)},
-        {"size_mm", sp::geometry_size_m(geometry) * 1e3},
-        {"width_px", raster->width()},
-        {"height_px", raster->height()}}},
-      {"pixel_mm", args.pixel_mm},
-      {"source", source},
-      {"counts_px", phase_counts_json(counts)},
-      {"aggregate_area_fraction", counts.aggregate_fraction()},
-      {"void_area_fraction", counts.void_fraction()},
-      {"grains", grain_summary_json(grains)},
-      {"grain_contacts",
-       {{"touching_pairs", contacts.touching_pairs},
-        {"contact_edges", contacts.contact_edges},
-        {"contact_length_mm", contacts.contact_length_m * 1e3},
-        {"coarse_grains", coarse_count},
-        {"contacts_per_coarse_grain", contacts_per_coarse},
-        {"definition",
-         "pixel edges shared by two grains (stone-on-stone, unbonded in the DEM); coarse = "
-         "equivalent diameter >= cutoff_mm"}}},
-      {"disk_coordinates",
-       "x right, y up, origin at the raster centre; radius = pixel size / 2 (m)"}};
+  m.contacts_per_coarse = m.contacts.mean_contacts(coarse);
+  return m;
+}
+
+json specimen_summary(const SpecimenArgs& args, sp::Geometry geometry, const BuiltSpecimen& b,
+                      const SpecimenMeasures& m) {
+  return {{"geometry",
+           {{"name", sp::to_string(geometry)},
+            {"size_mm", sp::geometry_size_m(geometry) * 1e3},
+            {"width_px", b.raster->width()},
+            {"height_px", b.raster->height()}}},
+          {"pixel_mm", args.pixel_mm},
+          {"source", b.source},
+          {"counts_px", phase_counts_json(m.counts)},
+          {"aggregate_area_fraction", m.counts.aggregate_fraction()},
+          {"void_area_fraction", m.counts.void_fraction()},
+          {"grains", grain_summary_json(m.grains)},
+          {"grain_contacts",
+           {{"touching_pairs", m.contacts.touching_pairs},
+            {"contact_edges", m.contacts.contact_edges},
+            {"contact_length_mm", m.contacts.contact_length_m * 1e3},
+            {"coarse_grains", m.coarse_count},
+            {"contacts_per_coarse_grain", m.contacts_per_coarse},
+            {"definition",
+             "pixel edges shared by two grains (stone-on-stone, unbonded in the DEM); coarse = "
+             "equivalent diameter >= cutoff_mm"}}},
+          {"disk_coordinates",
+           "x right, y up, origin at the raster centre; radius = pixel size / 2 (m)"}};
+}
+
+// The size distribution of the grains: against --gradation (its rows returned), or passing the
+// standard sieves by area.
+std::vector<sp::SieveRow> add_size_distribution(json& summary, const SpecimenArgs& args,
+                                                const std::vector<sp::GrainSize>& grains,
+                                                const std::optional<sp::Gradation>& gradation) {
   std::vector<sp::SieveRow> rows;
   if (gradation) {
-    rows = sp::compare_gradation(grains, *gradation, cutoff_m);
+    rows = sp::compare_gradation(grains, *gradation, args.cutoff_mm * 1e-3);
     json table = json::array();
     for (const auto& row : rows) {
       table.push_back({{"sieve_mm", row.sieve_m * 1e3},
@@ -338,45 +373,94 @@ json run_specimen_impl(const SpecimenArgs& args) {
     }
     summary["size_distribution"] = table;
   }
-  if (!synthesis.is_null()) summary["synthesis"] = synthesis;
+  return rows;
+}
 
-  const std::filesystem::path& out = folder.path();
-  WritingFiles writing;  // SIGINT/SIGTERM wait until the last file is written
-  const int scale = std::clamp(800 / std::max(raster->width(), raster->height()), 1, 8);
+// Writes the pictures, disks.csv, the gradation figure and specimen.json (summary gets "files").
+void write_specimen_files(const std::filesystem::path& out, const BuiltSpecimen& b,
+                          const std::vector<sp::SieveRow>& rows, bool with_gradation,
+                          json& summary) {
+  const sp::Raster& raster = *b.raster;
+  const int scale = std::clamp(800 / std::max(raster.width(), raster.height()), 1, 8);
   json files{{"phase", "phase.png"}, {"grain_labels", "grains.png"}, {"picture", "picture.png"},
              {"disks", "disks.csv"}, {"summary", "specimen.json"},   {"run", "run.json"}};
-  write_file_atomic(out / "phase.png", bytes_view(sp::encode_phase_png(*raster)));
-  write_file_atomic(out / "grains.png", bytes_view(sp::encode_grain_label_png(*raster)));
-  write_file_atomic(out / "picture.png", bytes_view(sp::encode_grain_picture_png(*raster, scale)));
-  write_file_atomic(out / "disks.csv", disks_csv(*raster));
-  if (ct_like) {
-    write_file_atomic(out / "ct_like.png", bytes_view(sp::encode_grey_png(*ct_like)));
+  write_file_atomic(out / "phase.png", bytes_view(sp::encode_phase_png(raster)));
+  write_file_atomic(out / "grains.png", bytes_view(sp::encode_grain_label_png(raster)));
+  write_file_atomic(out / "picture.png", bytes_view(sp::encode_grain_picture_png(raster, scale)));
+  write_file_atomic(out / "disks.csv", disks_csv(raster));
+  if (b.ct_like) {
+    write_file_atomic(out / "ct_like.png", bytes_view(sp::encode_grey_png(*b.ct_like)));
     files["ct_like"] = "ct_like.png";
   }
-  if (gradation) {
+  if (with_gradation) {
     render_figure(gradation_figure(rows, "gradation: target and achieved"), out / "gradation");
     files["gradation_figure"] = {"gradation.svg", "gradation.png"};
   }
   summary["files"] = files;
   summary["phase_png_grey"] = {{"aggregate", 255}, {"matrix", 128}, {"void", 64}, {"outside", 0}};
   write_file_atomic(out / "specimen.json", to_json_text(summary));
+}
 
-  json config{{"image", args.image},
-              {"gradation", args.gradation},
-              {"pixel_mm", args.pixel_mm},
-              {"threshold", args.threshold},
-              {"aggregate_dark", args.aggregate_dark},
-              {"geometry", sp::to_string(geometry)},
-              {"cutoff_mm", args.cutoff_mm},
-              {"area_fraction", args.area_fraction},
-              {"void_fraction", args.void_fraction},
-              {"void_placement", args.void_placement},
-              {"touch", args.touch},
-              {"void_cluster_mm", args.void_cluster_mm},
-              {"seed", args.seed},
-              {"ct_like", args.ct_like},
-              {"out", out.string()}};
-  json run = run_info(config);
+json specimen_config(const SpecimenArgs& args, sp::Geometry geometry,
+                     const std::filesystem::path& out) {
+  return {{"image", args.image},
+          {"gradation", args.gradation},
+          {"pixel_mm", args.pixel_mm},
+          {"threshold", args.threshold},
+          {"aggregate_dark", args.aggregate_dark},
+          {"geometry", sp::to_string(geometry)},
+          {"cutoff_mm", args.cutoff_mm},
+          {"area_fraction", args.area_fraction},
+          {"void_fraction", args.void_fraction},
+          {"void_placement", args.void_placement},
+          {"touch", args.touch},
+          {"void_cluster_mm", args.void_cluster_mm},
+          {"seed", args.seed},
+          {"ct_like", args.ct_like},
+          {"out", out.string()}};
+}
+
+void print_specimen(const SpecimenArgs& args, sp::Geometry geometry, const sp::Raster& raster,
+                    const SpecimenMeasures& m, const std::vector<sp::SieveRow>& rows,
+                    const std::filesystem::path& out) {
+  const bool from_image = !args.image.empty();
+  fmt::print("specimen {} ({}), {} x {} px at {} mm: aggregate area fraction {:.4f}, {} grains",
+             sp::to_string(geometry), from_image ? "image" : "synthetic", raster.width(),
+             raster.height(), args.pixel_mm, m.counts.aggregate_fraction(), m.grains.size());
+  if (m.counts.air_void > 0) fmt::print(", void fraction {:.4f}", m.counts.void_fraction());
+  fmt::print(
+      "\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
+      "length {:.1f} mm (black in picture.png)\n",
+      m.contacts.touching_pairs, m.contacts_per_coarse, m.contacts.contact_length_m * 1e3);
+  if (!rows.empty()) {
+    fmt::print("  sieve_mm  target_%  achieved_%   (coarse part, by area)\n");
+    for (const auto& row : rows) {
+      fmt::print("  {:8.3f}  {:8.2f}  {:10.2f}\n", row.sieve_m * 1e3, row.target_percent,
+                 row.achieved_percent);
+    }
+  }
+  fmt::print("written to {}\n", out.string());
+}
+
+json run_specimen_impl(const SpecimenArgs& args) {
+  const sp::Geometry geometry = check_specimen_args(args);
+  // The output folder is checked before any work; a failed run's files are removed again.
+  const OutputFolder folder(args.out.empty() ? default_out_dir("specimen")
+                                             : std::filesystem::path(args.out));
+  std::optional<sp::Gradation> gradation;
+  if (!args.gradation.empty()) gradation = read_gradation(args.gradation);
+  const BuiltSpecimen b = !args.image.empty() ? specimen_from_image(args, geometry)
+                                              : specimen_from_gradation(args, geometry, gradation);
+
+  const SpecimenMeasures m = measure_specimen(*b.raster, args.cutoff_mm * 1e-3);
+  json summary = specimen_summary(args, geometry, b, m);
+  const std::vector<sp::SieveRow> rows = add_size_distribution(summary, args, m.grains, gradation);
+  if (!b.synthesis.is_null()) summary["synthesis"] = b.synthesis;
+
+  const std::filesystem::path& out = folder.path();
+  WritingFiles writing;  // SIGINT/SIGTERM wait until the last file is written
+  write_specimen_files(out, b, rows, gradation.has_value(), summary);
+  json run = run_info(specimen_config(args, geometry, out));
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
 
@@ -385,22 +469,7 @@ json run_specimen_impl(const SpecimenArgs& args) {
   } else if (args.json) {
     fmt::print("{}", to_json_text(summary));
   } else {
-    fmt::print("specimen {} ({}), {} x {} px at {} mm: aggregate area fraction {:.4f}, {} grains",
-               sp::to_string(geometry), from_image ? "image" : "synthetic", raster->width(),
-               raster->height(), args.pixel_mm, counts.aggregate_fraction(), grains.size());
-    if (counts.air_void > 0) fmt::print(", void fraction {:.4f}", counts.void_fraction());
-    fmt::print(
-        "\n  stone-on-stone: {} touching pairs, {:.2f} contacts per coarse grain, contact "
-        "length {:.1f} mm (black in picture.png)\n",
-        contacts.touching_pairs, contacts_per_coarse, contacts.contact_length_m * 1e3);
-    if (!rows.empty()) {
-      fmt::print("  sieve_mm  target_%  achieved_%   (coarse part, by area)\n");
-      for (const auto& row : rows) {
-        fmt::print("  {:8.3f}  {:8.2f}  {:10.2f}\n", row.sieve_m * 1e3, row.target_percent,
-                   row.achieved_percent);
-      }
-    }
-    fmt::print("written to {}\n", out.string());
+    print_specimen(args, geometry, *b.raster, m, rows, out);
   }
   return summary;
 }
