@@ -156,7 +156,7 @@ dem::LatticeSpec parse_lattice_spec(const std::string& text) {
   return spec;
 }
 
-void run_ucs(const UcsOptions& o) {
+void check_ucs_options(const UcsOptions& o) {
   if (!(o.velocity_mm_s > 0.0))
     throw std::invalid_argument(
         fmt::format("--velocity-mm-s is {}, but must be > 0", o.velocity_mm_s));
@@ -171,53 +171,33 @@ void run_ucs(const UcsOptions& o) {
   if (!(o.checkpoint_seconds >= 0.0) || !std::isfinite(o.checkpoint_seconds))
     throw std::invalid_argument(
         fmt::format("--checkpoint-seconds is {}, but must be >= 0", o.checkpoint_seconds));
-  const std::string out = o.out.empty() ? o.resume : o.out;
   const bool checkpointing = o.checkpoint_every > 0 || o.checkpoint_seconds > 0.0;
-  if (checkpointing && out.empty())
+  if (checkpointing && o.out.empty() && o.resume.empty())
     throw std::invalid_argument(
         "--checkpoint-every/--checkpoint-seconds need --out DIR (the checkpoints go there)");
-  dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
-  check_specimen_size(
-      "--specimen " + o.specimen,
-      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
-  // The output folder is checked before any work; a failed run's files are removed again, but
-  // its checkpoints are kept for --resume (appkit/output_folder.h).
-  std::optional<OutputFolder> folder;
-  if (!out.empty()) {
-    folder.emplace(out);
-    folder->keep_on_failure({"checkpoint-*"});
-  }
-  const dem::Materials mat =
-      dem::load_materials(resolve_materials(o.materials, spec.spacing * 1e3).string());
-  const double thickness_mm =
-      o.thickness_mm > 0.0 ? o.thickness_mm : mat.thickness_mm.value_or(50.0);
-  spec.thickness = thickness_mm * 1e-3;
-  const double pixel_mm = spec.spacing * 1e3;
-  std::string calibration_note = "materials give no [calibration]; force values used as given";
+}
+
+// Whether the specimen matches the materials' [calibration]; printed as a note when it does not.
+std::string calibration_note(const dem::Materials& mat, double pixel_mm, double thickness_mm) {
+  std::string note = "materials give no [calibration]; force values used as given";
   if (mat.pixel_mm || mat.thickness_mm) {
     const bool same =
         (!mat.pixel_mm || std::abs(*mat.pixel_mm - pixel_mm) <= 1e-9 * pixel_mm) &&
         (!mat.thickness_mm || std::abs(*mat.thickness_mm - thickness_mm) <= 1e-9 * thickness_mm);
-    calibration_note = same ? "specimen matches the materials' calibration"
-                            : fmt::format(
-                                  "materials calibrated at pixel {} mm, thickness {} mm; this "
-                                  "specimen has {} mm, {} mm; force values used as given",
-                                  mat.pixel_mm.value_or(pixel_mm),
-                                  mat.thickness_mm.value_or(thickness_mm), pixel_mm, thickness_mm);
-    if (!same) fmt::print(stderr, "mixlab: note: {}\n", calibration_note);
+    note = same ? "specimen matches the materials' calibration"
+                : fmt::format(
+                      "materials calibrated at pixel {} mm, thickness {} mm; this "
+                      "specimen has {} mm, {} mm; force values used as given",
+                      mat.pixel_mm.value_or(pixel_mm), mat.thickness_mm.value_or(thickness_mm),
+                      pixel_mm, thickness_mm);
+    if (!same) fmt::print(stderr, "mixlab: note: {}\n", note);
   }
+  return note;
+}
 
-  dem::Model model = dem::square_lattice(spec, mat);
-  const double v = o.velocity_mm_s * 1e-3;
-  dem::add_platens(model, spec, mat, {0.0, -v});
-  dem::SimulationOptions sopt;
-  sopt.damping = o.damping;
-  const auto t0 = std::chrono::steady_clock::now();
-  dem::Simulation sim(model, sopt);
-
-  const double width = static_cast<double>(spec.nx) * spec.spacing;
-  const double height = static_cast<double>(spec.ny) * spec.spacing;
-  const double area = width * spec.thickness;
+// Loading to --max-strain-percent of the height, stopped when the load falls below half its peak.
+dem::RunOptions ucs_run_options(const UcsOptions& o, double height, double v,
+                                const dem::Simulation& sim) {
   const auto max_steps = static_cast<std::size_t>(
       std::ceil(o.max_strain_percent * 1e-2 * height / (v * sim.time_step())));
   dem::RunOptions run;
@@ -230,7 +210,13 @@ void run_ucs(const UcsOptions& o) {
       dem::LoadChannel::Source::wall, 1, {0.0, 1.0}};  // disks push the top platen up
   post_peak.name = "load below 50 % of peak";
   run.triggers.push_back(post_peak);
-  dem::TimeSeries series;
+  return run;
+}
+
+// sim.run with --resume and checkpoints into `out`; refuses a run stopped by a signal.
+dem::RunSummary run_checkpointed(const UcsOptions& o, const std::string& out, dem::Simulation& sim,
+                                 dem::RunOptions& run, dem::TimeSeries& series) {
+  const bool checkpointing = o.checkpoint_every > 0 || o.checkpoint_seconds > 0.0;
   const std::string context = run_context(o);
   dem::RunProgress resumed;
   if (!o.resume.empty()) {
@@ -267,23 +253,32 @@ void run_ucs(const UcsOptions& o) {
         "command and --resume {}",
         stop_signal(), sim.step_count(), last_checkpoint.string(), out));
   signals.reset();
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
 
+// The stress-strain curve of a UCS run and its modulus.
+struct UcsCurve {
   std::vector<double> strain, stress;
+  double peak_load = 0.0;
+  double modulus = 0.0;
+};
+
+UcsCurve ucs_curve(const dem::TimeSeries& series, const dem::RunSummary& summary, double height,
+                   double area) {
+  UcsCurve c;
   for (const auto& row : series.rows) {
-    strain.push_back(-row.walls[1].displacement.y / height);
-    stress.push_back(row.walls[1].force.y / area);
+    c.strain.push_back(-row.walls[1].displacement.y / height);
+    c.stress.push_back(row.walls[1].force.y / area);
   }
-  const double peak_load = std::max(0.0, summary.peak_load[0]);
+  c.peak_load = std::max(0.0, summary.peak_load[0]);
   // Rising branch up to the peak, between 10 % and 50 % of the peak load.
   std::vector<double> fx, fy;
-  const std::size_t peak_row =
-      static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
-  for (std::size_t k = 0; k <= peak_row && k < stress.size(); ++k) {
-    const double load = stress[k] * area;
-    if (load >= 0.1 * peak_load && load <= 0.5 * peak_load)
-      fx.push_back(strain[k]), fy.push_back(stress[k]);
+  const std::size_t peak_row = static_cast<std::size_t>(
+      std::max_element(c.stress.begin(), c.stress.end()) - c.stress.begin());
+  for (std::size_t k = 0; k <= peak_row && k < c.stress.size(); ++k) {
+    const double load = c.stress[k] * area;
+    if (load >= 0.1 * c.peak_load && load <= 0.5 * c.peak_load)
+      fx.push_back(c.strain[k]), fy.push_back(c.stress[k]);
   }
   if (fx.size() < 3)
     throw std::runtime_error(
@@ -291,7 +286,68 @@ void run_ucs(const UcsOptions& o) {
                     "lower --velocity-mm-s "
                     "or raise --max-strain-percent",
                     fx.size()));
-  const double modulus = dem::least_squares_slope(fx, fy);
+  c.modulus = dem::least_squares_slope(fx, fy);
+  return c;
+}
+
+void write_stress_strain_figure(const std::filesystem::path& dir, const dem::LatticeSpec& spec,
+                                double pixel_mm, const UcsCurve& c, double expected) {
+  Figure fig;
+  fig.title = fmt::format("lattice UCS {} x {}, pixel {} mm", spec.nx, spec.ny, pixel_mm);
+  fig.x_label = "strain (%)";
+  fig.y_label = "stress (MPa)";
+  Series s;
+  s.title = "DEM";
+  for (std::size_t k = 0; k < c.strain.size(); ++k)
+    s.x.push_back(c.strain[k] * 100), s.y.push_back(c.stress[k] / 1e6);
+  Series e;
+  e.title = "E = Kn/t";
+  e.x = {0.0, s.x.empty() ? 0.0 : *std::max_element(s.x.begin(), s.x.end())};
+  e.y = {0.0, e.x[1] / 100 * expected / 1e6};
+  fig.series = {s, e};
+  render_figure(fig, dir / "stress_strain");
+}
+
+void run_ucs(const UcsOptions& o) {
+  check_ucs_options(o);
+  const std::string out = o.out.empty() ? o.resume : o.out;
+  dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
+  check_specimen_size(
+      "--specimen " + o.specimen,
+      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
+  // The output folder is checked before any work; a failed run's files are removed again, but
+  // its checkpoints are kept for --resume (appkit/output_folder.h).
+  std::optional<OutputFolder> folder;
+  if (!out.empty()) {
+    folder.emplace(out);
+    folder->keep_on_failure({"checkpoint-*"});
+  }
+  const dem::Materials mat =
+      dem::load_materials(resolve_materials(o.materials, spec.spacing * 1e3).string());
+  const double thickness_mm =
+      o.thickness_mm > 0.0 ? o.thickness_mm : mat.thickness_mm.value_or(50.0);
+  spec.thickness = thickness_mm * 1e-3;
+  const double pixel_mm = spec.spacing * 1e3;
+  const std::string calibration = calibration_note(mat, pixel_mm, thickness_mm);
+
+  dem::Model model = dem::square_lattice(spec, mat);
+  const double v = o.velocity_mm_s * 1e-3;
+  dem::add_platens(model, spec, mat, {0.0, -v});
+  dem::SimulationOptions sopt;
+  sopt.damping = o.damping;
+  const auto t0 = std::chrono::steady_clock::now();
+  dem::Simulation sim(model, sopt);
+
+  const double width = static_cast<double>(spec.nx) * spec.spacing;
+  const double height = static_cast<double>(spec.ny) * spec.spacing;
+  const double area = width * spec.thickness;
+  dem::RunOptions run = ucs_run_options(o, height, v, sim);
+  dem::TimeSeries series;
+  const dem::RunSummary summary = run_checkpointed(o, out, sim, run, series);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const UcsCurve c = ucs_curve(series, summary, height, area);
   const auto broken = sim.initial_bonds();
   const auto intact = sim.intact_bonds();
   std::size_t broken_total = 0;
@@ -300,9 +356,9 @@ void run_ucs(const UcsOptions& o) {
   const double expected = mat.contacts[type].kn / spec.thickness;
 
   nlohmann::json result = {
-      {"modulus_Pa", modulus},
-      {"peak_load_N", peak_load},
-      {"strength_Pa", peak_load / area},
+      {"modulus_Pa", c.modulus},
+      {"peak_load_N", c.peak_load},
+      {"strength_Pa", c.peak_load / area},
       {"steps", sim.step_count()},
       {"wall_s", wall_s},
       {"expected_modulus_Pa", expected},
@@ -318,26 +374,13 @@ void run_ucs(const UcsOptions& o) {
                              {"max_strain_percent", o.max_strain_percent},
                              {"thickness_mm", thickness_mm},
                              {"time_step_s", sim.time_step()},
-                             {"calibration", calibration_note},
+                             {"calibration", calibration},
                              {"dem_model_version", dem::model_version()}};
     nlohmann::json info = run_info(config);
     info["summary"] = result;
     dem::write_time_series_csv(series, dir / "timeseries.csv");
     dem::write_vtp(sim.snapshot(), dir / "final.vtp");
-    Figure fig;
-    fig.title = fmt::format("lattice UCS {} x {}, pixel {} mm", spec.nx, spec.ny, pixel_mm);
-    fig.x_label = "strain (%)";
-    fig.y_label = "stress (MPa)";
-    Series s;
-    s.title = "DEM";
-    for (std::size_t k = 0; k < strain.size(); ++k)
-      s.x.push_back(strain[k] * 100), s.y.push_back(stress[k] / 1e6);
-    Series e;
-    e.title = "E = Kn/t";
-    e.x = {0.0, s.x.empty() ? 0.0 : *std::max_element(s.x.begin(), s.x.end())};
-    e.y = {0.0, e.x[1] / 100 * expected / 1e6};
-    fig.series = {s, e};
-    render_figure(fig, dir / "stress_strain");
+    write_stress_strain_figure(dir, spec, pixel_mm, c, expected);
     write_file_atomic(dir / "run.json", to_json_text(info));
   }
   if (o.json) {
@@ -346,8 +389,8 @@ void run_ucs(const UcsOptions& o) {
   }
   fmt::print("dem ucs: {} x {} lattice, pixel {} mm, thickness {} mm, platen {} mm/s\n", spec.nx,
              spec.ny, pixel_mm, thickness_mm, o.velocity_mm_s);
-  fmt::print("  modulus     {:.6g} Pa (Kn/t = {:.6g} Pa)\n", modulus, expected);
-  fmt::print("  peak load   {:.6g} N   strength {:.6g} Pa   {}\n", peak_load, peak_load / area,
+  fmt::print("  modulus     {:.6g} Pa (Kn/t = {:.6g} Pa)\n", c.modulus, expected);
+  fmt::print("  peak load   {:.6g} N   strength {:.6g} Pa   {}\n", c.peak_load, c.peak_load / area,
              summary.stopped ? "failed (load fell below 50 % of peak)"
                              : "no failure within --max-strain-percent");
   fmt::print("  bonds broken {} of {}; {} steps in {:.3f} s\n", broken_total,
