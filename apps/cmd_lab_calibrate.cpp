@@ -276,43 +276,21 @@ json strength_step_json(const lab::StrengthStep& s) {
           {"tensile_relative_error", s.tensile_error}};
 }
 
-void run_calibrate_aggregate(const CalibrateArgs& a) {
-  check_common(a);
-  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-aggregate")
-                                          : std::filesystem::path(a.out));
+void check_aggregate_args(const CalibrateArgs& a) {
   if (a.lab_row.empty()) throw std::invalid_argument("calibrate aggregate needs --lab-row NAME");
   if (a.strength_seeds < 1 || a.strength_seeds > 64)
     throw std::invalid_argument(
         fmt::format("--strength-seeds is {}, but must be in [1, 64]", a.strength_seeds));
-  // Named in the outputs only when > 1, so a one-pair run writes the files it always wrote.
-  const std::string ensemble_option =
-      (a.strength_seeds > 1 ? fmt::format(" --strength-seeds {}", a.strength_seeds) : "") +
-      (a.start_shear_ratio != 2.0 ? fmt::format(" --start-shear-ratio {}", a.start_shear_ratio)
-                                  : "");
-  const std::string ensemble_note =
-      a.strength_seeds > 1 ? fmt::format(", strengths the mean over {} core pairs (seeds {} to {})",
-                                         a.strength_seeds, a.seed, a.seed + a.strength_seeds - 1)
-                           : "";
   if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
     throw std::invalid_argument(fmt::format(
         "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
         "compression)",
         a.vacancy_fraction));
-  const std::string table =
-      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
-                          : a.lab_table;
-  const std::string opt = "--lab-row";
-  lab::AggregateTargets targets;
-  targets.modulus = 1e6 * lab_value(table, "aggregate", a.lab_row, "modulus_MPa", opt);
-  targets.compressive =
-      1e3 * lab_value(table, "aggregate", a.lab_row, "compressive_strength_kPa", opt);
-  targets.tensile = 1e3 * lab_value(table, "aggregate", a.lab_row, "tensile_strength_kPa", opt);
+}
 
-  const dem::Materials start =
-      a.materials.empty()
-          ? lab::seed_aggregate_start()
-          : dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string());
+// The search's options, and its iterations printed to `log` (unless --quiet).
+lab::AggregateCalibrationOptions aggregate_options(const CalibrateArgs& a, std::FILE* log,
+                                                   double E) {
   lab::AggregateCalibrationOptions o;
   o.pixel_m = a.pixel_mm * 1e-3;
   o.thickness_m = a.thickness_mm * 1e-3;
@@ -330,16 +308,14 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
                                             a.start_shear_ratio, o.strengths.ratio_min,
                                             o.strengths.ratio_max));
   o.strengths.ratio_start = a.start_shear_ratio;
-  std::FILE* log = log_stream(a);
-  const double E = targets.modulus;
-  o.on_stiffness_step = [&](const lab::ScaleStep& s) {
+  o.on_stiffness_step = [&a, log, E](const lab::ScaleStep& s) {
     if (!a.quiet)
       fmt::print(log,
                  "stiffness {:2}: kn = ks = {:.5e} N/m -> modulus {:.4g} GPa (target {:.4g}, {})\n",
                  s.iteration, s.parameter, s.response * 1e-9, E * 1e-9, pct(s.relative_error));
     std::fflush(log);
   };
-  o.on_strength_step = [&](const lab::StrengthStep& s) {
+  o.on_strength_step = [&a, log](const lab::StrengthStep& s) {
     if (!a.quiet) {
       const auto& r = s.response;
       fmt::print(
@@ -353,31 +329,22 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
     }
     std::fflush(log);
   };
-  // The start file's mineral grains are kept (the search does not move them).
-  const std::string grains_note =
-      start.mineral_grains
-          ? fmt::format(", mineral grains {} mm with the bonds inside a grain x {}",
-                        start.mineral_grains->size_mm, start.mineral_grains->bond_factor)
-          : "";
-  if (!a.quiet)
-    fmt::print(
-        log,
-        "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
-        "(tolerance {} %), {} mm pixels, vacancy fraction {}{}{}\n",
-        a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
-        100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
-  const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
+  return o;
+}
 
-  const std::filesystem::path& out = folder.path();
-  const bool ok = c.status == lab::SearchStatus::converged;
-  const double err_e = c.modulus / targets.modulus - 1.0;
-  const double err_u = c.compressive / targets.compressive - 1.0;
-  const double err_t = c.tensile / targets.tensile - 1.0;
+// The relative errors of a calibration's modulus, UCS and tensile strength.
+struct AggregateErrors {
+  double e, u, t;
+};
+
+json aggregate_summary(const CalibrateArgs& a, const lab::AggregateCalibration& c,
+                       const lab::AggregateTargets& targets, const std::string& table,
+                       const AggregateErrors& err, const std::string& ensemble_note, bool ok,
+                       const std::string& preset_name) {
   json stiff = json::array(), str = json::array();
   for (const auto& s : c.stiffness.steps) stiff.push_back(scale_step_json(s));
   for (const auto& s : c.strengths.steps) str.push_back(strength_step_json(s));
-  const std::string preset_name = "aggregate-" + a.lab_row + ".toml";
-  json summary{
+  return {
       {"aggregate", a.lab_row},
       {"status", lab::to_string(c.status)},
       {"reason", c.reason},
@@ -388,7 +355,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         {"source", table}}},
       {"achieved",
        {{"modulus_Pa", c.modulus}, {"ucs_Pa", c.compressive}, {"tensile_Pa", c.tensile}}},
-      {"relative_error", {{"modulus", err_e}, {"ucs", err_u}, {"tensile", err_t}}},
+      {"relative_error", {{"modulus", err.e}, {"ucs", err.u}, {"tensile", err.t}}},
       {"parameters",
        {{"kn_N_per_m", c.materials.phase[0].kn},
         {"ks_N_per_m", c.materials.phase[0].ks},
@@ -406,58 +373,126 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
                                   "(brazilian){}",
                                   a.vacancy_fraction, a.seed, a.seed + 1, ensemble_note)}}},
       {"preset", ok ? json(preset_name) : json(nullptr)}};
-  json config{{"command", "calibrate aggregate"},
-              {"lab_row", a.lab_row},
-              {"lab_table", table},
-              {"materials", a.materials.empty() ? "built-in aggregate start" : a.materials},
-              {"pixel_mm", a.pixel_mm},
-              {"thickness_mm", a.thickness_mm},
-              {"vacancy_fraction", a.vacancy_fraction},
-              {"seed", a.seed},
-              {"strength_seeds", a.strength_seeds},
-              {"start_shear_ratio", a.start_shear_ratio},
-              {"tolerance", a.tolerance},
-              {"max_iterations", a.max_iterations},
-              {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
-              {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
-              {"max_steps", a.max_steps},
-              {"out", out.string()}};
-  if (ok) {
-    std::vector<std::string> header{
-        fmt::format(
-            "Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
-            "--vacancy-fraction {} --seed {}{}",
-            a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
-        fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {} --max-steps {}{}`",
-                    a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.max_steps,
-                    a.materials.empty() ? "" : " --materials " + a.materials),
-        "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the "
-        "[calibration]",
-        "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
-        "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
-        "square lattices with the vacancy fraction above (a perfect lattice cannot fail in "
-        "compression)."};
-    if (start.mineral_grains)
-      header.push_back(
-          fmt::format("Mineral grains from the start file ([mineral_grains], kept by the search): "
-                      "{} mm, the AA bonds "
-                      "inside a grain x {}.",
-                      start.mineral_grains->size_mm, start.mineral_grains->bond_factor));
-    const std::vector<std::string> record{
-        fmt::format(
-            "vacancy_fraction = {}, seed = {}{}", a.vacancy_fraction, a.seed,
-            a.strength_seeds > 1 ? fmt::format(", strength_seeds = {}", a.strength_seeds) : ""),
-        fmt::format("target_modulus_MPa = {:.6g}, achieved {:.6g} ({})", targets.modulus * 1e-6,
-                    c.modulus * 1e-6, pct(err_e)),
-        fmt::format("target_ucs_kPa = {:.6g}, achieved {:.6g} ({})", targets.compressive * 1e-3,
-                    c.compressive * 1e-3, pct(err_u)),
-        fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3,
-                    c.tensile * 1e-3, pct(err_t))};
-    write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
-  }
+}
+
+json aggregate_config(const CalibrateArgs& a, const std::string& table,
+                      const std::filesystem::path& out) {
+  return {{"command", "calibrate aggregate"},
+          {"lab_row", a.lab_row},
+          {"lab_table", table},
+          {"materials", a.materials.empty() ? "built-in aggregate start" : a.materials},
+          {"pixel_mm", a.pixel_mm},
+          {"thickness_mm", a.thickness_mm},
+          {"vacancy_fraction", a.vacancy_fraction},
+          {"seed", a.seed},
+          {"strength_seeds", a.strength_seeds},
+          {"start_shear_ratio", a.start_shear_ratio},
+          {"tolerance", a.tolerance},
+          {"max_iterations", a.max_iterations},
+          {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
+          {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
+          {"max_steps", a.max_steps},
+          {"out", out.string()}};
+}
+
+// The calibrated preset: the materials with a header saying how they were made, and the record
+// of targets and achieved values.
+std::string aggregate_preset(const CalibrateArgs& a, const lab::AggregateCalibration& c,
+                             const dem::Materials& start, const lab::AggregateTargets& targets,
+                             const AggregateErrors& err, const std::string& ensemble_option) {
+  std::vector<std::string> header{
+      fmt::format(
+          "Aggregate {}: calibrated by `mixlab calibrate aggregate --lab-row {} --pixel-mm {} "
+          "--vacancy-fraction {} --seed {}{}",
+          a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
+      fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {} --max-steps {}{}`",
+                  a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.max_steps,
+                  a.materials.empty() ? "" : " --materials " + a.materials),
+      "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the "
+      "[calibration]",
+      "resolution below; mixlab converts them for other pixel sizes and thicknesses.",
+      "Modulus on the full 50 x 50 mm lattice (bonds unbreakable); UCS and Brazilian strength on",
+      "square lattices with the vacancy fraction above (a perfect lattice cannot fail in "
+      "compression)."};
+  if (start.mineral_grains)
+    header.push_back(
+        fmt::format("Mineral grains from the start file ([mineral_grains], kept by the search): "
+                    "{} mm, the AA bonds "
+                    "inside a grain x {}.",
+                    start.mineral_grains->size_mm, start.mineral_grains->bond_factor));
+  const std::vector<std::string> record{
+      fmt::format(
+          "vacancy_fraction = {}, seed = {}{}", a.vacancy_fraction, a.seed,
+          a.strength_seeds > 1 ? fmt::format(", strength_seeds = {}", a.strength_seeds) : ""),
+      fmt::format("target_modulus_MPa = {:.6g}, achieved {:.6g} ({})", targets.modulus * 1e-6,
+                  c.modulus * 1e-6, pct(err.e)),
+      fmt::format("target_ucs_kPa = {:.6g}, achieved {:.6g} ({})", targets.compressive * 1e-3,
+                  c.compressive * 1e-3, pct(err.u)),
+      fmt::format("target_tensile_kPa = {:.6g}, achieved {:.6g} ({})", targets.tensile * 1e-3,
+                  c.tensile * 1e-3, pct(err.t))};
+  return preset_text(c.materials, header, record);
+}
+
+void run_calibrate_aggregate(const CalibrateArgs& a) {
+  check_common(a);
+  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+  const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-aggregate")
+                                          : std::filesystem::path(a.out));
+  check_aggregate_args(a);
+  // Named in the outputs only when > 1, so a one-pair run writes the files it always wrote.
+  const std::string ensemble_option =
+      (a.strength_seeds > 1 ? fmt::format(" --strength-seeds {}", a.strength_seeds) : "") +
+      (a.start_shear_ratio != 2.0 ? fmt::format(" --start-shear-ratio {}", a.start_shear_ratio)
+                                  : "");
+  const std::string ensemble_note =
+      a.strength_seeds > 1 ? fmt::format(", strengths the mean over {} core pairs (seeds {} to {})",
+                                         a.strength_seeds, a.seed, a.seed + a.strength_seeds - 1)
+                           : "";
+  const std::string table =
+      a.lab_table.empty() ? (data_dir() / "seed-tables" / "table_3_2_aggregate_lab.csv").string()
+                          : a.lab_table;
+  const std::string opt = "--lab-row";
+  lab::AggregateTargets targets;
+  targets.modulus = 1e6 * lab_value(table, "aggregate", a.lab_row, "modulus_MPa", opt);
+  targets.compressive =
+      1e3 * lab_value(table, "aggregate", a.lab_row, "compressive_strength_kPa", opt);
+  targets.tensile = 1e3 * lab_value(table, "aggregate", a.lab_row, "tensile_strength_kPa", opt);
+
+  const dem::Materials start =
+      a.materials.empty()
+          ? lab::seed_aggregate_start()
+          : dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string());
+  std::FILE* log = log_stream(a);
+  const double E = targets.modulus;
+  const lab::AggregateCalibrationOptions o = aggregate_options(a, log, E);
+  // The start file's mineral grains are kept (the search does not move them).
+  const std::string grains_note =
+      start.mineral_grains
+          ? fmt::format(", mineral grains {} mm with the bonds inside a grain x {}",
+                        start.mineral_grains->size_mm, start.mineral_grains->bond_factor)
+          : "";
+  if (!a.quiet)
+    fmt::print(
+        log,
+        "calibrate aggregate {}: targets modulus {:.4g} GPa, UCS {:.4g} MPa, tensile {:.4g} MPa "
+        "(tolerance {} %), {} mm pixels, vacancy fraction {}{}{}\n",
+        a.lab_row, E * 1e-9, targets.compressive * 1e-6, targets.tensile * 1e-6,
+        100.0 * a.tolerance, a.pixel_mm, a.vacancy_fraction, ensemble_note, grains_note);
+  const lab::AggregateCalibration c = lab::calibrate_aggregate(start, targets, o);
+
+  const std::filesystem::path& out = folder.path();
+  const bool ok = c.status == lab::SearchStatus::converged;
+  const AggregateErrors err{c.modulus / targets.modulus - 1.0,
+                            c.compressive / targets.compressive - 1.0,
+                            c.tensile / targets.tensile - 1.0};
+  const std::string preset_name = "aggregate-" + a.lab_row + ".toml";
+  json summary = aggregate_summary(a, c, targets, table, err, ensemble_note, ok, preset_name);
+  if (ok)
+    write_file_atomic(out / preset_name,
+                      aggregate_preset(a, c, start, targets, err, ensemble_option));
   const std::string line = fmt::format(
       "modulus {:.4g} GPa ({}), UCS {:.4g} MPa ({}), tensile {:.4g} MPa ({})", c.modulus * 1e-9,
-      pct(err_e), c.compressive * 1e-6, pct(err_u), c.tensile * 1e-6, pct(err_t));
+      pct(err.e), c.compressive * 1e-6, pct(err.u), c.tensile * 1e-6, pct(err.t));
   if (!ok) {
     // The best point, for inspection only: its name and first lines say it is not calibrated.
     const std::string best_name = "aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml";
@@ -471,7 +506,7 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
     write_file_atomic(out / best_name, preset_text(c.materials, header, {}));
   }
   write_file_atomic(out / "calibration.json", to_json_text(summary));
-  json run = run_info(config);
+  json run = run_info(aggregate_config(a, table, out));
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
   if (a.json) fmt::print("{}", to_json_text(summary));
@@ -482,6 +517,166 @@ void run_calibrate_aggregate(const CalibrateArgs& a) {
         a.lab_row, lab::to_string(c.status), c.reason, line, (out / "calibration.json").string(),
         (out / ("aggregate-" + a.lab_row + ".NOT-CALIBRATED.toml")).string()));
   if (!a.json) fmt::print("calibrated: {}\nwritten to {}\n", line, (out / preset_name).string());
+}
+
+// The specimens of calibrate matrix: the synthetic specimen of --specimen-seed and the rasters of
+// it and the next --specimen-seeds - 1 seeds.
+struct MatrixSpecimens {
+  std::string text;   // the first one's --specimen text
+  std::string texts;  // all of them, for the notes
+  LabSpecimen first;
+  std::vector<dem::specimen::Raster> rasters;
+};
+
+MatrixSpecimens matrix_specimens(const CalibrateArgs& a, const std::string& gradation) {
+  const auto text_of_seed = [&](std::uint64_t seed) { return synthetic_text(a, gradation, seed); };
+  const std::string specimen_text = text_of_seed(a.specimen_seed);
+  LabSpecimen specimen = make_specimen(specimen_text, lab::LabTest::idt);
+  std::vector<dem::specimen::Raster> rasters{specimen.raster};
+  for (std::uint64_t k = 1; k < a.specimen_seeds; ++k)
+    rasters.push_back(make_specimen(text_of_seed(a.specimen_seed + k), lab::LabTest::idt).raster);
+  const std::string specimens_text =
+      a.specimen_seeds > 1
+          ? fmt::format("{} and seeds {} to {} (the mean strength)", specimen_text,
+                        a.specimen_seed + 1, a.specimen_seed + a.specimen_seeds - 1)
+          : specimen_text;
+  return {specimen_text, specimens_text, std::move(specimen), std::move(rasters)};
+}
+
+// The start of the matrix search: the mixture start file at the specimen's resolution with the
+// calibrated aggregate of --aggregate-preset.
+dem::Materials matrix_start(const CalibrateArgs& a, const std::string& mixture_start,
+                            const LabSpecimen& specimen) {
+  const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
+  const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
+  const dem::Materials aggregate =
+      dem::load_materials(resolve_materials(a.aggregate_preset, a.pixel_mm).string());
+  if (!aggregate.pixel_mm)
+    throw std::invalid_argument(fmt::format(
+        "--aggregate-preset {}: has no [calibration] pixel_mm; give a calibrated aggregate "
+        "(mixlab calibrate aggregate)",
+        a.aggregate_preset));
+  return lab::with_aggregate(mixture, aggregate);
+}
+
+// The search's options, and its iterations printed to `log` (unless --quiet).
+lab::MatrixCalibrationOptions matrix_options(const CalibrateArgs& a, const dem::Materials& start,
+                                             double target, std::FILE* log) {
+  lab::MatrixCalibrationOptions o;
+  o.thickness_m = a.thickness_mm * 1e-3;
+  o.idt = lab_options(a, a.idt_velocity_mm_s);
+  o.idt.fast_velocity = a.idt_fast_velocity_mm_s * 1e-3;
+  o.idt.quiet_steps = a.quiet_steps;
+  o.search.tolerance = a.tolerance;
+  o.search.max_iterations = a.max_iterations;
+  const auto mm0 = start.contacts[dem::ContactType::matrix_matrix];
+  o.on_step = [&a, mm0, target, log](const lab::ScaleStep& s) {
+    if (!a.quiet)
+      fmt::print(log,
+                 "matrix {:2}: factor {:.5g} (MM n_bond {:.5g} N, s_bond {:.5g} N) -> IDT strength "
+                 "{:.4g} kPa "
+                 "(target {:.4g}, {})\n",
+                 s.iteration, s.parameter, mm0.bond_normal * s.parameter,
+                 mm0.bond_shear * s.parameter, s.response * 1e-3, target * 1e-3,
+                 pct(s.relative_error));
+    std::fflush(log);
+  };
+  return o;
+}
+
+json matrix_summary(const CalibrateArgs& a, const lab::MatrixCalibration& c, double target,
+                    const std::string& table, const MatrixSpecimens& specimens, bool ok,
+                    const std::string& preset_name) {
+  json steps = json::array();
+  for (const auto& s : c.search.steps) steps.push_back(scale_step_json(s));
+  const auto& mm = c.materials.contacts[dem::ContactType::matrix_matrix];
+  const auto& am = c.materials.contacts[dem::ContactType::aggregate_matrix];
+  return {
+      {"aggregate", a.aggregate},
+      {"mixture", a.mixture},
+      {"status", lab::to_string(c.status)},
+      {"reason", c.reason},
+      {"target", {{"idt_strength_Pa", target}, {"source", table}}},
+      {"achieved", {{"idt_strength_Pa", c.strength}, {"idt_stiffness_N_per_m", c.stiffness}}},
+      {"relative_error", c.strength / target - 1.0},
+      {"stiffness_note",
+       "not matched: table 3.3 gives no mixture stiffness; matrix stiffness as in the start file"},
+      {"parameters",
+       {{"factor", c.search.parameter},
+        {"MM_bond_normal_N", mm.bond_normal},
+        {"MM_bond_shear_N", mm.bond_shear},
+        {"AM_bond_normal_N", am.bond_normal},
+        {"AM_bond_shear_N", am.bond_shear}}},
+      {"iterations", steps},
+      {"specimen", specimens.first.description},
+      {"specimen_seeds", a.specimen_seeds},
+      {"specimen_strengths_Pa", c.specimen_strengths},
+      {"preset", ok ? json(preset_name) : json(nullptr)}};
+}
+
+json matrix_config(const CalibrateArgs& a, const std::string& mixture_start,
+                   const std::string& gradation, const std::string& specimen_text,
+                   const std::filesystem::path& out) {
+  return {{"command", "calibrate matrix"},
+          {"mixture", a.mixture},
+          {"aggregate", a.aggregate},
+          {"aggregate_preset", a.aggregate_preset},
+          {"materials", mixture_start},
+          {"gradation", gradation},
+          {"specimen", specimen_text},
+          {"specimen_seeds", a.specimen_seeds},
+          {"pixel_mm", a.pixel_mm},
+          {"thickness_mm", a.thickness_mm},
+          {"tolerance", a.tolerance},
+          {"velocity_mm_per_s", a.idt_velocity_mm_s},
+          {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s},
+          {"quiet_steps", a.quiet_steps},
+          {"max_steps", a.max_steps},
+          {"out", out.string()}};
+}
+
+// The calibrated mixture preset: the materials with a header saying how they were made, and the
+// record of the target and achieved values.
+std::string matrix_preset(const CalibrateArgs& a, const lab::MatrixCalibration& c, double target,
+                          const std::string& mixture_start, const std::string& gradation,
+                          const std::string& specimens_text) {
+  const double err = c.strength / target - 1.0;
+  std::vector<std::string> header{
+      fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture,
+                  a.aggregate, a.aggregate_preset),
+      fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate "
+                  "matrix --mixture {}",
+                  a.mixture),
+      fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} "
+                  "--max-steps {}{}",
+                  a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps,
+                  a.idt_fast_velocity_mm_s > 0.0
+                      ? fmt::format(" --fast-velocity-mm-s {} --quiet-steps {}",
+                                    a.idt_fast_velocity_mm_s, a.quiet_steps)
+                      : std::string()),
+      fmt::format(
+          "--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} "
+          "--thickness-mm {} "
+          "--tolerance {}{}{}{}",
+          gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm, a.tolerance,
+          a.touch != 0.0 ? fmt::format(" --touch {}", a.touch) : "",
+          a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
+          a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
+      fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.",
+                  mixture_start, specimens_text),
+      "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start + "."};
+  std::vector<std::string> record{
+      fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3,
+                  c.strength * 1e-3, pct(err)),
+      fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)",
+                  c.stiffness)};
+  if (c.specimen_strengths.size() > 1) {
+    std::string each;
+    for (double v : c.specimen_strengths)
+      each += fmt::format("{}{:.6g}", each.empty() ? "" : ", ", v * 1e-3);
+    record.push_back(fmt::format("idt_strength_kPa of each specimen = {}", each));
+  }
+  return preset_text(c.materials, header, record);
 }
 
 void run_calibrate_matrix(const CalibrateArgs& a) {
@@ -503,150 +698,37 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   if (a.specimen_seeds < 1 || a.specimen_seeds > 64)
     throw std::invalid_argument(
         fmt::format("--specimen-seeds is {}, but must be in [1, 64]", a.specimen_seeds));
-  const auto text_of_seed = [&](std::uint64_t seed) { return synthetic_text(a, gradation, seed); };
-  const std::string specimen_text = text_of_seed(a.specimen_seed);
-  LabSpecimen specimen = make_specimen(specimen_text, lab::LabTest::idt);
-  std::vector<dem::specimen::Raster> rasters{specimen.raster};
-  for (std::uint64_t k = 1; k < a.specimen_seeds; ++k)
-    rasters.push_back(make_specimen(text_of_seed(a.specimen_seed + k), lab::LabTest::idt).raster);
-  const std::string specimens_text =
-      a.specimen_seeds > 1
-          ? fmt::format("{} and seeds {} to {} (the mean strength)", specimen_text,
-                        a.specimen_seed + 1, a.specimen_seed + a.specimen_seeds - 1)
-          : specimen_text;
-  const double d = specimen.raster.pixel_size_m(), t = a.thickness_mm * 1e-3;
-  const dem::Materials mixture = lab::at_resolution(dem::load_materials(mixture_start), d, t);
-  const dem::Materials aggregate =
-      dem::load_materials(resolve_materials(a.aggregate_preset, a.pixel_mm).string());
-  if (!aggregate.pixel_mm)
-    throw std::invalid_argument(fmt::format(
-        "--aggregate-preset {}: has no [calibration] pixel_mm; give a calibrated aggregate "
-        "(mixlab calibrate aggregate)",
-        a.aggregate_preset));
-  const dem::Materials start = lab::with_aggregate(mixture, aggregate);
-
-  lab::MatrixCalibrationOptions o;
-  o.thickness_m = t;
-  o.idt = lab_options(a, a.idt_velocity_mm_s);
-  o.idt.fast_velocity = a.idt_fast_velocity_mm_s * 1e-3;
-  o.idt.quiet_steps = a.quiet_steps;
-  o.search.tolerance = a.tolerance;
-  o.search.max_iterations = a.max_iterations;
+  const MatrixSpecimens specimens = matrix_specimens(a, gradation);
+  const dem::Materials start = matrix_start(a, mixture_start, specimens.first);
   std::FILE* log = log_stream(a);
-  const auto& mm0 = start.contacts[dem::ContactType::matrix_matrix];
-  o.on_step = [&](const lab::ScaleStep& s) {
-    if (!a.quiet)
-      fmt::print(log,
-                 "matrix {:2}: factor {:.5g} (MM n_bond {:.5g} N, s_bond {:.5g} N) -> IDT strength "
-                 "{:.4g} kPa "
-                 "(target {:.4g}, {})\n",
-                 s.iteration, s.parameter, mm0.bond_normal * s.parameter,
-                 mm0.bond_shear * s.parameter, s.response * 1e-3, target * 1e-3,
-                 pct(s.relative_error));
-    std::fflush(log);
-  };
+  const lab::MatrixCalibrationOptions o = matrix_options(a, start, target, log);
+  const auto& phases = specimens.first.raster.phases();
   if (!a.quiet)
     fmt::print(
         log,
         "calibrate matrix {} {}: target IDT strength {:.4g} kPa (table 3.3), specimen {}, "
         "{} disks; the matrix stiffness is not matched (table 3.3 gives no mixture stiffness)\n",
-        a.aggregate, a.mixture, target * 1e-3, specimens_text,
-        std::count_if(specimen.raster.phases().begin(), specimen.raster.phases().end(), [](auto p) {
+        a.aggregate, a.mixture, target * 1e-3, specimens.texts,
+        std::count_if(phases.begin(), phases.end(), [](auto p) {
           return p == dem::specimen::Phase::aggregate || p == dem::specimen::Phase::matrix;
         }));
-  const lab::MatrixCalibration c = lab::calibrate_matrix(rasters, start, target, o);
+  const lab::MatrixCalibration c = lab::calibrate_matrix(specimens.rasters, start, target, o);
 
   const std::filesystem::path& out = folder.path();
   const bool ok = c.status == lab::SearchStatus::converged;
-  const double err = c.strength / target - 1.0;
-  json steps = json::array();
-  for (const auto& s : c.search.steps) steps.push_back(scale_step_json(s));
   const std::string preset_name = "mixture-" + a.aggregate + "-" + a.mixture + ".toml";
-  const auto& mm = c.materials.contacts[dem::ContactType::matrix_matrix];
-  const auto& am = c.materials.contacts[dem::ContactType::aggregate_matrix];
-  json summary{
-      {"aggregate", a.aggregate},
-      {"mixture", a.mixture},
-      {"status", lab::to_string(c.status)},
-      {"reason", c.reason},
-      {"target", {{"idt_strength_Pa", target}, {"source", table}}},
-      {"achieved", {{"idt_strength_Pa", c.strength}, {"idt_stiffness_N_per_m", c.stiffness}}},
-      {"relative_error", err},
-      {"stiffness_note",
-       "not matched: table 3.3 gives no mixture stiffness; matrix stiffness as in the start file"},
-      {"parameters",
-       {{"factor", c.search.parameter},
-        {"MM_bond_normal_N", mm.bond_normal},
-        {"MM_bond_shear_N", mm.bond_shear},
-        {"AM_bond_normal_N", am.bond_normal},
-        {"AM_bond_shear_N", am.bond_shear}}},
-      {"iterations", steps},
-      {"specimen", specimen.description},
-      {"specimen_seeds", a.specimen_seeds},
-      {"specimen_strengths_Pa", c.specimen_strengths},
-      {"preset", ok ? json(preset_name) : json(nullptr)}};
-  json config{{"command", "calibrate matrix"},
-              {"mixture", a.mixture},
-              {"aggregate", a.aggregate},
-              {"aggregate_preset", a.aggregate_preset},
-              {"materials", mixture_start},
-              {"gradation", gradation},
-              {"specimen", specimen_text},
-              {"specimen_seeds", a.specimen_seeds},
-              {"pixel_mm", a.pixel_mm},
-              {"thickness_mm", a.thickness_mm},
-              {"tolerance", a.tolerance},
-              {"velocity_mm_per_s", a.idt_velocity_mm_s},
-              {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s},
-              {"quiet_steps", a.quiet_steps},
-              {"max_steps", a.max_steps},
-              {"out", out.string()}};
-  if (ok) {
-    std::vector<std::string> header{
-        fmt::format("{} asphalt mixture with {} aggregate: the aggregate from {},", a.mixture,
-                    a.aggregate, a.aggregate_preset),
-        fmt::format("matrix (MM) and interface (AM) bond strengths calibrated by `mixlab calibrate "
-                    "matrix --mixture {}",
-                    a.mixture),
-        fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} "
-                    "--max-steps {}{}",
-                    a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps,
-                    a.idt_fast_velocity_mm_s > 0.0
-                        ? fmt::format(" --fast-velocity-mm-s {} --quiet-steps {}",
-                                      a.idt_fast_velocity_mm_s, a.quiet_steps)
-                        : std::string()),
-        fmt::format(
-            "--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} "
-            "--thickness-mm {} "
-            "--tolerance {}{}{}{}",
-            gradation, a.specimen_seed, a.area_fraction, a.void_fraction, a.thickness_mm,
-            a.tolerance, a.touch != 0.0 ? fmt::format(" --touch {}", a.touch) : "",
-            a.idt_table.empty() ? "" : " --idt-table " + a.idt_table,
-            a.specimen_seeds > 1 ? fmt::format(" --specimen-seeds {}", a.specimen_seeds) : ""),
-        fmt::format("--materials {}` (the start) to the IDT strength of seed table 3.3 on {}.",
-                    mixture_start, specimens_text),
-        "Matrix stiffness NOT calibrated (table 3.3 has no stiffness): as in " + mixture_start +
-            "."};
-    std::vector<std::string> record{
-        fmt::format("target_idt_strength_kPa = {:.6g}, achieved {:.6g} ({})", target * 1e-3,
-                    c.strength * 1e-3, pct(err)),
-        fmt::format("idt_stiffness_N_per_m achieved = {:.6g} (no lab value to compare)",
-                    c.stiffness)};
-    if (c.specimen_strengths.size() > 1) {
-      std::string each;
-      for (double v : c.specimen_strengths)
-        each += fmt::format("{}{:.6g}", each.empty() ? "" : ", ", v * 1e-3);
-      record.push_back(fmt::format("idt_strength_kPa of each specimen = {}", each));
-    }
-    write_file_atomic(out / preset_name, preset_text(c.materials, header, record));
-  }
+  const json summary = matrix_summary(a, c, target, table, specimens, ok, preset_name);
+  if (ok)
+    write_file_atomic(out / preset_name,
+                      matrix_preset(a, c, target, mixture_start, gradation, specimens.texts));
   write_file_atomic(out / "calibration.json", to_json_text(summary));
-  json run = run_info(config);
+  json run = run_info(matrix_config(a, mixture_start, gradation, specimens.text, out));
   run["summary"] = summary;
   write_file_atomic(out / "run.json", to_json_text(run));
   if (a.json) fmt::print("{}", to_json_text(summary));
-  const std::string line = fmt::format("IDT strength {:.4g} kPa ({}), stiffness {:.4g} kN/mm",
-                                       c.strength * 1e-3, pct(err), c.stiffness * 1e-6);
+  const std::string line =
+      fmt::format("IDT strength {:.4g} kPa ({}), stiffness {:.4g} kN/mm", c.strength * 1e-3,
+                  pct(c.strength / target - 1.0), c.stiffness * 1e-6);
   if (!ok)
     throw std::runtime_error(fmt::format(
         "calibrate matrix {} {}: not calibrated ({}): {}; best achieved: {}; no preset written",
@@ -678,15 +760,17 @@ struct CoresArgs {
   bool json = false;
 };
 
-void run_calibrate_cores(const CoresArgs& a) {
-  const auto positive_option = [](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
-  };
-  positive_option("--pixel-mm", a.pixel_mm);
-  positive_option("--thickness-mm", a.thickness_mm);
-  positive_option("--ucs-velocity-mm-s", a.ucs_velocity_mm_s);
-  positive_option("--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s);
+void check_positive_option(const char* name, double v) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
+}
+
+// The options checked before the output folder is made.
+void check_cores_args(const CoresArgs& a) {
+  check_positive_option("--pixel-mm", a.pixel_mm);
+  check_positive_option("--thickness-mm", a.thickness_mm);
+  check_positive_option("--ucs-velocity-mm-s", a.ucs_velocity_mm_s);
+  check_positive_option("--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s);
   if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
     throw std::invalid_argument(fmt::format(
         "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
@@ -698,14 +782,15 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.seeds.empty()) throw std::invalid_argument("--seeds is empty, but needs at least one seed");
   check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::rect50,
                       a.pixel_mm * 1e-3, true);
-  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
-  std::optional<OutputFolder> folder;
-  if (!a.out.empty()) folder.emplace(a.out);
+}
+
+// The levers' options.
+void check_lever_args(const CoresArgs& a) {
   // Friction may be 0 (no slip resistance); the two ratios must be > 0.
   if (a.friction && !(*a.friction >= 0.0 && std::isfinite(*a.friction)))
     throw std::invalid_argument(fmt::format("--friction is {}, but must be >= 0", *a.friction));
-  if (a.shear_ratio) positive_option("--shear-ratio", *a.shear_ratio);
-  if (a.ks_ratio) positive_option("--ks-ratio", *a.ks_ratio);
+  if (a.shear_ratio) check_positive_option("--shear-ratio", *a.shear_ratio);
+  if (a.ks_ratio) check_positive_option("--ks-ratio", *a.ks_ratio);
   // The ranges of the materials file's [mineral_grains] keys (materials.cpp), and at least a pixel.
   if (a.grain_size_mm && !(*a.grain_size_mm >= a.pixel_mm && *a.grain_size_mm <= 100.0))
     throw std::invalid_argument(fmt::format(
@@ -714,7 +799,10 @@ void run_calibrate_cores(const CoresArgs& a) {
   if (a.grain_bond_factor && !(*a.grain_bond_factor >= 1.0 && *a.grain_bond_factor <= 1e9))
     throw std::invalid_argument(
         fmt::format("--grain-bond-factor is {}, but must be in [1, 1e9]", *a.grain_bond_factor));
+}
 
+// --materials at the cores' resolution, with the levers given changed.
+dem::Materials cores_materials(const CoresArgs& a) {
   const double d = a.pixel_mm * 1e-3, t = a.thickness_mm * 1e-3;
   dem::Materials m = lab::at_resolution(
       dem::load_materials(resolve_materials(a.materials, a.pixel_mm).string()), d, t);
@@ -739,29 +827,25 @@ void run_calibrate_cores(const CoresArgs& a) {
     if (a.grain_bond_factor) g.bond_factor = *a.grain_bond_factor;
     m.mineral_grains = g;
   }
+  return m;
+}
+
+lab::CoreOptions core_options(const CoresArgs& a) {
   lab::CoreOptions o;
-  o.pixel_m = d, o.thickness_m = t, o.vacancy_fraction = a.vacancy_fraction,
-  o.pore_pixels = a.pore_pixels;
+  o.pixel_m = a.pixel_mm * 1e-3, o.thickness_m = a.thickness_mm * 1e-3,
+  o.vacancy_fraction = a.vacancy_fraction, o.pore_pixels = a.pore_pixels;
   CalibrateArgs la;
   la.max_steps = a.max_steps;
   o.ucs = lab_options(la, a.ucs_velocity_mm_s);
   o.brazilian = lab_options(la, a.brazilian_velocity_mm_s);
+  return o;
+}
 
-  std::FILE* log = a.json ? stderr : stdout;
-  const auto& pa = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
-  const std::string grains =
-      m.mineral_grains ? fmt::format(", mineral grains {} mm (bonds inside x {})",
-                                     m.mineral_grains->size_mm, m.mineral_grains->bond_factor)
-                       : std::string();
-  fmt::print(
-      log,
-      "cores of {}: AA friction {}, n_bond {:.5g} N, s_bond {:.5g} N (s/n {:.3g}), ks/kn {:.3g}, "
-      "{} mm pixels, vacancy fraction {}, pores {} x {}{}\n",
-      a.materials, aa.friction, aa.bond_normal, aa.bond_shear, aa.bond_shear / aa.bond_normal,
-      pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels, grains);
+// The cores of every seed, each printed to `log` as it finishes; rows gets their JSON.
+lab::CoreEnsemble run_cores(const dem::Materials& m, const lab::CoreOptions& o,
+                            const std::vector<std::uint64_t>& seeds, std::FILE* log, json& rows) {
   std::vector<lab::CoreStrengths> cores;
-  json rows = json::array();
-  for (const std::uint64_t seed : a.seeds) {
+  for (const std::uint64_t seed : seeds) {
     const lab::CoreStrengths c = lab::core_strengths(m, o, seed);
     fmt::print(log,
                "seed {:3}: UCS {:.4g} MPa{} (core modulus {:.3g} GPa), tensile {:.4g} MPa{}, ratio "
@@ -780,27 +864,80 @@ void run_calibrate_cores(const CoresArgs& a) {
                     {"tensile_steps", c.tensile_steps}});
     cores.push_back(c);
   }
-  const lab::CoreEnsemble e = lab::summarize_cores(std::move(cores));
-  json summary{
-      {"materials", a.materials},
-      {"levers",
-       {{"friction_coefficient", aa.friction},
-        {"bond_normal_N", aa.bond_normal},
-        {"bond_shear_N", aa.bond_shear},
-        {"ks_over_kn", pa.ks / pa.kn},
-        {"vacancy_fraction", a.vacancy_fraction},
-        {"pore_pixels", a.pore_pixels},
-        {"pixel_mm", a.pixel_mm},
-        {"mineral_grain_size_mm", m.mineral_grains ? json(m.mineral_grains->size_mm) : json()},
-        {"mineral_grain_bond_factor",
-         m.mineral_grains ? json(m.mineral_grains->bond_factor) : json()}}},
-      {"cores", rows},
-      {"mean_ucs_Pa", e.mean_compressive},
-      {"mean_tensile_Pa", e.mean_tensile},
-      {"ratio_of_means", e.ratio_of_means},
-      {"ratio_min", e.ratio_min},
-      {"ratio_max", e.ratio_max},
-      {"unfailed", e.unfailed}};
+  return lab::summarize_cores(std::move(cores));
+}
+
+json cores_summary(const CoresArgs& a, const dem::Materials& m, const json& rows,
+                   const lab::CoreEnsemble& e) {
+  const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
+  const auto& pa = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
+  return {{"materials", a.materials},
+          {"levers",
+           {{"friction_coefficient", aa.friction},
+            {"bond_normal_N", aa.bond_normal},
+            {"bond_shear_N", aa.bond_shear},
+            {"ks_over_kn", pa.ks / pa.kn},
+            {"vacancy_fraction", a.vacancy_fraction},
+            {"pore_pixels", a.pore_pixels},
+            {"pixel_mm", a.pixel_mm},
+            {"mineral_grain_size_mm", m.mineral_grains ? json(m.mineral_grains->size_mm) : json()},
+            {"mineral_grain_bond_factor",
+             m.mineral_grains ? json(m.mineral_grains->bond_factor) : json()}}},
+          {"cores", rows},
+          {"mean_ucs_Pa", e.mean_compressive},
+          {"mean_tensile_Pa", e.mean_tensile},
+          {"ratio_of_means", e.ratio_of_means},
+          {"ratio_min", e.ratio_min},
+          {"ratio_max", e.ratio_max},
+          {"unfailed", e.unfailed}};
+}
+
+void write_cores(const CoresArgs& a, const json& summary) {
+  const std::filesystem::path out(a.out);
+  json config{{"command", "calibrate cores"},
+              {"materials", a.materials},
+              {"pixel_mm", a.pixel_mm},
+              {"thickness_mm", a.thickness_mm},
+              {"vacancy_fraction", a.vacancy_fraction},
+              {"pore_pixels", a.pore_pixels},
+              {"seeds", a.seeds},
+              {"friction", a.friction ? json(*a.friction) : json(nullptr)},
+              {"shear_ratio", a.shear_ratio ? json(*a.shear_ratio) : json(nullptr)},
+              {"ks_ratio", a.ks_ratio ? json(*a.ks_ratio) : json(nullptr)},
+              {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
+              {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
+              {"max_steps", a.max_steps}};
+  write_file_atomic(out / "cores.json", to_json_text(summary));
+  json run = run_info(config);
+  run["summary"] = summary;
+  write_file_atomic(out / "run.json", to_json_text(run));
+}
+
+void run_calibrate_cores(const CoresArgs& a) {
+  check_cores_args(a);
+  // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
+  std::optional<OutputFolder> folder;
+  if (!a.out.empty()) folder.emplace(a.out);
+  check_lever_args(a);
+  const dem::Materials m = cores_materials(a);
+  const lab::CoreOptions o = core_options(a);
+
+  std::FILE* log = a.json ? stderr : stdout;
+  const auto& aa = m.contacts[dem::ContactType::aggregate_aggregate];
+  const auto& pa = m.phase[static_cast<std::size_t>(dem::Phase::aggregate)];
+  const std::string grains =
+      m.mineral_grains ? fmt::format(", mineral grains {} mm (bonds inside x {})",
+                                     m.mineral_grains->size_mm, m.mineral_grains->bond_factor)
+                       : std::string();
+  fmt::print(
+      log,
+      "cores of {}: AA friction {}, n_bond {:.5g} N, s_bond {:.5g} N (s/n {:.3g}), ks/kn {:.3g}, "
+      "{} mm pixels, vacancy fraction {}, pores {} x {}{}\n",
+      a.materials, aa.friction, aa.bond_normal, aa.bond_shear, aa.bond_shear / aa.bond_normal,
+      pa.ks / pa.kn, a.pixel_mm, a.vacancy_fraction, a.pore_pixels, a.pore_pixels, grains);
+  json rows = json::array();
+  const lab::CoreEnsemble e = run_cores(m, o, a.seeds, log, rows);
+  const json summary = cores_summary(a, m, rows, e);
   fmt::print(
       log,
       "ensemble of {}: mean UCS {:.4g} MPa, mean tensile {:.4g} MPa, UCS/tensile {:.3f} "
@@ -808,26 +945,7 @@ void run_calibrate_cores(const CoresArgs& a) {
       e.cores.size(), e.mean_compressive * 1e-6, e.mean_tensile * 1e-6, e.ratio_of_means,
       e.ratio_min, e.ratio_max,
       e.unfailed ? fmt::format("; {} seed(s) with a test that did not fail", e.unfailed) : "");
-  if (!a.out.empty()) {
-    const std::filesystem::path out(a.out);
-    json config{{"command", "calibrate cores"},
-                {"materials", a.materials},
-                {"pixel_mm", a.pixel_mm},
-                {"thickness_mm", a.thickness_mm},
-                {"vacancy_fraction", a.vacancy_fraction},
-                {"pore_pixels", a.pore_pixels},
-                {"seeds", a.seeds},
-                {"friction", a.friction ? json(*a.friction) : json(nullptr)},
-                {"shear_ratio", a.shear_ratio ? json(*a.shear_ratio) : json(nullptr)},
-                {"ks_ratio", a.ks_ratio ? json(*a.ks_ratio) : json(nullptr)},
-                {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
-                {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
-                {"max_steps", a.max_steps}};
-    write_file_atomic(out / "cores.json", to_json_text(summary));
-    json run = run_info(config);
-    run["summary"] = summary;
-    write_file_atomic(out / "run.json", to_json_text(run));
-  }
+  if (!a.out.empty()) write_cores(a, summary);
   if (a.json) fmt::print("{}", to_json_text(summary));
 }
 
@@ -902,13 +1020,8 @@ void run_calibrate_particle(const ParticleArgs& a) {
   }
 }
 
-}  // namespace
-
-void add_calibrate_command(CLI::App& app) {
-  CLI::App* cal = app.add_subcommand(
-      "calibrate", "calibrate micro-parameters to lab results (seed chapter III)");
-  cal->require_subcommand(1);
-
+// mixlab calibrate aggregate.
+void add_calibrate_aggregate(CLI::App* cal) {
   auto ag = std::make_shared<CalibrateArgs>();
   CLI::App* c = cal->add_subcommand("aggregate",
                                     "aggregate stiffness and bond strengths from a table 3.2 row");
@@ -936,7 +1049,10 @@ void add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   add_common_options(c, *ag);
   c->callback([ag] { run_calibrate_aggregate(*ag); });
+}
 
+// mixlab calibrate particle.
+void add_calibrate_particle(CLI::App* cal) {
   auto pa = std::make_shared<ParticleArgs>();
   CLI::App* pc = cal->add_subcommand(
       "particle",
@@ -967,7 +1083,10 @@ void add_calibrate_command(CLI::App& app) {
   pc->add_option("--out", pa->out, "output folder (default out/calibrate-particle-<timestamp>)");
   pc->add_flag("--json", pa->json, "print the result as JSON on stdout");
   pc->callback([pa] { run_calibrate_particle(*pa); });
+}
 
+// mixlab calibrate matrix.
+void add_calibrate_matrix(CLI::App* cal) {
   auto mx = std::make_shared<CalibrateArgs>();
   CLI::App* m = cal->add_subcommand(
       "matrix", "matrix and interface bond strengths from the mixture IDT (table 3.3)");
@@ -995,7 +1114,10 @@ void add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   add_common_options(m, *mx);
   m->callback([mx] { run_calibrate_matrix(*mx); });
+}
 
+// mixlab calibrate cores.
+void add_calibrate_cores(CLI::App* cal) {
   auto co = std::make_shared<CoresArgs>();
   CLI::App* k = cal->add_subcommand(
       "cores", "UCS/tensile of the strength cores over several vacancy seeds (measure a lever)");
@@ -1046,6 +1168,19 @@ void add_calibrate_command(CLI::App& app) {
     if (grain_factor->count() > 0) co->grain_bond_factor = (*given)[4];
     run_calibrate_cores(*co);
   });
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  CLI::App* cal = app.add_subcommand(
+      "calibrate", "calibrate micro-parameters to lab results (seed chapter III)");
+  cal->require_subcommand(1);
+
+  add_calibrate_aggregate(cal);
+  add_calibrate_particle(cal);
+  add_calibrate_matrix(cal);
+  add_calibrate_cores(cal);
 
   calibrate::add_calibrate_shares_command(*cal);
 }
