@@ -126,8 +126,12 @@ TEST_CASE("an unfinished sweep continues its database with --resume, another job
 TEST_CASE(
     "a job's command names data and output files from data/ and OUT/ and is quoted for a shell",
     "[reproduce]") {
-  const rp::Job j{
-      "v", {"verify", "--config", "/x/data/examples/a.toml", "--note", "two words"}, false, 1.0};
-  CHECK(rp::job_command(j, "/x/data") ==
-        "mixlab verify --config data/examples/a.toml --note 'two words'");
+  const rp::Job j{"v",
+                  {"verify", "--config", "/x/data/examples/a.toml", "--note", "two words",
+                   "--materials", "/tmp/r/inputs/m.toml"},
+                  false,
+                  1.0};
+  CHECK(rp::job_command(j, "/x/data", "/tmp/r") ==
+        "mixlab verify --config data/examples/a.toml --note 'two words' --materials "
+        "OUT/inputs/m.toml");
 }
