@@ -429,6 +429,82 @@ void check_replayed(const LoadPoint& replayed, const LoadPoint& recorded, const 
                                   what, replayed.load, recorded.step, recorded.load));
 }
 
+// The loading run's scalar results from its curve: the peak, the strength and the linear
+// stiffness between 10 and 50 % of the peak.
+void summarise_loading(LabResult& result, std::size_t peak_index, double thickness) {
+  result.peak_index = peak_index;
+  result.peak_load = result.curve[peak_index].load;
+  result.displacement_at_peak = result.curve[peak_index].displacement;
+  result.strength =
+      strength_from_load(result.test, result.peak_load, result.size, result.width, thickness);
+  result.stiffness = linear_stiffness(result.curve, peak_index, 0.1, 0.5);
+  result.modulus = result.stiffness * result.size / (result.width * thickness);
+}
+
+// The stage re-run: the loading replayed from the start to each stage's recorded step, a
+// snapshot taken there (Case I, II, III), and the failure classified at the peak. A stop request
+// between chunks pauses it (result.paused) with the loading results kept.
+void take_stage_snapshots(const Model& model, const LabOptions& options,
+                          const std::array<std::size_t, contact_type_count>& initial,
+                          bool checkpointing, const FailureRegions& regions, LabResult& result) {
+  const LabCheckpoints& ck = options.checkpoints;
+  // Stage steps from the recorded curve (first recorded step at or above the level).
+  struct Stage {
+    LoadStage stage;
+    std::size_t index;
+  };
+  std::vector<Stage> stages;
+  auto first_at = [&](double level) -> std::optional<std::size_t> {
+    for (std::size_t k = 0; k <= result.peak_index; ++k)
+      if (result.curve[k].load >= level) return k;
+    return std::nullopt;
+  };
+  stages.push_back({LoadStage::case_I_peak, result.peak_index});
+  if (auto k = first_at(0.5 * result.peak_load))
+    stages.push_back({LoadStage::case_II_half_peak, *k});
+  if (auto k = first_at(options.case_III_load)) stages.push_back({LoadStage::case_III_2kN, *k});
+  std::vector<Stage> by_step = stages;
+  std::stable_sort(by_step.begin(), by_step.end(),
+                   [&](const Stage& a, const Stage& b) { return a.index < b.index; });
+
+  const auto rerun_start = std::chrono::steady_clock::now();
+  Simulation again = loading_simulation(model, options);
+  std::vector<StageSnapshot> taken;
+  std::size_t next_point = 1;  // the record that ends the re-run's current interval
+  const auto after_chunk = [&] {
+    if (options.progress) {
+      Progress pr;
+      pr.step = again.step_count();
+      pr.rerun = true;
+      pr.target_step = result.curve[result.peak_index].step;
+      // The platens' closure as well as the load: the re-run replays the loading's path.
+      const LoadPoint now = read_point(again, initial);
+      pr.load = now.load, pr.displacement = now.displacement, pr.peak = result.peak_load;
+      options.progress(pr);
+    }
+    return checkpointing && ck.stop && ck.stop();
+  };
+  for (const Stage& s : by_step) {
+    const std::size_t target = result.curve[s.index].step;
+    if (!replay_loading(again, result.curve, target, options.record_every, next_point,
+                        after_chunk)) {
+      result.paused = true;  // the loading results are set, the stages are not
+      result.rerun_seconds = seconds_since(rerun_start);
+      return;
+    }
+    const LoadPoint check = read_point(again, initial);
+    check_replayed(check, result.curve[s.index], "run_lab_test: the stage re-run");
+    taken.push_back({s.stage, target, check.load, check.displacement,
+                     again.snapshot(options.max_force_definition)});
+  }
+  result.rerun_seconds = seconds_since(rerun_start);
+  std::sort(taken.begin(), taken.end(), [](const StageSnapshot& a, const StageSnapshot& b) {
+    return static_cast<int>(a.stage) < static_cast<int>(b.stage);
+  });
+  result.stages = std::move(taken);
+  result.failure_at_peak = classify_failure(model, result.stages.front().snapshot, regions);
+}
+
 }  // namespace
 
 LabResult run_lab_test(const Model& model, LabTest test, double size_m, double width_m,
@@ -539,68 +615,9 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
   result.final_snapshot = sim.snapshot(options.max_force_definition);
   const FailureRegions regions = regions_for(0.5 * size_m);  // R, or H/2 of the rectangle
   result.failure_at_end = classify_failure(model, result.final_snapshot, regions);
-
-  result.peak_index = peak_index;
-  result.peak_load = result.curve[peak_index].load;
-  result.displacement_at_peak = result.curve[peak_index].displacement;
-  result.strength = strength_from_load(test, result.peak_load, size_m, width_m, model.thickness);
-  result.stiffness = linear_stiffness(result.curve, peak_index, 0.1, 0.5);
-  result.modulus = result.stiffness * size_m / (width_m * model.thickness);
-
+  summarise_loading(result, peak_index, model.thickness);
   if (!options.stage_snapshots || result.peak_load <= 0.0) return result;
-  // Stage steps from the recorded curve (first recorded step at or above the level).
-  struct Stage {
-    LoadStage stage;
-    std::size_t index;
-  };
-  std::vector<Stage> stages;
-  auto first_at = [&](double level) -> std::optional<std::size_t> {
-    for (std::size_t k = 0; k <= peak_index; ++k)
-      if (result.curve[k].load >= level) return k;
-    return std::nullopt;
-  };
-  stages.push_back({LoadStage::case_I_peak, peak_index});
-  if (auto k = first_at(0.5 * result.peak_load))
-    stages.push_back({LoadStage::case_II_half_peak, *k});
-  if (auto k = first_at(options.case_III_load)) stages.push_back({LoadStage::case_III_2kN, *k});
-  std::vector<Stage> by_step = stages;
-  std::stable_sort(by_step.begin(), by_step.end(),
-                   [&](const Stage& a, const Stage& b) { return a.index < b.index; });
-
-  const auto rerun_start = std::chrono::steady_clock::now();
-  Simulation again = loading_simulation(model, options);
-  std::vector<StageSnapshot> taken;
-  std::size_t next_point = 1;  // the record that ends the re-run's current interval
-  const auto after_chunk = [&] {
-    if (options.progress) {
-      Progress pr;
-      pr.step = again.step_count(), pr.rerun = true, pr.target_step = result.curve[peak_index].step;
-      // The platens' closure as well as the load: the re-run replays the loading's path.
-      const LoadPoint now = read_point(again, initial);
-      pr.load = now.load, pr.displacement = now.displacement, pr.peak = result.peak_load;
-      options.progress(pr);
-    }
-    return checkpointing && ck.stop && ck.stop();
-  };
-  for (const Stage& s : by_step) {
-    const std::size_t target = result.curve[s.index].step;
-    if (!replay_loading(again, result.curve, target, options.record_every, next_point,
-                        after_chunk)) {
-      result.paused = true;  // the loading results are set, the stages are not
-      result.rerun_seconds = seconds_since(rerun_start);
-      return result;
-    }
-    const LoadPoint check = read_point(again, initial);
-    check_replayed(check, result.curve[s.index], "run_lab_test: the stage re-run");
-    taken.push_back({s.stage, target, check.load, check.displacement,
-                     again.snapshot(options.max_force_definition)});
-  }
-  result.rerun_seconds = seconds_since(rerun_start);
-  std::sort(taken.begin(), taken.end(), [](const StageSnapshot& a, const StageSnapshot& b) {
-    return static_cast<int>(a.stage) < static_cast<int>(b.stage);
-  });
-  result.stages = std::move(taken);
-  result.failure_at_peak = classify_failure(model, result.stages.front().snapshot, regions);
+  take_stage_snapshots(model, options, initial, checkpointing, regions, result);
   return result;
 }
 
