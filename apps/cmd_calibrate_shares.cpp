@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "appkit/atomic_file.h"
+#include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_calibrate.h"
@@ -74,14 +75,8 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 std::optional<double> share_cell(const std::string& cell, const std::string& table,
                                  const std::string& column) {
   if (cell.empty()) return std::nullopt;  // not stated
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != cell.size() || !(v >= 0.0 && v <= 100.0))
+  const auto v = parse_finite_number(cell);
+  if (!v || !(*v >= 0.0 && *v <= 100.0))
     throw std::invalid_argument(fmt::format(
         "{}: {} is '{}', but must be a share in [0, 100] or empty", table, column, cell));
   return v;

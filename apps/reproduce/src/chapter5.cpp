@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 #include <fmt/format.h>
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include "chapter_items.h"
 #include "common.h"
+#include "mixlab/analyses/blend_chart.h"
 #include "mixlab/prob/force_fit.h"
 #include "mixlab/prob/force_pdf.h"
 
@@ -51,14 +51,6 @@ double g_cov(const prob::ForcePdf& g) {
   return std::sqrt(std::max(0.0, m2 / m0 - mean * mean)) / mean;
 }
 
-double sample_cov(const std::vector<double>& v) {
-  const double n = static_cast<double>(v.size());
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / n;
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  return std::sqrt(ss / (n - 1.0)) / mean;
-}
-
 // The contact forces of a verify run (forces.csv: every initially bonded AA contact at the three
 // stages of the unbreakable run) under one definition of the "maximum force" of a contact.
 struct ForceDefinition {
@@ -70,6 +62,12 @@ constexpr ForceDefinition definitions[] = {
     {"resultant", [](double fn, double fs) { return std::hypot(fn, fs); }},
     {"compression", [](double fn, double) { return std::max(fn, 0.0); }},
 };
+
+// Sample coefficient of variation (sd with divisor n - 1, over the mean).
+double cov_of(const std::vector<double>& v) {
+  const analyses::MeanSd ms = analyses::mean_sd(v);
+  return ms.sd / ms.mean;
+}
 
 struct ShapeFit {
   bool ok = false;
@@ -94,7 +92,7 @@ ShapeFit shape_fit(const std::vector<Row>& forces, const ForceDefinition& defini
     o.fit_quantile = 0.99;
     const auto fit = prob::fit_force_pdf(normalised, o);
     out = {true, fit.pdf.b(), g_mode(fit.pdf.a(), fit.pdf.b(), fit.pdf.c()), fit.r_squared,
-           sample_cov(normalised)};
+           cov_of(normalised)};
   } catch (const std::exception&) {
     out.ok = false;
   }
@@ -266,9 +264,8 @@ Item table_5_5(const StepOutputs& steps) {
     for (const auto& r : read_rows(steps.file(id, "strengths.csv")))
       if (r.at("source") == "drawn") drawn.push_back(need(r, "strength_N") / factor);
     if (drawn.size() < 2) continue;
-    const double mean =
-        std::accumulate(drawn.begin(), drawn.end(), 0.0) / static_cast<double>(drawn.size());
-    const double sd = sample_cov(drawn) * mean;
+    const analyses::MeanSd ms = analyses::mean_sd(drawn);
+    const double mean = ms.mean, sd = ms.sd;
     const auto [lo, hi] = std::minmax_element(drawn.begin(), drawn.end());
     const double sm = need(seed, "strength_mean_N"), ss = need(seed, "strength_sd_N"),
                  smin = need(seed, "strength_min_N"), smax = need(seed, "strength_max_N");

@@ -1,7 +1,6 @@
 #include "common.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -9,6 +8,9 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "appkit/number_text.h"
+#include "appkit/text.h"
 
 namespace mixlab::reproduce::detail {
 namespace fs = std::filesystem;
@@ -59,14 +61,8 @@ nlohmann::json read_json_file(const fs::path& file) {
 
 std::optional<double> number(const std::string& cell) {
   if (cell.empty()) return std::nullopt;
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != cell.size()) throw std::runtime_error(fmt::format("'{}' is not a number", cell));
+  const auto v = apps::parse_finite_number(cell);
+  if (!v) throw std::runtime_error(fmt::format("'{}' is not a number", cell));
   return v;
 }
 
@@ -79,11 +75,8 @@ double need(const Row& row, const std::string& column) {
 
 std::string table_mixture(const std::string& gradation) {
   static const std::vector<std::string> names{"Superpave-C", "CMHB-C", "PFC", "Type-D"};
-  for (const auto& n : names) {
-    std::string lower = n;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower == gradation) return n;
-  }
+  for (const auto& n : names)
+    if (apps::to_lower(n) == gradation) return n;
   return gradation;
 }
 

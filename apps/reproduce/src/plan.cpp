@@ -90,13 +90,6 @@ std::string verify_config_at(const fs::path& shipped, double pixel_mm) {
 
 }  // namespace
 
-std::vector<std::string> table_aggregates() {
-  std::vector<std::string> out;
-  for (const auto& m : apps::table_mixtures({}, convention, 2.0))
-    if (std::find(out.begin(), out.end(), m.aggregate) == out.end()) out.push_back(m.aggregate);
-  return out;
-}
-
 std::vector<std::string> prepare_inputs(const PlanOptions& options) {
   const auto by_aggregate = mixtures_by_aggregate(options.pixel_mm);
   auto superpave = [&](const std::string& aggregate) -> const apps::TableMixture* {

@@ -25,9 +25,6 @@ struct PlanOptions {
   std::filesystem::path inputs_dir;  // where prepare_inputs() writes the generated materials
 };
 
-/// The aggregates of seed table 3.3, in its order.
-std::vector<std::string> table_aggregates();
-
 /// The jobs of a report at `options.pixel_mm`. Their inputs are the files prepare_inputs() writes
 /// into options.inputs_dir (run it before the jobs).
 std::vector<Job> reproduce_plan(const PlanOptions& options);
