@@ -36,6 +36,7 @@ json read_json(const fs::path& p) {
 json numbers(json report) {
   report.erase("wall_s");
   report.erase("steps_wall_s");
+  report.erase("steps_cpu_s");
   report.erase("steps");
   for (auto& item : report["items"]) item.erase("notes");
   return report;

@@ -91,14 +91,24 @@ TEST_CASE("a failed job reports its exit code and last message, and others still
   CHECK(out[1].finished);
 }
 
-TEST_CASE("with resume, finished jobs are skipped and the unfinished run again", "[reproduce]") {
+TEST_CASE(
+    "with resume, finished jobs are skipped with their recorded times and the unfinished run "
+    "again",
+    "[reproduce]") {
   Bench b;
-  rp::run_jobs({{"x", {"x", "0"}, false, 1.0}, {"y", {"y", "5"}, false, 1.0}}, b.options(false));
+  const auto first = rp::run_jobs({{"x", {"x", "0"}, false, 1.0}, {"y", {"y", "5"}, false, 1.0}},
+                                  b.options(false));
   REQUIRE(b.calls() == 2);
+  // A shell's start alone takes CPU time, so wait4's rusage of a finished job is above zero.
+  CHECK(first[0].cpu_s > 0.0);
+  CHECK(first[0].wall_s > 0.0);
   const auto again =
       rp::run_jobs({{"x", {"x", "0"}, false, 1.0}, {"y", {"y", "0"}, false, 1.0}}, b.options(true));
   CHECK(again[0].skipped);
   CHECK(again[0].finished);
+  // Read back from x.done, written with fmt's shortest round-trip form of each double.
+  CHECK(again[0].wall_s == first[0].wall_s);
+  CHECK(again[0].cpu_s == first[0].cpu_s);
   CHECK_FALSE(again[1].skipped);
   CHECK(again[1].finished);
   CHECK(b.calls() == 3);  // only y again

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,11 +48,15 @@ std::string last_line(const fs::path& log) {
   return last.empty() ? std::string("no message") : last;
 }
 
-double read_wall(const fs::path& done) {
+// A .done file holds "WALL CPU\n" in seconds.
+void read_times(const fs::path& done, JobOutcome& out) {
   std::ifstream in(done);
-  double s = 0.0;
-  in >> s;
-  return s;
+  in >> out.wall_s >> out.cpu_s;
+}
+
+double cpu_seconds(const struct rusage& ru) {
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 // This process's environment with OMP_NUM_THREADS=1.
@@ -140,7 +145,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     const fs::path done = done_file(o.steps_dir, jobs[i].id);
     if (o.resume && fs::exists(done)) {
       outcomes[i].finished = outcomes[i].skipped = true;
-      outcomes[i].wall_s = read_wall(done);
+      read_times(done, outcomes[i]);
     } else {
       fs::remove(done);
       pending.push_back(i);
@@ -159,7 +164,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
       note(fmt::format("started {} ({} of {})", jobs[i].id, next, pending.size()));
     }
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(fmt::format("waiting for a step: {}", std::strerror(errno)));
@@ -172,14 +178,16 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
     JobOutcome& out = outcomes[r.index];
     out.exit_code = exit_code_of(status);
     out.wall_s = std::chrono::duration<double>(Clock::now() - r.start).count();
+    out.cpu_s = cpu_seconds(usage);
     out.finished = out.exit_code == 0;
     if (out.finished)
-      apps::write_file_atomic(done_file(o.steps_dir, out.id), fmt::format("{}\n", out.wall_s));
+      apps::write_file_atomic(done_file(o.steps_dir, out.id),
+                              fmt::format("{} {}\n", out.wall_s, out.cpu_s));
     else
       out.error = last_line(log_file(o.steps_dir, out.id));
-    note(fmt::format("{} {} in {:.0f} s ({} of {} ended){}", out.id,
-                     out.finished ? "finished" : "FAILED", out.wall_s, ended, pending.size(),
-                     out.finished ? "" : ": " + out.error));
+    note(fmt::format("{} {} in {:.0f} s, {:.0f} s CPU ({} of {} ended){}", out.id,
+                     out.finished ? "finished" : "FAILED", out.wall_s, out.cpu_s, ended,
+                     pending.size(), out.finished ? "" : ": " + out.error));
   }
   return outcomes;
 }

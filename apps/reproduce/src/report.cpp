@@ -106,8 +106,9 @@ std::string report_html(const Report& r) {
       "<p>Specimens at {} mm pixels, shares-convention presets (docs/mixture-model.md). The seed: "
       "E. M. A. Mahmoud, <i>Discrete Element Modeling of Influences of Aggregate Gradation and "
       "Aggregate Properties on Fracture in Asphalt Mixes</i>, PhD thesis, Texas A&amp;M "
-      "University, 2009. Wall time {:.0f} s (the steps' own times add to {:.0f} s).</p>\n",
-      r.pixel_mm, r.wall_s, r.steps_wall_s);
+      "University, 2009. Wall time {:.0f} s (the steps' own times add to {:.0f} s of wall time and "
+      "{:.0f} s of CPU).</p>\n",
+      r.pixel_mm, r.wall_s, r.steps_wall_s, r.steps_cpu_s);
   std::vector<std::vector<std::string>> rows;
   const auto c = counts(r);
   for (Verdict v : all_verdicts) rows.push_back({to_string(v), std::to_string(c.at(to_string(v)))});
@@ -130,10 +131,12 @@ Report build_report(const ReportInput& in) {
     const auto& o = in.outcomes.at(i);
     finished[o.id] = o.finished;
     r.steps_wall_s += o.wall_s;
+    r.steps_cpu_s += o.cpu_s;
     r.steps.push_back({{"id", o.id},
                        {"command", job_command(in.jobs[i], in.plan.data_dir, in.out_dir)},
                        {"finished", o.finished},
-                       {"wall_s", o.wall_s}});
+                       {"wall_s", o.wall_s},
+                       {"cpu_s", o.cpu_s}});
   }
   const StepOutputs steps(in.out_dir / "steps", in.plan.data_dir, finished);
   for (const auto& spec : item_specs()) r.items.push_back(build_item(spec, steps, in));
@@ -143,7 +146,8 @@ Report build_report(const ReportInput& in) {
 nlohmann::json report_json(const Report& r) {
   nlohmann::json j{
       {"pixel_mm", r.pixel_mm}, {"items", nlohmann::json::array()}, {"counts", counts(r)},
-      {"wall_s", r.wall_s},     {"steps_wall_s", r.steps_wall_s},   {"steps", r.steps}};
+      {"wall_s", r.wall_s},     {"steps_wall_s", r.steps_wall_s},   {"steps_cpu_s", r.steps_cpu_s},
+      {"steps", r.steps}};
   for (const auto& item : r.items) j["items"].push_back(to_json(item));
   return j;
 }

@@ -3,7 +3,8 @@
 //
 // Job J runs `PROGRAM J.args... --out STEPS/J.id --json [--quiet]` with OMP_NUM_THREADS=1 (the
 // pool parallelises over jobs, not inside them), stdout into STEPS/J.id.json and stderr into
-// STEPS/J.id.log. A job that exits 0 is marked finished by STEPS/J.id.done (its wall seconds),
+// STEPS/J.id.log. A job that exits 0 is marked finished by STEPS/J.id.done (its wall and CPU
+// seconds),
 // written atomically after its output. With `resume`, finished jobs are skipped; an unfinished
 // sweep continues its database (--resume); any other unfinished job starts again in an emptied
 // folder. Jobs are started in the order given (reproduce_plan sorts them longest first).
@@ -21,8 +22,11 @@ struct JobOutcome {
   bool finished = false;  // exited 0 (now or in an earlier run)
   bool skipped = false;   // finished in an earlier run (resume)
   int exit_code = 0;      // the child's exit code, 128 + signal if killed, -1 if not started
-  double wall_s = 0.0;    // the job's own wall time (from its .done file when skipped)
-  std::string error;      // the last line of its log when it failed
+  double wall_s = 0.0;    // s, the job's own wall time (from its .done file when skipped)
+  /// s, user + system CPU of the job's process and its threads (wait4's rusage): unlike wall_s
+  /// it does not grow when other programs share the cores.
+  double cpu_s = 0.0;
+  std::string error;  // the last line of its log when it failed
 };
 
 struct RunnerOptions {

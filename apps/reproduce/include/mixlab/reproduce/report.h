@@ -3,8 +3,8 @@
 // OUT/report.html (one self-contained page, inline SVG), OUT/report.json and OUT/<item>.csv.
 //
 // report.json: {"pixel_mm", "items": [{"id", "title", "verdict", "reason", ...}], "counts":
-// {verdict: n}, "wall_s" (this invocation), "steps_wall_s" (the steps' own times, summed),
-// "steps": [{"id", "command", "finished", "wall_s"}]}.
+// {verdict: n}, "wall_s" (this invocation), "steps_wall_s" and "steps_cpu_s" (the steps' own wall
+// and CPU times, summed), "steps": [{"id", "command", "finished", "wall_s", "cpu_s"}]}.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,6 +31,7 @@ struct Report {
   nlohmann::json steps = nlohmann::json::array();
   double wall_s = 0.0;
   double steps_wall_s = 0.0;
+  double steps_cpu_s = 0.0;
 };
 
 /// Every item, each from the steps it needs; an item whose steps failed is not_run with the
