@@ -3,6 +3,7 @@
 //
 //   mixlab reproduce --pixel-mm 2 --out out/r            # the quick run
 //   mixlab reproduce --pixel-mm 2 --out out/r --resume   # continue an interrupted one
+//   mpirun -np 2 mixlab reproduce --out out/r            # the steps over MPI ranks
 //
 // The runs are ordinary mixlab commands (apps/reproduce/plan.h) in child processes; the sections
 // and their verdicts are computed from their output folders (apps/reproduce/items.h).
@@ -21,6 +22,7 @@
 #include "mixlab/reproduce/jobs.h"
 #include "mixlab/reproduce/plan.h"
 #include "mixlab/reproduce/report.h"
+#include "mixlab/sweep/mpi.h"
 
 namespace mixlab::apps {
 namespace fs = std::filesystem;
@@ -78,16 +80,57 @@ void check_same_plan(const ReproduceArgs& a, const fs::path& out) {
         "--resume: {} was run at --pixel-mm {}; continue it with that size", out.string(), pixel));
 }
 
+reproduce::RunnerOptions runner_options(const ReproduceArgs& a, const fs::path& out, int rank) {
+  reproduce::RunnerOptions runner;
+  runner.program = own_file();
+  runner.steps_dir = out / "steps";
+  runner.mpi = sweep::launched_under_mpi();
+  runner.rank = rank;
+  // Under mpirun each rank runs one step at a time unless told otherwise (one rank per core).
+  const unsigned all = runner.mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
+  runner.workers = a.threads > 0 ? a.threads : all;
+  runner.resume = a.resume;
+  if (!a.quiet)
+    runner.note = [rank](const std::string& text) {
+      fmt::print(stderr, "reproduce{}: {}\n", rank > 0 ? fmt::format(" (rank {})", rank) : "",
+                 text);
+    };
+  return runner;
+}
+
+// Under mpirun: MPI is started after rank 0's checks and set-up (sweep::launched_rank), so bad
+// input ends every rank before any of them waits in MPI.
+std::vector<reproduce::JobOutcome> run_steps(const std::vector<reproduce::Job>& jobs,
+                                             const reproduce::RunnerOptions& runner) {
+  if (!runner.mpi) return reproduce::run_jobs(jobs, runner);
+  int argc = 0;
+  char** argv = nullptr;
+  sweep::MpiSession session(argc, argv);
+  return reproduce::run_jobs(jobs, runner);
+}
+
 void run_reproduce(const ReproduceArgs& a) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  const bool mpi = sweep::launched_under_mpi();
+  if (mpi && !sweep::mpi_built())
+    throw std::invalid_argument(
+        "reproduce: started by mpirun, but this mixlab was built without MPI (libopenmpi-dev)");
+  if (mpi && a.out.empty())
+    throw std::invalid_argument("reproduce: under mpirun give --out (every rank needs the folder)");
+  const int rank = mpi ? sweep::launched_rank() : 0;
   const fs::path out_path = a.out.empty() ? default_out_dir("reproduce") : fs::path(a.out);
-  check(a, out_path);
-  check_same_plan(a, out_path);
   reproduce::PlanOptions plan;
   plan.pixel_mm = a.pixel_mm;
   plan.data_dir = data_dir();
   plan.inputs_dir = out_path / "inputs";
+  if (rank != 0) {
+    run_steps(selected(reproduce::reproduce_plan(plan), a.steps),
+              runner_options(a, out_path, rank));
+    return;
+  }
+  check(a, out_path);
+  check_same_plan(a, out_path);
   const auto jobs = selected(reproduce::reproduce_plan(plan), a.steps);
   // Checked before any run; a failed run keeps its steps for --resume (appkit/output_folder.h).
   OutputFolder folder(out_path);
@@ -95,14 +138,7 @@ void run_reproduce(const ReproduceArgs& a) {
   const fs::path& out = folder.path();
   write_file_atomic(out / "plan.json", to_json_text({{"pixel_mm", a.pixel_mm}}));
   reproduce::prepare_inputs(plan);
-  reproduce::RunnerOptions runner;
-  runner.program = own_file();
-  runner.steps_dir = out / "steps";
-  runner.workers = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
-  runner.resume = a.resume;
-  if (!a.quiet)
-    runner.note = [](const std::string& text) { fmt::print(stderr, "reproduce: {}\n", text); };
-  const auto outcomes = reproduce::run_jobs(jobs, runner);
+  const auto outcomes = run_steps(jobs, runner_options(a, out, rank));
   reproduce::ReportInput input{plan, jobs, outcomes, out,
                                std::chrono::duration<double>(Clock::now() - start).count()};
   const reproduce::Report report = reproduce::build_report(input);
@@ -126,7 +162,8 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--out", a->out, "output folder (default out/reproduce-<timestamp>)");
   c->add_flag("--resume", a->resume, "continue the run in --out (finished steps are kept)");
-  c->add_option("--threads", a->threads, "steps run at once (0 = hardware threads)")
+  c->add_option("--threads", a->threads,
+                "steps run at once (0 = hardware threads; under mpirun: per rank, 0 = 1)")
       ->capture_default_str();
   c->add_option("--steps", a->steps,
                 "only the steps whose id starts with one of these (comma list, e.g. "

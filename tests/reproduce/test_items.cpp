@@ -146,7 +146,7 @@ TEST_CASE("a report of steps that never ran holds every section, each not_run wi
   in.plan.data_dir = MIXLAB_DATA;
   in.out_dir = out;
   in.jobs = {{"cracks-granite", {"cracks"}, false, 1.0}};
-  in.outcomes = {{"cracks-granite", false, false, 2, 1.0, 1.0, "error: bad"}};
+  in.outcomes = {{"cracks-granite", false, false, 2, 1.0, 1.0, "", "error: bad"}};
   const rp::Report report = rp::build_report(in);
   rp::write_report(report, out);
   const json j = json::parse(std::ifstream(out / "report.json"));

@@ -1,6 +1,6 @@
 // `mixlab reproduce` end to end ([slow]): the quick report with every section, an interrupted run
 // continued with --resume giving the same numbers as an uninterrupted one, and the page rendered
-// by headless Chromium (Debian's chromium package).
+// by headless Chromium (Debian's chromium package); and ([mpi]) three steps under mpirun -np 2.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -102,6 +103,35 @@ TEST_CASE(
   REQUIRE(resumed.exit_code == 0);
   CHECK(numbers(read_json(out / "report.json")) ==
         numbers(read_json(dir.path() / "whole" / "report.json")));
+}
+
+TEST_CASE("under mpirun -np 2 both ranks run steps and the report has the thread pool's numbers",
+          "[reproduce][mpi]") {
+  const std::string mpirun = MIXLAB_MPIEXEC;
+  if (mpirun.empty()) {
+    WARN("MPI test skipped: built without MPI");
+    return;
+  }
+  // Three steps of 0.5-5 s of CPU each: rank 1 has started and asked for a step long before
+  // rank 0's own worker could finish all three.
+  const std::string steps = "--steps predicted-sandstone,predicted-soft_limestone,crush";
+  ScratchDir dir;
+  REQUIRE(run_mixlab("reproduce --out threads --quiet " + steps, dir.path()).exit_code == 0);
+  const std::string command = "cd '" + dir.path().string() + "' && '" + mpirun +
+                              "' -np 2 --allow-run-as-root --oversubscribe '" + MIXLAB_EXE +
+                              "' reproduce --out mpi --quiet --json " + steps +
+                              " >mpi.json 2>mpi.log";
+  const int status = std::system(command.c_str());
+  INFO(mixlab::test::read_file(dir.path() / "mpi.log"));
+  REQUIRE(status == 0);
+  const json report = read_json(dir.path() / "mpi.json");  // only rank 0 prints
+  std::set<std::string> processes;
+  for (const auto& step : report["steps"]) {
+    CHECK(step["finished"].get<bool>());
+    processes.insert(step["process"].get<std::string>());
+  }
+  CHECK(processes.size() == 2);
+  CHECK(numbers(report) == numbers(read_json(dir.path() / "threads" / "report.json")));
 }
 
 TEST_CASE("the report page renders in headless Chromium to a picture that is not blank",

@@ -2,6 +2,7 @@
 // its arguments, writes a JSON document and exits with the code its job asks for.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,8 +18,8 @@ using mixlab::test::read_file;
 namespace {
 
 // A folder with a stand-in program: `prog ID CODE --out DIR --json --quiet [--resume]` appends
-// its arguments to calls.txt, creates DIR, prints {"id": ID} and exits CODE (after a message on
-// stderr when CODE is not 0).
+// its arguments to calls.txt, its OMPI_COMM_WORLD_SIZE and OMP_NUM_THREADS to env.txt, creates DIR,
+// prints {"id": ID} and exits CODE (after a message on stderr when CODE is not 0).
 struct Bench {
   fs::path dir;
   fs::path program;
@@ -30,6 +31,9 @@ struct Bench {
     std::ofstream(program) << "#!/bin/sh\n"
                               "echo \"$*\" >> '"
                            << (dir / "calls.txt").string()
+                           << "'\n"
+                              "echo \"${OMPI_COMM_WORLD_SIZE}:${OMP_NUM_THREADS}\" > '"
+                           << (dir / "env.txt").string()
                            << "'\n"
                               "id=$1; code=$2; shift 2\n"
                               "while [ $# -gt 0 ]; do [ \"$1\" = --out ] && mkdir -p \"$2\"; "
@@ -144,4 +148,18 @@ TEST_CASE(
   CHECK(rp::job_command(j, "/x/data", "/tmp/r") ==
         "mixlab verify --config data/examples/a.toml --note 'two words' --materials "
         "OUT/inputs/m.toml");
+}
+
+TEST_CASE("a step runs on one OpenMP thread and without the MPI launcher's variables",
+          "[reproduce]") {
+  Bench b;
+  // As under mpirun (OMPI_COMM_WORLD_SIZE is what sweep::launched_under_mpi reads), with a
+  // thread count the step must not take.
+  ::setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  ::setenv("OMP_NUM_THREADS", "4", 1);
+  const auto out = rp::run_jobs({{"e", {"e", "0"}, false, 1.0}}, b.options(false));
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  ::unsetenv("OMP_NUM_THREADS");
+  REQUIRE(out.at(0).finished);
+  CHECK(read_file(b.dir / "env.txt") == ":1\n");
 }

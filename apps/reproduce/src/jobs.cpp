@@ -10,12 +10,13 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
-#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "appkit/atomic_file.h"
+#include "mixlab/sweep/mpi.h"
 
 extern char** environ;
 
@@ -25,11 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct Running {
-  std::size_t index = 0;
-  Clock::time_point start;
-};
 
 fs::path done_file(const fs::path& steps, const std::string& id) {
   return steps / (id + ".done");
@@ -57,15 +53,6 @@ void read_times(const fs::path& done, JobOutcome& out) {
 double cpu_seconds(const struct rusage& ru) {
   return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-}
-
-// This process's environment with OMP_NUM_THREADS=1.
-std::vector<std::string> child_environment() {
-  std::vector<std::string> env;
-  for (char** e = environ; *e != nullptr; ++e)
-    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env.emplace_back(*e);
-  env.emplace_back("OMP_NUM_THREADS=1");
-  return env;
 }
 
 std::vector<std::string> child_arguments(const Job& job, const RunnerOptions& o, bool resume) {
@@ -135,60 +122,129 @@ std::string job_command(const Job& job, const fs::path& data_dir, const fs::path
   return text;
 }
 
+namespace {
+
+// The launcher's variables (Open MPI, PMIx, PMI) are not passed on: a step started by an MPI rank
+// is an ordinary program, not a rank of its own (sweep/mpi.h launched_under_mpi).
+bool launcher_variable(const char* entry) {
+  for (const char* prefix : {"OMPI_", "PMIX_", "PMI_"})
+    if (std::strncmp(entry, prefix, std::strlen(prefix)) == 0) return true;
+  return false;
+}
+
+// "host/pid" of this process: which rank ran a step under MPI.
+std::string process_name() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return fmt::format("{}/pid{}", host, ::getpid());
+}
+
+// Starts the job, waits for it, and on exit 0 marks it done. The summary the sweep runner records.
+nlohmann::json run_one(const Job& job, const RunnerOptions& o, const std::vector<std::string>& env,
+                       const std::function<void(const std::string&)>& note) {
+  const fs::path done = done_file(o.steps_dir, job.id);
+  JobOutcome out;
+  out.id = job.id;
+  if (o.resume && fs::exists(done)) {
+    read_times(done, out);
+    return {{"finished", true},   {"skipped", true}, {"exit_code", 0}, {"wall_s", out.wall_s},
+            {"cpu_s", out.cpu_s}, {"process", ""},   {"error", ""}};
+  }
+  fs::remove(done);
+  note(fmt::format("started {}", job.id));
+  const auto start = Clock::now();
+  const pid_t pid = start_job(job, o, env);
+  int status = 0;
+  struct rusage usage {};
+  while (::wait4(pid, &status, 0, &usage) < 0)
+    if (errno != EINTR)
+      throw std::runtime_error(
+          fmt::format("waiting for step {}: {}", job.id, std::strerror(errno)));
+  out.exit_code = exit_code_of(status);
+  out.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  out.cpu_s = cpu_seconds(usage);
+  out.finished = out.exit_code == 0;
+  if (out.finished)
+    apps::write_file_atomic(done, fmt::format("{} {}\n", out.wall_s, out.cpu_s));
+  else
+    out.error = last_line(log_file(o.steps_dir, job.id));
+  note(fmt::format("{} {} in {:.0f} s, {:.0f} s CPU{}", job.id,
+                   out.finished ? "finished" : "FAILED", out.wall_s, out.cpu_s,
+                   out.finished ? "" : ": " + out.error));
+  return {{"finished", out.finished}, {"skipped", false},   {"exit_code", out.exit_code},
+          {"wall_s", out.wall_s},     {"cpu_s", out.cpu_s}, {"process", process_name()},
+          {"error", out.error}};
+}
+
+// This process's environment without the launcher's variables and with OMP_NUM_THREADS=1.
+std::vector<std::string> child_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (!launcher_variable(*e) && std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0)
+      env.emplace_back(*e);
+  env.emplace_back("OMP_NUM_THREADS=1");
+  return env;
+}
+
+JobOutcome outcome_of(const sweep::RunRecord& r, const std::string& id) {
+  JobOutcome out;
+  out.id = id;
+  if (r.status != sweep::RunStatus::finished) {
+    out.exit_code = -1;
+    out.error = r.error.empty() ? std::string("not started") : r.error;
+    return out;
+  }
+  const auto& s = r.summary;
+  out.finished = s.at("finished").get<bool>();
+  out.skipped = s.at("skipped").get<bool>();
+  out.exit_code = s.at("exit_code").get<int>();
+  out.wall_s = s.at("wall_s").get<double>();
+  out.cpu_s = s.at("cpu_s").get<double>();
+  out.process = s.at("process").get<std::string>();
+  out.error = s.at("error").get<std::string>();
+  return out;
+}
+
+}  // namespace
+
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& o) {
   if (o.workers < 1) throw std::invalid_argument("run_jobs: workers must be >= 1");
-  fs::create_directories(o.steps_dir);
-  std::vector<JobOutcome> outcomes(jobs.size());
-  std::vector<std::size_t> pending;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    outcomes[i].id = jobs[i].id;
-    const fs::path done = done_file(o.steps_dir, jobs[i].id);
-    if (o.resume && fs::exists(done)) {
-      outcomes[i].finished = outcomes[i].skipped = true;
-      read_times(done, outcomes[i]);
-    } else {
-      fs::remove(done);
-      pending.push_back(i);
-    }
-  }
-  auto note = [&](const std::string& text) {
+  const std::vector<std::string> env = child_environment();
+  std::mutex note_mutex;
+  const std::function<void(const std::string&)> note = [&](const std::string& text) {
+    const std::lock_guard lock(note_mutex);
     if (o.note) o.note(text);
   };
-  const std::vector<std::string> env = child_environment();
-  std::map<pid_t, Running> running;
-  std::size_t next = 0, ended = 0;
-  while (ended < pending.size()) {
-    while (running.size() < o.workers && next < pending.size()) {
-      const std::size_t i = pending[next++];
-      running[start_job(jobs[i], o, env)] = {i, Clock::now()};
-      note(fmt::format("started {} ({} of {})", jobs[i].id, next, pending.size()));
-    }
-    int status = 0;
-    struct rusage usage {};
-    const pid_t pid = ::wait4(-1, &status, 0, &usage);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(fmt::format("waiting for a step: {}", std::strerror(errno)));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const Running r = it->second;
-    running.erase(it);
-    ++ended;
-    JobOutcome& out = outcomes[r.index];
-    out.exit_code = exit_code_of(status);
-    out.wall_s = std::chrono::duration<double>(Clock::now() - r.start).count();
-    out.cpu_s = cpu_seconds(usage);
-    out.finished = out.exit_code == 0;
-    if (out.finished)
-      apps::write_file_atomic(done_file(o.steps_dir, out.id),
-                              fmt::format("{} {}\n", out.wall_s, out.cpu_s));
-    else
-      out.error = last_line(log_file(o.steps_dir, out.id));
-    note(fmt::format("{} {} in {:.0f} s, {:.0f} s CPU ({} of {} ended){}", out.id,
-                     out.finished ? "finished" : "FAILED", out.wall_s, out.cpu_s, ended,
-                     pending.size(), out.finished ? "" : ": " + out.error));
+  // Every rank holds the whole plan (the same sweep id); a step finished in an earlier run is
+  // recognised by its .done file where it is handed out.
+  std::vector<nlohmann::json> configs;
+  for (const Job& j : jobs) configs.push_back({{"step", j.id}});
+  const sweep::Sweep plan("reproduce", configs);
+  const sweep::RunFunction run = [&](const nlohmann::json& config, const sweep::RunContext& c) {
+    (void)config;
+    return run_one(jobs.at(c.job_index), o, env, note);
+  };
+  const fs::path dispatch = o.steps_dir / "dispatch.db";
+  const fs::path run_root = o.steps_dir / "dispatch-runs";
+  sweep::RunnerOptions so;
+  so.database = dispatch;
+  so.run_root = run_root;
+  so.threads = o.workers;
+  const bool coordinator = !o.mpi || o.rank == 0;
+  if (coordinator) {
+    fs::create_directories(o.steps_dir);
+    // With its write-ahead log and index: a log left by a killed run must not replay into the
+    // new database.
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      fs::remove(dispatch.string() + suffix);
   }
+  const sweep::SweepResult result =
+      o.mpi ? sweep::run_sweep_mpi(plan, run, so) : sweep::run_sweep(plan, run, so);
+  if (!result.coordinator) return {};
+  fs::remove_all(run_root);
+  std::vector<JobOutcome> outcomes;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    outcomes.push_back(outcome_of(result.runs.at(i), jobs[i].id));
   return outcomes;
 }
 

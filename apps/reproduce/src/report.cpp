@@ -136,7 +136,8 @@ Report build_report(const ReportInput& in) {
                        {"command", job_command(in.jobs[i], in.plan.data_dir, in.out_dir)},
                        {"finished", o.finished},
                        {"wall_s", o.wall_s},
-                       {"cpu_s", o.cpu_s}});
+                       {"cpu_s", o.cpu_s},
+                       {"process", o.process}});
   }
   const StepOutputs steps(in.out_dir / "steps", in.plan.data_dir, finished);
   for (const auto& spec : item_specs()) r.items.push_back(build_item(spec, steps, in));

@@ -1,13 +1,18 @@
 #pragma once
-// Runs the jobs of a plan (plan.h) as child processes of the mixlab program, `workers` at a time.
+// Runs the jobs of a plan (plan.h) as child processes of the mixlab program.
 //
 // Job J runs `PROGRAM J.args... --out STEPS/J.id --json [--quiet]` with OMP_NUM_THREADS=1 (the
 // pool parallelises over jobs, not inside them), stdout into STEPS/J.id.json and stderr into
 // STEPS/J.id.log. A job that exits 0 is marked finished by STEPS/J.id.done (its wall and CPU
-// seconds),
-// written atomically after its output. With `resume`, finished jobs are skipped; an unfinished
-// sweep continues its database (--resume); any other unfinished job starts again in an emptied
-// folder. Jobs are started in the order given (reproduce_plan sorts them longest first).
+// seconds), written atomically after its output. With `resume`, finished jobs are skipped; an
+// unfinished sweep continues its database (--resume); any other unfinished job starts again in an
+// emptied folder.
+//
+// The jobs are handed out by the sweep runner (mixlab/sweep/runner.h, mpi.h) in the order given
+// (reproduce_plan sorts them longest first): to `workers` threads, each waiting for its child, or
+// over the ranks of MPI_COMM_WORLD. Its database STEPS/dispatch.db is this invocation's record of
+// which worker ran each step and when (made afresh by each invocation; the .done files are what a
+// resume reads). The children do not inherit the MPI launcher's variables.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -26,7 +31,8 @@ struct JobOutcome {
   /// s, user + system CPU of the job's process and its threads (wait4's rusage): unlike wall_s
   /// it does not grow when other programs share the cores.
   double cpu_s = 0.0;
-  std::string error;  // the last line of its log when it failed
+  std::string process;  // "host/pid" that started it (under MPI: its rank); "" when skipped
+  std::string error;    // the last line of its log when it failed
 };
 
 struct RunnerOptions {
@@ -34,12 +40,20 @@ struct RunnerOptions {
   std::filesystem::path steps_dir;  // OUT/steps
   unsigned workers = 2;             // >= 1
   bool resume = false;
-  /// Called on each start and end with a one-line message (progress); may be empty.
+  /// Hand the jobs out over the ranks of MPI_COMM_WORLD (the caller holds a sweep::MpiSession and
+  /// every rank calls run_jobs with the same jobs); `workers` is then rank 0's own number of
+  /// jobs at once, and `rank` this process's rank.
+  bool mpi = false;
+  int rank = 0;
+  /// Called on each start and end with a one-line message (progress), from one thread at a
+  /// time; may be empty.
   std::function<void(const std::string&)> note;
 };
 
-/// Runs every job; returns one outcome per job in the order of `jobs`. Throws std::runtime_error
-/// when a child cannot be started or waited for (not when a child fails: its outcome says so).
+/// Runs every job; returns one outcome per job in the order of `jobs` (on MPI ranks other than 0:
+/// none). A job that fails, or whose child cannot be started, has an outcome that says so
+/// (exit_code -1 when it never ran). Throws sweep::SweepInputError or std::runtime_error when
+/// the runner itself cannot work (the dispatch database, MPI).
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptions& options);
 
 /// The command line of a job for the report: program name "mixlab", paths inside `data_dir`

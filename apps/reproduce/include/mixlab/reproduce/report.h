@@ -4,7 +4,8 @@
 //
 // report.json: {"pixel_mm", "items": [{"id", "title", "verdict", "reason", ...}], "counts":
 // {verdict: n}, "wall_s" (this invocation), "steps_wall_s" and "steps_cpu_s" (the steps' own wall
-// and CPU times, summed), "steps": [{"id", "command", "finished", "wall_s", "cpu_s"}]}.
+// and CPU times, summed), "steps": [{"id", "command", "finished", "wall_s", "cpu_s", "process"}]}:
+// "process" is the host/pid that ran the step ("" when an earlier run did).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -28,6 +28,12 @@ bool mpi_built();
 /// program can choose the MPI runner without a flag.
 bool launched_under_mpi();
 
+/// This process's rank as the launcher set it (OMPI_COMM_WORLD_RANK, PMIX_RANK or PMI_RANK), 0
+/// when not launched under MPI. Known before MPI starts, so rank 0 can do set-up work (checks,
+/// files) that the other ranks skip, and a failure there ends the job before any rank waits in
+/// MPI.
+int launched_rank();
+
 /// Initialises MPI (MPI_Init_thread, FUNNELED) for its lifetime and finalises it on destruction.
 /// Throws SweepInputError when built without MPI, std::runtime_error when MPI cannot start.
 class MpiSession {
