@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "appkit/atomic_file.h"
+#include "appkit/csv_text.h"
 #include "appkit/run_info.h"
 #include "commands.h"
 #include "mixlab/stats/fit_report.h"
@@ -58,8 +59,9 @@ nlohmann::json time_in_process(std::size_t n, int repeats, std::uint64_t seed) {
 
 nlohmann::json time_process(int repeats, std::uint64_t seed) {
   const auto data = sample(112, seed);
-  std::string csv = "strength_N\n";
-  for (double v : data) csv += fmt::format("{:.17g}\n", v);
+  CsvWriter table({"strength_N"});
+  for (double v : data) table.cells(csv_number(v, 17));
+  const std::string csv = table.text();
   const auto dir =
       std::filesystem::temp_directory_path() / fmt::format("mixlab-bench-fit-{}", ::getpid());
   const auto file = dir / "strength.csv";

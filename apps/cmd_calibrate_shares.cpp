@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "appkit/atomic_file.h"
+#include "appkit/csv_text.h"
 #include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/run_info.h"
@@ -233,20 +234,20 @@ void print_table(std::FILE* f, const lab::SharesCalibration& c, const lab::Share
 }
 
 std::string csv_text(const lab::SharesCalibration& c) {
-  std::string s =
-      "k,r,status,MM_bond_normal_N,idt_strength_kPa,MM_pct,AM_pct,AA_pct,MM_broken,AM_broken,"
-      "AA_broken,rms_points,chosen\n";
+  CsvWriter out({"k", "r", "status", "MM_bond_normal_N", "idt_strength_kPa", "MM_pct", "AM_pct",
+                 "AA_pct", "MM_broken", "AM_broken", "AA_broken", "rms_points", "chosen"});
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const lab::SharesPoint& p = c.points[i];
-    s += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{}\n",
-                     p.aggregate_multiple, p.interface_ratio, lab::to_string(p.calibration.status),
-                     bond(p, dem::ContactType::matrix_matrix).bond_normal,
-                     p.calibration.strength * 1e-3, p.shares.matrix, p.shares.interface,
-                     p.shares.aggregate, p.broken[1], p.broken[2], p.broken[0],
-                     std::isfinite(p.rms) ? fmt::format("{:.17g}", p.rms) : std::string(),
-                     c.chosen && *c.chosen == i ? 1 : 0);
+    out.cells(csv_exact(p.aggregate_multiple), csv_exact(p.interface_ratio),
+              std::string(lab::to_string(p.calibration.status)),
+              csv_number(bond(p, dem::ContactType::matrix_matrix).bond_normal, 17),
+              csv_number(p.calibration.strength * 1e-3, 17), csv_number(p.shares.matrix, 17),
+              csv_number(p.shares.interface, 17), csv_number(p.shares.aggregate, 17), p.broken[1],
+              p.broken[2], p.broken[0],
+              std::isfinite(p.rms) ? csv_number(p.rms, 17) : std::string(),
+              c.chosen && *c.chosen == i ? 1 : 0);
   }
-  return s;
+  return out.text();
 }
 
 // The options that change the result, as `calibrate shares` takes them (the preset's header).

@@ -22,6 +22,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/csv_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
@@ -92,12 +93,11 @@ json grain_summary_json(const std::vector<sp::GrainSize>& grains) {
 }
 
 std::string disks_csv(const sp::Raster& raster) {
-  std::string text = "x_m,y_m,radius_m,phase,grain\n";
-  for (const auto& disk : sp::disk_seeds(raster)) {
-    text += fmt::format("{:.9g},{:.9g},{:.9g},{},{}\n", disk.x_m, disk.y_m, disk.radius_m,
-                        sp::to_string(disk.phase), disk.grain);
-  }
-  return text;
+  CsvWriter out({"x_m", "y_m", "radius_m", "phase", "grain"});
+  for (const auto& disk : sp::disk_seeds(raster))
+    out.cells(csv_number(disk.x_m, 9), csv_number(disk.y_m, 9), csv_number(disk.radius_m, 9),
+              std::string(sp::to_string(disk.phase)), disk.grain);
+  return out.text();
 }
 
 Figure gradation_figure(const std::vector<sp::SieveRow>& rows, const std::string& title) {

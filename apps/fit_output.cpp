@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "appkit/csv_text.h"
 #include "appkit/plot.h"
 
 namespace mixlab::apps {
@@ -187,15 +188,15 @@ std::string fit_report_table(const stats::FitReport& report, const std::string& 
 }
 
 std::string chi_square_cells_csv(const stats::FitReport& report) {
-  std::string out = "distribution,cell,lower,upper,observed,expected\n";
+  CsvWriter out({"distribution", "cell", "lower", "upper", "observed", "expected"});
   for (const auto& f : report.fits) {
     int k = 1;
     for (const auto& c : f.chi_square.cells)
-      out += fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n",
-                         stats::to_string(f.fit.distribution.family()), k++, c.lower, c.upper,
-                         c.observed, c.expected);
+      out.cells(std::string(stats::to_string(f.fit.distribution.family())), k++,
+                csv_number(c.lower, 17), csv_number(c.upper, 17), csv_number(c.observed, 17),
+                csv_number(c.expected, 17));
   }
-  return out;
+  return out.text();
 }
 
 std::vector<std::string> write_fit_figures(const stats::FitReport& report,

@@ -3,6 +3,7 @@ mixlab_add_test(test_cli
   SOURCES
     cli_runner.cpp
     test_csv_column.cpp
+    test_csv_writer.cpp
     test_atomic_file.cpp
     test_fit_cli.cpp
     test_plot.cpp

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include <fmt/core.h>
 
 #include "appkit/csv_column.h"
+#include "appkit/csv_text.h"
 #include "mixlab/dem/lab/protocol.h"
 #include "mixlab/dem/lab/specimen_model.h"
 #include "mixlab/dem/materials.h"
@@ -129,16 +131,18 @@ struct Verification {
   dem::Materials mats;
   lab::SpecimenModelOptions mo;
   lab::LabOptions lo;
-  std::string curve_csv = "run,step,displacement_mm,load_N\n";
-  std::string forces_csv = "stage,max_force_N,normalised,fn_N,fs_N,x_mm,y_mm,nx,ny,same_grain\n";
-  std::string strengths_csv = "source,strength_N\n";
-  std::string breakage_csv = "step,displacement_mm,load_N,fbar_N,broken_AA,broken_fraction\n";
-  std::string analytic_csv;
+  apps::CsvWriter curve_csv{{"run", "step", "displacement_mm", "load_N"}};
+  apps::CsvWriter forces_csv{{"stage", "max_force_N", "normalised", "fn_N", "fs_N", "x_mm", "y_mm",
+                              "nx", "ny", "same_grain"}};
+  apps::CsvWriter strengths_csv{{"source", "strength_N"}};
+  apps::CsvWriter breakage_csv{
+      {"step", "displacement_mm", "load_N", "fbar_N", "broken_AA", "broken_fraction"}};
+  std::optional<apps::CsvWriter> analytic_csv;
 
   // step 1: the AA contact forces at the load stages of the unbreakable run
   std::vector<double> forces;
   std::vector<std::string> labels;
-  std::vector<std::string> force_details;  // fn, fs, contact point, normal, same grain
+  std::vector<std::vector<std::string>> force_details;  // fn, fs, contact point, normal, same grain
   // step 2
   std::vector<double> normalised;
   std::optional<prob::ForceFitResult> fits[2];
@@ -233,8 +237,8 @@ void Verification::unbreakable_run() {
   const lab::LabResult r1 = lab::run_lab_test(unbreakable, lab::LabTest::idt, size_m, size_m, lo);
 
   for (const auto& p : r1.curve)
-    curve_csv +=
-        fmt::format("unbreakable,{},{:.9g},{:.9g}\n", p.step, p.displacement * 1e3, p.load);
+    curve_csv.cells("unbreakable", p.step, apps::csv_number(p.displacement * 1e3, 9),
+                    apps::csv_number(p.load, 9));
   collect_stage_forces(r1);
   if (forces.size() < 10)
     throw std::runtime_error(fmt::format(
@@ -254,9 +258,11 @@ void Verification::collect_stage_forces(const lab::LabResult& r1) {
         forces.push_back(c.max_force);
         labels.emplace_back(lab::to_string(s.stage));
         const bool same_grain = s.snapshot.disks[c.i].grain == s.snapshot.disks[c.j].grain;
-        force_details.push_back(fmt::format("{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{}", c.fn,
-                                            c.fs, c.point.x * 1e3, c.point.y * 1e3, c.normal.x,
-                                            c.normal.y, same_grain ? 1 : 0));
+        force_details.push_back({apps::csv_number(c.fn, 9), apps::csv_number(c.fs, 9),
+                                 apps::csv_number(c.point.x * 1e3, 6),
+                                 apps::csv_number(c.point.y * 1e3, 6),
+                                 apps::csv_number(c.normal.x, 6), apps::csv_number(c.normal.y, 6),
+                                 same_grain ? "1" : "0"});
         sum += c.max_force;
         ++n;
       }
@@ -285,9 +291,12 @@ void Verification::collect_stage_forces(const lab::LabResult& r1) {
 void Verification::fit_forces() {
   report({"fit"});
   normalised = prob::normalize_by_stage_mean(forces, labels);
-  for (std::size_t i = 0; i < forces.size(); ++i)
-    forces_csv +=
-        fmt::format("{},{:.9g},{:.9g},{}\n", labels[i], forces[i], normalised[i], force_details[i]);
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    std::vector<std::string> row{labels[i], apps::csv_number(forces[i], 9),
+                                 apps::csv_number(normalised[i], 9)};
+    row.insert(row.end(), force_details[i].begin(), force_details[i].end());
+    forces_csv.row(row);
+  }
   prob::ForceFitOptions fo;
   fo.bins = config.analysis.force_bins;
   fo.fit_quantile = config.analysis.force_fit_quantile;
@@ -419,7 +428,7 @@ void Verification::lab_strength(double h_factor) {
               {"ks", num(f.edf.ks)},
               {"ad", num(f.edf.ad)}};
   const char* source = h_factor == 1.0 ? "lab" : "lab_converted";  // x h_factor above
-  for (double v : data.values) strengths_csv += fmt::format("{},{:.9g}\n", source, v);
+  for (double v : data.values) strengths_csv.cells(source, apps::csv_number(v, 9));
 }
 
 // ---- 4. breakable run ----------------------------------------------------------------------
@@ -439,7 +448,7 @@ void Verification::draw_strengths(dem::Model& breakable) {
     b.s_strength = phi;
     drawn.push_back(phi);
   }
-  for (double v : drawn) strengths_csv += fmt::format("drawn,{:.9g}\n", v);
+  for (double v : drawn) strengths_csv.cells("drawn", apps::csv_number(v, 9));
   double drawn_mean = 0.0;
   for (double v : drawn) drawn_mean += v;
   if (!drawn.empty()) drawn_mean /= static_cast<double>(drawn.size());
@@ -489,7 +498,8 @@ void Verification::breakable_run() {
   while (sim.step_count() < config.loading.max_steps) {
     sim.step(std::min(every, config.loading.max_steps - sim.step_count()));
     const BreakRecord r = record();
-    curve_csv += fmt::format("breakable,{},{:.9g},{:.9g}\n", r.step, r.displacement * 1e3, r.load);
+    curve_csv.cells("breakable", r.step, apps::csv_number(r.displacement * 1e3, 9),
+                    apps::csv_number(r.load, 9));
     peak = std::max(peak, r.load);
     VerifyProgress v{"breakable"};
     v.step = r.step, v.load_n = r.load, v.peak_n = peak, v.broken_fraction = r.fraction;
@@ -506,8 +516,9 @@ void Verification::breakable_run() {
     }
   }
   for (const auto& r : records)
-    breakage_csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{},{:.9g}\n", r.step, r.displacement * 1e3,
-                                r.load, r.fbar, r.broken, r.fraction);
+    breakage_csv.cells(r.step, apps::csv_number(r.displacement * 1e3, 9),
+                       apps::csv_number(r.load, 9), apps::csv_number(r.fbar, 9), r.broken,
+                       apps::csv_number(r.fraction, 9));
   doc["breakable_run"] = {{"initial_AA_bonds", initial_aa},
                           {"MM_AM_strength_factor", config.loading.unbreakable_factor},
                           {"records", records.size()},
@@ -558,17 +569,19 @@ void Verification::analytic() {
     cm.force_convention = prob::ForcePdfConvention::normalized;
     p_norm.emplace(cm);
   }
-  analytic_csv = std::string("fbar_N,dem_broken_fraction,P_empirical") +
-                 (g_fit ? ",P_as_given,P_normalized" : "") + "\n";
+  std::vector<std::string> header{"fbar_N", "dem_broken_fraction", "P_empirical"};
+  if (g_fit) header.insert(header.end(), {"P_as_given", "P_normalized"});
+  analytic_csv.emplace(header);
   for (std::size_t i = 0; i < fb.size(); ++i) {
     a_emp.push_back(p_empirical(fb[i]));
-    analytic_csv += fmt::format("{:.9g},{:.9g},{:.9g}", fb[i], dem_frac[i], a_emp[i]);
+    std::vector<std::string> row{apps::csv_number(fb[i], 9), apps::csv_number(dem_frac[i], 9),
+                                 apps::csv_number(a_emp[i], 9)};
     if (g_fit) {
       a_given.push_back(p_given->probability(fb[i]).probability);
       a_norm.push_back(p_norm->probability(fb[i]).probability);
-      analytic_csv += fmt::format(",{:.9g},{:.9g}", a_given[i], a_norm[i]);
+      row.insert(row.end(), {apps::csv_number(a_given[i], 9), apps::csv_number(a_norm[i], 9)});
     }
-    analytic_csv += "\n";
+    analytic_csv->row(row);
   }
   doc["analytic"] = {
       {"force_pdf", g_fit ? std::string(prob::to_string(g_fit->method)) + " fit of step 2"
@@ -646,11 +659,11 @@ VerifyData run_verification(const VerifyConfig& config,
   v.doc["run_s"] = seconds_since(t_start);
 
   VerifyData& out = v.out;
-  out.load_curve_csv = std::move(v.curve_csv);
-  out.forces_csv = std::move(v.forces_csv);
-  out.breakage_csv = std::move(v.breakage_csv);
-  out.analytic_csv = std::move(v.analytic_csv);
-  out.strengths_csv = std::move(v.strengths_csv);
+  out.load_curve_csv = v.curve_csv.text();
+  out.forces_csv = v.forces_csv.text();
+  out.breakage_csv = v.breakage_csv.text();
+  out.analytic_csv = v.analytic_csv->text();
+  out.strengths_csv = v.strengths_csv.text();
   return std::move(out);
 }
 
