@@ -62,6 +62,15 @@ struct ContactForce {
   double fx, fy, fs;  // force on j (the disk, for wall contacts) and the signed shear force
 };
 
+// The disks binned in a grid of square cells of side `cell` (m) from (x0, y0), ncx by ncy, row
+// major: the disks of cell c are cell_disks[cell_start[c] .. cell_start[c + 1]), in disk order,
+// and disk k is in cell disk_cell[k].
+struct CellGrid {
+  double x0, y0, cell;
+  std::size_t ncx, ncy;
+  std::vector<std::uint32_t> cell_start, cell_disks, disk_cell;
+};
+
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
@@ -173,8 +182,28 @@ struct Simulation::State {
   std::array<std::size_t, contact_type_count> initial_bonds{};
 
   void setup();
+  // The steps of setup(), in order (see there).
+  void apply_options();
+  void order_disks(double cell);
+  void load_disks();
+  void load_laws();
+  void load_bonds();
+  // Per disk, the translational (N/m) and rotational (N m) stiffness of its touching or bonded
+  // contacts (time_step.h).
+  void contact_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
+  // kmax_type: N/m, the stiffest contact type's larger spring (a disk without contacts gets one).
+  void set_time_step(double kmax_type);
+  void scale_density(const std::vector<double>& kt, const std::vector<double>& kr,
+                     double kmax_type);
+  void set_initial_energies(double kmax_type, double rmax);  // rmax: m, largest radius
   void advance(std::size_t count, bool measure_last);
   void build_neighbours();
+  // The steps of build_neighbours(), in order.
+  CellGrid bin_disks() const;
+  std::vector<std::uint64_t> candidate_keys(const CellGrid& grid) const;
+  void merge_contacts(const std::vector<std::uint64_t>& keys);
+  void index_adjacency();
+  void update_wall_contacts();
   void contact_forces();  // inside a parallel region
   void index_contacts();  // after a neighbour build: row_off, in_off, in_adj, move bound
   void wall_contact_forces();
@@ -191,45 +220,73 @@ struct Simulation::State {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Set-up
+// Set-up: options, the internal disk order, disks, laws and bonds, the first neighbour build,
+// the time step (and density scaling) and the initial energies, in that order.
+
+namespace {
+
+[[noreturn]] void bad_input(const std::string& what) {
+  throw DemInputError("Simulation: " + what);
+}
+
+// The smallest and largest disk radius (m); +inf and 0 without disks.
+std::pair<double, double> radius_range(const std::vector<Disk>& disks) {
+  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  for (const Disk& d : disks) {
+    rmin = std::min(rmin, d.radius);
+    rmax = std::max(rmax, d.radius);
+  }
+  return {rmin, rmax};
+}
+
+}  // namespace
 
 void Simulation::State::setup() {
   model.validate();
-  const auto bad = [](const std::string& what) { throw DemInputError("Simulation: " + what); };
+  apply_options();
+  const auto [rmin, rmax] = radius_range(model.disks);
+  skin = opt.skin > 0.0 ? opt.skin : 0.2 * rmin;
+  order_disks(2.0 * rmax + skin);
+  load_disks();
+  load_laws();
+  load_bonds();
+  build_neighbours();
+  double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
+  for (const LawParams& p : params) kmax_type = std::max({kmax_type, p.normal.kn, p.shear.ks});
+  set_time_step(kmax_type);
+  set_initial_energies(kmax_type, rmax);
+}
+
+void Simulation::State::apply_options() {
   if (!(opt.damping >= 0.0 && opt.damping < 1.0))
-    bad(detail::format("options.damping is {}, but must be in [0, 1)", opt.damping));
+    bad_input(detail::format("options.damping is {}, but must be in [0, 1)", opt.damping));
   if (!(opt.safety > 0.0 && opt.safety <= 1.0))
-    bad(detail::format("options.safety is {}, but must be in (0, 1]", opt.safety));
+    bad_input(detail::format("options.safety is {}, but must be in (0, 1]", opt.safety));
   if (!(opt.time_step >= 0.0) || !std::isfinite(opt.time_step))
-    bad(detail::format("options.time_step is {} s, but must be >= 0", opt.time_step));
+    bad_input(detail::format("options.time_step is {} s, but must be >= 0", opt.time_step));
   if (opt.density_scaling && !(opt.time_step > 0.0))
-    bad("options.density_scaling needs options.time_step > 0");
+    bad_input("options.density_scaling needs options.time_step > 0");
   if (!(opt.skin >= 0.0) || !std::isfinite(opt.skin))
-    bad(detail::format("options.skin is {} m, but must be >= 0", opt.skin));
-  if (opt.threads < 0) bad(detail::format("options.threads is {}, but must be >= 0", opt.threads));
-  if (opt.check_every == 0) bad("options.check_every is 0, but must be >= 1");
+    bad_input(detail::format("options.skin is {} m, but must be >= 0", opt.skin));
+  if (opt.threads < 0)
+    bad_input(detail::format("options.threads is {}, but must be >= 0", opt.threads));
+  if (opt.check_every == 0) bad_input("options.check_every is 0, but must be >= 1");
   threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
 #if defined(__SSE2__)
   simd = simd_level(opt.simd);
 #endif
-
   n = model.disks.size();
   parallel = n >= opt.min_parallel_disks;
-  if (n >= (1u << 31)) bad("too many disks for 32-bit indices");
-  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
-  for (const Disk& d : model.disks) {
-    rmin = std::min(rmin, d.radius);
-    rmax = std::max(rmax, d.radius);
-  }
-  skin = opt.skin > 0.0 ? opt.skin : 0.2 * rmin;
+  if (n >= (1u << 31)) bad_input("too many disks for 32-bit indices");
+}
 
+void Simulation::State::order_disks(double cell) {
   // Internal order: by cell (row-major) then by y, x; ties (coincident disks) by model index.
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
   for (const Disk& d : model.disks) {
     x0 = std::min(x0, d.position.x);
     y0 = std::min(y0, d.position.y);
   }
-  const double cell = 2.0 * rmax + skin;
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   auto cell_of = [&](const Disk& d) {
@@ -249,7 +306,9 @@ void Simulation::State::setup() {
   to_model = order;
   to_internal.assign(n, 0);
   for (std::uint32_t k = 0; k < n; ++k) to_internal[order[k]] = k;
+}
 
+void Simulation::State::load_disks() {
   ds.assign(n, DiskState{});
   theta.assign(n, 0.0), m.resize(n), inertia.resize(n);
   fixity.resize(n), phase.resize(n);
@@ -266,7 +325,9 @@ void Simulation::State::setup() {
     phase[k] = static_cast<std::uint8_t>(d.phase);
     if (d.fixity == Fixity::prescribed) prescribed.push_back(k);
   }
+}
 
+void Simulation::State::load_laws() {
   for (ContactType t : all_contact_types) {
     const ContactParams& p = model.contacts[t];
     params[static_cast<std::size_t>(t)] = LawParams{{p.kn}, {p.ks, p.friction}};
@@ -289,7 +350,9 @@ void Simulation::State::setup() {
       wall_params[wi][static_cast<std::size_t>(p)] = lp;
     }
   }
+}
 
+void Simulation::State::load_bonds() {
   // Bonds become the initial contact list (sorted), merged into the first neighbour build.
   std::vector<std::pair<std::uint64_t, std::size_t>> bond_keys;
   for (std::size_t b = 0; b < model.bonds.size(); ++b) {
@@ -313,10 +376,10 @@ void Simulation::State::setup() {
     cforce.push_back({0.0, 0.0, 0.0});
     ++initial_bonds[static_cast<std::size_t>(t)];
   }
-  build_neighbours();
+}
 
-  // Stable time step from the contacts present at set-up (touching or bonded).
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+void Simulation::State::contact_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
+  kt.assign(n, 0.0), kr.assign(n, 0.0);
   for (std::size_t c = 0; c < ci.size(); ++c) {
     if (!((cflags[c] & bonded_bit) || cov[c] > 0.0)) continue;
     const LawParams& p = params[ctype[c]];
@@ -332,8 +395,12 @@ void Simulation::State::setup() {
     kt[k] += std::max(p.normal.kn, p.shear.ks);
     kr[k] += p.shear.ks * ds[k].r * ds[k].r;
   }
-  double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
-  for (const LawParams& p : params) kmax_type = std::max({kmax_type, p.normal.kn, p.shear.ks});
+}
+
+void Simulation::State::set_time_step(double kmax_type) {
+  // Stable time step from the contacts present at set-up (touching or bonded).
+  std::vector<double> kt, kr;
+  contact_stiffness(kt, kr);
   std::vector<double> disk_steps;
   disk_steps.reserve(n);
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -348,36 +415,42 @@ void Simulation::State::setup() {
     dt = opt.time_step;
   } else {
     if (!std::isfinite(crit))
-      bad("cannot estimate a stable time step (no free disk with a stiffness); give "
+      bad_input(
+          "cannot estimate a stable time step (no free disk with a stiffness); give "
           "options.time_step");
     dt = opt.safety * crit;
   }
-  if (opt.density_scaling) {
-    // m' such that safety*sqrt(m'/k) = dt; the inertia rotational_inertia_margin times the one
-    // that would make the rotational step equal dt. Why the margin: a shear spring moves the
-    // contact point through both translation and rotation (v_t + r w), so with I' = sum(ks r^2)
-    // (dt/safety)^2 the coupled mode is twice as stiff as either estimate, and local damping, which
-    // opposes the sign of v(n-1/2), makes a mode that reverses every step (1 + alpha) times
-    // stiffer. Gershgorin's bound on the mass-normalised stiffness of a disk with equal kn and ks
-    // is (1 + sqrt 2 + 2/sqrt(margin)) (safety/dt)^2, so margin 4 keeps omega^2 dt^2 (1 + alpha)
-    // below the leapfrog limit 4 for alpha <= 0.8 at safety 0.8 (without it a two-bond aggregate
-    // disk of a 2.5 mm IDT grew 1.19x per step). Static results do not depend on the inertia.
-    constexpr double rotational_inertia_margin = 4.0;
-    const double s = (dt / opt.safety) * (dt / opt.safety);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
-      double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
-      double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
-      m[k] = ktk * s;
-      inertia[k] = std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
-    }
-  }
+  if (opt.density_scaling) scale_density(kt, kr, kmax_type);
   for (std::uint32_t k = 0; k < n; ++k) {
     const bool free = fixity[k] == static_cast<std::uint8_t>(Fixity::free);
     ds[k].inv_m = free ? 1.0 / m[k] : 0.0;
     ds[k].inv_i = free ? 1.0 / inertia[k] : 0.0;
   }
+}
 
+void Simulation::State::scale_density(const std::vector<double>& kt, const std::vector<double>& kr,
+                                      double kmax_type) {
+  // m' such that safety*sqrt(m'/k) = dt; the inertia rotational_inertia_margin times the one
+  // that would make the rotational step equal dt. Why the margin: a shear spring moves the
+  // contact point through both translation and rotation (v_t + r w), so with I' = sum(ks r^2)
+  // (dt/safety)^2 the coupled mode is twice as stiff as either estimate, and local damping, which
+  // opposes the sign of v(n-1/2), makes a mode that reverses every step (1 + alpha) times
+  // stiffer. Gershgorin's bound on the mass-normalised stiffness of a disk with equal kn and ks
+  // is (1 + sqrt 2 + 2/sqrt(margin)) (safety/dt)^2, so margin 4 keeps omega^2 dt^2 (1 + alpha)
+  // below the leapfrog limit 4 for alpha <= 0.8 at safety 0.8 (without it a two-bond aggregate
+  // disk of a 2.5 mm IDT grew 1.19x per step). Static results do not depend on the inertia.
+  constexpr double rotational_inertia_margin = 4.0;
+  const double s = (dt / opt.safety) * (dt / opt.safety);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
+    double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
+    double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
+    m[k] = ktk * s;
+    inertia[k] = std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
+  }
+}
+
+void Simulation::State::set_initial_energies(double kmax_type, double rmax) {
   // Initial energy: kinetic of free disks plus what the initial overlaps store.
   double e0 = 0.0;
   for (std::uint32_t k = 0; k < n; ++k)
@@ -425,6 +498,19 @@ Vec2 Simulation::State::wall_closest(std::size_t wi, double px, double py) const
 }
 
 void Simulation::State::build_neighbours() {
+  merge_contacts(candidate_keys(bin_disks()));
+  index_adjacency();
+  update_wall_contacts();
+  xb.resize(n), yb.resize(n);
+  for (std::size_t k = 0; k < n; ++k) xb[k] = ds[k].x, yb[k] = ds[k].y;
+  wall_disp_build = wall_disp;
+  ++builds;
+  rebuild_due = false;
+}
+
+// The disks binned in cells of side 2 r_max + skin. Throws DemInstabilityError when a position is
+// not finite or the disks spread over far more cells than there are disks (the model exploded).
+CellGrid Simulation::State::bin_disks() const {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0, rmax = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     x0 = std::min(x0, ds[k].x), x1 = std::max(x1, ds[k].x);
@@ -441,36 +527,40 @@ void Simulation::State::build_neighbours() {
     throw DemInstabilityError(detail::format(
         "Simulation: the disks spread over {} x {} cells at step {}; the model has exploded", ncx,
         ncy, steps));
-  std::vector<std::uint32_t> cell_start(ncx * ncy + 1, 0), cell_disks(n), disk_cell(n);
+  CellGrid g{x0, y0, cell, ncx, ncy, {}, {}, {}};
+  g.cell_start.assign(ncx * ncy + 1, 0), g.cell_disks.resize(n), g.disk_cell.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) {
     const auto cx = static_cast<std::size_t>((ds[k].x - x0) / cell);
     const auto cy = static_cast<std::size_t>((ds[k].y - y0) / cell);
-    disk_cell[k] = static_cast<std::uint32_t>(cy * ncx + cx);
-    ++cell_start[disk_cell[k] + 1];
+    g.disk_cell[k] = static_cast<std::uint32_t>(cy * ncx + cx);
+    ++g.cell_start[g.disk_cell[k] + 1];
   }
-  for (std::size_t c = 0; c < ncx * ncy; ++c) cell_start[c + 1] += cell_start[c];
+  for (std::size_t c = 0; c < ncx * ncy; ++c) g.cell_start[c + 1] += g.cell_start[c];
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::uint32_t k = 0; k < n; ++k) cell_disks[fill[disk_cell[k]]++] = k;
+    std::vector<std::uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+    for (std::uint32_t k = 0; k < n; ++k) g.cell_disks[fill[g.disk_cell[k]]++] = k;
   }
+  return g;
+}
 
-  // New candidate keys, sorted by (i, j).
+// The candidate pairs (i < j) whose gap is below the skin, as pair keys sorted by (i, j).
+std::vector<std::uint64_t> Simulation::State::candidate_keys(const CellGrid& g) const {
   std::vector<std::uint64_t> keys;
   keys.reserve(3 * n);
   std::vector<std::uint32_t> js;
   for (std::uint32_t i = 0; i < n; ++i) {
     js.clear();
-    const long long cx = static_cast<long long>(disk_cell[i] % ncx);
-    const long long cy = static_cast<long long>(disk_cell[i] / ncx);
+    const long long cx = static_cast<long long>(g.disk_cell[i] % g.ncx);
+    const long long cy = static_cast<long long>(g.disk_cell[i] / g.ncx);
     for (long long oy = -1; oy <= 1; ++oy) {
       const long long yy = cy + oy;
-      if (yy < 0 || yy >= static_cast<long long>(ncy)) continue;
+      if (yy < 0 || yy >= static_cast<long long>(g.ncy)) continue;
       for (long long ox = -1; ox <= 1; ++ox) {
         const long long xx = cx + ox;
-        if (xx < 0 || xx >= static_cast<long long>(ncx)) continue;
-        const auto cc = static_cast<std::size_t>(yy) * ncx + static_cast<std::size_t>(xx);
-        for (std::uint32_t p = cell_start[cc]; p < cell_start[cc + 1]; ++p) {
-          const std::uint32_t j = cell_disks[p];
+        if (xx < 0 || xx >= static_cast<long long>(g.ncx)) continue;
+        const auto cc = static_cast<std::size_t>(yy) * g.ncx + static_cast<std::size_t>(xx);
+        for (std::uint32_t p = g.cell_start[cc]; p < g.cell_start[cc + 1]; ++p) {
+          const std::uint32_t j = g.cell_disks[p];
           if (j <= i) continue;
           const double dx = ds[j].x - ds[i].x, dy = ds[j].y - ds[i].y,
                        reach = ds[i].r + ds[j].r + skin;
@@ -481,8 +571,13 @@ void Simulation::State::build_neighbours() {
     std::sort(js.begin(), js.end());
     for (std::uint32_t j : js) keys.push_back(pair_key(i, j));
   }
+  return keys;
+}
 
-  // Merge with the old list.
+// The new contact list: the candidates `keys` merged with the old list, whose contacts keep
+// their state; an intact bond stays whatever its gap, an open contact that left retires its
+// dissipation.
+void Simulation::State::merge_contacts(const std::vector<std::uint64_t>& keys) {
   const std::size_t old_count = ci.size();
   std::vector<std::uint32_t> nci, ncj;
   std::vector<std::uint8_t> nctype, ncflags;
@@ -535,8 +630,10 @@ void Simulation::State::build_neighbours() {
   ci.swap(nci), cj.swap(ncj), ctype.swap(nctype), cflags.swap(ncflags), cov.swap(ncov);
   cfs.swap(ncfs), cnb.swap(ncnb), csb.swap(ncsb), cfric.swap(ncfric), crel.swap(ncrel);
   cforce.swap(ncforce);
+}
 
-  // Per-disk CSR in contact order.
+// The per-disk CSR (adj_off, adj) of the contact list, in contact order.
+void Simulation::State::index_adjacency() {
   adj_off.assign(n + 1, 0);
   for (std::size_t c = 0; c < ci.size(); ++c) ++adj_off[ci[c] + 1], ++adj_off[cj[c] + 1];
   for (std::size_t k = 0; k < n; ++k) adj_off[k + 1] += adj_off[k];
@@ -549,8 +646,11 @@ void Simulation::State::build_neighbours() {
       adj[fill[cj[c]]++] = cc << 1;
     }
   }
+}
 
-  // Wall candidates, sorted by (disk, wall); all walls against all disks (walls are few).
+// Wall candidates, sorted by (disk, wall); all walls against all disks (walls are few). A
+// contact kept keeps its state; one that left retires its dissipation.
+void Simulation::State::update_wall_contacts() {
   std::vector<std::uint32_t> nwd, nww;
   std::vector<double> nwov, nwfs, nwfric;
   std::vector<ContactForce> nwforce;
@@ -585,12 +685,6 @@ void Simulation::State::build_neighbours() {
   wall_off.assign(n + 1, 0);
   for (std::uint32_t k : wdisk) ++wall_off[k + 1];
   for (std::size_t k = 0; k < n; ++k) wall_off[k + 1] += wall_off[k];
-
-  xb.resize(n), yb.resize(n);
-  for (std::size_t k = 0; k < n; ++k) xb[k] = ds[k].x, yb[k] = ds[k].y;
-  wall_disp_build = wall_disp;
-  ++builds;
-  rebuild_due = false;
 }
 
 // ---------------------------------------------------------------------------------------------
