@@ -122,10 +122,8 @@ class Reader {
   std::string source_;
 };
 
-}  // namespace
-
-Materials parse_materials(std::string_view text, const std::string& source) {
-  Reader rd(source);
+// The file's tables: the whole file parsed, and every top-level key one of the known tables.
+toml::table parse_root(const Reader& rd, std::string_view text, const std::string& source) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -133,8 +131,6 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     rd.fail(detail::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
             std::string(e.description()));
   }
-  Materials mat;
-  mat.source = source;
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
     if (k != "aggregate" && k != "matrix" && k != "wall" && k != "contact" && k != "calibration" &&
@@ -143,6 +139,11 @@ Materials parse_materials(std::string_view text, const std::string& source) {
               "unknown table (expected aggregate, matrix, wall, contact, calibration, "
               "mineral_grains, stone_contacts)");
   }
+  return root;
+}
+
+// [aggregate] and [matrix] (at least one), then [wall].
+void read_phases_and_wall(const Reader& rd, const toml::table& root, Materials& mat) {
   const std::vector<KeySpec> ball_keys{{"density_kg_per_m3", 1.0, true, 100.0, 25000.0},
                                        {"kn_N_per_m", 1.0, true},
                                        {"ks_N_per_m", 1.0, true}};
@@ -165,6 +166,11 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     mat.wall_ks = rd.required(m, "wall", "ks_N_per_m");
     mat.has_wall = true;
   }
+}
+
+// [contact.AA], [contact.MM], [contact.AM] (each required when both its phases are given) and
+// [contact.wall]; the ball-ball stiffnesses are the series values of the phases'.
+void read_contacts(const Reader& rd, const toml::table& root, Materials& mat) {
   const std::vector<KeySpec> contact_keys{{"friction_coefficient", 1.0, false, 0.0, 10.0},
                                           {"bond_normal_N", 1.0, false},
                                           {"bond_normal_kN", 1e3, false},
@@ -218,6 +224,12 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     mat.contacts[ContactType::aggregate_wall].friction = mu;
     mat.contacts[ContactType::matrix_wall].friction = mu;
   }
+}
+
+// The optional tables: [calibration], [mineral_grains] and [stone_contacts] (the last two need
+// the aggregate).
+void read_optional_tables(const Reader& rd, const toml::table& root, Materials& mat) {
+  const bool aggregate = mat.phase[static_cast<std::size_t>(Phase::aggregate)].present;
   if (const toml::table* t = rd.table_at(root, "calibration", "calibration")) {
     const auto m =
         rd.read(*t, "calibration", {{"pixel_mm", 1.0, true}, {"thickness_mm", 1.0, true}});
@@ -225,8 +237,7 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     if (m.count("thickness_mm")) mat.thickness_mm = m.at("thickness_mm");
   }
   if (const toml::table* t = rd.table_at(root, "mineral_grains", "mineral_grains")) {
-    if (!agg.present)
-      rd.fail("mineral_grains", "needs an [aggregate] table (grains are the rock's)");
+    if (!aggregate) rd.fail("mineral_grains", "needs an [aggregate] table (grains are the rock's)");
     // A grain below 10 um or above 100 mm is a unit slip (size_mm written in m or in um); the
     // factor is a strength ratio >= 1 (1: the grains are not there).
     const auto m =
@@ -238,8 +249,7 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     mat.mineral_grains = g;
   }
   if (const toml::table* t = rd.table_at(root, "stone_contacts", "stone_contacts")) {
-    if (!agg.present)
-      rd.fail("stone_contacts", "needs an [aggregate] table (they join its grains)");
+    if (!aggregate) rd.fail("stone_contacts", "needs an [aggregate] table (they join its grains)");
     const auto m = rd.read(*t, "stone_contacts",
                            {{"bond_normal_N", 1.0, true},
                             {"bond_normal_kN", 1e3, true},
@@ -251,6 +261,18 @@ Materials parse_materials(std::string_view text, const std::string& source) {
     mat.stone_contacts = StoneContacts{rd.required(merged, "stone_contacts", "bond_normal_N"),
                                        rd.required(merged, "stone_contacts", "bond_shear_N")};
   }
+}
+
+}  // namespace
+
+Materials parse_materials(std::string_view text, const std::string& source) {
+  const Reader rd(source);
+  const toml::table root = parse_root(rd, text, source);
+  Materials mat;
+  mat.source = source;
+  read_phases_and_wall(rd, root, mat);
+  read_contacts(rd, root, mat);
+  read_optional_tables(rd, root, mat);
   return mat;
 }
 
