@@ -345,22 +345,10 @@ double nm_objective(const gsl_vector* t, void* params) {
   return std::isfinite(v) ? v : GSL_POSINF;
 }
 
-ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options) {
-  ForceFitResult out;
-  out.method = ForceFitMethod::mle;
-  out.n = f.size();
-  out.histogram = density_histogram(f, default_force_bins(f.size()));
-  MleData m{f, std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size())};
-  const Start s = linear_start(out.histogram);
-  if (!std::isfinite(s.sse))
-    throw ComputationError("fit_force_pdf (mle): no starting point from the histogram");
-  out.summary.solver =
-      "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
-      "gradient, finite-difference Hessian)";
-  out.summary.start = "histogram start as for nls: a = " + number_text(s.a) +
-                      ", b = " + number_text(s.b) + ", c = " + number_text(s.c);
-  out.summary.initial_cost = mean_nll(m, s.a, s.b, s.c);
-
+// Nelder-Mead on (log a, log(b + 1), log c) from the histogram start s: the (a, b, c) it ends at.
+// Throws ComputationError when it ends at the boundary b = -1. Counts its iterations in summary.
+Eigen::Vector3d nelder_mead_mle(MleData& m, const Start& s, const ForceFitOptions& options,
+                                ForceFitSummary& summary) {
   ensure_gsl_errors_are_status_codes();
   gsl_multimin_function fn{&nm_objective, 3, &m};
   double t0[3] = {std::log(s.a), std::log(s.b + 1.0), std::log(s.c)};
@@ -378,8 +366,8 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   Eigen::Vector3d x(std::exp(gsl_vector_get(nm->x, 0)), std::exp(gsl_vector_get(nm->x, 1)) - 1.0,
                     std::exp(gsl_vector_get(nm->x, 2)));
   gsl_multimin_fminimizer_free(nm);
-  out.summary.iterations = it;
-  out.summary.function_evaluations = it;
+  summary.iterations = it;
+  summary.function_evaluations = it;
   // Nelder-Mead works in log(b + 1), so it can only approach b = -1; when it ends that close,
   // the likelihood was still rising toward the boundary and no maximum with b > -1 exists
   // (with a > 0, (f + a)^b e^(-c f) is integrable for any b: the data ask for b <= -1, a shape
@@ -392,7 +380,13 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
         number_text(x(0)) + ", b = " + number_text(x(1)) + ", c = " + number_text(x(2)) +
         "): no maximum with b > -1 exists; the forces "
         "are more skewed than (f + a)^b exp(-c f), b > -1, allows");
+  return x;
+}
 
+// Newton from x (updated in place) to the minimum of mean_nll: the cost there; counts its
+// iterations and evaluations in summary and says why it stopped (converged: summary.converged).
+double newton_mle(const MleData& m, Eigen::Vector3d& x, const ForceFitOptions& options,
+                  ForceFitSummary& summary) {
   // Newton with backtracking: Nelder-Mead stalls in the long (a, b, c) valley of a gamma whose
   // shape and shift trade off; Newton on the curvature finishes it.
   double cost = mean_nll(m, x(0), x(1), x(2));
@@ -401,7 +395,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
   for (; newton < options.max_iterations && !converged; ++newton) {
     const Eigen::Vector3d grad = mean_nll_gradient(m, x(0), x(1), x(2));
     const Eigen::Matrix3d H = mean_nll_hessian(m, x);
-    ++out.summary.jacobian_evaluations;
+    ++summary.jacobian_evaluations;
     Eigen::Vector3d step = -H.ldlt().solve(grad);
     if (!step.allFinite() || grad.dot(step) >= 0.0) step = -grad;  // not a descent direction
     double lambda = 1.0;
@@ -409,7 +403,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
     for (int k = 0; k < 60; ++k, lambda *= 0.5) {
       const Eigen::Vector3d y = x + lambda * step;
       const double v = mean_nll(m, y(0), y(1), y(2));
-      ++out.summary.function_evaluations;
+      ++summary.function_evaluations;
       if (v <= cost) {
         const double rel = (lambda * step).cwiseQuotient(x.cwiseAbs()).cwiseAbs().maxCoeff();
         x = y;
@@ -417,7 +411,7 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
         moved = true;
         if (rel < options.relative_tolerance) {
           converged = true;
-          out.summary.termination =
+          summary.termination =
               "Newton step < relative tolerance " + number_text(options.relative_tolerance);
         }
         break;
@@ -427,27 +421,24 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
       // No step lowers -log L: at the optimum to rounding if the gradient is tiny.
       const double scaled = (grad.cwiseProduct(x)).cwiseAbs().maxCoeff();
       converged = scaled < 1e-7;
-      out.summary.termination =
+      summary.termination =
           converged ? "no further decrease of -log L (scaled gradient " + number_text(scaled) + ")"
                     : "line search failed with scaled gradient " + number_text(scaled);
       break;
     }
   }
-  out.summary.iterations += newton;
-  out.summary.converged = converged;
-  out.summary.final_cost = cost;
-  if (!converged)
-    throw ComputationError("fit_force_pdf (mle): did not converge: " +
-                           (out.summary.termination.empty() ? std::string("iteration limit")
-                                                            : out.summary.termination));
-  const double a = x(0), b = x(1), c = x(2);
-  const double d = log_z(a, b, c);
-  out.pdf = ForcePdf(a, b, c, d);
-  out.log_likelihood = -cost * static_cast<double>(f.size());
+  summary.iterations += newton;
+  summary.converged = converged;
+  summary.final_cost = cost;
+  return cost;
+}
 
+// out.covariance and out.std_errors of (a, b, c, d) at the maximum x of the likelihood of m.
+void set_mle_covariance(const MleData& m, const Eigen::Vector3d& x, ForceFitResult& out) {
+  const double a = x(0), b = x(1), c = x(2);
   // Covariance of (a, b, c): inverse observed information (n * Hessian of the mean); d = log Z
   // by the delta method, with d log Z / d(a, b, c) = the log Z part of the gradient.
-  const Eigen::Matrix3d info = static_cast<double>(f.size()) * mean_nll_hessian(m, x);
+  const Eigen::Matrix3d info = static_cast<double>(m.f.size()) * mean_nll_hessian(m, x);
   const Eigen::Matrix3d cov3 = info.inverse();
   Eigen::Vector3d dz;
   {
@@ -469,6 +460,36 @@ ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options
     for (int j = 0; j < 4; ++j) out.covariance[i][j] = cov4(i, j);
     out.std_errors[i] = cov4(i, i) >= 0.0 ? std::sqrt(cov4(i, i)) : kNaN;
   }
+}
+
+ForceFitResult fit_mle(std::span<const double> f, const ForceFitOptions& options) {
+  ForceFitResult out;
+  out.method = ForceFitMethod::mle;
+  out.n = f.size();
+  out.histogram = density_histogram(f, default_force_bins(f.size()));
+  MleData m{f, std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size())};
+  const Start s = linear_start(out.histogram);
+  if (!std::isfinite(s.sse))
+    throw ComputationError("fit_force_pdf (mle): no starting point from the histogram");
+  out.summary.solver =
+      "GSL nmsimplex2 on (log a, log(b+1), log c), then Newton (analytic "
+      "gradient, finite-difference Hessian)";
+  out.summary.start = "histogram start as for nls: a = " + number_text(s.a) +
+                      ", b = " + number_text(s.b) + ", c = " + number_text(s.c);
+  out.summary.initial_cost = mean_nll(m, s.a, s.b, s.c);
+
+  Eigen::Vector3d x = nelder_mead_mle(m, s, options, out.summary);
+  const double cost = newton_mle(m, x, options, out.summary);
+  if (!out.summary.converged)
+    throw ComputationError("fit_force_pdf (mle): did not converge: " +
+                           (out.summary.termination.empty() ? std::string("iteration limit")
+                                                            : out.summary.termination));
+  const double a = x(0), b = x(1), c = x(2);
+  const double d = log_z(a, b, c);
+  out.pdf = ForcePdf(a, b, c, d);
+  out.log_likelihood = -cost * static_cast<double>(f.size());
+
+  set_mle_covariance(m, x, out);
   out.sse = histogram_sse(out.pdf, out.histogram);
   out.r_squared = r_squared_of(out.pdf, out.histogram);
   return out;
