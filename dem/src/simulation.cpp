@@ -35,7 +35,7 @@
 namespace mixlab::dem {
 namespace {
 
-using Laws = laws::PfcContactBondModel;
+using Laws = ContactLaw;
 using LawParams = Laws::Params;
 using BondState = laws::ContactBond::State;
 
@@ -252,7 +252,8 @@ void Simulation::State::setup() {
   load_bonds();
   build_neighbours();
   double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
-  for (const LawParams& p : params) kmax_type = std::max({kmax_type, p.normal.kn, p.shear.ks});
+  for (const LawParams& p : params)
+    kmax_type = std::max(kmax_type, Laws::translational_stiffness(p));
   set_time_step(kmax_type);
   set_initial_energies(kmax_type, rmax);
 }
@@ -329,8 +330,7 @@ void Simulation::State::load_disks() {
 
 void Simulation::State::load_laws() {
   for (ContactType t : all_contact_types) {
-    const ContactParams& p = model.contacts[t];
-    params[static_cast<std::size_t>(t)] = LawParams{{p.kn}, {p.ks, p.friction}};
+    params[static_cast<std::size_t>(t)] = contact_law_params(model.contacts[t]);
   }
   const std::size_t nw = model.walls.size();
   wall_disp.assign(nw, {}), wall_force.assign(nw, {}), wall_prev_move.assign(nw, {});
@@ -384,16 +384,16 @@ void Simulation::State::contact_stiffness(std::vector<double>& kt, std::vector<d
     if (!((cflags[c] & bonded_bit) || cov[c] > 0.0)) continue;
     const LawParams& p = params[ctype[c]];
     for (std::uint32_t k : {ci[c], cj[c]}) {
-      kt[k] += std::max(p.normal.kn, p.shear.ks);
-      kr[k] += p.shear.ks * ds[k].r * ds[k].r;
+      kt[k] += Laws::translational_stiffness(p);
+      kr[k] += Laws::rotational_stiffness(p, ds[k].r);
     }
   }
   for (std::size_t c = 0; c < wdisk.size(); ++c) {
     if (!(wov[c] > 0.0)) continue;
     const LawParams& p = wall_params[wwall[c]][phase[wdisk[c]]];
     const std::uint32_t k = wdisk[c];
-    kt[k] += std::max(p.normal.kn, p.shear.ks);
-    kr[k] += p.shear.ks * ds[k].r * ds[k].r;
+    kt[k] += Laws::translational_stiffness(p);
+    kr[k] += Laws::rotational_stiffness(p, ds[k].r);
   }
 }
 
@@ -462,7 +462,8 @@ void Simulation::State::set_initial_energies(double kmax_type, double rmax) {
   energy_floor = 1e-12 * kmax_type * rmax * rmax;
   for (const auto& wp : wall_params)
     for (const LawParams& p : wp)
-      energy_floor = std::max(energy_floor, 1e-12 * p.normal.kn * rmax * rmax);
+      energy_floor =
+          std::max(energy_floor, 1e-12 * Laws::NormalLaw::stiffness(p.normal) * rmax * rmax);
   last.initial = e0;
   last.kinetic = e0 - elastic_energy();
   last.elastic = elastic_energy();

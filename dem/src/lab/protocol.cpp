@@ -348,18 +348,22 @@ double strength_from_load(LabTest test, double load_n, double size_m, double wid
 
 double median_critical_time_step(const Model& model, double safety) {
   const std::size_t n = model.disks.size();
-  std::vector<double> kt(n, 0.0), ks(n, 0.0);
+  // Per disk, the translational and (divided by r^2) rotational stiffness of its bonds.
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
   for (const Bond& b : model.bonds) {
-    const ContactParams& p = model.contacts[model.type_of(b.i, b.j)];
-    for (std::size_t k : {b.i, b.j}) kt[k] += std::max(p.kn, p.ks), ks[k] += p.ks;
+    const ContactLaw::Params p = contact_law_params(model.contacts[model.type_of(b.i, b.j)]);
+    for (std::size_t k : {b.i, b.j}) {
+      kt[k] += ContactLaw::translational_stiffness(p);
+      kr[k] += ContactLaw::rotational_stiffness(p, 1.0);
+    }
   }
   std::vector<double> crit;
   crit.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
     if (model.disks[k].fixity != Fixity::free || kt[k] <= 0.0) continue;
     const double m = model.disks[k].mass;
-    // Rotation with I = m r^2 / 2 (simulation.h), I and ks r^2 both divided by r^2.
-    crit.push_back(disk_critical_step(m, kt[k], 0.5 * m, ks[k]));
+    // Rotation with I = m r^2 / 2 (simulation.h), I and Ks r^2 both divided by r^2.
+    crit.push_back(disk_critical_step(m, kt[k], 0.5 * m, kr[k]));
   }
   if (crit.empty())
     throw DemInputError("median_critical_time_step: no free disk has a bond to estimate it from");

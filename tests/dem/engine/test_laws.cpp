@@ -80,3 +80,15 @@ TEST_CASE("An elastic step dissipates nothing and a slip dissipates the trapezoi
   CHECK(slip.fs == -1.024);
   CHECK(slip.dissipated == Approx((-4.12 + 1.024) * (1.0 - 1.024) / 1024.0).epsilon(1e-14));
 }
+
+TEST_CASE("The law's stiffness gives the time step's stiffness and the spring energy", "[dem]") {
+  // Kn = 1024 N/m, Ks = 512 N/m: the translational stiffness is the larger, the rotational Ks r^2.
+  CHECK(laws::LinearNormal::stiffness(p.normal) == 1024.0);
+  CHECK(laws::CoulombShear::stiffness(p.shear) == 512.0);
+  CHECK(Law::translational_stiffness(p) == 1024.0);
+  CHECK(Law::translational_stiffness(Law::Params{{256.0}, {512.0, 0.5}}) == 512.0);
+  CHECK(Law::rotational_stiffness(p, 0.25) == 512.0 * 0.25 * 0.25);
+  CHECK(Law::rotational_stiffness(p, 1.0) == 512.0);
+  // Fn = 2 N, Fs = 4 N: 4 / 2048 + 16 / 1024 J.
+  CHECK(Law::spring_energy(p, 2.0, 4.0) == 4.0 / 2048.0 + 16.0 / 1024.0);
+}

@@ -23,6 +23,12 @@
 // normal spring D is non-zero only on a kink: a bond breaking, an unbonded contact opening or
 // closing within the step (then delta is the overlap change). With this D the engine's energy
 // balance closes to round-off for linear springs.
+//
+// Stiffness: each spring law gives its stiffness k (N/m, stiffness(Params)), and ContactModel
+// derives from them what the rest of the engine needs, so that no other code restates the law:
+// the spring energy above, and the stiffness a contact gives a disk for the critical time step
+// (time_step.h): translational max(Kn, Ks) (N/m), rotational Ks r^2 (N m).
+#include <algorithm>
 #include <cmath>
 
 #include "mixlab/dem/types.h"
@@ -53,6 +59,7 @@ struct LinearNormal {
     double fn;  // N, compression positive
   };
   static Result evaluate(const Params& p, double overlap) { return {p.kn * overlap}; }
+  static double stiffness(const Params& p) { return p.kn; }  // N/m
 };
 
 /// Incremental linear shear spring with Coulomb slip: Fs_trial = Fs_old - Ks * dus; an unbonded
@@ -67,6 +74,7 @@ struct CoulombShear {
     bool slipped;  // the Coulomb limit cut the trial force
   };
   static double trial(const Params& p, double fs_old, double dus) { return fs_old - p.ks * dus; }
+  static double stiffness(const Params& p) { return p.ks; }  // N/m
   /// The slip rule for an unbonded contact whose normal force is `fn` (already clamped >= 0).
   static Result evaluate(const Params& p, double fs_trial, double fn) {
     const double limit = p.mu * fn;
@@ -114,7 +122,20 @@ struct ContactModel {
   /// Energy stored in the contact's springs (J): Fn^2/(2 Kn) + Fs^2/(2 Ks), fn and fs in N (see
   /// the header comment). The one formula of the engine's energy bookkeeping.
   static double spring_energy(const Params& p, double fn, double fs) {
-    return fn * fn / (2.0 * p.normal.kn) + fs * fs / (2.0 * p.shear.ks);
+    return fn * fn / (2.0 * Normal::stiffness(p.normal)) +
+           fs * fs / (2.0 * Shear::stiffness(p.shear));
+  }
+
+  /// The translational stiffness the contact gives each of its disks for the critical time step
+  /// (N/m): max(Kn, Ks) (time_step.h).
+  static double translational_stiffness(const Params& p) {
+    return std::max(Normal::stiffness(p.normal), Shear::stiffness(p.shear));
+  }
+
+  /// The rotational stiffness the contact gives a disk of radius r (m) for the critical time step
+  /// (N m): Ks r^2 (time_step.h); r = 1 gives it divided by r^2.
+  static double rotational_stiffness(const Params& p, double r) {
+    return Shear::stiffness(p.shear) * r * r;
   }
 
   /// Force of an unbonded or bonded contact from its stored overlap (for fn_old and snapshots).
@@ -144,10 +165,11 @@ struct ContactModel {
       r.fs = s.fs;
       r.slipped = s.slipped;
       const bool kink = r.broken != BondOutcome::intact || ((fn_trial > 0.0) != (fn_old > 0.0));
-      const double normal_cut = kink ? 0.5 * (fn_old + r.fn) * k.overlap_change -
-                                           (r.fn * r.fn - fn_old * fn_old) / (2.0 * p.normal.kn)
-                                     : 0.0;
-      const double cut = normal_cut + cut_energy(fs_trial, r.fs, fs_old, p.shear.ks);
+      const double normal_cut =
+          kink ? 0.5 * (fn_old + r.fn) * k.overlap_change -
+                     (r.fn * r.fn - fn_old * fn_old) / (2.0 * Normal::stiffness(p.normal))
+               : 0.0;
+      const double cut = normal_cut + cut_energy(fs_trial, r.fs, fs_old, Shear::stiffness(p.shear));
       if (r.broken != BondOutcome::intact)
         r.released = cut;
       else

@@ -30,10 +30,21 @@
 #include <string>
 #include <vector>
 
+#include "mixlab/dem/laws.h"
 #include "mixlab/dem/measure.h"
 #include "mixlab/dem/model.h"
 
 namespace mixlab::dem {
+
+/// The contact law the Simulation evaluates for every ball-ball and ball-wall contact (laws.h).
+/// Its stiffness and spring energy are the ones the time step and the energy bookkeeping use.
+using ContactLaw = laws::PfcContactBondModel;
+
+/// The law's parameters for a contact type's row of the model's table: Kn and Ks (N/m) and the
+/// friction coefficient (-); the bond strengths are per contact, not here.
+inline ContactLaw::Params contact_law_params(const ContactParams& p) {
+  return {{p.kn}, {p.ks, p.friction}};
+}
 
 /// The widest SIMD instruction set the engine's fast paths may use (x86-64). Every choice gives
 /// the same bits (test_determinism.cpp): the lanes do the scalar operations in the scalar order.
