@@ -750,12 +750,119 @@ static_assert(offsetof(DiskState, y) == offsetof(DiskState, x) + 8 &&
               "the lanes load (x, y, vx, vy) and (w, r) as runs");
 
 #if defined(__SSE2__)
+// SIMD lanes as numbers, so that the fast path's arithmetic is written once (fast_contact) for
+// both widths. Each operation is the one instruction of its name, lane by lane (no FMA: nothing
+// is contracted); negation and |x| flip or clear the sign bit, as the scalar - and std::abs do.
+// The AVX ones are target("avx") functions: fast_contact is always inlined, so that inside the
+// AVX loop they inline too.
+struct Lanes2 {
+  __m128d v;
+  static Lanes2 all(double x) { return {_mm_set1_pd(x)}; }
+};
+inline Lanes2 operator+(const Lanes2& a, const Lanes2& b) {
+  return {_mm_add_pd(a.v, b.v)};
+}
+inline Lanes2 operator-(const Lanes2& a, const Lanes2& b) {
+  return {_mm_sub_pd(a.v, b.v)};
+}
+inline Lanes2 operator*(const Lanes2& a, const Lanes2& b) {
+  return {_mm_mul_pd(a.v, b.v)};
+}
+inline Lanes2 operator/(const Lanes2& a, const Lanes2& b) {
+  return {_mm_div_pd(a.v, b.v)};
+}
+inline Lanes2 operator-(const Lanes2& a) {
+  return {_mm_xor_pd(a.v, _mm_set1_pd(-0.0))};
+}
+inline Lanes2 lane_abs(const Lanes2& a) {
+  return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)};
+}
+inline Lanes2 lane_sqrt(const Lanes2& a) {
+  return {_mm_sqrt_pd(a.v)};
+}
+// Whether a >= b or c >= d in some lane.
+inline bool any_at_least(const Lanes2& a, const Lanes2& b, const Lanes2& c, const Lanes2& d) {
+  return _mm_movemask_pd(_mm_or_pd(_mm_cmpge_pd(a.v, b.v), _mm_cmpge_pd(c.v, d.v))) != 0;
+}
+
+struct Lanes4 {
+  __m256d v;
+  __attribute__((target("avx"))) static Lanes4 all(double x) { return {_mm256_set1_pd(x)}; }
+};
+__attribute__((target("avx"))) inline Lanes4 operator+(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_add_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator-(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_sub_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator*(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_mul_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator/(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_div_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator-(const Lanes4& a) {
+  return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))};
+}
+__attribute__((target("avx"))) inline Lanes4 lane_abs(const Lanes4& a) {
+  return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 lane_sqrt(const Lanes4& a) {
+  return {_mm256_sqrt_pd(a.v)};
+}
+__attribute__((target("avx"))) inline bool any_at_least(const Lanes4& a, const Lanes4& b,
+                                                        const Lanes4& c, const Lanes4& d) {
+  return _mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ),
+                                         _mm256_cmp_pd(c.v, d.v, _CMP_GE_OQ))) != 0;
+}
+
+// One fast-path step for a group of contacts, one per lane: what a loop gathered for them, and
+// what fast_contact computes from it.
+template <class V>
+struct LaneInput {
+  V dx, dy;                  // m, x_j - x_i
+  V ddx, ddy;                // m, h (v_j - v_i)
+  V wa, ra;                  // rad/s and m: spin and radius of disk i
+  V wb, rb;                  // of disk j
+  V overlap;                 // m, the stored overlap of the previous step
+  V fs;                      // N, the stored shear force
+  V kn, ks;                  // N/m, the contact type's stiffnesses
+  V n_strength, s_strength;  // N, the bond's
+};
+template <class V>
+struct LaneResult {
+  V overlap, fs, fx, fy;  // m, N, N, N: to store when no bond broke
+  bool broken;            // some lane's bond breaks this step: the group goes through `slow`
+};
+
+// The kinematics of contact_forces' `one` for a bonded contact with a current stored overlap, and
+// the intact-bond branch of Laws::evaluate, lane by lane and in their order.
+template <class V>
+__attribute__((always_inline)) inline void fast_contact(const LaneInput<V>& in, const V& h,
+                                                        LaneResult<V>& out) {
+  const V reach = in.ra + in.rb;
+  const V d = lane_sqrt(in.dx * in.dx + in.dy * in.dy);
+  const V cross = in.dx * in.ddy - in.dy * in.ddx;
+  const V d_old = reach - in.overlap;
+  const V q = V::all(1.0) / (d * d_old);
+  const V inv = d_old * q, inv_old = d * q;
+  const V nx = in.dx * inv, ny = in.dy * inv;
+  const V tx = -ny, ty = nx;
+  const V dus = V::all(0.5) * cross * (inv + inv_old) - h * (in.wa * in.ra + in.wb * in.rb);
+  out.overlap = reach - d;
+  const V fn = in.kn * out.overlap;  // LinearNormal
+  out.fs = in.fs - in.ks * dus;      // CoulombShear::trial
+  // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
+  out.broken = any_at_least(-fn, in.n_strength, lane_abs(out.fs), in.s_strength);
+  out.fx = fn * nx + out.fs * tx;
+  out.fy = fn * ny + out.fs * ty;
+}
+
 // Two contacts per step of the loop (SSE2, the x86-64 baseline).
 template <class Slow>
 void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff_t end,
                         const Slow& slow) {
-  const __m128d hh = _mm_set1_pd(s.h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
-  const __m128d sign = _mm_set1_pd(-0.0);
+  const Lanes2 h = Lanes2::all(s.h);
   for (std::ptrdiff_t c = begin; c < end; c += 2) {
     std::uint16_t f2;
     std::memcpy(&f2, s.flags + c, sizeof f2);
@@ -767,45 +874,35 @@ void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff
       // Subtract per disk pair, then transpose to one contact per lane.
       const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
       const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
-      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
-      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
+      const __m128d v0 = _mm_mul_pd(h.v, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
+      const __m128d v1 = _mm_mul_pd(h.v, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
       const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
       const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
-      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
-      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
-      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
-      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
-      const __m128d reach = _mm_add_pd(ra, rb);
-      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
-      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
-      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(s.overlap + c));
-      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
-      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
-      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
-      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
-      const __m128d dus =
-          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
-                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
-      const __m128d overlap = _mm_sub_pd(reach, d);
       const LawParams& p0 = s.params[s.type[c]];
       const LawParams& p1 = s.params[s.type[c + 1]];
-      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
-      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
-      const __m128d fn = _mm_mul_pd(kn, overlap);                                  // LinearNormal
-      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(s.fs + c), _mm_mul_pd(ks, dus));  // shear trial
-      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
-      const __m128d broken =
-          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(s.n_strength + c)),
-                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(s.s_strength + c)));
-      if (_mm_movemask_pd(broken) == 0) [[likely]] {
-        _mm_storeu_pd(s.overlap + c, overlap);
-        _mm_storeu_pd(s.fs + c, fs);
-        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
-        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
+      const LaneInput<Lanes2> in{{_mm_unpacklo_pd(d0, d1)},
+                                 {_mm_unpackhi_pd(d0, d1)},
+                                 {_mm_unpacklo_pd(v0, v1)},
+                                 {_mm_unpackhi_pd(v0, v1)},
+                                 {_mm_unpacklo_pd(wra0, wra1)},
+                                 {_mm_unpackhi_pd(wra0, wra1)},
+                                 {_mm_unpacklo_pd(wrb0, wrb1)},
+                                 {_mm_unpackhi_pd(wrb0, wrb1)},
+                                 {_mm_loadu_pd(s.overlap + c)},
+                                 {_mm_loadu_pd(s.fs + c)},
+                                 {_mm_set_pd(p1.normal.kn, p0.normal.kn)},
+                                 {_mm_set_pd(p1.shear.ks, p0.shear.ks)},
+                                 {_mm_loadu_pd(s.n_strength + c)},
+                                 {_mm_loadu_pd(s.s_strength + c)}};
+      LaneResult<Lanes2> r;
+      fast_contact(in, h, r);
+      if (!r.broken) [[likely]] {
+        _mm_storeu_pd(s.overlap + c, r.overlap.v);
+        _mm_storeu_pd(s.fs + c, r.fs.v);
         double* out = &s.force[c].fx;  // (fx, fy, fs) of c, then of c + 1
-        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
-        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
-        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
+        _mm_storeu_pd(out, _mm_unpacklo_pd(r.fx.v, r.fy.v));
+        _mm_storeu_pd(out + 2, _mm_move_sd(r.fx.v, r.fs.v));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(r.fy.v, r.fs.v));
         continue;
       }
     }
@@ -814,12 +911,17 @@ void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff
   }
 }
 
-// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version.
+// (w, r) of contacts k and k + 2 in one register.
+__attribute__((target("avx"))) inline __m256d spin_radius(const DiskState* k, const DiskState* k2) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&k->w)), _mm_load_pd(&k2->w), 1);
+}
+
+// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version
+// (fast_contact); only the loads, the transposes and the stores differ.
 template <class Slow>
 __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std::ptrdiff_t begin,
                                                       std::ptrdiff_t end, const Slow& slow) {
-  const __m256d hh = _mm256_set1_pd(s.h), half = _mm256_set1_pd(0.5);
-  const __m256d unit = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  const Lanes4 h = Lanes4::all(s.h);
   for (std::ptrdiff_t c = begin; c < end; c += 4) {
     std::uint32_t f4;
     std::memcpy(&f4, s.flags + c, sizeof f4);
@@ -835,33 +937,9 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
       const __m256d e3 = _mm256_sub_pd(_mm256_load_pd(&b[3]->x), _mm256_load_pd(&a[3]->x));
       const __m256d t0 = _mm256_unpacklo_pd(e0, e1), t1 = _mm256_unpackhi_pd(e0, e1);
       const __m256d t2 = _mm256_unpacklo_pd(e2, e3), t3 = _mm256_unpackhi_pd(e2, e3);
-      const __m256d dx = _mm256_permute2f128_pd(t0, t2, 0x20);
-      const __m256d dy = _mm256_permute2f128_pd(t1, t3, 0x20);
-      const __m256d ddx = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t0, t2, 0x31));
-      const __m256d ddy = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t1, t3, 0x31));
       // (w, r) of contacts 0 and 2 in one register, 1 and 3 in another: unpack gives lane order.
-      const __m256d wa02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[0]->w)),
-                                                _mm_load_pd(&a[2]->w), 1);
-      const __m256d wa13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[1]->w)),
-                                                _mm_load_pd(&a[3]->w), 1);
-      const __m256d wb02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[0]->w)),
-                                                _mm_load_pd(&b[2]->w), 1);
-      const __m256d wb13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[1]->w)),
-                                                _mm_load_pd(&b[3]->w), 1);
-      const __m256d wa = _mm256_unpacklo_pd(wa02, wa13), ra = _mm256_unpackhi_pd(wa02, wa13);
-      const __m256d wb = _mm256_unpacklo_pd(wb02, wb13), rb = _mm256_unpackhi_pd(wb02, wb13);
-      const __m256d reach = _mm256_add_pd(ra, rb);
-      const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
-      const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(dx, ddy), _mm256_mul_pd(dy, ddx));
-      const __m256d d_old = _mm256_sub_pd(reach, _mm256_loadu_pd(s.overlap + c));
-      const __m256d q = _mm256_div_pd(unit, _mm256_mul_pd(d, d_old));
-      const __m256d inv = _mm256_mul_pd(d_old, q), inv_old = _mm256_mul_pd(d, q);
-      const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
-      const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
-      const __m256d dus = _mm256_sub_pd(
-          _mm256_mul_pd(_mm256_mul_pd(half, cross), _mm256_add_pd(inv, inv_old)),
-          _mm256_mul_pd(hh, _mm256_add_pd(_mm256_mul_pd(wa, ra), _mm256_mul_pd(wb, rb))));
-      const __m256d overlap = _mm256_sub_pd(reach, d);
+      const __m256d wa02 = spin_radius(a[0], a[2]), wa13 = spin_radius(a[1], a[3]);
+      const __m256d wb02 = spin_radius(b[0], b[2]), wb13 = spin_radius(b[1], b[3]);
       std::uint32_t t4;
       std::memcpy(&t4, s.type + c, sizeof t4);
       __m256d kn, ks;
@@ -874,20 +952,32 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
         kn = _mm256_set_pd(p[3]->normal.kn, p[2]->normal.kn, p[1]->normal.kn, p[0]->normal.kn);
         ks = _mm256_set_pd(p[3]->shear.ks, p[2]->shear.ks, p[1]->shear.ks, p[0]->shear.ks);
       }
-      const __m256d fn = _mm256_mul_pd(kn, overlap);
-      const __m256d fs = _mm256_sub_pd(_mm256_loadu_pd(s.fs + c), _mm256_mul_pd(ks, dus));
-      const __m256d broken = _mm256_or_pd(
-          _mm256_cmp_pd(_mm256_xor_pd(fn, sign), _mm256_loadu_pd(s.n_strength + c), _CMP_GE_OQ),
-          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c), _CMP_GE_OQ));
-      if (_mm256_movemask_pd(broken) == 0) [[likely]] {
-        _mm256_storeu_pd(s.overlap + c, overlap);
-        _mm256_storeu_pd(s.fs + c, fs);
-        const __m256d fx = _mm256_add_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, tx));
-        const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, ty));
+      const LaneInput<Lanes4> in{{_mm256_permute2f128_pd(t0, t2, 0x20)},
+                                 {_mm256_permute2f128_pd(t1, t3, 0x20)},
+                                 {_mm256_mul_pd(h.v, _mm256_permute2f128_pd(t0, t2, 0x31))},
+                                 {_mm256_mul_pd(h.v, _mm256_permute2f128_pd(t1, t3, 0x31))},
+                                 {_mm256_unpacklo_pd(wa02, wa13)},
+                                 {_mm256_unpackhi_pd(wa02, wa13)},
+                                 {_mm256_unpacklo_pd(wb02, wb13)},
+                                 {_mm256_unpackhi_pd(wb02, wb13)},
+                                 {_mm256_loadu_pd(s.overlap + c)},
+                                 {_mm256_loadu_pd(s.fs + c)},
+                                 {kn},
+                                 {ks},
+                                 {_mm256_loadu_pd(s.n_strength + c)},
+                                 {_mm256_loadu_pd(s.s_strength + c)}};
+      LaneResult<Lanes4> r;
+      fast_contact(in, h, r);
+      if (!r.broken) [[likely]] {
+        _mm256_storeu_pd(s.overlap + c, r.overlap.v);
+        _mm256_storeu_pd(s.fs + c, r.fs.v);
         double* out = &s.force[c].fx;  // (fx, fy, fs) of c, c + 1, c + 2, c + 3
-        const __m128d fx01 = _mm256_castpd256_pd128(fx), fx23 = _mm256_extractf128_pd(fx, 1);
-        const __m128d fy01 = _mm256_castpd256_pd128(fy), fy23 = _mm256_extractf128_pd(fy, 1);
-        const __m128d fs01 = _mm256_castpd256_pd128(fs), fs23 = _mm256_extractf128_pd(fs, 1);
+        const __m128d fx01 = _mm256_castpd256_pd128(r.fx.v),
+                      fx23 = _mm256_extractf128_pd(r.fx.v, 1);
+        const __m128d fy01 = _mm256_castpd256_pd128(r.fy.v),
+                      fy23 = _mm256_extractf128_pd(r.fy.v, 1);
+        const __m128d fs01 = _mm256_castpd256_pd128(r.fs.v),
+                      fs23 = _mm256_extractf128_pd(r.fs.v, 1);
         _mm_storeu_pd(out, _mm_unpacklo_pd(fx01, fy01));
         _mm_storeu_pd(out + 2, _mm_move_sd(fx01, fs01));
         _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy01, fs01));
