@@ -816,6 +816,14 @@ __attribute__((target("avx"))) inline bool any_at_least(const Lanes4& a, const L
                                          _mm256_cmp_pd(c.v, d.v, _CMP_GE_OQ))) != 0;
 }
 
+// The law's stiffnesses of a contact type (N/m), as the lanes load them.
+inline double kn_of(const LawParams& p) {
+  return Laws::NormalLaw::stiffness(p.normal);
+}
+inline double ks_of(const LawParams& p) {
+  return Laws::ShearLaw::stiffness(p.shear);
+}
+
 // One fast-path step for a group of contacts, one per lane: what a loop gathered for them, and
 // what fast_contact computes from it.
 template <class V>
@@ -880,20 +888,14 @@ void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff
       const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
       const LawParams& p0 = s.params[s.type[c]];
       const LawParams& p1 = s.params[s.type[c + 1]];
-      const LaneInput<Lanes2> in{{_mm_unpacklo_pd(d0, d1)},
-                                 {_mm_unpackhi_pd(d0, d1)},
-                                 {_mm_unpacklo_pd(v0, v1)},
-                                 {_mm_unpackhi_pd(v0, v1)},
-                                 {_mm_unpacklo_pd(wra0, wra1)},
-                                 {_mm_unpackhi_pd(wra0, wra1)},
-                                 {_mm_unpacklo_pd(wrb0, wrb1)},
-                                 {_mm_unpackhi_pd(wrb0, wrb1)},
-                                 {_mm_loadu_pd(s.overlap + c)},
-                                 {_mm_loadu_pd(s.fs + c)},
-                                 {_mm_set_pd(p1.normal.kn, p0.normal.kn)},
-                                 {_mm_set_pd(p1.shear.ks, p0.shear.ks)},
-                                 {_mm_loadu_pd(s.n_strength + c)},
-                                 {_mm_loadu_pd(s.s_strength + c)}};
+      const LaneInput<Lanes2> in{
+          {_mm_unpacklo_pd(d0, d1)},          {_mm_unpackhi_pd(d0, d1)},
+          {_mm_unpacklo_pd(v0, v1)},          {_mm_unpackhi_pd(v0, v1)},
+          {_mm_unpacklo_pd(wra0, wra1)},      {_mm_unpackhi_pd(wra0, wra1)},
+          {_mm_unpacklo_pd(wrb0, wrb1)},      {_mm_unpackhi_pd(wrb0, wrb1)},
+          {_mm_loadu_pd(s.overlap + c)},      {_mm_loadu_pd(s.fs + c)},
+          {_mm_set_pd(kn_of(p1), kn_of(p0))}, {_mm_set_pd(ks_of(p1), ks_of(p0))},
+          {_mm_loadu_pd(s.n_strength + c)},   {_mm_loadu_pd(s.s_strength + c)}};
       LaneResult<Lanes2> r;
       fast_contact(in, h, r);
       if (!r.broken) [[likely]] {
@@ -944,13 +946,13 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
       std::memcpy(&t4, s.type + c, sizeof t4);
       __m256d kn, ks;
       if (t4 == each_byte(s.type[c])) {  // one contact type in the group (the usual case)
-        kn = _mm256_set1_pd(s.params[s.type[c]].normal.kn);
-        ks = _mm256_set1_pd(s.params[s.type[c]].shear.ks);
+        kn = _mm256_set1_pd(kn_of(s.params[s.type[c]]));
+        ks = _mm256_set1_pd(ks_of(s.params[s.type[c]]));
       } else {
         const LawParams* p[4] = {&s.params[s.type[c]], &s.params[s.type[c + 1]],
                                  &s.params[s.type[c + 2]], &s.params[s.type[c + 3]]};
-        kn = _mm256_set_pd(p[3]->normal.kn, p[2]->normal.kn, p[1]->normal.kn, p[0]->normal.kn);
-        ks = _mm256_set_pd(p[3]->shear.ks, p[2]->shear.ks, p[1]->shear.ks, p[0]->shear.ks);
+        kn = _mm256_set_pd(kn_of(*p[3]), kn_of(*p[2]), kn_of(*p[1]), kn_of(*p[0]));
+        ks = _mm256_set_pd(ks_of(*p[3]), ks_of(*p[2]), ks_of(*p[1]), ks_of(*p[0]));
       }
       const LaneInput<Lanes4> in{{_mm256_permute2f128_pd(t0, t2, 0x20)},
                                  {_mm256_permute2f128_pd(t1, t3, 0x20)},
