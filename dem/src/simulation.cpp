@@ -35,7 +35,7 @@
 namespace mixlab::dem {
 namespace {
 
-using Laws = laws::PfcContactBondModel;
+using Laws = ContactLaw;
 using LawParams = Laws::Params;
 using BondState = laws::ContactBond::State;
 
@@ -60,6 +60,15 @@ struct alignas(64) DiskState {
 
 struct ContactForce {
   double fx, fy, fs;  // force on j (the disk, for wall contacts) and the signed shear force
+};
+
+// The disks binned in a grid of square cells of side `cell` (m) from (x0, y0), ncx by ncy, row
+// major: the disks of cell c are cell_disks[cell_start[c] .. cell_start[c + 1]), in disk order,
+// and disk k is in cell disk_cell[k].
+struct CellGrid {
+  double x0, y0, cell;
+  std::size_t ncx, ncy;
+  std::vector<std::uint32_t> cell_start, cell_disks, disk_cell;
 };
 
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
@@ -173,8 +182,28 @@ struct Simulation::State {
   std::array<std::size_t, contact_type_count> initial_bonds{};
 
   void setup();
+  // The steps of setup(), in order (see there).
+  void apply_options();
+  void order_disks(double cell);
+  void load_disks();
+  void load_laws();
+  void load_bonds();
+  // Per disk, the translational (N/m) and rotational (N m) stiffness of its touching or bonded
+  // contacts (time_step.h).
+  void contact_stiffness(std::vector<double>& kt, std::vector<double>& kr) const;
+  // kmax_type: N/m, the stiffest contact type's larger spring (a disk without contacts gets one).
+  void set_time_step(double kmax_type);
+  void scale_density(const std::vector<double>& kt, const std::vector<double>& kr,
+                     double kmax_type);
+  void set_initial_energies(double kmax_type, double rmax);  // rmax: m, largest radius
   void advance(std::size_t count, bool measure_last);
   void build_neighbours();
+  // The steps of build_neighbours(), in order.
+  CellGrid bin_disks() const;
+  std::vector<std::uint64_t> candidate_keys(const CellGrid& grid) const;
+  void merge_contacts(const std::vector<std::uint64_t>& keys);
+  void index_adjacency();
+  void update_wall_contacts();
   void contact_forces();  // inside a parallel region
   void index_contacts();  // after a neighbour build: row_off, in_off, in_adj, move bound
   void wall_contact_forces();
@@ -191,45 +220,74 @@ struct Simulation::State {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Set-up
+// Set-up: options, the internal disk order, disks, laws and bonds, the first neighbour build,
+// the time step (and density scaling) and the initial energies, in that order.
+
+namespace {
+
+[[noreturn]] void bad_input(const std::string& what) {
+  throw DemInputError("Simulation: " + what);
+}
+
+// The smallest and largest disk radius (m); +inf and 0 without disks.
+std::pair<double, double> radius_range(const std::vector<Disk>& disks) {
+  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  for (const Disk& d : disks) {
+    rmin = std::min(rmin, d.radius);
+    rmax = std::max(rmax, d.radius);
+  }
+  return {rmin, rmax};
+}
+
+}  // namespace
 
 void Simulation::State::setup() {
   model.validate();
-  const auto bad = [](const std::string& what) { throw DemInputError("Simulation: " + what); };
+  apply_options();
+  const auto [rmin, rmax] = radius_range(model.disks);
+  skin = opt.skin > 0.0 ? opt.skin : 0.2 * rmin;
+  order_disks(2.0 * rmax + skin);
+  load_disks();
+  load_laws();
+  load_bonds();
+  build_neighbours();
+  double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
+  for (const LawParams& p : params)
+    kmax_type = std::max(kmax_type, Laws::translational_stiffness(p));
+  set_time_step(kmax_type);
+  set_initial_energies(kmax_type, rmax);
+}
+
+void Simulation::State::apply_options() {
   if (!(opt.damping >= 0.0 && opt.damping < 1.0))
-    bad(detail::format("options.damping is {}, but must be in [0, 1)", opt.damping));
+    bad_input(detail::format("options.damping is {}, but must be in [0, 1)", opt.damping));
   if (!(opt.safety > 0.0 && opt.safety <= 1.0))
-    bad(detail::format("options.safety is {}, but must be in (0, 1]", opt.safety));
+    bad_input(detail::format("options.safety is {}, but must be in (0, 1]", opt.safety));
   if (!(opt.time_step >= 0.0) || !std::isfinite(opt.time_step))
-    bad(detail::format("options.time_step is {} s, but must be >= 0", opt.time_step));
+    bad_input(detail::format("options.time_step is {} s, but must be >= 0", opt.time_step));
   if (opt.density_scaling && !(opt.time_step > 0.0))
-    bad("options.density_scaling needs options.time_step > 0");
+    bad_input("options.density_scaling needs options.time_step > 0");
   if (!(opt.skin >= 0.0) || !std::isfinite(opt.skin))
-    bad(detail::format("options.skin is {} m, but must be >= 0", opt.skin));
-  if (opt.threads < 0) bad(detail::format("options.threads is {}, but must be >= 0", opt.threads));
-  if (opt.check_every == 0) bad("options.check_every is 0, but must be >= 1");
+    bad_input(detail::format("options.skin is {} m, but must be >= 0", opt.skin));
+  if (opt.threads < 0)
+    bad_input(detail::format("options.threads is {}, but must be >= 0", opt.threads));
+  if (opt.check_every == 0) bad_input("options.check_every is 0, but must be >= 1");
   threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
 #if defined(__SSE2__)
   simd = simd_level(opt.simd);
 #endif
-
   n = model.disks.size();
   parallel = n >= opt.min_parallel_disks;
-  if (n >= (1u << 31)) bad("too many disks for 32-bit indices");
-  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
-  for (const Disk& d : model.disks) {
-    rmin = std::min(rmin, d.radius);
-    rmax = std::max(rmax, d.radius);
-  }
-  skin = opt.skin > 0.0 ? opt.skin : 0.2 * rmin;
+  if (n >= (1u << 31)) bad_input("too many disks for 32-bit indices");
+}
 
+void Simulation::State::order_disks(double cell) {
   // Internal order: by cell (row-major) then by y, x; ties (coincident disks) by model index.
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
   for (const Disk& d : model.disks) {
     x0 = std::min(x0, d.position.x);
     y0 = std::min(y0, d.position.y);
   }
-  const double cell = 2.0 * rmax + skin;
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   auto cell_of = [&](const Disk& d) {
@@ -249,7 +307,9 @@ void Simulation::State::setup() {
   to_model = order;
   to_internal.assign(n, 0);
   for (std::uint32_t k = 0; k < n; ++k) to_internal[order[k]] = k;
+}
 
+void Simulation::State::load_disks() {
   ds.assign(n, DiskState{});
   theta.assign(n, 0.0), m.resize(n), inertia.resize(n);
   fixity.resize(n), phase.resize(n);
@@ -266,10 +326,11 @@ void Simulation::State::setup() {
     phase[k] = static_cast<std::uint8_t>(d.phase);
     if (d.fixity == Fixity::prescribed) prescribed.push_back(k);
   }
+}
 
+void Simulation::State::load_laws() {
   for (ContactType t : all_contact_types) {
-    const ContactParams& p = model.contacts[t];
-    params[static_cast<std::size_t>(t)] = LawParams{{p.kn}, {p.ks, p.friction}};
+    params[static_cast<std::size_t>(t)] = contact_law_params(model.contacts[t]);
   }
   const std::size_t nw = model.walls.size();
   wall_disp.assign(nw, {}), wall_force.assign(nw, {}), wall_prev_move.assign(nw, {});
@@ -289,7 +350,9 @@ void Simulation::State::setup() {
       wall_params[wi][static_cast<std::size_t>(p)] = lp;
     }
   }
+}
 
+void Simulation::State::load_bonds() {
   // Bonds become the initial contact list (sorted), merged into the first neighbour build.
   std::vector<std::pair<std::uint64_t, std::size_t>> bond_keys;
   for (std::size_t b = 0; b < model.bonds.size(); ++b) {
@@ -313,27 +376,31 @@ void Simulation::State::setup() {
     cforce.push_back({0.0, 0.0, 0.0});
     ++initial_bonds[static_cast<std::size_t>(t)];
   }
-  build_neighbours();
+}
 
-  // Stable time step from the contacts present at set-up (touching or bonded).
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+void Simulation::State::contact_stiffness(std::vector<double>& kt, std::vector<double>& kr) const {
+  kt.assign(n, 0.0), kr.assign(n, 0.0);
   for (std::size_t c = 0; c < ci.size(); ++c) {
     if (!((cflags[c] & bonded_bit) || cov[c] > 0.0)) continue;
     const LawParams& p = params[ctype[c]];
     for (std::uint32_t k : {ci[c], cj[c]}) {
-      kt[k] += std::max(p.normal.kn, p.shear.ks);
-      kr[k] += p.shear.ks * ds[k].r * ds[k].r;
+      kt[k] += Laws::translational_stiffness(p);
+      kr[k] += Laws::rotational_stiffness(p, ds[k].r);
     }
   }
   for (std::size_t c = 0; c < wdisk.size(); ++c) {
     if (!(wov[c] > 0.0)) continue;
     const LawParams& p = wall_params[wwall[c]][phase[wdisk[c]]];
     const std::uint32_t k = wdisk[c];
-    kt[k] += std::max(p.normal.kn, p.shear.ks);
-    kr[k] += p.shear.ks * ds[k].r * ds[k].r;
+    kt[k] += Laws::translational_stiffness(p);
+    kr[k] += Laws::rotational_stiffness(p, ds[k].r);
   }
-  double kmax_type = 0.0;  // fallback for a disk without contacts: one contact of the stiffest type
-  for (const LawParams& p : params) kmax_type = std::max({kmax_type, p.normal.kn, p.shear.ks});
+}
+
+void Simulation::State::set_time_step(double kmax_type) {
+  // Stable time step from the contacts present at set-up (touching or bonded).
+  std::vector<double> kt, kr;
+  contact_stiffness(kt, kr);
   std::vector<double> disk_steps;
   disk_steps.reserve(n);
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -348,36 +415,42 @@ void Simulation::State::setup() {
     dt = opt.time_step;
   } else {
     if (!std::isfinite(crit))
-      bad("cannot estimate a stable time step (no free disk with a stiffness); give "
+      bad_input(
+          "cannot estimate a stable time step (no free disk with a stiffness); give "
           "options.time_step");
     dt = opt.safety * crit;
   }
-  if (opt.density_scaling) {
-    // m' such that safety*sqrt(m'/k) = dt; the inertia rotational_inertia_margin times the one
-    // that would make the rotational step equal dt. Why the margin: a shear spring moves the
-    // contact point through both translation and rotation (v_t + r w), so with I' = sum(ks r^2)
-    // (dt/safety)^2 the coupled mode is twice as stiff as either estimate, and local damping, which
-    // opposes the sign of v(n-1/2), makes a mode that reverses every step (1 + alpha) times
-    // stiffer. Gershgorin's bound on the mass-normalised stiffness of a disk with equal kn and ks
-    // is (1 + sqrt 2 + 2/sqrt(margin)) (safety/dt)^2, so margin 4 keeps omega^2 dt^2 (1 + alpha)
-    // below the leapfrog limit 4 for alpha <= 0.8 at safety 0.8 (without it a two-bond aggregate
-    // disk of a 2.5 mm IDT grew 1.19x per step). Static results do not depend on the inertia.
-    constexpr double rotational_inertia_margin = 4.0;
-    const double s = (dt / opt.safety) * (dt / opt.safety);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
-      double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
-      double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
-      m[k] = ktk * s;
-      inertia[k] = std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
-    }
-  }
+  if (opt.density_scaling) scale_density(kt, kr, kmax_type);
   for (std::uint32_t k = 0; k < n; ++k) {
     const bool free = fixity[k] == static_cast<std::uint8_t>(Fixity::free);
     ds[k].inv_m = free ? 1.0 / m[k] : 0.0;
     ds[k].inv_i = free ? 1.0 / inertia[k] : 0.0;
   }
+}
 
+void Simulation::State::scale_density(const std::vector<double>& kt, const std::vector<double>& kr,
+                                      double kmax_type) {
+  // m' such that safety*sqrt(m'/k) = dt; the inertia rotational_inertia_margin times the one
+  // that would make the rotational step equal dt. Why the margin: a shear spring moves the
+  // contact point through both translation and rotation (v_t + r w), so with I' = sum(ks r^2)
+  // (dt/safety)^2 the coupled mode is twice as stiff as either estimate, and local damping, which
+  // opposes the sign of v(n-1/2), makes a mode that reverses every step (1 + alpha) times
+  // stiffer. Gershgorin's bound on the mass-normalised stiffness of a disk with equal kn and ks
+  // is (1 + sqrt 2 + 2/sqrt(margin)) (safety/dt)^2, so margin 4 keeps omega^2 dt^2 (1 + alpha)
+  // below the leapfrog limit 4 for alpha <= 0.8 at safety 0.8 (without it a two-bond aggregate
+  // disk of a 2.5 mm IDT grew 1.19x per step). Static results do not depend on the inertia.
+  constexpr double rotational_inertia_margin = 4.0;
+  const double s = (dt / opt.safety) * (dt / opt.safety);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (fixity[k] != static_cast<std::uint8_t>(Fixity::free)) continue;
+    double ktk = kt[k] > 0.0 ? kt[k] : kmax_type;
+    double krk = kr[k] > 0.0 ? kr[k] : kmax_type * ds[k].r * ds[k].r;
+    m[k] = ktk * s;
+    inertia[k] = std::max(rotational_inertia_margin * krk * s, 0.5 * m[k] * ds[k].r * ds[k].r);
+  }
+}
+
+void Simulation::State::set_initial_energies(double kmax_type, double rmax) {
   // Initial energy: kinetic of free disks plus what the initial overlaps store.
   double e0 = 0.0;
   for (std::uint32_t k = 0; k < n; ++k)
@@ -389,7 +462,8 @@ void Simulation::State::setup() {
   energy_floor = 1e-12 * kmax_type * rmax * rmax;
   for (const auto& wp : wall_params)
     for (const LawParams& p : wp)
-      energy_floor = std::max(energy_floor, 1e-12 * p.normal.kn * rmax * rmax);
+      energy_floor =
+          std::max(energy_floor, 1e-12 * Laws::NormalLaw::stiffness(p.normal) * rmax * rmax);
   last.initial = e0;
   last.kinetic = e0 - elastic_energy();
   last.elastic = elastic_energy();
@@ -425,6 +499,19 @@ Vec2 Simulation::State::wall_closest(std::size_t wi, double px, double py) const
 }
 
 void Simulation::State::build_neighbours() {
+  merge_contacts(candidate_keys(bin_disks()));
+  index_adjacency();
+  update_wall_contacts();
+  xb.resize(n), yb.resize(n);
+  for (std::size_t k = 0; k < n; ++k) xb[k] = ds[k].x, yb[k] = ds[k].y;
+  wall_disp_build = wall_disp;
+  ++builds;
+  rebuild_due = false;
+}
+
+// The disks binned in cells of side 2 r_max + skin. Throws DemInstabilityError when a position is
+// not finite or the disks spread over far more cells than there are disks (the model exploded).
+CellGrid Simulation::State::bin_disks() const {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0, rmax = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     x0 = std::min(x0, ds[k].x), x1 = std::max(x1, ds[k].x);
@@ -441,36 +528,40 @@ void Simulation::State::build_neighbours() {
     throw DemInstabilityError(detail::format(
         "Simulation: the disks spread over {} x {} cells at step {}; the model has exploded", ncx,
         ncy, steps));
-  std::vector<std::uint32_t> cell_start(ncx * ncy + 1, 0), cell_disks(n), disk_cell(n);
+  CellGrid g{x0, y0, cell, ncx, ncy, {}, {}, {}};
+  g.cell_start.assign(ncx * ncy + 1, 0), g.cell_disks.resize(n), g.disk_cell.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) {
     const auto cx = static_cast<std::size_t>((ds[k].x - x0) / cell);
     const auto cy = static_cast<std::size_t>((ds[k].y - y0) / cell);
-    disk_cell[k] = static_cast<std::uint32_t>(cy * ncx + cx);
-    ++cell_start[disk_cell[k] + 1];
+    g.disk_cell[k] = static_cast<std::uint32_t>(cy * ncx + cx);
+    ++g.cell_start[g.disk_cell[k] + 1];
   }
-  for (std::size_t c = 0; c < ncx * ncy; ++c) cell_start[c + 1] += cell_start[c];
+  for (std::size_t c = 0; c < ncx * ncy; ++c) g.cell_start[c + 1] += g.cell_start[c];
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::uint32_t k = 0; k < n; ++k) cell_disks[fill[disk_cell[k]]++] = k;
+    std::vector<std::uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+    for (std::uint32_t k = 0; k < n; ++k) g.cell_disks[fill[g.disk_cell[k]]++] = k;
   }
+  return g;
+}
 
-  // New candidate keys, sorted by (i, j).
+// The candidate pairs (i < j) whose gap is below the skin, as pair keys sorted by (i, j).
+std::vector<std::uint64_t> Simulation::State::candidate_keys(const CellGrid& g) const {
   std::vector<std::uint64_t> keys;
   keys.reserve(3 * n);
   std::vector<std::uint32_t> js;
   for (std::uint32_t i = 0; i < n; ++i) {
     js.clear();
-    const long long cx = static_cast<long long>(disk_cell[i] % ncx);
-    const long long cy = static_cast<long long>(disk_cell[i] / ncx);
+    const long long cx = static_cast<long long>(g.disk_cell[i] % g.ncx);
+    const long long cy = static_cast<long long>(g.disk_cell[i] / g.ncx);
     for (long long oy = -1; oy <= 1; ++oy) {
       const long long yy = cy + oy;
-      if (yy < 0 || yy >= static_cast<long long>(ncy)) continue;
+      if (yy < 0 || yy >= static_cast<long long>(g.ncy)) continue;
       for (long long ox = -1; ox <= 1; ++ox) {
         const long long xx = cx + ox;
-        if (xx < 0 || xx >= static_cast<long long>(ncx)) continue;
-        const auto cc = static_cast<std::size_t>(yy) * ncx + static_cast<std::size_t>(xx);
-        for (std::uint32_t p = cell_start[cc]; p < cell_start[cc + 1]; ++p) {
-          const std::uint32_t j = cell_disks[p];
+        if (xx < 0 || xx >= static_cast<long long>(g.ncx)) continue;
+        const auto cc = static_cast<std::size_t>(yy) * g.ncx + static_cast<std::size_t>(xx);
+        for (std::uint32_t p = g.cell_start[cc]; p < g.cell_start[cc + 1]; ++p) {
+          const std::uint32_t j = g.cell_disks[p];
           if (j <= i) continue;
           const double dx = ds[j].x - ds[i].x, dy = ds[j].y - ds[i].y,
                        reach = ds[i].r + ds[j].r + skin;
@@ -481,8 +572,13 @@ void Simulation::State::build_neighbours() {
     std::sort(js.begin(), js.end());
     for (std::uint32_t j : js) keys.push_back(pair_key(i, j));
   }
+  return keys;
+}
 
-  // Merge with the old list.
+// The new contact list: the candidates `keys` merged with the old list, whose contacts keep
+// their state; an intact bond stays whatever its gap, an open contact that left retires its
+// dissipation.
+void Simulation::State::merge_contacts(const std::vector<std::uint64_t>& keys) {
   const std::size_t old_count = ci.size();
   std::vector<std::uint32_t> nci, ncj;
   std::vector<std::uint8_t> nctype, ncflags;
@@ -535,8 +631,10 @@ void Simulation::State::build_neighbours() {
   ci.swap(nci), cj.swap(ncj), ctype.swap(nctype), cflags.swap(ncflags), cov.swap(ncov);
   cfs.swap(ncfs), cnb.swap(ncnb), csb.swap(ncsb), cfric.swap(ncfric), crel.swap(ncrel);
   cforce.swap(ncforce);
+}
 
-  // Per-disk CSR in contact order.
+// The per-disk CSR (adj_off, adj) of the contact list, in contact order.
+void Simulation::State::index_adjacency() {
   adj_off.assign(n + 1, 0);
   for (std::size_t c = 0; c < ci.size(); ++c) ++adj_off[ci[c] + 1], ++adj_off[cj[c] + 1];
   for (std::size_t k = 0; k < n; ++k) adj_off[k + 1] += adj_off[k];
@@ -549,8 +647,11 @@ void Simulation::State::build_neighbours() {
       adj[fill[cj[c]]++] = cc << 1;
     }
   }
+}
 
-  // Wall candidates, sorted by (disk, wall); all walls against all disks (walls are few).
+// Wall candidates, sorted by (disk, wall); all walls against all disks (walls are few). A
+// contact kept keeps its state; one that left retires its dissipation.
+void Simulation::State::update_wall_contacts() {
   std::vector<std::uint32_t> nwd, nww;
   std::vector<double> nwov, nwfs, nwfric;
   std::vector<ContactForce> nwforce;
@@ -585,12 +686,6 @@ void Simulation::State::build_neighbours() {
   wall_off.assign(n + 1, 0);
   for (std::uint32_t k : wdisk) ++wall_off[k + 1];
   for (std::size_t k = 0; k < n; ++k) wall_off[k + 1] += wall_off[k];
-
-  xb.resize(n), yb.resize(n);
-  for (std::size_t k = 0; k < n; ++k) xb[k] = ds[k].x, yb[k] = ds[k].y;
-  wall_disp_build = wall_disp;
-  ++builds;
-  rebuild_due = false;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -655,12 +750,127 @@ static_assert(offsetof(DiskState, y) == offsetof(DiskState, x) + 8 &&
               "the lanes load (x, y, vx, vy) and (w, r) as runs");
 
 #if defined(__SSE2__)
+// SIMD lanes as numbers, so that the fast path's arithmetic is written once (fast_contact) for
+// both widths. Each operation is the one instruction of its name, lane by lane (no FMA: nothing
+// is contracted); negation and |x| flip or clear the sign bit, as the scalar - and std::abs do.
+// The AVX ones are target("avx") functions: fast_contact is always inlined, so that inside the
+// AVX loop they inline too.
+struct Lanes2 {
+  __m128d v;
+  static Lanes2 all(double x) { return {_mm_set1_pd(x)}; }
+};
+inline Lanes2 operator+(const Lanes2& a, const Lanes2& b) {
+  return {_mm_add_pd(a.v, b.v)};
+}
+inline Lanes2 operator-(const Lanes2& a, const Lanes2& b) {
+  return {_mm_sub_pd(a.v, b.v)};
+}
+inline Lanes2 operator*(const Lanes2& a, const Lanes2& b) {
+  return {_mm_mul_pd(a.v, b.v)};
+}
+inline Lanes2 operator/(const Lanes2& a, const Lanes2& b) {
+  return {_mm_div_pd(a.v, b.v)};
+}
+inline Lanes2 operator-(const Lanes2& a) {
+  return {_mm_xor_pd(a.v, _mm_set1_pd(-0.0))};
+}
+inline Lanes2 lane_abs(const Lanes2& a) {
+  return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)};
+}
+inline Lanes2 lane_sqrt(const Lanes2& a) {
+  return {_mm_sqrt_pd(a.v)};
+}
+// Whether a >= b or c >= d in some lane.
+inline bool any_at_least(const Lanes2& a, const Lanes2& b, const Lanes2& c, const Lanes2& d) {
+  return _mm_movemask_pd(_mm_or_pd(_mm_cmpge_pd(a.v, b.v), _mm_cmpge_pd(c.v, d.v))) != 0;
+}
+
+struct Lanes4 {
+  __m256d v;
+  __attribute__((target("avx"))) static Lanes4 all(double x) { return {_mm256_set1_pd(x)}; }
+};
+__attribute__((target("avx"))) inline Lanes4 operator+(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_add_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator-(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_sub_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator*(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_mul_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator/(const Lanes4& a, const Lanes4& b) {
+  return {_mm256_div_pd(a.v, b.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 operator-(const Lanes4& a) {
+  return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))};
+}
+__attribute__((target("avx"))) inline Lanes4 lane_abs(const Lanes4& a) {
+  return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)};
+}
+__attribute__((target("avx"))) inline Lanes4 lane_sqrt(const Lanes4& a) {
+  return {_mm256_sqrt_pd(a.v)};
+}
+__attribute__((target("avx"))) inline bool any_at_least(const Lanes4& a, const Lanes4& b,
+                                                        const Lanes4& c, const Lanes4& d) {
+  return _mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ),
+                                         _mm256_cmp_pd(c.v, d.v, _CMP_GE_OQ))) != 0;
+}
+
+// The law's stiffnesses of a contact type (N/m), as the lanes load them.
+inline double kn_of(const LawParams& p) {
+  return Laws::NormalLaw::stiffness(p.normal);
+}
+inline double ks_of(const LawParams& p) {
+  return Laws::ShearLaw::stiffness(p.shear);
+}
+
+// One fast-path step for a group of contacts, one per lane: what a loop gathered for them, and
+// what fast_contact computes from it.
+template <class V>
+struct LaneInput {
+  V dx, dy;                  // m, x_j - x_i
+  V ddx, ddy;                // m, h (v_j - v_i)
+  V wa, ra;                  // rad/s and m: spin and radius of disk i
+  V wb, rb;                  // of disk j
+  V overlap;                 // m, the stored overlap of the previous step
+  V fs;                      // N, the stored shear force
+  V kn, ks;                  // N/m, the contact type's stiffnesses
+  V n_strength, s_strength;  // N, the bond's
+};
+template <class V>
+struct LaneResult {
+  V overlap, fs, fx, fy;  // m, N, N, N: to store when no bond broke
+  bool broken;            // some lane's bond breaks this step: the group goes through `slow`
+};
+
+// The kinematics of contact_forces' `one` for a bonded contact with a current stored overlap, and
+// the intact-bond branch of Laws::evaluate, lane by lane and in their order.
+template <class V>
+__attribute__((always_inline)) inline void fast_contact(const LaneInput<V>& in, const V& h,
+                                                        LaneResult<V>& out) {
+  const V reach = in.ra + in.rb;
+  const V d = lane_sqrt(in.dx * in.dx + in.dy * in.dy);
+  const V cross = in.dx * in.ddy - in.dy * in.ddx;
+  const V d_old = reach - in.overlap;
+  const V q = V::all(1.0) / (d * d_old);
+  const V inv = d_old * q, inv_old = d * q;
+  const V nx = in.dx * inv, ny = in.dy * inv;
+  const V tx = -ny, ty = nx;
+  const V dus = V::all(0.5) * cross * (inv + inv_old) - h * (in.wa * in.ra + in.wb * in.rb);
+  out.overlap = reach - d;
+  const V fn = in.kn * out.overlap;  // LinearNormal
+  out.fs = in.fs - in.ks * dus;      // CoulombShear::trial
+  // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
+  out.broken = any_at_least(-fn, in.n_strength, lane_abs(out.fs), in.s_strength);
+  out.fx = fn * nx + out.fs * tx;
+  out.fy = fn * ny + out.fs * ty;
+}
+
 // Two contacts per step of the loop (SSE2, the x86-64 baseline).
 template <class Slow>
 void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff_t end,
                         const Slow& slow) {
-  const __m128d hh = _mm_set1_pd(s.h), half = _mm_set1_pd(0.5), unit = _mm_set1_pd(1.0);
-  const __m128d sign = _mm_set1_pd(-0.0);
+  const Lanes2 h = Lanes2::all(s.h);
   for (std::ptrdiff_t c = begin; c < end; c += 2) {
     std::uint16_t f2;
     std::memcpy(&f2, s.flags + c, sizeof f2);
@@ -672,45 +882,29 @@ void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff
       // Subtract per disk pair, then transpose to one contact per lane.
       const __m128d d0 = _mm_sub_pd(_mm_load_pd(&b0.x), _mm_load_pd(&a0.x));
       const __m128d d1 = _mm_sub_pd(_mm_load_pd(&b1.x), _mm_load_pd(&a1.x));
-      const __m128d v0 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
-      const __m128d v1 = _mm_mul_pd(hh, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
+      const __m128d v0 = _mm_mul_pd(h.v, _mm_sub_pd(_mm_load_pd(&b0.vx), _mm_load_pd(&a0.vx)));
+      const __m128d v1 = _mm_mul_pd(h.v, _mm_sub_pd(_mm_load_pd(&b1.vx), _mm_load_pd(&a1.vx)));
       const __m128d wra0 = _mm_load_pd(&a0.w), wra1 = _mm_load_pd(&a1.w);
       const __m128d wrb0 = _mm_load_pd(&b0.w), wrb1 = _mm_load_pd(&b1.w);
-      const __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
-      const __m128d ddx = _mm_unpacklo_pd(v0, v1), ddy = _mm_unpackhi_pd(v0, v1);
-      const __m128d wa = _mm_unpacklo_pd(wra0, wra1), ra = _mm_unpackhi_pd(wra0, wra1);
-      const __m128d wb = _mm_unpacklo_pd(wrb0, wrb1), rb = _mm_unpackhi_pd(wrb0, wrb1);
-      const __m128d reach = _mm_add_pd(ra, rb);
-      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
-      const __m128d cross = _mm_sub_pd(_mm_mul_pd(dx, ddy), _mm_mul_pd(dy, ddx));
-      const __m128d d_old = _mm_sub_pd(reach, _mm_loadu_pd(s.overlap + c));
-      const __m128d q = _mm_div_pd(unit, _mm_mul_pd(d, d_old));
-      const __m128d inv = _mm_mul_pd(d_old, q), inv_old = _mm_mul_pd(d, q);
-      const __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv);
-      const __m128d tx = _mm_xor_pd(ny, sign), ty = nx;
-      const __m128d dus =
-          _mm_sub_pd(_mm_mul_pd(_mm_mul_pd(half, cross), _mm_add_pd(inv, inv_old)),
-                     _mm_mul_pd(hh, _mm_add_pd(_mm_mul_pd(wa, ra), _mm_mul_pd(wb, rb))));
-      const __m128d overlap = _mm_sub_pd(reach, d);
       const LawParams& p0 = s.params[s.type[c]];
       const LawParams& p1 = s.params[s.type[c + 1]];
-      const __m128d kn = _mm_set_pd(p1.normal.kn, p0.normal.kn);
-      const __m128d ks = _mm_set_pd(p1.shear.ks, p0.shear.ks);
-      const __m128d fn = _mm_mul_pd(kn, overlap);                                  // LinearNormal
-      const __m128d fs = _mm_sub_pd(_mm_loadu_pd(s.fs + c), _mm_mul_pd(ks, dus));  // shear trial
-      // ContactBond::evaluate: broken when -Fn >= n_strength or |Fs| >= s_strength.
-      const __m128d broken =
-          _mm_or_pd(_mm_cmpge_pd(_mm_xor_pd(fn, sign), _mm_loadu_pd(s.n_strength + c)),
-                    _mm_cmpge_pd(_mm_andnot_pd(sign, fs), _mm_loadu_pd(s.s_strength + c)));
-      if (_mm_movemask_pd(broken) == 0) [[likely]] {
-        _mm_storeu_pd(s.overlap + c, overlap);
-        _mm_storeu_pd(s.fs + c, fs);
-        const __m128d fx = _mm_add_pd(_mm_mul_pd(fn, nx), _mm_mul_pd(fs, tx));
-        const __m128d fy = _mm_add_pd(_mm_mul_pd(fn, ny), _mm_mul_pd(fs, ty));
+      const LaneInput<Lanes2> in{
+          {_mm_unpacklo_pd(d0, d1)},          {_mm_unpackhi_pd(d0, d1)},
+          {_mm_unpacklo_pd(v0, v1)},          {_mm_unpackhi_pd(v0, v1)},
+          {_mm_unpacklo_pd(wra0, wra1)},      {_mm_unpackhi_pd(wra0, wra1)},
+          {_mm_unpacklo_pd(wrb0, wrb1)},      {_mm_unpackhi_pd(wrb0, wrb1)},
+          {_mm_loadu_pd(s.overlap + c)},      {_mm_loadu_pd(s.fs + c)},
+          {_mm_set_pd(kn_of(p1), kn_of(p0))}, {_mm_set_pd(ks_of(p1), ks_of(p0))},
+          {_mm_loadu_pd(s.n_strength + c)},   {_mm_loadu_pd(s.s_strength + c)}};
+      LaneResult<Lanes2> r;
+      fast_contact(in, h, r);
+      if (!r.broken) [[likely]] {
+        _mm_storeu_pd(s.overlap + c, r.overlap.v);
+        _mm_storeu_pd(s.fs + c, r.fs.v);
         double* out = &s.force[c].fx;  // (fx, fy, fs) of c, then of c + 1
-        _mm_storeu_pd(out, _mm_unpacklo_pd(fx, fy));
-        _mm_storeu_pd(out + 2, _mm_move_sd(fx, fs));
-        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy, fs));
+        _mm_storeu_pd(out, _mm_unpacklo_pd(r.fx.v, r.fy.v));
+        _mm_storeu_pd(out + 2, _mm_move_sd(r.fx.v, r.fs.v));
+        _mm_storeu_pd(out + 4, _mm_unpackhi_pd(r.fy.v, r.fs.v));
         continue;
       }
     }
@@ -719,12 +913,17 @@ void fast_contacts_sse2(const ContactSpan& s, std::ptrdiff_t begin, std::ptrdiff
   }
 }
 
-// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version.
+// (w, r) of contacts k and k + 2 in one register.
+__attribute__((target("avx"))) inline __m256d spin_radius(const DiskState* k, const DiskState* k2) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&k->w)), _mm_load_pd(&k2->w), 1);
+}
+
+// Four contacts per step (AVX, chosen at run time). The same operations as the SSE2 version
+// (fast_contact); only the loads, the transposes and the stores differ.
 template <class Slow>
 __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std::ptrdiff_t begin,
                                                       std::ptrdiff_t end, const Slow& slow) {
-  const __m256d hh = _mm256_set1_pd(s.h), half = _mm256_set1_pd(0.5);
-  const __m256d unit = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  const Lanes4 h = Lanes4::all(s.h);
   for (std::ptrdiff_t c = begin; c < end; c += 4) {
     std::uint32_t f4;
     std::memcpy(&f4, s.flags + c, sizeof f4);
@@ -740,59 +939,47 @@ __attribute__((target("avx"))) void fast_contacts_avx(const ContactSpan& s, std:
       const __m256d e3 = _mm256_sub_pd(_mm256_load_pd(&b[3]->x), _mm256_load_pd(&a[3]->x));
       const __m256d t0 = _mm256_unpacklo_pd(e0, e1), t1 = _mm256_unpackhi_pd(e0, e1);
       const __m256d t2 = _mm256_unpacklo_pd(e2, e3), t3 = _mm256_unpackhi_pd(e2, e3);
-      const __m256d dx = _mm256_permute2f128_pd(t0, t2, 0x20);
-      const __m256d dy = _mm256_permute2f128_pd(t1, t3, 0x20);
-      const __m256d ddx = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t0, t2, 0x31));
-      const __m256d ddy = _mm256_mul_pd(hh, _mm256_permute2f128_pd(t1, t3, 0x31));
       // (w, r) of contacts 0 and 2 in one register, 1 and 3 in another: unpack gives lane order.
-      const __m256d wa02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[0]->w)),
-                                                _mm_load_pd(&a[2]->w), 1);
-      const __m256d wa13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&a[1]->w)),
-                                                _mm_load_pd(&a[3]->w), 1);
-      const __m256d wb02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[0]->w)),
-                                                _mm_load_pd(&b[2]->w), 1);
-      const __m256d wb13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(&b[1]->w)),
-                                                _mm_load_pd(&b[3]->w), 1);
-      const __m256d wa = _mm256_unpacklo_pd(wa02, wa13), ra = _mm256_unpackhi_pd(wa02, wa13);
-      const __m256d wb = _mm256_unpacklo_pd(wb02, wb13), rb = _mm256_unpackhi_pd(wb02, wb13);
-      const __m256d reach = _mm256_add_pd(ra, rb);
-      const __m256d d = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
-      const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(dx, ddy), _mm256_mul_pd(dy, ddx));
-      const __m256d d_old = _mm256_sub_pd(reach, _mm256_loadu_pd(s.overlap + c));
-      const __m256d q = _mm256_div_pd(unit, _mm256_mul_pd(d, d_old));
-      const __m256d inv = _mm256_mul_pd(d_old, q), inv_old = _mm256_mul_pd(d, q);
-      const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
-      const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
-      const __m256d dus = _mm256_sub_pd(
-          _mm256_mul_pd(_mm256_mul_pd(half, cross), _mm256_add_pd(inv, inv_old)),
-          _mm256_mul_pd(hh, _mm256_add_pd(_mm256_mul_pd(wa, ra), _mm256_mul_pd(wb, rb))));
-      const __m256d overlap = _mm256_sub_pd(reach, d);
+      const __m256d wa02 = spin_radius(a[0], a[2]), wa13 = spin_radius(a[1], a[3]);
+      const __m256d wb02 = spin_radius(b[0], b[2]), wb13 = spin_radius(b[1], b[3]);
       std::uint32_t t4;
       std::memcpy(&t4, s.type + c, sizeof t4);
       __m256d kn, ks;
       if (t4 == each_byte(s.type[c])) {  // one contact type in the group (the usual case)
-        kn = _mm256_set1_pd(s.params[s.type[c]].normal.kn);
-        ks = _mm256_set1_pd(s.params[s.type[c]].shear.ks);
+        kn = _mm256_set1_pd(kn_of(s.params[s.type[c]]));
+        ks = _mm256_set1_pd(ks_of(s.params[s.type[c]]));
       } else {
         const LawParams* p[4] = {&s.params[s.type[c]], &s.params[s.type[c + 1]],
                                  &s.params[s.type[c + 2]], &s.params[s.type[c + 3]]};
-        kn = _mm256_set_pd(p[3]->normal.kn, p[2]->normal.kn, p[1]->normal.kn, p[0]->normal.kn);
-        ks = _mm256_set_pd(p[3]->shear.ks, p[2]->shear.ks, p[1]->shear.ks, p[0]->shear.ks);
+        kn = _mm256_set_pd(kn_of(*p[3]), kn_of(*p[2]), kn_of(*p[1]), kn_of(*p[0]));
+        ks = _mm256_set_pd(ks_of(*p[3]), ks_of(*p[2]), ks_of(*p[1]), ks_of(*p[0]));
       }
-      const __m256d fn = _mm256_mul_pd(kn, overlap);
-      const __m256d fs = _mm256_sub_pd(_mm256_loadu_pd(s.fs + c), _mm256_mul_pd(ks, dus));
-      const __m256d broken = _mm256_or_pd(
-          _mm256_cmp_pd(_mm256_xor_pd(fn, sign), _mm256_loadu_pd(s.n_strength + c), _CMP_GE_OQ),
-          _mm256_cmp_pd(_mm256_andnot_pd(sign, fs), _mm256_loadu_pd(s.s_strength + c), _CMP_GE_OQ));
-      if (_mm256_movemask_pd(broken) == 0) [[likely]] {
-        _mm256_storeu_pd(s.overlap + c, overlap);
-        _mm256_storeu_pd(s.fs + c, fs);
-        const __m256d fx = _mm256_add_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, tx));
-        const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, ty));
+      const LaneInput<Lanes4> in{{_mm256_permute2f128_pd(t0, t2, 0x20)},
+                                 {_mm256_permute2f128_pd(t1, t3, 0x20)},
+                                 {_mm256_mul_pd(h.v, _mm256_permute2f128_pd(t0, t2, 0x31))},
+                                 {_mm256_mul_pd(h.v, _mm256_permute2f128_pd(t1, t3, 0x31))},
+                                 {_mm256_unpacklo_pd(wa02, wa13)},
+                                 {_mm256_unpackhi_pd(wa02, wa13)},
+                                 {_mm256_unpacklo_pd(wb02, wb13)},
+                                 {_mm256_unpackhi_pd(wb02, wb13)},
+                                 {_mm256_loadu_pd(s.overlap + c)},
+                                 {_mm256_loadu_pd(s.fs + c)},
+                                 {kn},
+                                 {ks},
+                                 {_mm256_loadu_pd(s.n_strength + c)},
+                                 {_mm256_loadu_pd(s.s_strength + c)}};
+      LaneResult<Lanes4> r;
+      fast_contact(in, h, r);
+      if (!r.broken) [[likely]] {
+        _mm256_storeu_pd(s.overlap + c, r.overlap.v);
+        _mm256_storeu_pd(s.fs + c, r.fs.v);
         double* out = &s.force[c].fx;  // (fx, fy, fs) of c, c + 1, c + 2, c + 3
-        const __m128d fx01 = _mm256_castpd256_pd128(fx), fx23 = _mm256_extractf128_pd(fx, 1);
-        const __m128d fy01 = _mm256_castpd256_pd128(fy), fy23 = _mm256_extractf128_pd(fy, 1);
-        const __m128d fs01 = _mm256_castpd256_pd128(fs), fs23 = _mm256_extractf128_pd(fs, 1);
+        const __m128d fx01 = _mm256_castpd256_pd128(r.fx.v),
+                      fx23 = _mm256_extractf128_pd(r.fx.v, 1);
+        const __m128d fy01 = _mm256_castpd256_pd128(r.fy.v),
+                      fy23 = _mm256_extractf128_pd(r.fy.v, 1);
+        const __m128d fs01 = _mm256_castpd256_pd128(r.fs.v),
+                      fs23 = _mm256_extractf128_pd(r.fs.v, 1);
         _mm_storeu_pd(out, _mm_unpacklo_pd(fx01, fy01));
         _mm_storeu_pd(out + 2, _mm_move_sd(fx01, fs01));
         _mm_storeu_pd(out + 4, _mm_unpackhi_pd(fy01, fs01));
