@@ -27,8 +27,10 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/key_values.h"
 #include "appkit/limits.h"
 #include "appkit/mixture_defaults.h"
+#include "appkit/number_list.h"
 #include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
@@ -243,10 +245,10 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a, std::vector<std::stri
   std::vector<Mixture> out;
   std::set<std::string> seen;
   for (const auto& m : a.mixtures) {
-    const auto eq = m.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
+    const KeyValue pair = parse_key_value("--mixture", m, "LABEL=SPECIMEN");
+    if (pair.value.empty())
       throw std::invalid_argument(fmt::format("--mixture: '{}' is not LABEL=SPECIMEN", m));
-    const std::string label = m.substr(0, eq);
+    const std::string& label = pair.key;
     for (char ch : label)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'))
         throw std::invalid_argument(fmt::format(
@@ -254,7 +256,7 @@ std::vector<Mixture> resolve_mixtures(const CommonArgs& a, std::vector<std::stri
             label));
     if (!seen.insert(label).second)
       throw std::invalid_argument(fmt::format("--mixture: label '{}' is given twice", label));
-    out.push_back({label, m.substr(eq + 1), materials, "", 0.0, "", ""});
+    out.push_back({label, pair.value, materials, "", 0.0, "", ""});
   }
   return out;
 }
@@ -381,17 +383,23 @@ AggregateSpec own_aggregate(const Mixture& m) {
 // --aggregate LABEL=MATERIALS:STRENGTH_kPa, repeatable; empty: each mixture's own_aggregate.
 std::vector<AggregateSpec> resolve_aggregates(const ForcesArgs& a) {
   std::vector<AggregateSpec> out;
+  const std::string form = "LABEL=MATERIALS.toml:STRENGTH_kPa";
   for (const auto& s : a.aggregates) {
-    const auto eq = s.find('=');
-    const auto colon = s.rfind(':');
-    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw std::invalid_argument(
-          fmt::format("--aggregate: '{}' is not LABEL=MATERIALS.toml:STRENGTH_kPa", s));
-    AggregateSpec g{s.substr(0, eq), s.substr(eq + 1, colon - eq - 1), 0.0};
-    const auto v = parse_finite_number(s.substr(colon + 1));
+    const KeyValue pair = parse_key_value("--aggregate", s, form);
+    const auto colon = pair.value.rfind(':');
+    if (colon == std::string::npos)
+      throw std::invalid_argument(fmt::format("--aggregate: '{}' is not {}", s, form));
+    // The label names the rows and files of its results, like --mixture's.
+    for (const AggregateSpec& before : out)
+      if (before.label == pair.key)
+        throw std::invalid_argument(
+            fmt::format("--aggregate: label '{}' is given twice", pair.key));
+    AggregateSpec g{pair.key, pair.value.substr(0, colon), 0.0};
+    const std::string strength = pair.value.substr(colon + 1);
+    const auto v = parse_finite_number(strength);
     if (!v || !(*v > 0.0))
-      throw std::invalid_argument(fmt::format(
-          "--aggregate {}: strength '{}' must be a number > 0 (kPa)", s, s.substr(colon + 1)));
+      throw std::invalid_argument(
+          fmt::format("--aggregate {}: strength '{}' must be a number > 0 (kPa)", s, strength));
     g.strength_kpa = *v;
     try {
       g.materials = resolve_materials(g.materials, a.common.pixel_mm).string();
@@ -938,28 +946,12 @@ stats::Distribution parse_multiplier(const std::string& text) {
     throw std::invalid_argument(
         fmt::format("--distribution: '{}' is not FAMILY:name=value,...", text));
   const stats::Family family = stats::parse_family(text.substr(0, colon));
-  std::map<std::string, double> given;
-  for (const std::string& cell : split_commas(text.substr(colon + 1))) {
-    const auto eq = cell.find('=');
-    const auto v =
-        eq == std::string::npos ? std::nullopt : parse_finite_number(cell.substr(eq + 1));
-    if (!v)
-      throw std::invalid_argument(
-          fmt::format("--distribution {}: '{}' is not name=number", text, cell));
-    given[cell.substr(0, eq)] = *v;
-  }
+  std::vector<std::string> names;
+  for (auto name : stats::parameter_names(family)) names.emplace_back(name);
+  const KeyValues given = parse_key_values(
+      "--distribution " + std::string(stats::to_string(family)), text.substr(colon + 1), names);
   std::vector<double> p;
-  for (auto name : stats::parameter_names(family)) {
-    auto it = given.find(std::string(name));
-    if (it == given.end())
-      throw std::invalid_argument(
-          fmt::format("--distribution {}: parameter {} is missing", text, name));
-    p.push_back(it->second);
-    given.erase(it);
-  }
-  if (!given.empty())
-    throw std::invalid_argument(fmt::format("--distribution {}: unknown parameter '{}' for {}",
-                                            text, given.begin()->first, stats::to_string(family)));
+  for (const auto& name : names) p.push_back(given.number(name));
   return stats::Distribution(family, p);
 }
 
@@ -1228,34 +1220,9 @@ struct BlendArgs {
   std::string lab_csv;
 };
 
+// "a,b,c" or "FROM:TO:STEP", at most 10,000 values (--percents, --ratios, --chart-ratios).
 std::vector<double> parse_numbers(const std::string& option, const std::string& text) {
-  std::vector<double> out;
-  auto num = [&](const std::string& cell) {
-    const auto v = parse_finite_number(cell);
-    if (!v)
-      throw std::invalid_argument(
-          fmt::format("{}: '{}' is not a number (in '{}')", option, cell, text));
-    return *v;
-  };
-  const auto c1 = text.find(':');
-  if (c1 != std::string::npos) {
-    const auto c2 = text.find(':', c1 + 1);
-    if (c2 == std::string::npos)
-      throw std::invalid_argument(fmt::format("{}: '{}' is not FROM:TO:STEP", option, text));
-    const double from = num(text.substr(0, c1)), to = num(text.substr(c1 + 1, c2 - c1 - 1)),
-                 step = num(text.substr(c2 + 1));
-    if (!(step > 0.0) || to < from)
-      throw std::invalid_argument(
-          fmt::format("{}: '{}' needs STEP > 0 and TO >= FROM", option, text));
-    const auto n = static_cast<std::size_t>(std::floor((to - from) / step + 1e-9)) + 1;
-    if (n > 10000)
-      throw std::invalid_argument(
-          fmt::format("{}: '{}' gives {} values (limit 10000)", option, text, n));
-    for (std::size_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
-    return out;
-  }
-  for (const std::string& cell : split_commas(text)) out.push_back(num(cell));
-  return out;
+  return parse_number_steps(option, text, 10000);
 }
 
 struct SoftSpec {

@@ -7,10 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,7 +19,8 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
-#include "appkit/number_text.h"
+#include "appkit/key_values.h"
+#include "appkit/number_list.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/run_info.h"
@@ -40,52 +39,18 @@ using nlohmann::json;
 
 // ---- parsing at the edge ----------------------------------------------------------------
 
-double parse_number(const std::string& text, const std::string& where) {
-  const auto v = parse_finite_number(text);
-  if (!v) throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number", where, text));
-  return *v;
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) out.push_back(item);
-  if (!s.empty() && s.back() == sep) out.emplace_back();
-  return out;
-}
-
-std::string expected_keys(const std::vector<std::string>& keys) {
-  std::string out;
-  for (const auto& k : keys) out += (out.empty() ? "" : ",") + k + "=..";
-  return out;
-}
-
-// "k1=v1,k2=v2" -> map; every key must be in `allowed`, every allowed key present.
-std::map<std::string, double> parse_key_values(const std::string& text, const std::string& option,
-                                               const std::vector<std::string>& allowed) {
-  std::map<std::string, double> out;
-  for (const auto& item : split(text, ',')) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos)
-      throw std::invalid_argument(fmt::format("{}: '{}' is not KEY=VALUE (expected {})", option,
-                                              item, expected_keys(allowed)));
-    const std::string key = item.substr(0, eq);
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw std::invalid_argument(fmt::format("{}: unknown key '{}' (expected {})", option, key,
-                                              fmt::format("{}", fmt::join(allowed, ", "))));
-    out[key] = parse_number(item.substr(eq + 1), fmt::format("{} {}", option, key));
-  }
-  for (const auto& k : allowed)
-    if (!out.count(k))
-      throw std::invalid_argument(fmt::format("{}: missing coefficient '{}' (expected {})", option,
-                                              k, expected_keys(allowed)));
+// "k1=v1,k2=v2" -> the numbers of `names`, in that order; every one must be given, no other.
+std::vector<double> parse_coefficients(const std::string& option, const std::string& text,
+                                       const std::vector<std::string>& names) {
+  const KeyValues kv = parse_key_values(option, text, names);
+  std::vector<double> out;
+  for (const auto& n : names) out.push_back(kv.number(n));
   return out;
 }
 
 prob::ForcePdf parse_force_pdf(const std::string& text) {
-  const auto k = parse_key_values(text, "--force-pdf", {"a", "b", "c", "d"});
-  return prob::ForcePdf(k.at("a"), k.at("b"), k.at("c"), k.at("d"));
+  const auto k = parse_coefficients("--force-pdf", text, {"a", "b", "c", "d"});
+  return prob::ForcePdf(k[0], k[1], k[2], k[3]);
 }
 
 // "normal:mean=149,sd=60" (FAMILY:PARAMS, names as in `mixlab fit --json`); without "FAMILY:"
@@ -98,42 +63,24 @@ stats::Distribution parse_strength(const std::string& text) {
   if (colon == std::string::npos) colon = static_cast<std::size_t>(-1);  // parameters start at 0
   std::vector<std::string> names;
   for (auto n : stats::parameter_names(family)) names.emplace_back(n);
-  const auto k = parse_key_values(text.substr(colon + 1),
-                                  "--strength " + std::string(stats::to_string(family)), names);
-  std::vector<double> p;
-  for (const auto& n : names) p.push_back(k.at(n));
-  return stats::Distribution(family, p);
+  return stats::Distribution(
+      family, parse_coefficients("--strength " + std::string(stats::to_string(family)),
+                                 text.substr(colon + 1), names));
 }
 
 std::pair<double, double> parse_range(const std::string& text) {
-  const auto parts = split(text, ',');
+  const auto parts = parse_number_list("--strength-range", text);
   if (parts.size() != 2)
     throw std::invalid_argument(fmt::format("--strength-range: '{}' is not MIN,MAX (N)", text));
-  const double lo = parse_number(parts[0], "--strength-range MIN");
-  const double hi = parse_number(parts[1], "--strength-range MAX");
+  const double lo = parts[0], hi = parts[1];
   if (!(lo < hi))
     throw std::invalid_argument(fmt::format("--strength-range: MIN {} must be < MAX {}", lo, hi));
   return {lo, hi};
 }
 
-// "20,40,60" or "FROM:TO:STEP" (N); every value > 0.
+// "20,40,60" or "FROM:TO:STEP" (N), at most 10^6 values; every value > 0.
 std::vector<double> parse_fbar(const std::string& text) {
-  std::vector<double> out;
-  if (text.find(':') != std::string::npos) {
-    const auto p = split(text, ':');
-    if (p.size() != 3)
-      throw std::invalid_argument(fmt::format("--fbar: '{}' is not FROM:TO:STEP", text));
-    const double from = parse_number(p[0], "--fbar FROM"), to = parse_number(p[1], "--fbar TO"),
-                 step = parse_number(p[2], "--fbar STEP");
-    if (!(step > 0.0) || to < from)
-      throw std::invalid_argument(fmt::format("--fbar: '{}' needs STEP > 0 and TO >= FROM", text));
-    const auto n = static_cast<std::size_t>(std::floor((to - from) / step * (1 + 1e-12))) + 1;
-    if (n > 1000000)
-      throw std::invalid_argument(fmt::format("--fbar: '{}' gives {} points (limit 1e6)", text, n));
-    for (std::size_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
-  } else {
-    for (const auto& s : split(text, ',')) out.push_back(parse_number(s, "--fbar"));
-  }
+  const std::vector<double> out = parse_number_steps("--fbar", text, 1000000);
   for (double f : out)
     if (!(f > 0.0))
       throw std::invalid_argument(fmt::format(
@@ -311,13 +258,10 @@ prob::CrushingOptions crushing_options(double tol) {
 }
 
 std::vector<double> parse_levels(const std::string& text) {
-  std::vector<double> out;
-  for (const auto& s : split(text, ',')) {
-    const double v = parse_number(s, "--levels");
+  const std::vector<double> out = parse_number_list("--levels", text);
+  for (double v : out)
     if (!(v > 0.0 && v < 1.0))
       throw std::invalid_argument(fmt::format("--levels: {} is not in (0, 1)", v));
-    out.push_back(v);
-  }
   return out;
 }
 
@@ -361,9 +305,9 @@ std::vector<double> band_covariance(const CrushOptions& o, const stats::Distribu
   if (!o.strength_se.empty()) {
     std::vector<std::string> names;
     for (auto n : stats::parameter_names(h.family())) names.emplace_back(n);
-    const auto se = parse_key_values(o.strength_se, "--strength-se", names);
+    const auto se = parse_coefficients("--strength-se", o.strength_se, names);
     for (std::size_t i = 0; i < names.size(); ++i) {
-      const double s = se.at(names[i]);
+      const double s = se[i];
       if (s < 0)
         throw std::invalid_argument(fmt::format("--strength-se {}: {} is negative", names[i], s));
       cov[(4 + i) * k + 4 + i] = s * s;
@@ -695,9 +639,8 @@ void run_crush_cases(const CrushOptions& o) {
     figures.push_back(figure(
         name, fmt::format("{} (seed fig. {}; {})", gtitles.groups[k], gnames.values[k], conv),
         [&](std::size_t i) {
-          for (const auto& g : split(groups_col.groups[i], ';'))
-            if (g == name) return true;
-          return false;
+          // the case's groups cell lists its figures as "name;name;..."
+          return (";" + groups_col.groups[i] + ";").find(";" + name + ";") != std::string::npos;
         }));
   }
   json summary = {{"cases", cases}, {"figures", figures}, {"curves_csv", "curves.csv"}};
