@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -32,7 +31,7 @@
 #include <fmt/core.h>
 
 #include "appkit/atomic_file.h"
-#include "appkit/limits.h"
+#include "appkit/lattice_spec.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/presets.h"
@@ -93,67 +92,6 @@ dem::CheckpointData resume_from(const std::string& dir, dem::Simulation& sim,
     fmt::print(stderr, "mixlab: note: {}; resumed from the previous checkpoint {}\n",
                restored->newer_refused->what(), restored->file.string());
   return std::move(restored->data);
-}
-
-// "lattice:nx=20,ny=20,pixel_mm=1[,phase=matrix]" -> LatticeSpec (spacing in m).
-dem::LatticeSpec parse_lattice_spec(const std::string& text) {
-  const std::string prefix = "lattice:";
-  auto bad = [&](const std::string& why) {
-    return std::invalid_argument(fmt::format(
-        "--specimen '{}': {} (expected lattice:nx=N,ny=N,pixel_mm=P[,phase=matrix|aggregate])",
-        text, why));
-  };
-  if (text.rfind(prefix, 0) != 0) throw bad("only the lattice specimen exists so far");
-  std::map<std::string, std::string> kv;
-  std::size_t pos = prefix.size();
-  while (pos < text.size()) {
-    const std::size_t comma = std::min(text.find(',', pos), text.size());
-    const std::string item = text.substr(pos, comma - pos);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) throw bad("'" + item + "' is not key=value");
-    const std::string key = item.substr(0, eq);
-    if (key != "nx" && key != "ny" && key != "pixel_mm" && key != "phase")
-      throw bad("unknown key '" + key + "'");
-    if (!kv.emplace(key, item.substr(eq + 1)).second) throw bad("'" + key + "' given twice");
-    pos = comma + 1;
-  }
-  for (const char* key : {"nx", "ny", "pixel_mm"})
-    if (!kv.count(key)) throw bad(std::string("missing ") + key);
-  auto integer = [&](const std::string& key) {
-    const std::string& v = kv.at(key);
-    std::size_t used = 0;
-    long long n = 0;
-    try {
-      n = std::stoll(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || n < 2 || n > 100000)
-      throw bad(key + "=" + v + " must be an integer >= 2");
-    return static_cast<std::size_t>(n);
-  };
-  dem::LatticeSpec spec;
-  spec.nx = integer("nx");
-  spec.ny = integer("ny");
-  const std::string& p = kv.at("pixel_mm");
-  std::size_t used = 0;
-  double pixel = 0.0;
-  try {
-    pixel = std::stod(p, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != p.size() || !(pixel > 0.0) || !std::isfinite(pixel))
-    throw bad("pixel_mm=" + p + " must be a number > 0");
-  spec.spacing = pixel * 1e-3;
-  if (kv.count("phase")) {
-    try {
-      spec.phase = dem::parse_phase(kv.at("phase"));
-    } catch (const std::invalid_argument& e) {
-      throw bad(e.what());
-    }
-  }
-  return spec;
 }
 
 void check_ucs_options(const UcsOptions& o) {
@@ -311,10 +249,7 @@ void write_stress_strain_figure(const std::filesystem::path& dir, const dem::Lat
 void run_ucs(const UcsOptions& o) {
   check_ucs_options(o);
   const std::string out = o.out.empty() ? o.resume : o.out;
-  dem::LatticeSpec spec = parse_lattice_spec(o.specimen);
-  check_specimen_size(
-      "--specimen " + o.specimen,
-      estimate_specimen(static_cast<double>(spec.nx), static_cast<double>(spec.ny), 1.0, true));
+  dem::LatticeSpec spec = parse_lattice_spec("--specimen", o.specimen);
   // The output folder is checked before any work; a failed run's files are removed again, but
   // its checkpoints are kept for --resume (appkit/output_folder.h).
   std::optional<OutputFolder> folder;

@@ -37,7 +37,10 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/key_values.h"
+#include "appkit/lattice_spec.h"
 #include "appkit/limits.h"
+#include "appkit/number_list.h"
 #include "appkit/number_text.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
@@ -60,44 +63,6 @@ namespace sp = mixlab::dem::specimen;
 namespace lab = mixlab::dem::lab;
 using nlohmann::json;
 
-namespace {
-
-std::map<std::string, std::string> parse_keyvalues(const std::string& option,
-                                                   const std::string& text,
-                                                   std::string* positional) {
-  std::map<std::string, std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string cell =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const std::size_t eq = cell.find('=');
-    if (eq == std::string::npos) {
-      if (positional && positional->empty() && !cell.empty()) {
-        *positional = cell;
-      } else {
-        throw std::invalid_argument(
-            fmt::format("{}: '{}' is not KEY=VALUE (in '{}')", option, cell, text));
-      }
-    } else {
-      out[cell.substr(0, eq)] = cell.substr(eq + 1);
-    }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-double number(const std::string& option, const std::string& key, const std::string& text) {
-  const auto v = parse_finite_number(text);
-  if (!v)
-    throw std::invalid_argument(
-        fmt::format("{}: {} is '{}', but must be a number", option, key, text));
-  return *v;
-}
-
-}  // namespace
-
 sp::Geometry geometry_of(lab::LabTest test) {
   switch (test) {
     case lab::LabTest::ucs:
@@ -118,76 +83,60 @@ void check_specimen_fits(const std::string& what, sp::Geometry geometry, double 
 
 namespace {
 
-// The KEY=VALUE cells of a --specimen text, taken one by one by the kind that reads them.
-struct SpecimenText {
-  std::string option = "--specimen";
-  std::string text;
-  std::string kind;
-  std::string positional;  // image:FILE
-  std::map<std::string, std::string> kv;
-
-  explicit SpecimenText(const std::string& t) : text(t) {
-    const std::size_t colon = text.find(':');
-    kind = text.substr(0, colon);
-    const std::string rest = colon == std::string::npos ? std::string() : text.substr(colon + 1);
-    kv = parse_keyvalues(option, rest, kind == "image" ? &positional : nullptr);
-  }
-  std::string take(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
-    auto it = kv.find(key);
-    if (it == kv.end()) {
-      if (fallback) return *fallback;
-      throw std::invalid_argument(
-          fmt::format("{} {}: {} is missing ({}={}...)", option, text, key, kind, key));
-    }
-    std::string v = it->second;
-    kv.erase(it);
-    return v;
-  }
-  void finish() const {
-    if (!kv.empty())
-      throw std::invalid_argument(fmt::format("{} {}: unknown key '{}' for a {} specimen", option,
-                                              text, kv.begin()->first, kind));
-  }
-  double pixel() {
-    const double mm = number(option, "pixel_mm", take("pixel_mm"));
-    if (!(mm > 0.0))
-      throw std::invalid_argument(fmt::format("{}: pixel_mm is {}, but must be > 0", option, mm));
-    return mm * 1e-3;
-  }
-};
-
-void lattice_specimen(SpecimenText& t, lab::LabTest test, LabSpecimen& s) {
-  const std::string& option = t.option;
-  const double nx = number(option, "nx", t.take("nx")), ny = number(option, "ny", t.take("ny"));
-  const double p = t.pixel();
-  const std::string phase = t.take("phase", std::string("matrix"));
-  t.finish();
-  if (nx < 1 || ny < 1 || nx != std::floor(nx) || ny != std::floor(ny) || nx > 4000 || ny > 4000)
-    throw std::invalid_argument(
-        fmt::format("{}: nx and ny must be whole numbers in 1..4000", option));
-  check_specimen_size(option + " " + t.text, estimate_specimen(nx, ny, 1.0, true));
-  if (phase != "matrix" && phase != "aggregate")
-    throw std::invalid_argument(
-        fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
-  s.raster = lab::uniform_raster(static_cast<int>(nx), static_cast<int>(ny), p,
-                                 phase == "aggregate" ? sp::Phase::aggregate : sp::Phase::matrix);
-  s.size_m = ny * p;
-  s.width_m = nx * p;
-  s.description = {
-      {"kind", "lattice"}, {"nx", nx}, {"ny", ny}, {"pixel_mm", p * 1e3}, {"phase", phase}};
-  if (test != lab::LabTest::ucs)
-    throw std::invalid_argument(
-        fmt::format("{}: a lattice specimen is a rectangle, for lab ucs only", option));
+// The KEY=VALUE cells of a --specimen text after its kind ("synthetic:gradation=...,pixel_mm=2"),
+// each key one its kind reads; image:FILE may give the file as its one cell without '='.
+KeyValues specimen_keys(const std::string& text, const std::string& kind, std::string* positional) {
+  const std::map<std::string, std::vector<std::string>> keys{
+      {"uniform", {"pixel_mm", "phase"}},
+      {"synthetic",
+       {"gradation", "pixel_mm", "seed", "area_fraction", "cutoff_mm", "void_fraction", "touch",
+        "void_cluster_mm", "void_placement"}},
+      {"image", {"file", "pixel_mm", "labels"}}};
+  const std::size_t colon = text.find(':');
+  const std::string rest = colon == std::string::npos ? std::string() : text.substr(colon + 1);
+  return parse_key_values("--specimen " + kind, rest, keys.at(kind),
+                          kind == "image" ? positional : nullptr);
 }
 
-void uniform_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
-  const std::string& option = t.option;
-  const double p = t.pixel();
-  const std::string phase = t.take("phase", std::string("matrix"));
-  t.finish();
+// pixel_mm, in m; > 0.
+double specimen_pixel(const KeyValues& kv, const std::string& kind) {
+  const double mm = kv.number("pixel_mm");
+  if (!(mm > 0.0))
+    throw std::invalid_argument(
+        fmt::format("--specimen {}: pixel_mm is {}, but must be > 0", kind, mm));
+  return mm * 1e-3;
+}
+
+std::string specimen_phase(const KeyValues& kv, const std::string& kind) {
+  const std::string phase = kv.text_or("phase", "matrix");
   if (phase != "matrix" && phase != "aggregate")
     throw std::invalid_argument(
-        fmt::format("{}: phase is '{}', but must be matrix or aggregate", option, phase));
+        fmt::format("--specimen {}: phase is '{}', but must be matrix or aggregate", kind, phase));
+  return phase;
+}
+
+// nx x ny disks of one phase (appkit/lattice_spec.h, the same text as `mixlab dem ucs`).
+void lattice_specimen(const std::string& text, lab::LabTest test, LabSpecimen& s) {
+  const dem::LatticeSpec spec = parse_lattice_spec("--specimen", text);
+  if (test != lab::LabTest::ucs)
+    throw std::invalid_argument("--specimen: a lattice specimen is a rectangle, for lab ucs only");
+  const auto nx = static_cast<double>(spec.nx), ny = static_cast<double>(spec.ny);
+  const double p = spec.spacing;
+  const bool aggregate = spec.phase == dem::Phase::aggregate;
+  s.raster = lab::uniform_raster(static_cast<int>(spec.nx), static_cast<int>(spec.ny), p,
+                                 aggregate ? sp::Phase::aggregate : sp::Phase::matrix);
+  s.size_m = ny * p;
+  s.width_m = nx * p;
+  s.description = {{"kind", "lattice"},
+                   {"nx", nx},
+                   {"ny", ny},
+                   {"pixel_mm", p * 1e3},
+                   {"phase", aggregate ? "aggregate" : "matrix"}};
+}
+
+void uniform_specimen(const KeyValues& kv, sp::Geometry geometry, LabSpecimen& s) {
+  const double p = specimen_pixel(kv, "uniform");
+  const std::string phase = specimen_phase(kv, "uniform");
   const int n = sp::geometry_box_pixels(geometry, p);
   const auto mask = sp::geometry_mask(geometry, n, n);
   std::vector<sp::Phase> phases(mask.size());
@@ -201,27 +150,25 @@ void uniform_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
                    {"geometry", sp::to_string(geometry)}};
 }
 
-void synthetic_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
-  const std::string& option = t.option;
-  const std::string file = t.take("gradation");
+void synthetic_specimen(const std::string& text, const KeyValues& kv, sp::Geometry geometry,
+                        LabSpecimen& s) {
+  const std::string file = kv.text("gradation");
   sp::SynthesisOptions o;
   o.geometry = geometry;
-  o.pixel_size_m = t.pixel();
-  const double seed = number(option, "seed", t.take("seed", std::string("1")));
-  o.target_area_fraction =
-      number(option, "area_fraction", t.take("area_fraction", std::string("0.45")));
-  o.cutoff_m = 1e-3 * number(option, "cutoff_mm", t.take("cutoff_mm", std::string("2.36")));
-  o.void_fraction = number(option, "void_fraction", t.take("void_fraction", std::string("0")));
-  o.touch_probability = number(option, "touch", t.take("touch", std::string("0")));
-  o.void_cluster_diameter_m =
-      1e-3 * number(option, "void_cluster_mm", t.take("void_cluster_mm", std::string("3")));
-  const std::string placement = t.take("void_placement", std::string("interstitial"));
+  o.pixel_size_m = specimen_pixel(kv, "synthetic");
+  const double seed = kv.number_or("seed", 1.0);
+  o.target_area_fraction = kv.number_or("area_fraction", 0.45);
+  o.cutoff_m = 1e-3 * kv.number_or("cutoff_mm", 2.36);
+  o.void_fraction = kv.number_or("void_fraction", 0.0);
+  o.touch_probability = kv.number_or("touch", 0.0);
+  o.void_cluster_diameter_m = 1e-3 * kv.number_or("void_cluster_mm", 3.0);
+  const std::string placement = kv.text_or("void_placement", "interstitial");
   if (placement != "interstitial" && placement != "clustered")
     throw std::invalid_argument(fmt::format(
-        "{}: void_placement is '{}', but must be interstitial or clustered", option, placement));
+        "--specimen synthetic: void_placement is '{}', but must be interstitial or clustered",
+        placement));
   o.void_placement =
       placement == "clustered" ? sp::VoidPlacement::clustered : sp::VoidPlacement::interstitial;
-  t.finish();
   const sp::Gradation g = read_gradation(file);
   std::mt19937_64 engine(static_cast<std::uint64_t>(seed));
   try {
@@ -244,24 +191,25 @@ void synthetic_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) 
                      {"void_placement", placement},
                      {"void_cluster_mm", o.void_cluster_diameter_m * 1e3}};
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{} {}: {}", option, t.text, e.what()));
+    throw std::invalid_argument(fmt::format("--specimen {}: {}", text, e.what()));
   }
 }
 
-void image_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
-  const std::string file = t.positional.empty() ? t.take("file") : t.positional;
+// image:FILE,pixel_mm=P or image:file=FILE,pixel_mm=P; `positional` is FILE of the first form.
+void image_specimen(const std::string& text, const KeyValues& kv, const std::string& positional,
+                    sp::Geometry geometry, LabSpecimen& s) {
+  const std::string file = positional.empty() ? kv.text("file") : positional;
   sp::ImageOptions o;
-  o.pixel_size_m = t.pixel();
+  o.pixel_size_m = specimen_pixel(kv, "image");
   o.geometry = geometry;
-  const std::string labels_file = t.take("labels", std::string());
-  t.finish();
+  const std::string labels_file = kv.text_or("labels", "");
   const sp::GreyImage image = sp::read_grey_image(file);
   std::optional<sp::GreyImage> labels;
   if (!labels_file.empty()) labels = sp::read_grey_image(labels_file);
   try {
     s.raster = sp::raster_from_image(image, o, labels ? &*labels : nullptr).raster;
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{} {}: {}", t.option, t.text, e.what()));
+    throw std::invalid_argument(fmt::format("--specimen {}: {}", text, e.what()));
   }
   s.description = {{"kind", "image"},
                    {"image", file},
@@ -271,37 +219,42 @@ void image_specimen(SpecimenText& t, sp::Geometry geometry, LabSpecimen& s) {
                    {"grain_labels", labels_file}};
 }
 
+// A specimen that fills the test's geometry box at its pixel size (uniform, synthetic, image).
+void box_specimen(const std::string& text, const std::string& kind, sp::Geometry geometry,
+                  LabSpecimen& s) {
+  std::string positional;
+  const KeyValues kv = specimen_keys(text, kind, &positional);
+  // Its size is known from the text alone, and checked before a file is read or a pixel
+  // allocated.
+  const auto mm = parse_finite_number(kv.text_or("pixel_mm", ""));
+  if (mm && *mm > 0.0) check_specimen_fits("--specimen " + text, geometry, *mm * 1e-3, true);
+  if (kind == "uniform") {
+    uniform_specimen(kv, geometry, s);
+  } else if (kind == "synthetic") {
+    synthetic_specimen(text, kv, geometry, s);
+  } else {
+    image_specimen(text, kv, positional, geometry, s);
+  }
+}
+
 }  // namespace
 
 LabSpecimen make_specimen(const std::string& text, lab::LabTest test) {
-  SpecimenText t(text);
-  const std::string& option = t.option;
-  const std::string& kind = t.kind;
+  const std::string kind = text.substr(0, text.find(':'));
   const sp::Geometry geometry = geometry_of(test);
   const double size = sp::geometry_size_m(geometry);
-  // Every specimen but the lattice fills the test's geometry box at its pixel size: its size is
-  // known from the text alone, and checked before a file is read or a pixel allocated.
-  if (kind == "uniform" || kind == "synthetic" || kind == "image") {
-    const auto it = t.kv.find("pixel_mm");
-    const auto mm = it == t.kv.end() ? std::nullopt : parse_finite_number(it->second);
-    if (mm && *mm > 0.0) check_specimen_fits(option + " " + text, geometry, *mm * 1e-3, true);
-  }
   LabSpecimen s{sp::Raster(1, 1, 1.0, {sp::Phase::matrix}), size, size, {}};
   if (kind == "lattice") {
-    lattice_specimen(t, test, s);
-  } else if (kind == "uniform") {
-    uniform_specimen(t, geometry, s);
-  } else if (kind == "synthetic") {
-    synthetic_specimen(t, geometry, s);
-  } else if (kind == "image") {
-    image_specimen(t, geometry, s);
+    lattice_specimen(text, test, s);
+  } else if (kind == "uniform" || kind == "synthetic" || kind == "image") {
+    box_specimen(text, kind, geometry, s);
   } else {
     throw std::invalid_argument(fmt::format(
-        "{} is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | uniform:pixel_mm=P[,phase=matrix|"
-        "aggregate] | "
+        "--specimen is '{}', but must be lattice:nx=N,ny=N,pixel_mm=P | "
+        "uniform:pixel_mm=P[,phase=matrix|aggregate] | "
         "synthetic:gradation=FILE,pixel_mm=P[,seed=S,area_fraction=A,void_fraction=V,touch=T] | "
         "image:FILE,pixel_mm=P[,labels=GRAIN_LABEL_PNG]",
-        option, text));
+        text));
   }
   return s;
 }
@@ -319,19 +272,11 @@ std::string lab_context(lab::LabTest test, const LabArgs& a) {
                      a.strip_face);
 }
 
-std::vector<double> parse_list(const std::string& option, const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string cell =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const double v = number(option, "value", cell);
-    if (!(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {} is not > 0", option, cell));
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+// Every value of a list option > 0 (--rate-study).
+std::vector<double> positive_list(const std::string& option, const std::string& text) {
+  const std::vector<double> out = parse_number_list(option, text);
+  for (double v : out)
+    if (!(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {} is not > 0", option, v));
   return out;
 }
 
@@ -537,7 +482,7 @@ std::vector<double> check_lab_args(const LabArgs& a) {
   if (a.hold_check > 0.0 && a.hold_steps == 0)
     throw std::invalid_argument("--hold-steps is 0, but must be >= 1");
   std::vector<double> rates;
-  if (!a.rate_study.empty()) rates = parse_list("--rate-study", a.rate_study);
+  if (!a.rate_study.empty()) rates = positive_list("--rate-study", a.rate_study);
   if (!(a.checkpoint_seconds >= 0.0) || !std::isfinite(a.checkpoint_seconds))
     throw std::invalid_argument(
         fmt::format("--checkpoint-seconds is {}, but must be >= 0", a.checkpoint_seconds));

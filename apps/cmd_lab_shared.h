@@ -43,7 +43,9 @@ void check_specimen_fits(const std::string& what, dem::specimen::Geometry geomet
                          bool dem);
 
 /// Parses --specimen (lattice:..., uniform:..., synthetic:..., image:...); std::invalid_argument
-/// naming the option and the key on bad input.
+/// naming the option and the key on bad input. A lattice is read by appkit/lattice_spec.h (as by
+/// `mixlab dem ucs`), the others' cells by appkit/key_values.h: an unknown or repeated key, or a
+/// cell without '=' (but image:FILE's file), is refused.
 LabSpecimen make_specimen(const std::string& text, dem::lab::LabTest test);
 
 /// Specimen + materials (converted to the specimen's pixel and thickness) -> model without walls.

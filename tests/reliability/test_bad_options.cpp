@@ -119,3 +119,24 @@ TEST_CASE("every conflicting or out-of-range option of the table is refused clea
   const auto r = run_mixlab(args, dir.path());
   require_clean_refusal(r, dir.path() / "out", row.mention);
 }
+
+// `dem ucs` and `lab ucs` read --specimen lattice:... through one parser (appkit/lattice_spec.h):
+// a text one refuses the other refuses in the same words, with one rule for repeated keys and one
+// range for nx and ny.
+TEST_CASE("dem ucs and lab ucs refuse the same bad lattice spec with the same one line",
+          "[cli][reliability]") {
+  const std::string lattice = data_file("materials/lattice.toml").string();
+  const auto spec =
+      GENERATE(as<std::string>{}, "lattice:nx=10,ny=10,nx=12,pixel_mm=1",
+               "lattice:nx=1,ny=10,pixel_mm=1", "lattice:nx=10,ny=100001,pixel_mm=1",
+               "lattice:nx=10,ny=10,pixel_mm=1,nz=2", "lattice:nx=10,ny=10,pixel_mm",
+               "lattice:nx=10,ny=10,pixel_mm=nan", "lattice:nx=100000,ny=100000,pixel_mm=1");
+  CAPTURE(spec);
+  ScratchDir dir;
+  const std::string tail = " --materials '" + lattice + "' --specimen '" + spec + "' --out out";
+  const auto dem = run_mixlab("dem ucs" + tail, dir.path());
+  const auto lab = run_mixlab("lab ucs" + tail, dir.path());
+  require_clean_refusal(dem, dir.path() / "out", "--specimen");
+  require_clean_refusal(lab, dir.path() / "out", "--specimen");
+  CHECK(dem.err == lab.err);
+}
