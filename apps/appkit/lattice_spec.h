@@ -17,8 +17,9 @@ namespace mixlab::apps {
 ///    `int` of the lab's raster and nx x ny exact in a double, so that a slip such as nx=1e12 is
 ///    refused naming nx. What a lattice may allocate is bounded by the size check that follows
 ///    (appkit/limits.h: the engine's 2^28-disk cap and the memory limit, which refuse 4000 x 4000
-///    on a machine with less than about 48 GiB to spare): one rule for the size, where the machine
-///    sets it, instead of a per-axis guess that refused a harmless 5000 x 2 strip.
+///    on a machine with less than about 45 GiB to spare): one rule for the size, set by the
+///    machine, where a per-axis bound tight enough to stand for memory would refuse a harmless
+///    5000 x 2 strip.
 inline constexpr std::size_t kMinLatticeDisks = 2;
 inline constexpr std::size_t kMaxLatticeDisks = 100000;
 

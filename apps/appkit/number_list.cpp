@@ -49,8 +49,8 @@ std::vector<double> parse_number_steps(const std::string& option, const std::str
   if (!(step > 0.0) || to < from)
     throw std::invalid_argument(
         fmt::format("{}: '{}' needs STEP > 0 and TO >= FROM", option, text));
-  // The tolerances of the two sweeps this replaced (--fbar: 1e-12 of the count, --percents and
-  // --ratios: 1e-9 of a step), so that neither loses its last value.
+  // A TO that rounding leaves just short of the last step still counts: 1e-9 of a step for small
+  // counts, 1e-12 of the count for large ones.
   const double steps = (to - from) / step;
   const double count = std::floor(steps + steps * 1e-12 + 1e-9) + 1.0;
   if (!(count <= static_cast<double>(max_values)))
