@@ -27,6 +27,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/csv_text.h"
 #include "appkit/key_values.h"
 #include "appkit/limits.h"
 #include "appkit/mixture_defaults.h"
@@ -293,8 +294,9 @@ void note(const CommonArgs& a, const std::string& text) {
   if (!a.quiet) fmt::print(stderr, "{}\n", text);
 }
 
+// The analyses' tables give their measured numbers with 9 significant digits.
 std::string csv_cell(double v) {
-  return fmt::format("{:.9g}", v);
+  return csv_number(v, 9);
 }
 
 // --- small SVG pictures (force chains, blends, cracks), in model coordinates (m, y up) --------
@@ -569,7 +571,7 @@ void sort_by_x(Series& s) {
 
 // The aggregate ranking per mixture (table 3.7) and the seed's finding per aggregate.
 struct ForcesVerdict {
-  std::string rank_csv;
+  CsvWriter rank_csv{{"mixture", "aggregate", "mean_normalised_case_III", "rank"}};
   json ranking = json::object();
   json finding = json::object();
 };
@@ -584,15 +586,16 @@ struct ForcesRun {
   bool several_aggregates;
   double t;  // thickness (m)
 
-  std::string stats_csv =
-      "mixture,aggregate,stage,load_N,group,component,count,max_N,mean_N,q3_N\n";
-  std::string dist_csv = "mixture,aggregate,stage,type,fn_N,fs_N\n";
-  std::string buildup_csv = "mixture,aggregate,stage,load_N,max_internal_N\n";
-  std::string grains_csv = "mixture,aggregate,grain,contacts,max_normalised,mean_normalised\n";
-  std::string summary_csv =
-      "mixture,aggregate,strength_kPa,peak_N,max_internal_case_I_N,max_internal_case_II_N,"
-      "max_internal_case_III_N,mean_compression_case_III_N,q3_compression_case_III_N,"
-      "mean_normalised_case_III,q3_normalised_case_III\n";
+  CsvWriter stats_csv{{"mixture", "aggregate", "stage", "load_N", "group", "component", "count",
+                       "max_N", "mean_N", "q3_N"}};
+  CsvWriter dist_csv{{"mixture", "aggregate", "stage", "type", "fn_N", "fs_N"}};
+  CsvWriter buildup_csv{{"mixture", "aggregate", "stage", "load_N", "max_internal_N"}};
+  CsvWriter grains_csv{
+      {"mixture", "aggregate", "grain", "contacts", "max_normalised", "mean_normalised"}};
+  CsvWriter summary_csv{{"mixture", "aggregate", "strength_kPa", "peak_N", "max_internal_case_I_N",
+                         "max_internal_case_II_N", "max_internal_case_III_N",
+                         "mean_compression_case_III_N", "q3_compression_case_III_N",
+                         "mean_normalised_case_III", "q3_normalised_case_III"}};
   json rows = json::array();
   Figure buildup = make_figure("Force build-up: maximum internal force against applied load",
                                "applied load (kN)", "maximum internal force (N)");
@@ -667,10 +670,9 @@ void ForcesRun::run_cell(std::size_t k) {
                                                                      norm_III.summary.mean);
   sort_by_x(bs);
   buildup.series.push_back(bs);
-  summary_csv += fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, csv_cell(r.strength * 1e-3),
-      csv_cell(r.peak_load), csv_cell(max_internal[0]), csv_cell(max_internal[1]),
-      csv_cell(max_internal[2]),
+  summary_csv.cells(
+      m.label, g.label, csv_cell(r.strength * 1e-3), csv_cell(r.peak_load),
+      csv_cell(max_internal[0]), csv_cell(max_internal[1]), csv_cell(max_internal[2]),
       csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).mean),
       csv_cell(case_III.at(an::ContactGroup::all, an::ForceComponent::compression).q3),
       norm_III.summary.count > 0 ? csv_cell(norm_III.summary.mean) : std::string(),
@@ -685,16 +687,16 @@ void ForcesRun::add_stage(const Mixture& m, const AggregateSpec& g, const StageR
   for (auto grp : an::all_contact_groups)
     for (auto comp : an::all_force_components) {
       const auto& v = f.at(grp, comp);
-      stats_csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                               csv_cell(st.snapshot->load), an::to_string(grp), an::to_string(comp),
-                               v.count, csv_cell(v.max), csv_cell(v.mean), csv_cell(v.q3));
+      stats_csv.cells(m.label, g.label, st.stage, csv_cell(st.snapshot->load), an::to_string(grp),
+                      an::to_string(comp), v.count, csv_cell(v.max), csv_cell(v.mean),
+                      csv_cell(v.q3));
     }
   for (const auto& c : st.snapshot->snapshot.contacts)
     if (!c.wall)
-      dist_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, st.stage,
-                              dem::short_name(c.type), csv_cell(c.fn), csv_cell(c.fs));
-  buildup_csv += fmt::format("{},{},{},{},{}\n", m.label, g.label, st.stage,
-                             csv_cell(st.snapshot->load), csv_cell(f.max_internal));
+      dist_csv.cells(m.label, g.label, st.stage, dem::short_name(c.type), csv_cell(c.fn),
+                     csv_cell(c.fs));
+  buildup_csv.cells(m.label, g.label, st.stage, csv_cell(st.snapshot->load),
+                    csv_cell(f.max_internal));
 }
 
 // Case III of one run: its normalised compression (grains, JSON), its compression distribution
@@ -708,8 +710,8 @@ an::NormalisedCompression ForcesRun::add_case_III(const Mixture& m, const Aggreg
     norm_III = an::normalised_compression(snap, g.strength_kpa * 1e3,
                                           strong.specimen.raster.pixel_size_m(), t);
   for (const auto& gr : norm_III.grains)
-    grains_csv += fmt::format("{},{},{},{},{},{}\n", m.label, g.label, gr.grain, gr.contacts,
-                              csv_cell(gr.max_normalised), csv_cell(gr.mean_normalised));
+    grains_csv.cells(m.label, g.label, gr.grain, gr.contacts, csv_cell(gr.max_normalised),
+                     csv_cell(gr.mean_normalised));
   if (norm_III.summary.count > 0)
     jr["normalised_case_III"] = {{"mean", norm_III.summary.mean},
                                  {"q3", norm_III.summary.q3},
@@ -727,14 +729,12 @@ an::NormalisedCompression ForcesRun::add_case_III(const Mixture& m, const Aggreg
 ForcesVerdict ForcesRun::verdict() const {
   ForcesVerdict v;
   // Aggregate ranking per mixture (table 3.7): 1 = the lowest mean normalised compression.
-  v.rank_csv = "mixture,aggregate,mean_normalised_case_III,rank\n";
   for (const auto& [group, entries] : normalised_mean) {
     std::vector<double> values;
     for (const auto& e : entries) values.push_back(e.second);
     const auto ranks = an::competition_rank(values, true);
     for (std::size_t i = 0; i < entries.size(); ++i) {
-      v.rank_csv +=
-          fmt::format("{},{},{},{}\n", group, entries[i].first, csv_cell(values[i]), ranks[i]);
+      v.rank_csv.cells(group, entries[i].first, csv_cell(values[i]), ranks[i]);
       v.ranking[group][entries[i].first] = ranks[i];
     }
   }
@@ -767,12 +767,12 @@ ForcesVerdict ForcesRun::verdict() const {
 
 // Writes the tables, figures and run.json; returns the summary.
 json ForcesRun::write_files(const ForcesVerdict& v) {
-  write_file_atomic(out / "stage_statistics.csv", stats_csv);
-  write_file_atomic(out / "force_distributions.csv", dist_csv);
-  write_file_atomic(out / "force_buildup.csv", buildup_csv);
-  write_file_atomic(out / "normalised_compression_grains.csv", grains_csv);
-  write_file_atomic(out / "aggregate_ranking.csv", v.rank_csv);
-  write_file_atomic(out / "mixtures.csv", summary_csv);
+  write_file_atomic(out / "stage_statistics.csv", stats_csv.text());
+  write_file_atomic(out / "force_distributions.csv", dist_csv.text());
+  write_file_atomic(out / "force_buildup.csv", buildup_csv.text());
+  write_file_atomic(out / "normalised_compression_grains.csv", grains_csv.text());
+  write_file_atomic(out / "aggregate_ranking.csv", v.rank_csv.text());
+  write_file_atomic(out / "mixtures.csv", summary_csv.text());
   buildup.x_min = 0.0, buildup.y_min = 0.0;
   render_figure(buildup, out / "force_buildup");
   cdf.y_min = 0.0, cdf.y_max = 1.0;
@@ -1068,9 +1068,10 @@ LabStrengths read_lab_strengths(const VariabilityArgs& a, const std::vector<Mixt
 }
 
 struct VariabilityTables {
-  std::string runs_csv = "mixture,reference,repeat,seed,strength_kPa,peak_N,outcome\n";
-  std::string sum_csv =
-      "mixture,reference_strength_kPa,n,mean_kPa,sd_kPa,cov_pct,lab_mean_kPa,lab_sd_kPa\n";
+  CsvWriter runs_csv{
+      {"mixture", "reference", "repeat", "seed", "strength_kPa", "peak_N", "outcome"}};
+  CsvWriter sum_csv{{"mixture", "reference_strength_kPa", "n", "mean_kPa", "sd_kPa", "cov_pct",
+                     "lab_mean_kPa", "lab_sd_kPa"}};
   json rows = json::array();
   Figure fig =
       make_figure("Mixture strength with variable aggregate bond strength (seed figure 3.10)",
@@ -1095,11 +1096,10 @@ VariabilityTables variability_tables(const sw::Sweep& sweep, const sw::SweepResu
       const json c = sweep.config(rec.index);
       if (c["mixture"] != mixtures[mi].label) continue;
       const double v = rec.summary.at("strength_kPa").get<double>();
-      t.runs_csv += fmt::format("{},{},{},{},{},{},{}\n", mixtures[mi].label,
-                                c["reference"].get<bool>() ? 1 : 0, c.value("repeat", -1),
-                                c.value("seed", std::uint64_t{0}), csv_cell(v),
-                                csv_cell(rec.summary.at("peak_N").get<double>()),
-                                rec.summary.at("outcome").get<std::string>());
+      t.runs_csv.cells(mixtures[mi].label, c["reference"].get<bool>() ? 1 : 0,
+                       c.value("repeat", -1), c.value("seed", std::uint64_t{0}), csv_cell(v),
+                       csv_cell(rec.summary.at("peak_N").get<double>()),
+                       rec.summary.at("outcome").get<std::string>());
       if (c["reference"].get<bool>()) {
         ref = v;
       } else {
@@ -1112,10 +1112,10 @@ VariabilityTables variability_tables(const sw::Sweep& sweep, const sw::SweepResu
     model_mean.x.push_back(static_cast<double>(mi + 1)), model_mean.y.push_back(ms.mean);
     const auto lm = lab.mean.find(mixtures[mi].label);
     const auto ls = lab.sd.find(mixtures[mi].label);
-    t.sum_csv += fmt::format("{},{},{},{},{},{},{},{}\n", mixtures[mi].label, csv_cell(ref), ms.n,
-                             csv_cell(ms.mean), csv_cell(ms.sd), csv_cell(100.0 * ms.sd / ms.mean),
-                             lm == lab.mean.end() ? "" : csv_cell(lm->second),
-                             ls == lab.sd.end() ? "" : csv_cell(ls->second));
+    t.sum_csv.cells(mixtures[mi].label, csv_cell(ref), ms.n, csv_cell(ms.mean), csv_cell(ms.sd),
+                    csv_cell(100.0 * ms.sd / ms.mean),
+                    lm == lab.mean.end() ? "" : csv_cell(lm->second),
+                    ls == lab.sd.end() ? "" : csv_cell(ls->second));
     json row{{"mixture", mixtures[mi].label},
              {"reference_strength_kPa", ref},
              {"n", ms.n},
@@ -1141,8 +1141,8 @@ VariabilityTables variability_tables(const sw::Sweep& sweep, const sw::SweepResu
 // Writes the tables, the figure and run.json; returns the summary.
 json write_variability(const fs::path& out, const VariabilityTables& t, const json& multipliers,
                        const json& description) {
-  write_file_atomic(out / "variability_runs.csv", t.runs_csv);
-  write_file_atomic(out / "variability_summary.csv", t.sum_csv);
+  write_file_atomic(out / "variability_runs.csv", t.runs_csv.text());
+  write_file_atomic(out / "variability_summary.csv", t.sum_csv.text());
   render_figure(t.fig, out / "variability");
   json summary{
       {"mixtures", t.rows},
@@ -1440,7 +1440,7 @@ struct BlendKey {
 
 // Mean / sd / reduction per percentage (table 4.1, figures 4.5 to 4.8) and segregation (4.9).
 struct BlendSummary {
-  std::string sum_csv = "mixture,soft_pct,n,mean_kPa,sd_kPa,reduction_pct\n";
+  CsvWriter sum_csv{{"mixture", "soft_pct", "n", "mean_kPa", "sd_kPa", "reduction_pct"}};
   Figure fig = make_figure("Blend strength against soft aggregate", "soft aggregate (% of grains)",
                            "IDT strength (kPa)");
   Figure seg_fig =
@@ -1450,13 +1450,14 @@ struct BlendSummary {
   json seg_json = json::object();
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>>
       curve;  // mixture: p, mean
-  std::string seg_csv = "mixture,soft_pct,central_minus_overall_soft_share,strength_over_mean\n";
+  CsvWriter seg_csv{
+      {"mixture", "soft_pct", "central_minus_overall_soft_share", "strength_over_mean"}};
 };
 
 // Lab comparison (table 4.2).
 struct BlendLabComparison {
   fs::path lab_file;
-  std::string cmp_csv = "mixture,soft_pct,lab_change_pct,model_change_pct\n";
+  CsvWriter cmp_csv{{"mixture", "soft_pct", "lab_change_pct", "model_change_pct"}};
   Figure cmp_fig =
       make_figure("Change in IDT strength against the 0 % blend: lab (table 4.2) and model",
                   "soft aggregate (%)", "change (%)");
@@ -1478,10 +1479,9 @@ struct BlendRun {
   std::map<BlendKey, std::vector<double>> strengths;
   std::map<BlendKey, std::vector<std::pair<double, double>>>
       segregation;  // (central - area share, strength)
-  std::string runs_csv =
-      "study,mixture,hard_to_soft_ratio,soft_pct,repeat,seed,strength_kPa,peak_N,grains,soft_"
-      "grains,"
-      "soft_area_share,central_soft_share,outcome\n";
+  CsvWriter runs_csv{{"study", "mixture", "hard_to_soft_ratio", "soft_pct", "repeat", "seed",
+                      "strength_kPa", "peak_N", "grains", "soft_grains", "soft_area_share",
+                      "central_soft_share", "outcome"}};
 
   BlendRun(const BlendArgs& args, const BlendArgs& given, std::vector<std::string>& left_out)
       : a(args),
@@ -1611,12 +1611,11 @@ void BlendRun::collect(const sw::Sweep& sweep, const sw::SweepResult& res) {
     segregation[k].emplace_back(
         s["central_soft_share"].get<double>() - s["soft_area_share"].get<double>(),
         s["strength_kPa"].get<double>());
-    runs_csv += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", k.study, k.mixture, csv_cell(1.0 / k.factor),
-        csv_cell(k.percent), c["repeat"].get<int>(), c["seed"].get<std::uint64_t>(),
-        csv_cell(s["strength_kPa"].get<double>()), csv_cell(s["peak_N"].get<double>()),
-        s["grains"].get<std::size_t>(), s["soft_grains"].get<std::size_t>(),
-        csv_cell(s["soft_area_share"].get<double>()),
+    runs_csv.cells(
+        k.study, k.mixture, csv_cell(1.0 / k.factor), csv_cell(k.percent), c["repeat"].get<int>(),
+        c["seed"].get<std::uint64_t>(), csv_cell(s["strength_kPa"].get<double>()),
+        csv_cell(s["peak_N"].get<double>()), s["grains"].get<std::size_t>(),
+        s["soft_grains"].get<std::size_t>(), csv_cell(s["soft_area_share"].get<double>()),
         csv_cell(s["central_soft_share"].get<double>()), s["outcome"].get<std::string>());
   }
 }
@@ -1646,8 +1645,8 @@ BlendSummary BlendRun::summarise() const {
       const BlendKey k{"main", m.label, v.soft.normal_factor, p};
       const an::MeanSd ms = an::mean_sd(strengths_at("main", m.label, v.soft.normal_factor, p));
       const double red = an::reduction_percent(ms.mean, ref);
-      t.sum_csv += fmt::format("{},{},{},{},{},{}\n", v.label, csv_cell(p), ms.n, csv_cell(ms.mean),
-                               csv_cell(ms.sd), csv_cell(red));
+      t.sum_csv.cells(v.label, csv_cell(p), ms.n, csv_cell(ms.mean), csv_cell(ms.sd),
+                      csv_cell(red));
       t.rows[v.label].push_back({{"soft_pct", p},
                                  {"n", ms.n},
                                  {"mean_kPa", ms.mean},
@@ -1659,8 +1658,7 @@ BlendSummary BlendRun::summarise() const {
       if (p > 0.0 && p < 100.0)
         for (const auto& [dx, strength] : segregation.at(k)) {
           sx.push_back(dx), sy.push_back(strength / ms.mean);
-          t.seg_csv += fmt::format("{},{},{},{}\n", v.label, csv_cell(p), csv_cell(dx),
-                                   csv_cell(strength / ms.mean));
+          t.seg_csv.cells(v.label, csv_cell(p), csv_cell(dx), csv_cell(strength / ms.mean));
         }
     }
     t.fig.series.push_back(lo);
@@ -1728,8 +1726,7 @@ BlendLabComparison BlendRun::compare_lab(const BlendSummary& s) const {
       const std::optional<double> model_change =
           model ? std::optional<double>(an::percent_change(*model, reference(m.label)))
                 : std::nullopt;
-      c.cmp_csv +=
-          fmt::format("{},{},{},{}\n", v.label, csv_cell(pct.values[i]), csv_cell(lab_change),
+      c.cmp_csv.cells(v.label, csv_cell(pct.values[i]), csv_cell(lab_change),
                       model_change ? csv_cell(*model_change) : std::string());
       c.cmp_json[v.label].push_back(
           {{"soft_pct", pct.values[i]},
@@ -1750,7 +1747,7 @@ BlendLabComparison BlendRun::compare_lab(const BlendSummary& s) const {
 // --chart-ratios).
 json BlendRun::chart(const fs::path& out) const {
   json chart_json = nullptr;
-  std::string chart_csv = "hard_to_soft_ratio,soft_pct,n,mean_kPa,reduction_pct\n";
+  CsvWriter chart_csv{{"hard_to_soft_ratio", "soft_pct", "n", "mean_kPa", "reduction_pct"}};
   if (chart_ratios.empty()) return chart_json;
   std::vector<double> factors;
   for (const auto& [k, v] : strengths)
@@ -1768,8 +1765,7 @@ json BlendRun::chart(const fs::path& out) const {
       const std::vector<double>& v = strengths_at(study, chart_mixture, f, p);
       const an::MeanSd ms = an::mean_sd(v);
       const double red = an::reduction_percent(ms.mean, ref);
-      chart_csv += fmt::format("{},{},{},{},{}\n", csv_cell(1.0 / f), csv_cell(p), ms.n,
-                               csv_cell(ms.mean), csv_cell(red));
+      chart_csv.cells(csv_cell(1.0 / f), csv_cell(p), ms.n, csv_cell(ms.mean), csv_cell(red));
       by_ratio[1.0 / f].first.push_back(p), by_ratio[1.0 / f].second.push_back(red);
     }
   }
@@ -1789,7 +1785,7 @@ json BlendRun::chart(const fs::path& out) const {
     if (iso.x.size() >= 1) chart.series.push_back(iso);
   }
   chart.x_min = 0.0, chart.x_max = 100.0;
-  write_file_atomic(out / "blend_chart.csv", chart_csv);
+  write_file_atomic(out / "blend_chart.csv", chart_csv.text());
   if (!chart.series.empty()) render_figure(chart, out / "blend_chart");
   return chart_json;
 }
@@ -1806,11 +1802,11 @@ json BlendRun::write_files(const fs::path& out, const BlendSummary& s, const std
         out / fmt::format("blend_{}_{:g}pct.svg", m.label, a.picture_percent), c,
         fmt::format("{}: {:g} % soft grains (seed {})", m.label, a.picture_percent, a.seed));
   }
-  write_file_atomic(out / "blend_runs.csv", runs_csv);
-  write_file_atomic(out / "blend_summary.csv", s.sum_csv);
+  write_file_atomic(out / "blend_runs.csv", runs_csv.text());
+  write_file_atomic(out / "blend_summary.csv", s.sum_csv.text());
   write_file_atomic(out / "strength_reduction_table_4_1.csv", t41);
-  write_file_atomic(out / "segregation.csv", s.seg_csv);
-  write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp.cmp_csv);
+  write_file_atomic(out / "segregation.csv", s.seg_csv.text());
+  write_file_atomic(out / "lab_comparison_table_4_2.csv", cmp.cmp_csv.text());
   render_figure(s.fig, out / "blend_strength");
   // A figure without a point is not drawn (gnuplot refuses an empty range) and not listed.
   json files{"blend_runs.csv",
@@ -1969,8 +1965,8 @@ SeedCracks read_seed_cracks() {
 
 // The per-mixture results of mixlab cracks, in the order of the mixtures.
 struct CracksTables {
-  std::string stage_csv =
-      "mixture,stage,load_N,broken_AA,broken_MM,broken_AM,total,AA_pct,MM_pct,AM_pct\n";
+  CsvWriter stage_csv{{"mixture", "stage", "load_N", "broken_AA", "broken_MM", "broken_AM", "total",
+                       "AA_pct", "MM_pct", "AM_pct"}};
   json rows = json::array();
   std::vector<double> matrix_pct, interface_pct, strength, energy;
   std::vector<std::string> files;
@@ -1981,10 +1977,9 @@ an::CrackCounts add_crack_stage(CracksTables& t, const std::string& mixture,
                                 const dem::Model& model, const std::string& name, double load,
                                 const dem::Snapshot& snap, json& jr) {
   const an::CrackCounts c = an::count_cracks(model, snap);
-  t.stage_csv +=
-      fmt::format("{},{},{},{},{},{},{},{},{},{}\n", mixture, name, csv_cell(load), c.broken[0],
-                  c.broken[1], c.broken[2], c.total_broken, csv_cell(c.percent[0]),
-                  csv_cell(c.percent[1]), csv_cell(c.percent[2]));
+  t.stage_csv.cells(mixture, name, csv_cell(load), c.broken[0], c.broken[1], c.broken[2],
+                    c.total_broken, csv_cell(c.percent[0]), csv_cell(c.percent[1]),
+                    csv_cell(c.percent[2]));
   jr["stages"][name] = {
       {"load_N", load},
       {"broken", {{"AA", c.broken[0]}, {"MM", c.broken[1]}, {"AM", c.broken[2]}}},
@@ -2045,10 +2040,11 @@ void run_crack_mixture(CracksTables& t, const Mixture& m, std::size_t k, std::si
 }
 
 struct CrackRanking {
-  std::string rank_csv =
-      "aggregate,mixture,matrix_pct,interface_pct,aggregate_pct,strength_kPa,"
-      "energy_to_peak_kJ_per_m3,rank_matrix_cracking,rank_interface_cracking,rank_strength,"
-      "rank_energy,seed_rank_matrix_cracking,seed_rank_interface_cracking,seed_rank_strength\n";
+  CsvWriter rank_csv{{"aggregate", "mixture", "matrix_pct", "interface_pct", "aggregate_pct",
+                      "strength_kPa", "energy_to_peak_kJ_per_m3", "rank_matrix_cracking",
+                      "rank_interface_cracking", "rank_strength", "rank_energy",
+                      "seed_rank_matrix_cracking", "seed_rank_interface_cracking",
+                      "seed_rank_strength"}};
   json agreement = json::object();
 };
 
@@ -2094,17 +2090,22 @@ CrackRanking rank_cracks(CracksTables& t, const std::vector<Mixture>& mixtures,
       const double aa = stages.contains("case_I_peak")
                             ? stages["case_I_peak"]["percent"]["AA"].get<double>()
                             : 0.0;
-      std::string seed_cells;
+      std::vector<std::string> row{aggregate,
+                                   rows[i]["mixture"].get<std::string>(),
+                                   csv_cell(t.matrix_pct[i]),
+                                   csv_cell(t.interface_pct[i]),
+                                   csv_cell(aa),
+                                   csv_cell(t.strength[i] * 1e-3),
+                                   csv_cell(t.energy[i] * 1e-3),
+                                   std::to_string(r_matrix[j]),
+                                   std::to_string(r_interface[j]),
+                                   std::to_string(r_strength[j]),
+                                   std::to_string(r_energy[j])};
       for (std::size_t c = 0; c < 3; ++c) {
-        seed_cells += ',';
-        if (seed_has_all) seed_cells += fmt::format("{}", seed_rank[c][j]);
+        row.push_back(seed_has_all ? std::to_string(seed_rank[c][j]) : std::string());
         if (seed_has_all && seed_rank[c][j] == model[c]) ++agree[c];
       }
-      out.rank_csv += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{}{}\n", aggregate, rows[i]["mixture"].get<std::string>(),
-          csv_cell(t.matrix_pct[i]), csv_cell(t.interface_pct[i]), csv_cell(aa),
-          csv_cell(t.strength[i] * 1e-3), csv_cell(t.energy[i] * 1e-3), r_matrix[j], r_interface[j],
-          r_strength[j], r_energy[j], seed_cells);
+      out.rank_csv.row(row);
       rows[i]["ranks"] = {{"matrix_cracking", r_matrix[j]},
                           {"interface_cracking", r_interface[j]},
                           {"strength", r_strength[j]},
@@ -2126,8 +2127,8 @@ CrackRanking rank_cracks(CracksTables& t, const std::vector<Mixture>& mixtures,
 // Writes the tables and run.json; returns the summary.
 json write_cracks(const fs::path& out, const CracksTables& t, const CrackRanking& rk,
                   const std::vector<Mixture>& mixtures, const CracksArgs& a) {
-  write_file_atomic(out / "cracks_by_stage.csv", t.stage_csv);
-  write_file_atomic(out / "crack_rankings.csv", rk.rank_csv);
+  write_file_atomic(out / "cracks_by_stage.csv", t.stage_csv.text());
+  write_file_atomic(out / "crack_rankings.csv", rk.rank_csv.text());
   json summary{{"mixtures", t.rows},
                {"table_6_2_agreement", rk.agreement},
                {"definitions",

@@ -37,6 +37,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/csv_text.h"
 #include "appkit/key_values.h"
 #include "appkit/lattice_spec.h"
 #include "appkit/limits.h"
@@ -281,24 +282,24 @@ std::vector<double> positive_list(const std::string& option, const std::string& 
 }
 
 std::string curve_csv(const std::vector<lab::LoadPoint>& curve) {
-  std::string t =
-      "step,time_s,displacement_mm,load_N,load_top_N,load_bottom_N,broken_AA,broken_MM,broken_AM,"
-      "velocity_mm_s\n";
+  CsvWriter t({"step", "time_s", "displacement_mm", "load_N", "load_top_N", "load_bottom_N",
+               "broken_AA", "broken_MM", "broken_AM", "velocity_mm_s"});
   for (const auto& p : curve)
-    t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g}\n", p.step, p.time,
-                     p.displacement * 1e3, p.load, p.load_top, p.load_bottom, p.broken[0],
-                     p.broken[1], p.broken[2], p.velocity * 1e3);
-  return t;
+    t.cells(p.step, csv_number(p.time, 9), csv_number(p.displacement * 1e3, 9),
+            csv_number(p.load, 9), csv_number(p.load_top, 9), csv_number(p.load_bottom, 9),
+            p.broken[0], p.broken[1], p.broken[2], csv_number(p.velocity * 1e3, 9));
+  return t.text();
 }
 
 std::string contacts_csv(const dem::Snapshot& s) {
-  std::string t = "i,j,wall,type,fn_N,fs_N,max_force_N,bonded,initially_bonded,broke,x_m,y_m\n";
+  CsvWriter t({"i", "j", "wall", "type", "fn_N", "fs_N", "max_force_N", "bonded",
+               "initially_bonded", "broke", "x_m", "y_m"});
   for (const auto& c : s.contacts)
-    t += fmt::format("{},{},{},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g}\n", c.i, c.j,
-                     c.wall ? 1 : 0, dem::short_name(c.type), c.fn, c.fs, c.max_force,
-                     c.bonded ? 1 : 0, c.initially_bonded ? 1 : 0, static_cast<int>(c.broke),
-                     c.point.x, c.point.y);
-  return t;
+    t.cells(c.i, c.j, c.wall ? 1 : 0, dem::short_name(c.type), csv_number(c.fn, 9),
+            csv_number(c.fs, 9), csv_number(c.max_force, 9), c.bonded ? 1 : 0,
+            c.initially_bonded ? 1 : 0, static_cast<int>(c.broke), csv_number(c.point.x, 9),
+            csv_number(c.point.y, 9));
+  return t.text();
 }
 
 json counts_json(const lab::BreakCounts& c) {
@@ -565,9 +566,8 @@ json lab_config(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
 struct RateRuns {
   std::vector<lab::RatePoint> points;
   json rows = json::array();
-  std::string csv =
-      "velocity_mm_per_s,peak_load_N,strength_Pa,displacement_at_peak_mm,imbalance_at_peak,steps,"
-      "outcome,wall_s\n";
+  CsvWriter csv{{"velocity_mm_per_s", "peak_load_N", "strength_Pa", "displacement_at_peak_mm",
+                 "imbalance_at_peak", "steps", "outcome", "wall_s"}};
 };
 
 RateRuns run_rates(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
@@ -595,9 +595,9 @@ RateRuns run_rates(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
                         {"steps", p.steps},
                         {"outcome", lab::to_string(p.outcome)},
                         {"wall_s", p.seconds}});
-    out.csv += fmt::format("{:.12g},{:.9g},{:.9g},{:.9g},{:.4g},{},{},{:.3f}\n", vel_mm,
-                           p.peak_load, p.strength, p.displacement_at_peak * 1e3,
-                           p.imbalance_at_peak, p.steps, lab::to_string(p.outcome), p.seconds);
+    out.csv.cells(csv_number(vel_mm, 12), csv_number(p.peak_load, 9), csv_number(p.strength, 9),
+                  csv_number(p.displacement_at_peak * 1e3, 9), csv_number(p.imbalance_at_peak, 4),
+                  p.steps, lab::to_string(p.outcome), fmt::format("{:.3f}", p.seconds));
   }
   return out;
 }
@@ -632,7 +632,7 @@ json run_lab_rate_study(lab::LabTest test, const LabArgs& a, const LabSetup& set
                         const lab::LabOptions& o, const std::vector<double>& rates,
                         const json& config, const std::filesystem::path& out) {
   const RateRuns runs = run_rates(test, a, setup, o, rates);
-  write_file_atomic(out / "rate_study.csv", runs.csv);
+  write_file_atomic(out / "rate_study.csv", runs.csv.text());
   render_figure(rate_figure(runs.points, test), out / "rate_study");
   const lab::RateReadingOptions rule;
   const lab::RateReading reading = lab::read_rate_study(runs.points, rule);

@@ -19,6 +19,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/csv_column.h"
+#include "appkit/csv_text.h"
 #include "appkit/key_values.h"
 #include "appkit/number_list.h"
 #include "appkit/output_folder.h"
@@ -195,12 +196,12 @@ void run_forcefit(const ForcefitOptions& o) {
   WritingFiles writing;
   if (!o.out.empty()) {
     const fs::path dir(o.out);
-    std::string csv = "centre,count,density,fitted\n";
+    CsvWriter bins({"centre", "count", "density", "fitted"});
     for (std::size_t i = 0; i < r.histogram.centre.size(); ++i)
-      csv +=
-          fmt::format("{:.17g},{},{:.17g},{:.17g}\n", r.histogram.centre[i], r.histogram.count[i],
-                      r.histogram.density[i], r.pdf.pdf(r.histogram.centre[i]));
-    write_file_atomic(dir / "bins.csv", csv);
+      bins.cells(csv_number(r.histogram.centre[i], 17), csv_exact(r.histogram.count[i]),
+                 csv_number(r.histogram.density[i], 17),
+                 csv_number(r.pdf.pdf(r.histogram.centre[i]), 17));
+    write_file_atomic(dir / "bins.csv", bins.text());
     Figure fig;
     fig.title = fmt::format("force PDF fit ({}): a={:.4g} b={:.4g} c={:.4g} d={:.4g}", o.method,
                             r.pdf.a(), r.pdf.b(), r.pdf.c(), r.pdf.d());
@@ -417,19 +418,21 @@ CrushRun compute_crush(prob::CrushingModel model, const std::vector<double>& fba
 }
 
 std::string curve_csv(const CrushRun& r, const CrushOptions& o) {
-  std::string csv = "fbar_N,probability,error_estimate";
-  if (o.contacts > 0) csv += ",grain_probability";
-  if (r.band) csv += ",band_lower,band_upper";
-  csv += "\n";
+  std::vector<std::string> header{"fbar_N", "probability", "error_estimate"};
+  if (o.contacts > 0) header.emplace_back("grain_probability");
+  if (r.band) header.insert(header.end(), {"band_lower", "band_upper"});
+  CsvWriter csv(header);
   for (std::size_t i = 0; i < r.curve.size(); ++i) {
-    csv += fmt::format("{:.17g},{:.17g},{:.3g}", r.curve[i].fbar, r.curve[i].probability,
-                       r.curve[i].error_estimate);
+    std::vector<std::string> row{csv_number(r.curve[i].fbar, 17),
+                                 csv_number(r.curve[i].probability, 17),
+                                 csv_number(r.curve[i].error_estimate, 3)};
     if (o.contacts > 0)
-      csv += fmt::format(",{:.17g}", prob::grain_probability(r.curve[i].probability, o.contacts));
-    if (r.band) csv += fmt::format(",{:.17g},{:.17g}", r.band->lower[i], r.band->upper[i]);
-    csv += "\n";
+      row.push_back(csv_number(prob::grain_probability(r.curve[i].probability, o.contacts), 17));
+    if (r.band)
+      row.insert(row.end(), {csv_number(r.band->lower[i], 17), csv_number(r.band->upper[i], 17)});
+    csv.row(row);
   }
-  return csv;
+  return csv.text();
 }
 
 Series curve_series(const CrushRun& r, const std::string& title, const std::string& color) {
@@ -581,7 +584,7 @@ void run_crush_cases(const CrushOptions& o) {
                            "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   std::vector<CrushRun> runs;
   json cases = json::array();
-  std::string csv = "case,fbar_N,probability,error_estimate\n";
+  CsvWriter csv({"case", "fbar_N", "probability", "error_estimate"});
   for (std::size_t i = 0; i < a.values.size(); ++i) {
     const std::string where = fmt::format("{}: case '{}'", o.cases, a.groups[i]);
     try {
@@ -606,10 +609,10 @@ void run_crush_cases(const CrushOptions& o) {
     doc["label"] = labels.groups[i];
     cases.push_back(doc);
     for (const auto& p : runs.back().curve)
-      csv += fmt::format("{},{:.17g},{:.17g},{:.3g}\n", a.groups[i], p.fbar, p.probability,
-                         p.error_estimate);
+      csv.cells(a.groups[i], csv_number(p.fbar, 17), csv_number(p.probability, 17),
+                csv_number(p.error_estimate, 3));
   }
-  write_file_atomic(dir / "curves.csv", csv);
+  write_file_atomic(dir / "curves.csv", csv.text());
 
   auto figure = [&](const std::string& stem, const std::string& title, auto keep) {
     Figure fig;
