@@ -104,6 +104,9 @@ void check_options(const LabOptions& o) {
     bad(detail::format("fast_velocity is {} m/s, but must be 0 (off) or above the velocity {} m/s",
                        o.fast_velocity, o.velocity));
   if (o.quiet_steps == 0) bad("quiet_steps is 0, but must be >= 1");
+  if (!(std::isfinite(o.max_displacement) && o.max_displacement >= 0.0))
+    bad(detail::format("max_displacement is {} m, but must be finite and >= 0 (0 = off)",
+                       o.max_displacement));
 }
 
 // The stop rule's persistence test: `below` consecutive records under the stop fraction, against
@@ -112,6 +115,11 @@ bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_ind
   const auto share =
       static_cast<std::size_t>(std::ceil(o.confirm_fraction * static_cast<double>(peak_index + 1)));
   return below >= std::max(o.confirm_records, share);
+}
+
+// Whether the platens have closed by LabOptions::max_displacement at `p` (never when it is off).
+bool at_max_displacement(const LabOptions& o, const LoadPoint& p) {
+  return o.max_displacement > 0.0 && p.displacement >= o.max_displacement;
 }
 
 // The loading options that shape the run beyond the Model (whose hash the checkpoint checks): the
@@ -131,10 +139,14 @@ std::string loading_options_text(LabTest test, const LabOptions& o) {
              to_string(test), exact(o.velocity), exact(o.stop_fraction), exact(o.damping),
              exact(o.safety), o.density_scaling ? 1 : 0, exact(o.time_step), o.record_every,
              o.confirm_records, exact(o.confirm_fraction), o.max_steps) +
-         // Only when on, so that checkpoints of constant-rate runs keep their text.
+         // Only when on, so that checkpoints of constant-rate runs (or without a displacement
+         // stop) keep their text.
          (o.fast_velocity > 0.0 ? detail::format(" fast_velocity_m_s={} quiet_steps={}",
                                                  exact(o.fast_velocity), o.quiet_steps)
-                                : std::string());
+                                : std::string()) +
+         (o.max_displacement > 0.0
+              ? detail::format(" max_displacement_m={}", exact(o.max_displacement))
+              : std::string());
 }
 
 // Where the loading loop of run_lab_test stands between two LoadPoints.
@@ -261,7 +273,15 @@ std::string_view to_string(LoadStage stage) {
 }
 
 std::string_view to_string(Outcome outcome) {
-  return outcome == Outcome::post_peak_drop ? "post_peak_drop" : "max_steps";
+  switch (outcome) {
+    case Outcome::post_peak_drop:
+      return "post_peak_drop";
+    case Outcome::max_steps:
+      return "max_steps";
+    case Outcome::max_displacement:
+      return "max_displacement";
+  }
+  return "?";
 }
 
 std::string_view to_string(StripFace face) {
@@ -589,7 +609,7 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     // The drop must persist: a bond breaking under a platen can make the load dip for a wave
     // transit and recover, which is not the post-peak branch.
     below = (damaged && peak > 0.0 && p.load < options.stop_fraction * peak) ? below + 1 : 0;
-    if (drop_confirmed(options, below, peak_index)) break;
+    if (drop_confirmed(options, below, peak_index) || at_max_displacement(options, p)) break;
     if (!checkpointing) continue;
     const bool stop = ck.stop && ck.stop();
     const std::size_t n = ck.every_steps;
@@ -606,8 +626,9 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     }
   }
   end_loop();
-  result.outcome =
-      drop_confirmed(options, below, peak_index) ? Outcome::post_peak_drop : Outcome::max_steps;
+  result.outcome = drop_confirmed(options, below, peak_index)   ? Outcome::post_peak_drop
+                   : at_max_displacement(options, curve.back()) ? Outcome::max_displacement
+                                                                : Outcome::max_steps;
   // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take
   // as long as the loading up to the peak) resumes with the re-run only.
   st.done = true;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -604,11 +605,48 @@ TEST_CASE("Bad lab options and geometry are input errors naming the option", "[d
                     Catch::Contains("quiet_steps"));
   o.fast_velocity = 0.0;
   o.quiet_steps = 1000;
+  o.max_displacement = -1e-3;
+  CHECK_THROWS_WITH(lab::run_lab_test(s.model, lab::LabTest::idt, 0.1, 0.1, o),
+                    Catch::Contains("max_displacement"));
+  o.max_displacement = 0.0;
   Model m = s.model;
   m.walls.clear();
   CHECK_THROWS_WITH(lab::add_loading_walls(m, lab::LabTest::idt, s.materials, 0.5),
                     Catch::Contains("strip width"));
   CHECK_THROWS_AS(lab::parse_lab_test("triaxial"), mixlab::dem::DemInputError);
+}
+
+// The lattice of `mixlab dem ucs` (lattice.toml as given, t = 1 m: Kn/t = 1e8 Pa), 10 x 10 disks of
+// 1 mm between the UCS platens, loaded to 2 % of its height: a perfect lattice does not fail
+// (nu = 0), so the displacement stop, not the stop rule, ends it.
+TEST_CASE("A UCS with max_displacement ends at the first record past it and only there", "[dem]") {
+  const Materials m = mixlab::dem::load_materials(data + "materials/lattice.toml");
+  lab::SpecimenModelOptions mo;
+  mo.thickness_m = 1.0;
+  Model model = lab::specimen_model(lab::uniform_raster(10, 10, 1e-3), m, mo);
+  lab::add_loading_walls(model, lab::LabTest::ucs, m);
+  lab::LabOptions o;
+  o.velocity = 0.02;
+  o.stage_snapshots = false;
+  o.max_displacement = 0.02 * 10e-3;
+  const lab::LabResult r = lab::run_lab_test(model, lab::LabTest::ucs, 10e-3, 10e-3, o);
+  CHECK(r.outcome == lab::Outcome::max_displacement);
+  CHECK(lab::to_string(r.outcome) == "max_displacement");
+  REQUIRE(r.curve.size() >= 2);
+  CHECK(r.curve.back().displacement >= o.max_displacement);
+  CHECK(r.curve[r.curve.size() - 2].displacement < o.max_displacement);
+  CHECK(r.curve.back().broken == std::array<std::size_t, 3>{0, 0, 0});
+  // E = Kn/t to the engine's 0.5 % (tests/dem/engine/test_analytic.cpp).
+  CHECK(r.modulus == Approx(1e8).epsilon(0.005));
+  // Without the stop, the same steps to there: the option ends the run and changes nothing else.
+  lab::LabOptions off = o;
+  off.max_displacement = 0.0;
+  off.max_steps = r.steps;
+  const lab::LabResult same = lab::run_lab_test(model, lab::LabTest::ucs, 10e-3, 10e-3, off);
+  CHECK(same.outcome == lab::Outcome::max_steps);
+  REQUIRE(same.curve.size() == r.curve.size());
+  CHECK(same.curve.back().load == r.curve.back().load);
+  CHECK(same.modulus == r.modulus);
 }
 
 // The reference specimen: synthetic Superpave-C 100 mm disk (seed 7) at pixel p with a calibrated

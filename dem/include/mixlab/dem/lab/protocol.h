@@ -11,7 +11,8 @@
 // The bottom platen is fixed, the top one moves down at the platen velocity until the load has
 // fallen below stop_fraction of its peak (after at least one bond broke, so that start-up noise
 // cannot end a test, and for consecutive records, so that a transient dip cannot: at least
-// confirm_records of them and at least confirm_fraction of the records up to the peak).
+// confirm_records of them and at least confirm_fraction of the records up to the peak), or the
+// platens have closed by max_displacement (when set), or max_steps have been taken.
 // P is the mean of the forces on the two platens along the loading axis; u is the closing
 // displacement of the platens.
 //
@@ -129,13 +130,13 @@ struct Progress {
 /// and, in CheckpointData::context, the protocol's own state: the LoadPoint curve so far, the peak
 /// and its index, the count of records below the stop fraction, the loading options that shape the
 /// run (velocity, stop_fraction, damping, safety, time step, record_every, confirm_records,
-/// max_steps, density scaling; fast_velocity and quiet_steps when on) and the caller's `context`
-/// text. The PlatenSchedule's state is not stored: a resumed run replays it over the curve. The
-/// stage re-run is not checkpointed: it is a deterministic re-run from step 0 and is done again
-/// after a resume; a checkpoint is written when the loading run ends, so a stop during the re-run
-/// loses only the re-run.
-/// Checkpoints are taken only at LoadPoints (every record_every steps), so a resumed run takes the
-/// same sequence of Simulation::step calls and gives the same bits as an uninterrupted one.
+/// max_steps, density scaling; fast_velocity and quiet_steps, and max_displacement, when on) and
+/// the caller's `context` text. The PlatenSchedule's state is not stored: a resumed run replays it
+/// over the curve. The stage re-run is not checkpointed: it is a deterministic re-run from step 0
+/// and is done again after a resume; a checkpoint is written when the loading run ends, so a stop
+/// during the re-run loses only the re-run. Checkpoints are taken only at LoadPoints (every
+/// record_every steps), so a resumed run takes the same sequence of Simulation::step calls and
+/// gives the same bits as an uninterrupted one.
 struct LabCheckpoints {
   std::filesystem::path dir;  // folder of checkpoint-<step>.bin; empty = no checkpoints
   /// A checkpoint at the first LoadPoint at or past each multiple of this step count; 0 = none.
@@ -178,6 +179,12 @@ struct LabOptions {
   /// the records still let 4 of 14 runs with drawn aggregate strengths stop there (docs/lab.md).
   double confirm_fraction = 0.25;
   std::size_t max_steps = 400000;
+  /// m, the platen closing (LoadPoint::displacement) at which the loading run ends when the stop
+  /// rule has not ended it before (Outcome::max_displacement): a specimen that does not fail, such
+  /// as the square lattice under uniaxial load (`mixlab dem ucs`), is loaded to a set strain. It is
+  /// checked at each LoadPoint, so the run ends at the first one at or past it. Finite and >= 0;
+  /// 0 (default) = off: the run ends by the stop rule or at max_steps only.
+  double max_displacement = 0.0;
   bool stage_snapshots = true;
   double case_III_load = 2000.0;  // N
   int threads = 0;
@@ -188,8 +195,10 @@ struct LabOptions {
   LabCheckpoints checkpoints;                     // none by default
 };
 
-enum class Outcome : std::uint8_t { post_peak_drop, max_steps };
-std::string_view to_string(Outcome outcome);
+/// How the loading run ended: the stop rule (post_peak_drop), max_steps, or
+/// LabOptions::max_displacement.
+enum class Outcome : std::uint8_t { post_peak_drop, max_steps, max_displacement };
+std::string_view to_string(Outcome outcome);  // "post_peak_drop", "max_steps", "max_displacement"
 
 struct LabResult {
   LabTest test = LabTest::idt;
