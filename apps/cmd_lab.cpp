@@ -308,6 +308,10 @@ json counts_json(const lab::BreakCounts& c) {
 
 }  // namespace
 
+std::string load_curve_csv(const std::vector<lab::LoadPoint>& curve) {
+  return curve_csv(curve);
+}
+
 json failure_json(const lab::FailureMode& f) {
   return {{"pattern", lab::to_string(f.pattern)},
           {"broken", counts_json(f.all)},

@@ -4,6 +4,7 @@
 // JSON of results. Strings become library types here, at the edge.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,9 @@ std::function<void(const dem::lab::Progress&)> progress_bar(bool enabled);
 /// (LabOptions::fast_velocity), with std::invalid_argument naming the option.
 void check_quiet_interval_options(double fast_velocity_mm_s, double velocity_mm_s,
                                   std::size_t quiet_steps);
+
+/// The text of force_displacement.csv (one row per LoadPoint; `mixlab lab` and `mixlab dem ucs`).
+std::string load_curve_csv(const std::vector<dem::lab::LoadPoint>& curve);
 
 nlohmann::json failure_json(const dem::lab::FailureMode& failure);
 nlohmann::json conversion_json(const LabSetup& setup);

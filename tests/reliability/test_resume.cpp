@@ -1,8 +1,9 @@
 // Kill and resume (docs/reliability.md "Checkpoint and resume"): `mixlab dem ucs` with
-// checkpoints is started as a child process and killed with SIGKILL at several points, each just
-// after a checkpoint appeared (so the kill lands somewhere in the steps that follow it), resumed
-// each time, and its final outputs are compared byte for byte with an uninterrupted run's. The
-// lattice is small (12 x 12 disks, about 3,000 steps) so the whole file runs in a few seconds.
+// checkpoints (the lab protocol's, dem/lab/protocol.h LabCheckpoints) is started as a child process
+// and killed with SIGKILL at several points, each just after a checkpoint appeared (so the kill
+// lands somewhere in the steps that follow it), resumed each time, and its final outputs are
+// compared byte for byte with an uninterrupted run's. The lattice is small (12 x 12 disks, about
+// 10,000 steps) so the whole file runs in a few seconds.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -53,7 +54,8 @@ nlohmann::json stable_run_json(const fs::path& dir) {
 }
 
 void require_same_outputs(const fs::path& a, const fs::path& b) {
-  mixlab::test::require_same_files(a, b, {"timeseries.csv", "final.vtp", "stress_strain.svg"});
+  mixlab::test::require_same_files(a, b,
+                                   {"force_displacement.csv", "final.vtp", "stress_strain.svg"});
   CHECK(stable_run_json(a) == stable_run_json(b));
 }
 

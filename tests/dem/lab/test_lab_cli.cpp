@@ -1,6 +1,7 @@
-// `mixlab lab` and `mixlab bench lab` run as a user runs them: bad input (one error line on stderr,
-// exit code 2; docs/design.md "Command line"), the outputs of a coarse IDT, the pixel-size note,
-// the bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3 ([slow]).
+// `mixlab lab`, `mixlab dem ucs` and `mixlab bench lab` run as a user runs them: bad input (one
+// error line on stderr, exit code 2; docs/design.md "Command line"), the outputs of a coarse IDT,
+// the pixel-size note, the bench's set-up, and the 0.5 mm and 1 mm CMHB-C presets against table 3.3
+// ([slow]).
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -192,6 +193,28 @@ TEST_CASE("A coarse IDT writes its outputs and --json has the scalar keys", "[cl
   for (const char* key :
        {"\"modulus_Pa\"", "\"peak_load_N\"", "\"strength_Pa\"", "\"steps\"", "\"wall_s\""})
     CHECK(text.find(key) != std::string::npos);
+}
+
+// `mixlab dem ucs` runs the lab's UCS protocol (dem/lab/protocol.h) on the square lattice; its
+// check is the engine's analytic one, E = Kn/t, to the engine test's 0.5 %.
+TEST_CASE(
+    "dem ucs gives the lattice's Kn/t through the lab's protocol and writes the lab's records",
+    "[cli]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r =
+      mixlab::test::run_mixlab("dem ucs --specimen lattice:nx=20,ny=20,pixel_mm=1 --materials " +
+                                   data + "materials/lattice.toml --json --out out",
+                               scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j.at("expected_modulus_Pa").get<double>() == 1e8);
+  CHECK(j.at("modulus_Pa").get<double>() == Approx(1e8).epsilon(0.005));
+  CHECK(j.at("failed") == false);
+  CHECK(j.at("bonds_broken") == 0);
+  for (const char* f : {"force_displacement.csv", "final.vtp", "run.json", "stress_strain.svg"})
+    CHECK(std::filesystem::exists(scratch.path() / "out" / f));
+  const std::string csv = mixlab::test::read_file((scratch.path() / "out/force_displacement.csv"));
+  CHECK(csv.rfind("step,time_s,displacement_mm,load_N,", 0) == 0);
 }
 
 TEST_CASE("An unknown IDT strip face or a safety not in 0 < s <= 1 is exit 2 naming the option",

@@ -2,8 +2,8 @@
 // The least-squares slope of a straight line through points (x_k, y_k), in the unit of y per unit
 // of x: with the sums Sx, Sy, Sxx, Sxy accumulated in the order of the points,
 //   slope = (Sxy - Sx Sy / n) / (Sxx - Sx^2 / n).
-// The one implementation for the lab protocol's stiffness (N/m, load on displacement) and the
-// CLI's modulus (Pa, stress on strain).
+// The lab protocol's stiffness (N/m, load on displacement, lab/protocol.h), from which `mixlab lab
+// ucs` and `mixlab dem ucs` both report the modulus.
 #include <cstddef>
 #include <limits>
 #include <span>
