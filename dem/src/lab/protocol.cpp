@@ -117,6 +117,19 @@ bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_ind
   return below >= std::max(o.confirm_records, share);
 }
 
+// One recording interval of loading. Returns false when the specimen came apart (the
+// Simulation's DemInstabilityError) after the drop had held for confirm_records records: the
+// failure the stop rule was waiting to confirm. An instability before that is rethrown.
+bool step_unless_came_apart(Simulation& sim, const LabOptions& o, std::size_t below) {
+  try {
+    sim.step(std::min(o.record_every, o.max_steps - sim.step_count()), false);
+  } catch (const DemInstabilityError&) {
+    if (below < o.confirm_records) throw;
+    return false;
+  }
+  return true;
+}
+
 // Whether the platens have closed by LabOptions::max_displacement at `p` (never when it is off).
 bool at_max_displacement(const LabOptions& o, const LoadPoint& p) {
   return o.max_displacement > 0.0 && p.displacement >= o.max_displacement;
@@ -588,11 +601,15 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     result.loop_seconds = seconds_since(loop_start);
     result.loop_steps = sim.step_count() - loop_first_step;
   };
+  bool came_apart = false;
   while (!st.done && sim.step_count() < options.max_steps) {
     sim.set_wall_velocity(1, {0.0, -speed});
     // Unmeasured chunks: a LoadPoint reads loads and bonds, not energies (the replays step the same
     // way, and the motion does not depend on it).
-    sim.step(std::min(options.record_every, options.max_steps - sim.step_count()), false);
+    if (!step_unless_came_apart(sim, options, below)) {
+      came_apart = true;
+      break;
+    }
     LoadPoint p = read_point(sim, initial);
     p.velocity = speed;
     speed = schedule.next(p);
@@ -626,7 +643,8 @@ LabResult run_lab_test(const Model& model, LabTest test, double size_m, double w
     }
   }
   end_loop();
-  result.outcome = drop_confirmed(options, below, peak_index)   ? Outcome::post_peak_drop
+  result.outcome = came_apart || drop_confirmed(options, below, peak_index)
+                       ? Outcome::post_peak_drop
                    : at_max_displacement(options, curve.back()) ? Outcome::max_displacement
                                                                 : Outcome::max_steps;
   // A checkpoint of the ended loading run, so that a stop during the stage re-run (which can take

@@ -502,3 +502,26 @@ TEST_CASE(
   CHECK(aa > 0.0);
   CHECK(100.0 * aa / all <= 10.0);
 }
+
+// The documented lattice UCS (docs/lab.md) at the default rate: the lattice shatters after its
+// peak. Its rise is long, so the stop rule's confirm_fraction (a quarter of the records up to the
+// peak) asks for more records below 70 % of the peak than the pieces stay together; the
+// Simulation's instability check then fires. After confirm_records records below the stop
+// fraction that is the failure the rule was confirming: the run ends as post_peak_drop.
+TEST_CASE("a lattice UCS whose pieces fly apart after the drop ends as post_peak_drop",
+          "[cli][dem]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab(
+      "lab ucs --specimen lattice:nx=20,ny=40,pixel_mm=1 --materials " + data +
+          "materials/lattice.toml --no-stages --threads 1 --quiet --json",
+      scratch.path());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j.at("outcome") == "post_peak_drop");
+  CHECK(j.at("peak_load_N").get<double>() > 0.0);
+  CHECK(j.at("steps").get<std::size_t>() < 400000);  // ended before the step budget
+  // Every bond broken: the specimen did come apart.
+  CHECK(j.at("failure_at_end").at("broken").at("total") ==
+        j.at("failure_at_end").at("initial_bonds").at("MM"));
+}

@@ -12,7 +12,10 @@
 // fallen below stop_fraction of its peak (after at least one bond broke, so that start-up noise
 // cannot end a test, and for consecutive records, so that a transient dip cannot: at least
 // confirm_records of them and at least confirm_fraction of the records up to the peak), or the
-// platens have closed by max_displacement (when set), or max_steps have been taken.
+// platens have closed by max_displacement (when set), or max_steps have been taken. A specimen
+// that comes apart (the Simulation's DemInstabilityError) after confirm_records records below the
+// stop fraction has failed too: the run ends there as post_peak_drop (a long rise, as in a
+// lattice UCS, asks confirm_fraction for more records than the broken pieces stay together).
 // P is the mean of the forces on the two platens along the loading axis; u is the closing
 // displacement of the platens.
 //
