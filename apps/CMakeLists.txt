@@ -16,6 +16,7 @@ add_library(mixlab_appkit
   appkit/key_values.cpp
   appkit/number_list.cpp
   appkit/lattice_spec.cpp
+  appkit/loading_options.cpp
 )
 target_include_directories(mixlab_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mixlab_appkit SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
@@ -28,8 +29,10 @@ set_source_files_properties(appkit/csv_column.cpp PROPERTIES COMPILE_OPTIONS -Wn
 target_compile_definitions(mixlab_appkit PUBLIC MIXLAB_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(mixlab_appkit PRIVATE MIXLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                   MIXLAB_BUILD_TREE="${PROJECT_BINARY_DIR}")
-# mixlab::dem is public: appkit/lattice_spec.h returns the engine's LatticeSpec.
+# mixlab::dem is public: appkit/lattice_spec.h returns the engine's LatticeSpec; CLI11 too:
+# appkit/loading_options.h adds the loading options to a CLI::App.
 target_link_libraries(mixlab_appkit PUBLIC nlohmann_json::nlohmann_json fmt::fmt mixlab::dem
+                                           CLI11::CLI11
                       PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} mixlab_warnings)
 
 # workflows: DEM-versus-analytic verification and its report; talks to the modules

@@ -9,6 +9,7 @@ mixlab_add_test(test_cli
     test_plot.cpp
     test_output_folder.cpp
     test_key_values.cpp
+    test_loading_options.cpp
   LIBS mixlab_appkit nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(test_cli PRIVATE MIXLAB_EXE="$<TARGET_FILE:mixlab>")
 add_dependencies(test_cli mixlab)
