@@ -29,6 +29,7 @@
 #include "appkit/csv_column.h"
 #include "appkit/key_values.h"
 #include "appkit/limits.h"
+#include "appkit/loading_options.h"
 #include "appkit/mixture_defaults.h"
 #include "appkit/number_list.h"
 #include "appkit/number_text.h"
@@ -64,6 +65,19 @@ const std::vector<std::string> default_gradations{"superpave-c", "cmhb-c", "pfc"
 // process-wide flag is what a signal handler can reach; it lives here, at the program's edge.
 std::atomic<bool> stop_requested{false};
 
+// The analyses' loading: LabOptions' but for the rate and the step budget.
+LoadingArgs analyses_loading() {
+  LoadingArgs l;
+  // The presets' calibration rate (calibrate matrix). At 1 mm with the design voids, halving it
+  // changes the IDT peak by -1.4 % (Superpave-C) and -2.0 % (CMHB-C); 50 mm/s was 65 % above it
+  // (docs/analyses.md "Loading rate", which also gives the mixtures that have not converged).
+  l.velocity_mm_s = 3.125;
+  // With the 1 mm preset the CMHB-C of seed 1 with design voids is still at 88 % of
+  // its peak after 400 000 steps; the mixture presets were calibrated with a budget of 1 500 000.
+  l.max_steps = 1500000;
+  return l;
+}
+
 struct CommonArgs {
   std::vector<std::string> mixtures;  // LABEL=SPECIMEN
   // The table 3.3 aggregates of the default mixtures ("all": every one) and the convention of
@@ -75,13 +89,7 @@ struct CommonArgs {
   std::string volumetrics;  // empty: data/gradations/volumetrics.csv; "none": void-free, 0.45
   std::string materials;
   double thickness_mm = 50.0;
-  // The presets' calibration rate (calibrate matrix). At 1 mm with the design voids, halving it
-  // changes the IDT peak by -1.4 % (Superpave-C) and -2.0 % (CMHB-C); 50 mm/s was 65 % above it
-  // (docs/analyses.md "Loading rate", which also gives the mixtures that have not converged).
-  double velocity_mm_s = 3.125;
-  // With the 1 mm preset the CMHB-C of seed 1 with design voids is still at 88 % of
-  // its peak after 400 000 steps; the mixture presets were calibrated with a budget of 1 500 000.
-  std::size_t max_steps = 1500000;
+  LoadingArgs loading = analyses_loading();  // --velocity-mm-s, --max-steps
   std::string out;
   bool json = false;
   bool quiet = false;
@@ -129,10 +137,7 @@ void add_common_options(CLI::App& c, CommonArgs& a) {
                "(default: each default mixture's own preset; with --mixture, "
                "hard_limestone-Superpave-C of --convention)");
   c.add_option("--thickness-mm", a.thickness_mm, "out-of-plane thickness t")->capture_default_str();
-  c.add_option("--velocity-mm-s", a.velocity_mm_s, "IDT platen velocity (numerical rate)")
-      ->capture_default_str();
-  c.add_option("--max-steps", a.max_steps, "give up a test after this many steps")
-      ->capture_default_str();
+  add_loading_options(c, a.loading, loading_velocity | loading_max_steps);
   c.add_option("--out", a.out, "output folder (default out/<command>-<timestamp>)");
   c.add_flag("--json", a.json, "print the summary as JSON on stdout");
   c.add_flag("--quiet", a.quiet, "no progress on stderr");
@@ -145,10 +150,7 @@ void check_common(const CommonArgs& a) {
   if (!(a.thickness_mm > 0.0) || !std::isfinite(a.thickness_mm))
     throw std::invalid_argument(
         fmt::format("--thickness-mm is {}, but must be > 0", a.thickness_mm));
-  if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
-    throw std::invalid_argument(
-        fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
-  if (a.max_steps == 0) throw std::invalid_argument("--max-steps is 0, but must be >= 1");
+  check_loading_args(a.loading);
   // The default mixtures are synthetic 100 mm IDT specimens at --pixel-mm.
   check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::disk100,
                       a.pixel_mm * 1e-3, true);
@@ -280,12 +282,15 @@ LabSetup idt_setup(const std::string& specimen, const std::string& materials, do
   return setup;
 }
 
+// The loading of an analysis' IDT: the velocity and step budget of --velocity-mm-s and
+// --max-steps (or of a sweep run's configuration), the rest LabOptions'.
 lab::LabOptions lab_options(double velocity_mm_s, std::size_t max_steps, bool stages, int threads) {
-  lab::LabOptions o;
-  o.velocity = velocity_mm_s * 1e-3;
-  o.max_steps = max_steps;
+  LoadingArgs l;
+  l.velocity_mm_s = velocity_mm_s;
+  l.max_steps = max_steps;
+  l.threads = threads;
+  lab::LabOptions o = to_lab_options(l);
   o.stage_snapshots = stages;
-  o.threads = threads;
   return o;
 }
 
@@ -424,7 +429,7 @@ struct StageRun {
 // at least as stiff, so it reaches the load no later).
 StageRun force_stage(const LabSetup& strong, const std::string& stage, double target,
                      std::size_t max_steps, const CommonArgs& a) {
-  lab::LabOptions o = lab_options(a.velocity_mm_s, max_steps, true, 0);
+  lab::LabOptions o = lab_options(a.loading.velocity_mm_s, max_steps, true, 0);
   o.case_III_load = target;
   // A strong model that breaks before the target is run again on stronger bonds; it must stop at
   // its first drop, not load on past it (a later re-rise to the target would be a broken model).
@@ -629,9 +634,9 @@ void ForcesRun::run_cell(std::size_t k) {
   note(a.common, fmt::format("forces: {} / {} ({}/{}): breakable IDT", m.label, g.label, k + 1,
                              cells.size()));
   const LabSetup weak = idt_setup(m.specimen, g.materials, a.common.thickness_mm, 1.0);
-  const lab::LabResult r =
-      lab::run_lab_test(weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
-                        lab_options(a.common.velocity_mm_s, a.common.max_steps, false, 0));
+  const lab::LabResult r = lab::run_lab_test(
+      weak.model, lab::LabTest::idt, weak.specimen.size_m, weak.specimen.width_m,
+      lab_options(a.common.loading.velocity_mm_s, a.common.loading.max_steps, false, 0));
   const LabSetup strong =
       idt_setup(m.specimen, g.materials, a.common.thickness_mm, a.strength_scale);
   const ForceStages runs = run_force_stages(m, g, r, strong, a);
@@ -796,8 +801,8 @@ json ForcesRun::write_files(const ForcesVerdict& v) {
               {"mixtures", json::array()},
               {"strength_scale", a.strength_scale},
               {"thickness_mm", a.common.thickness_mm},
-              {"velocity_mm_per_s", a.common.velocity_mm_s},
-              {"max_steps", a.common.max_steps},
+              {"velocity_mm_per_s", a.common.loading.velocity_mm_s},
+              {"max_steps", a.common.loading.max_steps},
               {"chain_fraction", a.chain_fraction},
               {"case_III_load_N", a.case_III_load},
               {"out", out.string()}};
@@ -911,10 +916,13 @@ lab::LabResult sweep_idt(const json& config, Change change) {
 }
 
 json base_config(const std::string& analysis, const Mixture& m, const CommonArgs& a) {
-  return {{"analysis", analysis},           {"mixture", m.label},
-          {"specimen", m.specimen},         {"materials", m.materials},
-          {"thickness_mm", a.thickness_mm}, {"velocity_mm_s", a.velocity_mm_s},
-          {"max_steps", a.max_steps}};
+  return {{"analysis", analysis},
+          {"mixture", m.label},
+          {"specimen", m.specimen},
+          {"materials", m.materials},
+          {"thickness_mm", a.thickness_mm},
+          {"velocity_mm_s", a.loading.velocity_mm_s},
+          {"max_steps", a.loading.max_steps}};
 }
 
 void stopped_note(const sw::SweepResult& r, const fs::path& out, const std::string& command) {
@@ -2003,7 +2011,8 @@ void run_crack_mixture(CracksTables& t, const Mixture& m, std::size_t k, std::si
                        const CracksArgs& a, const SeedCracks& seed, const fs::path& out) {
   note(a.common, fmt::format("cracks: {} ({}/{})", m.label, k, n));
   const LabSetup setup = idt_setup(m.specimen, m.materials, a.common.thickness_mm, 1.0);
-  lab::LabOptions o = lab_options(a.common.velocity_mm_s, a.common.max_steps, true, 0);
+  lab::LabOptions o =
+      lab_options(a.common.loading.velocity_mm_s, a.common.loading.max_steps, true, 0);
   o.progress = progress_bar(!a.common.quiet);
   const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
                                              setup.specimen.width_m, o);
@@ -2142,8 +2151,8 @@ json write_cracks(const fs::path& out, const CracksTables& t, const CrackRanking
   json config{{"command", "cracks"},
               {"mixtures", json::array()},
               {"thickness_mm", a.common.thickness_mm},
-              {"velocity_mm_per_s", a.common.velocity_mm_s},
-              {"max_steps", a.common.max_steps},
+              {"velocity_mm_per_s", a.common.loading.velocity_mm_s},
+              {"max_steps", a.common.loading.max_steps},
               {"out", out.string()}};
   for (const auto& m : mixtures)
     config["mixtures"].push_back(
