@@ -52,7 +52,7 @@ struct SharesArgs {
   std::string tag = "shares";
   SharesArgs() {
     m.pixel_mm = 2.0;
-    m.max_steps = 1500000;  // the budget the shipped shares presets were calibrated with
+    m.loading.max_steps = 1500000;  // the budget the shipped shares presets were calibrated with
   }
 };
 
@@ -258,9 +258,9 @@ std::string command_text(const SharesArgs& a, const std::string& gradation) {
       "--r-values {} --velocity-mm-s {} --max-steps {} --gradation {} --specimen-seed {} "
       "--area-fraction {} --void-fraction {} --touch {} --thickness-mm {} --tolerance {} "
       "--max-iterations {}{}{}{}",
-      m.mixture, m.aggregate, m.pixel_mm, join(a.k_values), join(a.r_values), m.idt_velocity_mm_s,
-      m.max_steps, shown(gradation), m.specimen_seed, m.area_fraction, m.void_fraction, m.touch,
-      m.thickness_mm, m.tolerance, m.max_iterations,
+      m.mixture, m.aggregate, m.pixel_mm, join(a.k_values), join(a.r_values),
+      m.loading.velocity_mm_s, m.loading.max_steps, shown(gradation), m.specimen_seed,
+      m.area_fraction, m.void_fraction, m.touch, m.thickness_mm, m.tolerance, m.max_iterations,
       m.idt_table.empty() ? "" : " --idt-table " + m.idt_table,
       a.split_table.empty() ? "" : " --split-table " + a.split_table,
       a.tag == "shares" ? "" : " --tag " + a.tag);
@@ -305,7 +305,7 @@ lab::SharesCalibration run_grid(const SharesArgs& a, const SharesSetup& s) {
   o.aggregate_multiples = a.k_values;
   o.interface_ratios = a.r_values;
   o.matrix.thickness_m = m.thickness_mm * 1e-3;
-  o.matrix.idt = lab_options(m, m.idt_velocity_mm_s);
+  o.matrix.idt = lab_options(m, m.loading.velocity_mm_s);
   o.matrix.search.tolerance = m.tolerance;
   o.matrix.search.max_iterations = m.max_iterations;
   std::FILE* log = log_stream(m);

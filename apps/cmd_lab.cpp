@@ -40,6 +40,7 @@
 #include "appkit/key_values.h"
 #include "appkit/lattice_spec.h"
 #include "appkit/limits.h"
+#include "appkit/loading_options.h"
 #include "appkit/number_list.h"
 #include "appkit/number_text.h"
 #include "appkit/output_folder.h"
@@ -379,16 +380,6 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
   return setup;
 }
 
-void check_quiet_interval_options(double fast_velocity_mm_s, double velocity_mm_s,
-                                  std::size_t quiet_steps) {
-  if (!(fast_velocity_mm_s == 0.0 ||
-        (std::isfinite(fast_velocity_mm_s) && fast_velocity_mm_s > velocity_mm_s)))
-    throw std::invalid_argument(
-        fmt::format("--fast-velocity-mm-s is {}, but must be 0 (off) or above --velocity-mm-s ({})",
-                    fast_velocity_mm_s, velocity_mm_s));
-  if (quiet_steps == 0) throw std::invalid_argument("--quiet-steps is 0, but must be >= 1");
-}
-
 std::function<void(const lab::Progress&)> progress_bar(bool enabled) {
   if (!enabled) return {};
   auto last = std::make_shared<std::chrono::steady_clock::time_point>();
@@ -461,21 +452,10 @@ Figure rate_figure(const std::vector<lab::RatePoint>& points, lab::LabTest test)
 // Checks the options of mixlab lab before any work; returns the --rate-study velocities (mm/s).
 std::vector<double> check_lab_args(const LabArgs& a) {
   if (a.specimen.empty()) throw std::invalid_argument("lab needs --specimen SPEC");
-  if (!(a.velocity_mm_s > 0.0) || !std::isfinite(a.velocity_mm_s))
-    throw std::invalid_argument(
-        fmt::format("--velocity-mm-s is {}, but must be > 0", a.velocity_mm_s));
-  if (!(a.stop_fraction > 0.0 && a.stop_fraction < 1.0))
-    throw std::invalid_argument(
-        fmt::format("--stop-fraction is {}, but must be in (0, 1)", a.stop_fraction));
+  check_loading_args(a.loading);
   if (!(a.strip_width_mm > 0.0))
     throw std::invalid_argument(
         fmt::format("--strip-width-mm is {}, but must be > 0", a.strip_width_mm));
-  if (a.record_every == 0) throw std::invalid_argument("--record-every is 0, but must be >= 1");
-  if (!(a.damping >= 0.0 && a.damping < 1.0))
-    throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", a.damping));
-  if (!(a.safety > 0.0 && a.safety <= 1.0))
-    throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
-  check_quiet_interval_options(a.fast_velocity_mm_s, a.velocity_mm_s, a.quiet_steps);
   if (!(a.hold_check >= 0.0 && a.hold_check <= 1.0))
     throw std::invalid_argument(
         fmt::format("--hold-check is {}, but must be 0 (off) or in (0, 1]", a.hold_check));
@@ -502,19 +482,8 @@ std::vector<double> check_lab_args(const LabArgs& a) {
 // The loading options of the options; checkpoints into `out` when asked for.
 lab::LabOptions lab_run_options(lab::LabTest test, const LabArgs& a,
                                 const std::filesystem::path& out) {
-  lab::LabOptions o;
-  o.velocity = a.velocity_mm_s * 1e-3;
-  o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
-  o.quiet_steps = a.quiet_steps;
-  o.stop_fraction = a.stop_fraction;
-  o.max_steps = a.max_steps;
-  o.record_every = a.record_every;
-  o.time_step = a.time_step_s;
-  o.density_scaling = !a.no_density_scaling;
+  lab::LabOptions o = to_lab_options(a.loading);
   o.stage_snapshots = !a.no_stages;
-  o.threads = a.threads;
-  o.damping = a.damping;
-  o.safety = a.safety;
   o.strip_width = a.strip_width_mm * 1e-3;
   try {
     o.strip_face = lab::parse_strip_face(a.strip_face);
@@ -543,19 +512,19 @@ json lab_config(lab::LabTest test, const LabArgs& a, const LabSetup& setup,
           {"materials_file", setup.materials_file},
           {"materials_resolution", conversion_json(setup)},
           {"thickness_mm", a.thickness_mm},
-          {"velocity_mm_per_s", a.velocity_mm_s},
-          {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
-          {"quiet_steps", a.quiet_steps},
-          {"stop_fraction", a.stop_fraction},
-          {"max_steps", a.max_steps},
-          {"record_every", a.record_every},
-          {"damping", a.damping},
-          {"safety", a.safety},
-          {"density_scaling", !a.no_density_scaling},
-          {"time_step_s_requested", a.time_step_s},
+          {"velocity_mm_per_s", a.loading.velocity_mm_s},
+          {"fast_velocity_mm_per_s", a.loading.fast_velocity_mm_s},
+          {"quiet_steps", a.loading.quiet_steps},
+          {"stop_fraction", a.loading.stop_fraction},
+          {"max_steps", a.loading.max_steps},
+          {"record_every", a.loading.record_every},
+          {"damping", a.loading.damping},
+          {"safety", a.loading.safety},
+          {"density_scaling", !a.loading.no_density_scaling},
+          {"time_step_s_requested", a.loading.time_step_s},
           {"strip_width_mm", a.strip_width_mm},
           {"strip_face", a.strip_face},
-          {"threads", a.threads},
+          {"threads", a.loading.threads},
           {"hold_check", a.hold_check},
           {"hold_steps", a.hold_steps},
           {"out", out.string()}};
@@ -683,7 +652,7 @@ lab::LabResult run_lab_loading(lab::LabTest test, const LabArgs& a, LabSetup& se
     fmt::print(stderr,
                "mixlab lab: warning: the load did not fall below {} of its peak within {} steps; "
                "the peak may not have been reached (raise --max-steps or --velocity-mm-s)\n",
-               a.stop_fraction, a.max_steps);
+               a.loading.stop_fraction, a.loading.max_steps);
   return r;
 }
 
@@ -858,26 +827,7 @@ void add_lab_options(CLI::App& command, LabArgs& args) {
       ->required();
   c->add_option("--thickness-mm", a->thickness_mm, "out-of-plane thickness t")
       ->capture_default_str();
-  c->add_option("--velocity-mm-s", a->velocity_mm_s, "top platen velocity (numerical rate)")
-      ->capture_default_str();
-  c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
-                "quiet-interval loading: this velocity while no bond has broken for --quiet-steps "
-                "steps, --velocity-mm-s after a break (0 = off)")
-      ->capture_default_str();
-  c->add_option("--quiet-steps", a->quiet_steps,
-                "steps at --velocity-mm-s after each bond break (with --fast-velocity-mm-s)")
-      ->capture_default_str();
-  c->add_option("--stop-fraction", a->stop_fraction,
-                "stop when the load falls below this fraction of the peak")
-      ->capture_default_str();
-  c->add_option("--max-steps", a->max_steps, "give up after this many steps")
-      ->capture_default_str();
-  c->add_option("--record-every", a->record_every, "steps between recorded points")
-      ->capture_default_str();
-  c->add_option("--time-step-s", a->time_step_s, "time step (0 = 0.8 x median critical step)")
-      ->capture_default_str();
-  c->add_flag("--no-density-scaling", a->no_density_scaling,
-              "real masses (the time step is then the stable one)");
+  add_loading_options(*c, a->loading);
   c->add_flag("--no-stages", a->no_stages, "skip the stage re-run (Case I/II/III snapshots)");
   c->add_flag("--no-vtk", a->no_vtk, "do not write .vtp snapshots");
   c->add_option("--strip-width-mm", a->strip_width_mm, "IDT loading strip width")
@@ -894,10 +844,6 @@ void add_lab_options(CLI::App& command, LabArgs& args) {
       ->capture_default_str();
   c->add_option("--hold-steps", a->hold_steps, "steps the platen stands in the hold check")
       ->capture_default_str();
-  c->add_option("--damping", a->damping, "local damping coefficient")->capture_default_str();
-  c->add_option("--safety", a->safety, "time step / each disk's critical step (density scaling)")
-      ->capture_default_str();
-  c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
   c->add_option("--out", a->out, "output folder (default out/lab-<test>-<timestamp>)");
   c->add_flag("--json", a->json, "print the scalar results as JSON on stdout");
   c->add_flag("--quiet", a->quiet, "no progress bar or notes on stderr");

@@ -17,6 +17,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "appkit/loading_options.h"
 #include "appkit/presets.h"
 #include "appkit/run_info.h"
 #include "cmd_lab_shared.h"
@@ -26,20 +27,24 @@
 namespace mixlab::apps {
 namespace {
 
-struct BenchLabArgs {
-  double pixel_mm = 0.5;
+// The bench's loading: LabOptions' but for its rate and step budget.
+LoadingArgs bench_loading() {
+  LoadingArgs l;
   // docs/lab.md "Rate studies": on this specimen the peak is quasi-static at
   // 0.78125 mm/s (it scales with the bond strengths there, as it does not at 1.5625 mm/s), and the
   // 0.5 mm preset is calibrated there. At 6.25 mm/s, which looked converged, the
   // halving to 3.125 mm/s moved the peak by +1.2 %, but the next one by -5.5 %: a false plateau.
-  double velocity_mm_s = 0.78125;
-  double fast_velocity_mm_s = 0.0;  // quiet-interval loading (LabOptions::fast_velocity); 0 = off
-  std::size_t quiet_steps = 1000;
-  std::size_t max_steps =
-      5000000;  // 1 725 020 at the default rate; a small value checks the set-up
+  l.velocity_mm_s = 0.78125;
+  l.max_steps = 5000000;  // 1 725 020 at the default rate; a small value checks the set-up
+  return l;
+}
+
+struct BenchLabArgs {
+  double pixel_mm = 0.5;
+  // --velocity-mm-s, --fast-velocity-mm-s, --quiet-steps, --max-steps, --threads
+  LoadingArgs loading = bench_loading();
   std::string materials;
   std::size_t lattice_steps = 2000;  // steps of the reference lattice; 0 = not timed
-  int threads = 0;
   bool json = false;
   bool quiet = false;
 };
@@ -53,19 +58,14 @@ void run_bench_lab(const BenchLabArgs& a) {
   const std::string specimen =
       fmt::format("synthetic:gradation={},pixel_mm={},seed=7",
                   (data_dir() / "gradations/superpave-c.csv").string(), a.pixel_mm);
-  check_quiet_interval_options(a.fast_velocity_mm_s, a.velocity_mm_s, a.quiet_steps);
+  check_loading_args(a.loading);
   const auto t0 = std::chrono::steady_clock::now();
   LabSetup setup = prepare_lab(specimen, materials, lab::LabTest::idt, 50.0, 1.0);
   lab::add_loading_walls(setup.model, lab::LabTest::idt, setup.materials);
   const double build_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  lab::LabOptions o;
-  o.velocity = a.velocity_mm_s * 1e-3;
-  o.fast_velocity = a.fast_velocity_mm_s * 1e-3;
-  o.quiet_steps = a.quiet_steps;
-  o.max_steps = a.max_steps;
+  lab::LabOptions o = to_lab_options(a.loading);
   o.stage_snapshots = false;
-  o.threads = a.threads;
   o.progress = progress_bar(!a.quiet);
   const lab::LabResult r = lab::run_lab_test(setup.model, lab::LabTest::idt, setup.specimen.size_m,
                                              setup.specimen.width_m, o);
@@ -79,7 +79,7 @@ void run_bench_lab(const BenchLabArgs& a) {
   nlohmann::json lattice = nullptr, ratio = nullptr;
   LatticeTiming lt;
   if (a.lattice_steps > 0) {
-    lt = time_reference_lattice(200, a.lattice_steps, 0.0, a.threads);
+    lt = time_reference_lattice(200, a.lattice_steps, 0.0, a.loading.threads);
     lattice = {{"particles", lt.particles}, {"steps", lt.steps},
                {"threads", lt.threads},     {"damping", 0.0},
                {"wall_s", lt.wall_s},       {"particle_steps_per_s", lt.particle_steps_per_s}};
@@ -88,9 +88,9 @@ void run_bench_lab(const BenchLabArgs& a) {
   nlohmann::json doc{
       {"benchmark", "lab idt, synthetic Superpave-C 100 mm, seed 7"},
       {"pixel_mm", a.pixel_mm},
-      {"velocity_mm_per_s", a.velocity_mm_s},
-      {"fast_velocity_mm_per_s", a.fast_velocity_mm_s},
-      {"quiet_steps", a.quiet_steps},
+      {"velocity_mm_per_s", a.loading.velocity_mm_s},
+      {"fast_velocity_mm_per_s", a.loading.fast_velocity_mm_s},
+      {"quiet_steps", a.loading.quiet_steps},
       {"materials", materials},
       {"materials_resolution", conversion_json(setup)},
       {"strip_face", lab::to_string(o.strip_face)},
@@ -117,13 +117,13 @@ void run_bench_lab(const BenchLabArgs& a) {
   fmt::print(
       "bench lab: IDT of a synthetic Superpave-C 100 mm specimen at {} mm ({} disks, {} bonds)\n",
       a.pixel_mm, r.disks, r.bonds);
-  if (a.fast_velocity_mm_s > 0.0)
+  if (a.loading.fast_velocity_mm_s > 0.0)
     fmt::print(
         "  platen at {} mm/s for {} steps after each bond break, {} mm/s otherwise "
         "(quiet-interval loading)\n",
-        a.velocity_mm_s, a.quiet_steps, a.fast_velocity_mm_s);
+        a.loading.velocity_mm_s, a.loading.quiet_steps, a.loading.fast_velocity_mm_s);
   else
-    fmt::print("  platen at {} mm/s\n", a.velocity_mm_s);
+    fmt::print("  platen at {} mm/s\n", a.loading.velocity_mm_s);
   fmt::print(
       "  {} steps to {} of the peak ({}): {:.2f} s ({:.0f} steps/s); specimen build {:.2f} s\n",
       r.steps, o.stop_fraction, lab::to_string(r.outcome), r.run_seconds,
@@ -149,16 +149,8 @@ void add_bench_lab_command(CLI::App& bench) {
   auto a = std::make_shared<BenchLabArgs>();
   CLI::App* c = bench.add_subcommand("lab", "time the 100 mm IDT to 70 % post-peak");
   c->add_option("--pixel-mm", a->pixel_mm, "pixel size")->capture_default_str();
-  c->add_option("--velocity-mm-s", a->velocity_mm_s, "platen velocity")->capture_default_str();
-  c->add_option("--fast-velocity-mm-s", a->fast_velocity_mm_s,
-                "quiet-interval loading: this velocity while no bond has broken for --quiet-steps "
-                "steps (0 = off)")
-      ->capture_default_str();
-  c->add_option("--quiet-steps", a->quiet_steps, "steps at --velocity-mm-s after each bond break")
-      ->capture_default_str();
-  c->add_option("--max-steps", a->max_steps,
-                "give up after this many steps (a small value checks the set-up only)")
-      ->capture_default_str();
+  add_loading_options(*c, a->loading,
+                      loading_velocity | loading_quiet_interval | loading_max_steps);
   c->add_option("--materials", a->materials,
                 "materials: a TOML file or a preset name (default: hard_limestone-Superpave-C, the "
                 "preset calibrated nearest to --pixel-mm)");
@@ -166,7 +158,7 @@ void add_bench_lab_command(CLI::App& bench) {
                 "steps of bench dem's reference lattice timed after the run on the same threads, "
                 "for the ratio of the rates (0 = not timed)")
       ->capture_default_str();
-  c->add_option("--threads", a->threads, "OpenMP threads (0 = default)")->capture_default_str();
+  add_loading_options(*c, a->loading, loading_threads);
   c->add_flag("--json", a->json, "print the figures as JSON");
   c->add_flag("--quiet", a->quiet, "no progress bar");
   c->callback([a] { run_bench_lab(*a); });

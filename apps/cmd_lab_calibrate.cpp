@@ -81,10 +81,10 @@ void check_common(const CalibrateArgs& a) {
   if (a.max_iterations < 1) throw std::invalid_argument("--max-iterations is 0, but must be >= 1");
   for (const auto& [name, v] :
        {std::pair<const char*, double>{"--ucs-velocity-mm-s", a.ucs_velocity_mm_s},
-        {"--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s},
-        {"--velocity-mm-s", a.idt_velocity_mm_s}})
+        {"--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s}})
     if (!(v > 0.0) || !std::isfinite(v))
       throw std::invalid_argument(fmt::format("{} is {}, but must be > 0", name, v));
+  check_loading_args(a.loading);
   // The largest specimen a calibration builds is the 100 mm IDT disk of calibrate matrix.
   check_specimen_fits(fmt::format("--pixel-mm {}", a.pixel_mm), dem::specimen::Geometry::disk100,
                       a.pixel_mm * 1e-3, true);
@@ -118,9 +118,9 @@ std::string pct(double e) {
 }
 
 lab::LabOptions lab_options(const CalibrateArgs& a, double velocity_mm_s) {
-  lab::LabOptions o;
-  o.velocity = velocity_mm_s * 1e-3;
-  o.max_steps = a.max_steps;
+  LoadingArgs l = a.loading;
+  l.velocity_mm_s = velocity_mm_s;
+  lab::LabOptions o = to_lab_options(l);
   o.stage_snapshots = false;
   return o;
 }
@@ -241,8 +241,7 @@ void add_specimen_options(CLI::App* m, CalibrateArgs& a) {
   m->add_option("--void-fraction", a.void_fraction,
                 "air voids of the synthetic specimen (share of its area; PFC about 0.20)")
       ->capture_default_str();
-  m->add_option("--velocity-mm-s", a.idt_velocity_mm_s, "IDT strip velocity")
-      ->capture_default_str();
+  add_loading_options(*m, a.loading, loading_velocity);
 }
 
 void add_common_options(CLI::App* c, CalibrateArgs& a) {
@@ -252,8 +251,7 @@ void add_common_options(CLI::App* c, CalibrateArgs& a) {
       ->capture_default_str();
   c->add_option("--max-iterations", a.max_iterations, "evaluations per search")
       ->capture_default_str();
-  c->add_option("--max-steps", a.max_steps, "step budget of each virtual test")
-      ->capture_default_str();
+  add_loading_options(*c, a.loading, loading_max_steps);
   c->add_option("--out", a.out, "output folder (default out/calibrate-<kind>-<timestamp>)");
   c->add_flag("--json", a.json, "print the result as JSON on stdout (iterations go to stderr)");
   c->add_flag("--quiet", a.quiet, "do not print the iterations");
@@ -391,7 +389,7 @@ json aggregate_config(const CalibrateArgs& a, const std::string& table,
           {"max_iterations", a.max_iterations},
           {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
           {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
-          {"max_steps", a.max_steps},
+          {"max_steps", a.loading.max_steps},
           {"out", out.string()}};
 }
 
@@ -406,7 +404,7 @@ std::string aggregate_preset(const CalibrateArgs& a, const lab::AggregateCalibra
           "--vacancy-fraction {} --seed {}{}",
           a.lab_row, a.lab_row, a.pixel_mm, a.vacancy_fraction, a.seed, ensemble_option),
       fmt::format("--ucs-velocity-mm-s {} --brazilian-velocity-mm-s {} --max-steps {}{}`",
-                  a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.max_steps,
+                  a.ucs_velocity_mm_s, a.brazilian_velocity_mm_s, a.loading.max_steps,
                   a.materials.empty() ? "" : " --materials " + a.materials),
       "to seed table 3.2 (docs/calibration.md). Forces and stiffnesses belong to the "
       "[calibration]",
@@ -564,9 +562,7 @@ lab::MatrixCalibrationOptions matrix_options(const CalibrateArgs& a, const dem::
                                              double target, std::FILE* log) {
   lab::MatrixCalibrationOptions o;
   o.thickness_m = a.thickness_mm * 1e-3;
-  o.idt = lab_options(a, a.idt_velocity_mm_s);
-  o.idt.fast_velocity = a.idt_fast_velocity_mm_s * 1e-3;
-  o.idt.quiet_steps = a.quiet_steps;
+  o.idt = lab_options(a, a.loading.velocity_mm_s);
   o.search.tolerance = a.tolerance;
   o.search.max_iterations = a.max_iterations;
   const auto mm0 = start.contacts[dem::ContactType::matrix_matrix];
@@ -628,10 +624,10 @@ json matrix_config(const CalibrateArgs& a, const std::string& mixture_start,
           {"pixel_mm", a.pixel_mm},
           {"thickness_mm", a.thickness_mm},
           {"tolerance", a.tolerance},
-          {"velocity_mm_per_s", a.idt_velocity_mm_s},
-          {"fast_velocity_mm_per_s", a.idt_fast_velocity_mm_s},
-          {"quiet_steps", a.quiet_steps},
-          {"max_steps", a.max_steps},
+          {"velocity_mm_per_s", a.loading.velocity_mm_s},
+          {"fast_velocity_mm_per_s", a.loading.fast_velocity_mm_s},
+          {"quiet_steps", a.loading.quiet_steps},
+          {"max_steps", a.loading.max_steps},
           {"out", out.string()}};
 }
 
@@ -649,10 +645,11 @@ std::string matrix_preset(const CalibrateArgs& a, const lab::MatrixCalibration& 
                   a.mixture),
       fmt::format("--aggregate {} --aggregate-preset {} --pixel-mm {} --velocity-mm-s {} "
                   "--max-steps {}{}",
-                  a.aggregate, a.aggregate_preset, a.pixel_mm, a.idt_velocity_mm_s, a.max_steps,
-                  a.idt_fast_velocity_mm_s > 0.0
+                  a.aggregate, a.aggregate_preset, a.pixel_mm, a.loading.velocity_mm_s,
+                  a.loading.max_steps,
+                  a.loading.fast_velocity_mm_s > 0.0
                       ? fmt::format(" --fast-velocity-mm-s {} --quiet-steps {}",
-                                    a.idt_fast_velocity_mm_s, a.quiet_steps)
+                                    a.loading.fast_velocity_mm_s, a.loading.quiet_steps)
                       : std::string()),
       fmt::format(
           "--gradation {} --specimen-seed {} --area-fraction {} --void-fraction {} "
@@ -684,7 +681,6 @@ void run_calibrate_matrix(const CalibrateArgs& a) {
   // Checked before any work; a failed run's files are removed again (appkit/output_folder.h).
   const OutputFolder folder(a.out.empty() ? default_out_dir("calibrate-matrix")
                                           : std::filesystem::path(a.out));
-  check_quiet_interval_options(a.idt_fast_velocity_mm_s, a.idt_velocity_mm_s, a.quiet_steps);
   if (a.mixture.empty() || a.aggregate.empty() || a.aggregate_preset.empty())
     throw std::invalid_argument(
         "calibrate matrix needs --mixture, --aggregate and --aggregate-preset");
@@ -755,7 +751,7 @@ struct CoresArgs {
   std::optional<double> grain_bond_factor;  // [mineral_grains] bond_factor
   double ucs_velocity_mm_s = 30.5;
   double brazilian_velocity_mm_s = 51.0;
-  std::size_t max_steps = 400000;
+  LoadingArgs loading;  // --max-steps
   std::string out;
   bool json = false;
 };
@@ -771,6 +767,7 @@ void check_cores_args(const CoresArgs& a) {
   check_positive_option("--thickness-mm", a.thickness_mm);
   check_positive_option("--ucs-velocity-mm-s", a.ucs_velocity_mm_s);
   check_positive_option("--brazilian-velocity-mm-s", a.brazilian_velocity_mm_s);
+  check_loading_args(a.loading);
   if (!(a.vacancy_fraction > 0.0 && a.vacancy_fraction <= 0.5))
     throw std::invalid_argument(fmt::format(
         "--vacancy-fraction is {}, but must be in (0, 0.5] (a perfect lattice cannot fail in "
@@ -835,7 +832,7 @@ lab::CoreOptions core_options(const CoresArgs& a) {
   o.pixel_m = a.pixel_mm * 1e-3, o.thickness_m = a.thickness_mm * 1e-3,
   o.vacancy_fraction = a.vacancy_fraction, o.pore_pixels = a.pore_pixels;
   CalibrateArgs la;
-  la.max_steps = a.max_steps;
+  la.loading = a.loading;
   o.ucs = lab_options(la, a.ucs_velocity_mm_s);
   o.brazilian = lab_options(la, a.brazilian_velocity_mm_s);
   return o;
@@ -906,7 +903,7 @@ void write_cores(const CoresArgs& a, const json& summary) {
               {"ks_ratio", a.ks_ratio ? json(*a.ks_ratio) : json(nullptr)},
               {"ucs_velocity_mm_per_s", a.ucs_velocity_mm_s},
               {"brazilian_velocity_mm_per_s", a.brazilian_velocity_mm_s},
-              {"max_steps", a.max_steps}};
+              {"max_steps", a.loading.max_steps}};
   write_file_atomic(out / "cores.json", to_json_text(summary));
   json run = run_info(config);
   run["summary"] = summary;
@@ -1105,13 +1102,7 @@ void add_calibrate_matrix(CLI::App* cal) {
                 "specimens per evaluation, seeds --specimen-seed and the next ones; their mean IDT "
                 "strength is matched")
       ->capture_default_str();
-  m->add_option(
-       "--fast-velocity-mm-s", mx->idt_fast_velocity_mm_s,
-       "quiet-interval loading of the IDT runs: this velocity while no bond has broken for "
-       "--quiet-steps steps (0 = off; docs/lab.md)")
-      ->capture_default_str();
-  m->add_option("--quiet-steps", mx->quiet_steps, "steps at --velocity-mm-s after each bond break")
-      ->capture_default_str();
+  add_loading_options(*m, mx->loading, loading_quiet_interval);
   add_common_options(m, *mx);
   m->callback([mx] { run_calibrate_matrix(*mx); });
 }
@@ -1156,8 +1147,7 @@ void add_calibrate_cores(CLI::App* cal) {
   k->add_option("--brazilian-velocity-mm-s", co->brazilian_velocity_mm_s,
                 "platen velocity of the Brazilian runs")
       ->capture_default_str();
-  k->add_option("--max-steps", co->max_steps, "step budget of each virtual test")
-      ->capture_default_str();
+  add_loading_options(*k, co->loading, loading_max_steps);
   k->add_option("--out", co->out, "write cores.json and run.json to this folder");
   k->add_flag("--json", co->json, "print the result as JSON on stdout (lines go to stderr)");
   k->callback([co, given, friction, shear, ks, grain_size, grain_factor] {

@@ -10,11 +10,22 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "appkit/loading_options.h"
 #include "mixlab/dem/lab/calibration.h"
 #include "mixlab/dem/lab/protocol.h"
 #include "mixlab/dem/materials.h"
 
 namespace mixlab::apps::calibrate {
+
+/// The calibrations' loading: LabOptions' but for the rate of the mixture calibrations' IDT runs.
+inline LoadingArgs calibration_loading() {
+  LoadingArgs l;
+  // 3.125 mm/s: where the 2 mm Superpave-C IDT peak has converged on flat strips (docs/lab.md,
+  // "Rate studies": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
+  // rate the shipped mixture preset was calibrated at.
+  l.velocity_mm_s = 3.125;
+  return l;
+}
 
 struct CalibrateArgs {
   std::string lab_row;
@@ -30,19 +41,16 @@ struct CalibrateArgs {
   std::size_t max_iterations = 12;
   double ucs_velocity_mm_s = 30.5;        // seed figure 3.2a
   double brazilian_velocity_mm_s = 51.0;  // seed figure 3.2b
-  std::size_t max_steps = 400000;
   // matrix
   std::string mixture;
   std::string aggregate;
   std::string aggregate_preset;
   std::string gradation;
   std::string idt_table;
-  // 3.125 mm/s: where the 2 mm Superpave-C IDT peak has converged on flat strips (docs/lab.md,
-  // "Rate studies": 6.56 kN at 3.125 and 1.5625 mm/s; 50 mm/s is 32 % above it), and the
-  // rate the shipped mixture preset was calibrated at.
-  double idt_velocity_mm_s = 3.125;
-  double idt_fast_velocity_mm_s = 0.0;  // quiet-interval loading of the IDT runs; 0 = off
-  std::size_t quiet_steps = 1000;
+  // The IDT runs of the mixture calibrations (--velocity-mm-s, --fast-velocity-mm-s,
+  // --quiet-steps) and every virtual test's step budget (--max-steps); the UCS and Brazilian runs
+  // take their velocities above.
+  LoadingArgs loading = calibration_loading();
   std::uint64_t specimen_seed = 7;
   std::size_t specimen_seeds = 1;  // IDT specimens per evaluation (seeds specimen_seed, + 1, ...)
   double area_fraction = 0.45;     // of the synthetic specimen (data/gradations/volumetrics.csv)
@@ -53,8 +61,9 @@ struct CalibrateArgs {
   bool quiet = false;
 };
 
-/// Refuses (std::invalid_argument) a pixel, thickness, tolerance, iteration budget or velocity out
-/// of range, and a 100 mm IDT disk too large for the limits.
+/// Refuses (std::invalid_argument) a pixel, thickness, tolerance, iteration budget, velocity or
+/// loading option (check_loading_args) out of range, and a 100 mm IDT disk too large for the
+/// limits.
 void check_common(const CalibrateArgs& a);
 
 /// The number in column `column` of the row `row` of `table` (key column `key_column`); a missing
@@ -76,6 +85,8 @@ std::string mixture_gradation(const CalibrateArgs& a);
 std::string synthetic_text(const CalibrateArgs& a, const std::string& gradation,
                            std::uint64_t seed);
 
+/// The loading of a calibration's virtual test at `velocity_mm_s`: a.loading's otherwise, without
+/// the stage re-run.
 dem::lab::LabOptions lab_options(const CalibrateArgs& a, double velocity_mm_s);
 nlohmann::json scale_step_json(const dem::lab::ScaleStep& s);
 std::string pct(double relative_error);         // "+1.75 %"
@@ -90,7 +101,7 @@ std::string preset_text(const dem::Materials& m, const std::vector<std::string>&
 /// --pixel-mm, --thickness-mm, --tolerance, --max-iterations, --max-steps, --out, --json, --quiet.
 void add_common_options(CLI::App* c, CalibrateArgs& a);
 /// The specimen and IDT options of the mixture calibrations: --gradation, --idt-table,
-/// --specimen-seed, --area-fraction, --touch, --void-fraction, --velocity-mm-s.
+/// --specimen-seed, --area-fraction, --touch, --void-fraction, --velocity-mm-s (of a.loading).
 void add_specimen_options(CLI::App* c, CalibrateArgs& a);
 
 // The particle convention (docs/mixture-model.md): the lattice law (stiffness per modulus,

@@ -55,10 +55,6 @@ LabSetup prepare_lab(const std::string& specimen_text, const std::string& materi
 
 /// A progress line on stderr, at most 5 updates a second; empty when disabled.
 std::function<void(const dem::lab::Progress&)> progress_bar(bool enabled);
-/// Refuses --fast-velocity-mm-s other than 0 (off) or above --velocity-mm-s, and --quiet-steps 0
-/// (LabOptions::fast_velocity), with std::invalid_argument naming the option.
-void check_quiet_interval_options(double fast_velocity_mm_s, double velocity_mm_s,
-                                  std::size_t quiet_steps);
 
 nlohmann::json failure_json(const dem::lab::FailureMode& failure);
 nlohmann::json conversion_json(const LabSetup& setup);

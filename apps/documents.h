@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "appkit/loading_options.h"
 #include "mixlab/dem/lab/protocol.h"
 
 namespace mixlab::apps {
@@ -83,22 +84,12 @@ struct LabArgs {
   std::string specimen;
   std::string materials;
   double thickness_mm = 50.0;
-  double velocity_mm_s = 50.0;
-  double fast_velocity_mm_s = 0.0;  // 0 = constant velocity
-  std::size_t quiet_steps = 1000;
-  double stop_fraction = 0.7;
-  std::size_t max_steps = 400000;
-  std::size_t record_every = 20;
-  double time_step_s = 0.0;
-  bool no_density_scaling = false;
+  LoadingArgs loading;  // every loading option, at LabOptions' defaults
   bool no_stages = false;
   bool no_vtk = false;
   double strip_width_mm = 12.7;
   std::string strip_face = "flat";
   std::string rate_study;
-  int threads = 0;
-  double damping = 0.7;
-  double safety = 0.8;
   std::string out;
   bool json = false;
   bool quiet = false;
