@@ -10,12 +10,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "mixlab/dem/lab/protocol.h"
 
 namespace {
 
@@ -36,6 +39,13 @@ std::size_t lines(const std::string& s) {
   std::size_t n = 0;
   for (char c : s) n += c == '\n';
   return n;
+}
+
+// A number as CLI11 shows a default (as std::ostream writes it).
+std::string fmt_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
 }
 
 const std::string data = std::string(MIXLAB_SOURCE_DIR) + "/data/";
@@ -142,6 +152,61 @@ TEST_CASE("Bad lab options are exit 2 naming the option", "[cli]") {
       run("lab idt --specimen uniform:pixel_mm=4 --materials " + matrix + " --rate-study 10,abc");
   CHECK(b.code == 2);
   CHECK(b.err.find("--rate-study") != std::string::npos);
+}
+
+TEST_CASE(
+    "A bad velocity, step budget or damping of lab idt is exit 2 with one line naming the option, "
+    "before the materials are read",
+    "[cli]") {
+  // The materials file does not exist: the loading options are refused before it is looked for.
+  const std::string base = "lab idt --specimen uniform:pixel_mm=4 --materials /nonexistent.toml";
+  for (const auto& [bad, option] : std::vector<std::pair<std::string, std::string>>{
+           {" --velocity-mm-s 0", "--velocity-mm-s"},
+           {" --velocity-mm-s -3", "--velocity-mm-s"},
+           {" --max-steps 0", "--max-steps"},
+           {" --damping 1.5", "--damping"},
+           {" --fast-velocity-mm-s 10", "--fast-velocity-mm-s"}}) {
+    CAPTURE(bad);
+    const Run r = run(base + bad);
+    CHECK(r.code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find(option) != std::string::npos);
+  }
+}
+
+TEST_CASE(
+    "A bad velocity or step budget of bench lab, cracks and calibrate matrix is exit 2 with one "
+    "line naming the option",
+    "[cli]") {
+  const std::vector<std::string> commands{
+      "bench lab --pixel-mm 4 --lattice-steps 0 --quiet", "cracks --pixel-mm 2 --quiet --out out",
+      "calibrate matrix --mixture Superpave-C --aggregate hard_limestone --aggregate-preset "
+      "aggregate-hard_limestone --pixel-mm 4 --out out"};
+  for (const std::string& command : commands)
+    for (const auto& [bad, option] : std::vector<std::pair<std::string, std::string>>{
+             {" --velocity-mm-s 0", "--velocity-mm-s"}, {" --max-steps 0", "--max-steps"}}) {
+      CAPTURE(command, bad);
+      const mixlab::test::ScratchDir scratch;
+      const auto r = mixlab::test::run_mixlab(command + bad, scratch.path());
+      CHECK(r.exit_code == 2);
+      CHECK(lines(r.err) == 1);
+      CHECK(r.err.find(option) != std::string::npos);
+    }
+}
+
+TEST_CASE("The loading defaults lab idt shows are LabOptions' in mm/s", "[cli]") {
+  const mixlab::test::ScratchDir scratch;
+  const auto r = mixlab::test::run_mixlab("lab idt --help", scratch.path());
+  REQUIRE(r.exit_code == 0);
+  const mixlab::dem::lab::LabOptions o;
+  for (const std::string& shown : {"--velocity-mm-s FLOAT=" + fmt_number(o.velocity * 1e3),
+                                   "--max-steps UINT=" + std::to_string(o.max_steps),
+                                   "--damping FLOAT=" + fmt_number(o.damping),
+                                   "--stop-fraction FLOAT=" + fmt_number(o.stop_fraction),
+                                   "--record-every UINT=" + std::to_string(o.record_every)}) {
+    CAPTURE(shown);
+    CHECK(r.out.find(shown) != std::string::npos);
+  }
 }
 
 TEST_CASE(
