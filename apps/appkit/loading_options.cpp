@@ -96,27 +96,23 @@ std::string option_of(const std::string& field, const LoadingArgs& a) {
   if (field == "max_steps") return named("--max-steps", a.max_steps);
   if (field == "record_every") return named("--record-every", a.record_every);
   if (field == "time_step") return named("--time-step-s", a.time_step_s);
+  if (field == "damping") return named("--damping", a.damping);
+  if (field == "safety") return named("--safety", a.safety);
   return {};
 }
 
 }  // namespace
 
 void check_loading_args(const LoadingArgs& a) {
-  if (!(a.damping >= 0.0 && a.damping < 1.0))
-    throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", a.damping));
-  if (!(a.safety > 0.0 && a.safety <= 1.0))
-    throw std::invalid_argument(fmt::format("--safety is {}, but must be in (0, 1]", a.safety));
-  // run_lab_test checks its options before anything else, and then refuses a model without the
-  // two loading walls: on an empty model it checks the options and does nothing more.
   const std::string who = "run_lab_test: ";
   try {
-    lab::run_lab_test(dem::Model{}, lab::LabTest::idt, 0.0, 0.0, to_lab_options(a));
+    lab::check_options(to_lab_options(a));
   } catch (const dem::DemInputError& e) {
     const std::string text = e.what();
     const std::string reason = text.rfind(who, 0) == 0 ? text.substr(who.size()) : text;
     const std::string option = option_of(reason.substr(0, reason.find(' ')), a);
-    if (!option.empty()) throw std::invalid_argument(option + ": " + reason);
-    if (reason.find("walls") == std::string::npos) throw;  // a check of a field not offered
+    if (option.empty()) throw;  // a check of a field the group does not offer
+    throw std::invalid_argument(option + ": " + reason);
   }
 }
 

@@ -2,8 +2,7 @@
 // The loading options of the commands that run lab tests (mixlab lab, bench lab, forces,
 // variability, blend, cracks, calibrate): one declaration of --velocity-mm-s and its siblings, in
 // the command line's units, mapped onto dem::lab::LabOptions. Their defaults are LabOptions'
-// (converted) and their checks the library's: neither is restated here, but for the two values
-// the library checks only once a run has started (--damping, --safety; see check_loading_args).
+// (converted) and their checks the library's (dem::lab::check_options): neither is restated here.
 #include <cstddef>
 
 #include <CLI/CLI.hpp>
@@ -58,9 +57,7 @@ dem::lab::LabOptions to_lab_options(const LoadingArgs& args);
 /// Refuses, before any work, the values run_lab_test would refuse, with std::invalid_argument
 /// (exit 2) of one line naming the option and the value given, then the library's reason (in its
 /// units): "--velocity-mm-s 0: velocity is 0 m/s, but must be finite and > 0". The reason comes
-/// from run_lab_test's own check of its options. --damping outside [0, 1) and --safety outside
-/// (0, 1] are refused here: the engine checks them only when a run starts (after the specimen is
-/// built), and run_lab_test's check of its options does not.
+/// from dem::lab::check_options, the check run_lab_test begins with.
 void check_loading_args(const LoadingArgs& args);
 
 }  // namespace mixlab::apps

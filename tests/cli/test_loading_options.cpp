@@ -153,9 +153,9 @@ TEST_CASE("A bad loading value is one line that starts with the option and its v
       {{"--time-step-s", "-1"}, "--time-step-s -1: "},
       {{"--fast-velocity-mm-s", "10"}, "--fast-velocity-mm-s 10: "},
       {{"--fast-velocity-mm-s", "100", "--quiet-steps", "0"}, "--quiet-steps 0: "},
-      {{"--damping", "1"}, "--damping is 1"},
-      {{"--damping", "-0.1"}, "--damping is -0.1"},
-      {{"--safety", "0"}, "--safety is 0"}};
+      {{"--damping", "1"}, "--damping 1: "},
+      {{"--damping", "-0.1"}, "--damping -0.1: "},
+      {{"--safety", "0"}, "--safety 0: "}};
   for (const auto& [args, start] : cases) {
     CAPTURE(args);
     const std::string message = refusal(args);

@@ -85,30 +85,6 @@ double linear_stiffness(const std::vector<LoadPoint>& curve, std::size_t peak_in
   return least_squares_slope(u, load);
 }
 
-void check_options(const LabOptions& o) {
-  auto bad = [](const std::string& what) { throw DemInputError("run_lab_test: " + what); };
-  if (!(std::isfinite(o.velocity) && o.velocity > 0.0))
-    bad(detail::format("velocity is {} m/s, but must be finite and > 0", o.velocity));
-  if (!(o.stop_fraction > 0.0 && o.stop_fraction < 1.0))
-    bad(detail::format("stop_fraction is {}, but must be in (0, 1)", o.stop_fraction));
-  if (o.record_every == 0) bad("record_every is 0, but must be >= 1");
-  if (o.confirm_records == 0) bad("confirm_records is 0, but must be >= 1");
-  if (!(o.confirm_fraction >= 0.0 && o.confirm_fraction < 1.0))
-    bad(detail::format("confirm_fraction is {}, but must be in [0, 1)", o.confirm_fraction));
-  if (o.max_steps == 0) bad("max_steps is 0, but must be >= 1");
-  if (!(o.case_III_load > 0.0))
-    bad(detail::format("case_III_load is {} N, but must be > 0", o.case_III_load));
-  if (!(o.time_step >= 0.0 && std::isfinite(o.time_step)))
-    bad(detail::format("time_step is {} s, but must be >= 0", o.time_step));
-  if (!(o.fast_velocity == 0.0 || (std::isfinite(o.fast_velocity) && o.fast_velocity > o.velocity)))
-    bad(detail::format("fast_velocity is {} m/s, but must be 0 (off) or above the velocity {} m/s",
-                       o.fast_velocity, o.velocity));
-  if (o.quiet_steps == 0) bad("quiet_steps is 0, but must be >= 1");
-  if (!(std::isfinite(o.max_displacement) && o.max_displacement >= 0.0))
-    bad(detail::format("max_displacement is {} m, but must be finite and >= 0 (0 = off)",
-                       o.max_displacement));
-}
-
 // The stop rule's persistence test: `below` consecutive records under the stop fraction, against
 // the longer of confirm_records and confirm_fraction of the records up to the peak.
 bool drop_confirmed(const LabOptions& o, std::size_t below, std::size_t peak_index) {
@@ -253,6 +229,34 @@ LoadingState resume_loading(const std::filesystem::path& dir, Simulation& sim,
 }
 
 }  // namespace
+
+void check_options(const LabOptions& o) {
+  auto bad = [](const std::string& what) { throw DemInputError("run_lab_test: " + what); };
+  if (!(std::isfinite(o.velocity) && o.velocity > 0.0))
+    bad(detail::format("velocity is {} m/s, but must be finite and > 0", o.velocity));
+  if (!(o.stop_fraction > 0.0 && o.stop_fraction < 1.0))
+    bad(detail::format("stop_fraction is {}, but must be in (0, 1)", o.stop_fraction));
+  if (o.record_every == 0) bad("record_every is 0, but must be >= 1");
+  if (o.confirm_records == 0) bad("confirm_records is 0, but must be >= 1");
+  if (!(o.confirm_fraction >= 0.0 && o.confirm_fraction < 1.0))
+    bad(detail::format("confirm_fraction is {}, but must be in [0, 1)", o.confirm_fraction));
+  if (o.max_steps == 0) bad("max_steps is 0, but must be >= 1");
+  if (!(o.damping >= 0.0 && o.damping < 1.0))
+    bad(detail::format("damping is {}, but must be in [0, 1)", o.damping));
+  if (!(o.safety > 0.0 && o.safety <= 1.0))
+    bad(detail::format("safety is {}, but must be in (0, 1]", o.safety));
+  if (!(o.case_III_load > 0.0))
+    bad(detail::format("case_III_load is {} N, but must be > 0", o.case_III_load));
+  if (!(o.time_step >= 0.0 && std::isfinite(o.time_step)))
+    bad(detail::format("time_step is {} s, but must be >= 0", o.time_step));
+  if (!(o.fast_velocity == 0.0 || (std::isfinite(o.fast_velocity) && o.fast_velocity > o.velocity)))
+    bad(detail::format("fast_velocity is {} m/s, but must be 0 (off) or above the velocity {} m/s",
+                       o.fast_velocity, o.velocity));
+  if (o.quiet_steps == 0) bad("quiet_steps is 0, but must be >= 1");
+  if (!(std::isfinite(o.max_displacement) && o.max_displacement >= 0.0))
+    bad(detail::format("max_displacement is {} m, but must be finite and >= 0 (0 = off)",
+                       o.max_displacement));
+}
 
 std::string_view to_string(LabTest test) {
   switch (test) {

@@ -167,8 +167,8 @@ struct LabOptions {
   /// Superpave-C IDT peaked within 1 % of the constant 6.25 mm/s run (docs/lab.md).
   std::size_t quiet_steps = 1000;
   double stop_fraction = 0.7;  // stop when P < stop_fraction * peak, in (0, 1)
-  double damping = 0.7;        // local damping alpha
-  double safety = 0.8;
+  double damping = 0.7;        // local damping alpha, in [0, 1)
+  double safety = 0.8;         // time step / critical step (see above), in (0, 1]
   bool density_scaling = true;
   double time_step = 0.0;         // s; 0 = safety * median real critical step (see above)
   std::size_t record_every = 20;  // steps between LoadPoints (also the stop check)
@@ -197,6 +197,11 @@ struct LabOptions {
   std::function<void(const Progress&)> progress;  // called at every LoadPoint
   LabCheckpoints checkpoints;                     // none by default
 };
+
+/// Throws DemInputError ("run_lab_test: FIELD is VALUE, but must be ...", FIELD a member's name)
+/// when an option is out of its range; run_lab_test and hold_check begin with it, and a program
+/// can call it before it builds a specimen. Its ranges are the ones stated above.
+void check_options(const LabOptions& options);
 
 /// How the loading run ended: the stop rule (post_peak_drop), max_steps, or
 /// LabOptions::max_displacement.
