@@ -58,6 +58,10 @@ TEST_CASE("the quick report gives every section a verdict and a reason where not
   for (const auto& item : j["items"]) {
     ids.insert(item["id"].get<std::string>());
     if (item["verdict"] != "reproduced") CHECK_FALSE(item["reason"].get<std::string>().empty());
+    // Each row under its header's columns.
+    if (item.contains("table"))
+      for (const auto& row : item["table"]["rows"])
+        CHECK(row.size() == item["table"]["header"].size());
   }
   for (const auto& s : mixlab::reproduce::item_specs()) CHECK(ids.count(s.id) == 1);
   for (const auto& step : j["steps"]) CHECK(step["finished"].get<bool>());

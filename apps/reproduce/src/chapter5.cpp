@@ -321,7 +321,8 @@ Item figure_5_15(const StepOutputs& steps) {
   item.table.header = {"case",
                        "agree up to Fbar N",
                        "part at Fbar N",
-                       "P = 0.05 at Fbar N (P)",
+                       "DEM run ends at Fbar N",
+                       "P = 0.05 at Fbar N",
                        "DEM 0.05 at Fbar N",
                        "largest difference (at Fbar N)"};
   nlohmann::json cases = nlohmann::json::array();
