@@ -33,6 +33,7 @@
 
 #include "appkit/atomic_file.h"
 #include "appkit/lattice_spec.h"
+#include "appkit/loading_options.h"
 #include "appkit/output_folder.h"
 #include "appkit/plot.h"
 #include "appkit/presets.h"
@@ -52,14 +53,20 @@ namespace {
 
 namespace lab = mixlab::dem::lab;
 
+// The platen velocity of the lattice check: 20 mm/s, its documented rate (docs/dem.md); the
+// group's other values are the lab's.
+LoadingArgs ucs_loading() {
+  LoadingArgs a;
+  a.velocity_mm_s = 20.0;
+  return a;
+}
+
 struct UcsOptions {
   std::string specimen;
   std::string materials;
-  double velocity_mm_s = 20.0;
-  double damping = 0.7;
+  LoadingArgs loading = ucs_loading();  // --velocity-mm-s, --damping, --record-every
   double max_strain_percent = 2.0;
   double thickness_mm = 0.0;  // 0 = from the materials file's [calibration], else 50 mm
-  std::size_t record_every = lab::LabOptions{}.record_every;
   bool json = false;
   std::string out;
   std::size_t checkpoint_every = 0;  // steps; 0 = no checkpoints by step count
@@ -68,18 +75,13 @@ struct UcsOptions {
 };
 
 void check_ucs_options(const UcsOptions& o) {
-  if (!(o.velocity_mm_s > 0.0) || !std::isfinite(o.velocity_mm_s))
-    throw std::invalid_argument(
-        fmt::format("--velocity-mm-s is {}, but must be > 0", o.velocity_mm_s));
-  if (!(o.damping >= 0.0 && o.damping < 1.0))
-    throw std::invalid_argument(fmt::format("--damping is {}, but must be in [0, 1)", o.damping));
+  check_loading_args(o.loading);
   if (!(o.max_strain_percent > 0.0 && o.max_strain_percent <= 50.0))
     throw std::invalid_argument(
         fmt::format("--max-strain-percent is {}, but must be in (0, 50]", o.max_strain_percent));
   if (o.thickness_mm < 0.0 || !std::isfinite(o.thickness_mm))
     throw std::invalid_argument(
         fmt::format("--thickness-mm is {}, but must be > 0", o.thickness_mm));
-  if (o.record_every == 0) throw std::invalid_argument("--record-every is 0, but must be >= 1");
   if (!(o.checkpoint_seconds >= 0.0) || !std::isfinite(o.checkpoint_seconds))
     throw std::invalid_argument(
         fmt::format("--checkpoint-seconds is {}, but must be >= 0", o.checkpoint_seconds));
@@ -147,10 +149,7 @@ UcsSetup ucs_setup(const UcsOptions& o) {
 // lab's stop rule, and the displacement stop at --max-strain-percent of the height, which ends
 // every run (the platen moves at the velocity at every step), so max_steps does not bound it.
 lab::LabOptions ucs_lab_options(const UcsOptions& o, const UcsSetup& s, const std::string& out) {
-  lab::LabOptions lo;
-  lo.velocity = o.velocity_mm_s * 1e-3;
-  lo.damping = o.damping;
-  lo.record_every = o.record_every;
+  lab::LabOptions lo = to_lab_options(o.loading);
   lo.max_displacement = o.max_strain_percent * 1e-2 * s.height;
   lo.max_steps = std::numeric_limits<std::size_t>::max();
   lo.stage_snapshots = false;
@@ -222,11 +221,11 @@ void write_ucs_outputs(const std::filesystem::path& dir, const UcsOptions& o, co
   nlohmann::json config = {{"specimen", o.specimen},
                            {"materials", o.materials},
                            {"protocol", "the lab's UCS (dem::lab::run_lab_test)"},
-                           {"velocity_mm_s", o.velocity_mm_s},
-                           {"damping", o.damping},
+                           {"velocity_mm_s", o.loading.velocity_mm_s},
+                           {"damping", o.loading.damping},
                            {"max_strain_percent", o.max_strain_percent},
                            {"stop_fraction", lo.stop_fraction},
-                           {"record_every", o.record_every},
+                           {"record_every", o.loading.record_every},
                            {"thickness_mm", s.thickness_mm},
                            {"time_step_s", r.time_step},
                            {"calibration", s.calibration},
@@ -242,7 +241,7 @@ void write_ucs_outputs(const std::filesystem::path& dir, const UcsOptions& o, co
 void print_ucs(const UcsOptions& o, const UcsSetup& s, const lab::LabOptions& lo,
                const lab::LabResult& r) {
   fmt::print("dem ucs: {} x {} lattice, pixel {} mm, thickness {} mm, platen {} mm/s\n", s.spec.nx,
-             s.spec.ny, s.spec.spacing * 1e3, s.thickness_mm, o.velocity_mm_s);
+             s.spec.ny, s.spec.spacing * 1e3, s.thickness_mm, o.loading.velocity_mm_s);
   fmt::print("  modulus     {:.6g} Pa (Kn/t = {:.6g} Pa)\n", r.modulus, s.expected_modulus);
   fmt::print(
       "  peak load   {:.6g} N   strength {:.6g} Pa   {}\n", r.peak_load, r.strength,
@@ -301,15 +300,11 @@ void add_dem_commands(CLI::App& app) {
   ucs->add_option("--materials", o->materials,
                   "materials: a TOML file or a preset name (mixlab presets), used as given")
       ->required();
-  ucs->add_option("--velocity-mm-s", o->velocity_mm_s, "top platen speed (default 20 mm/s)");
-  ucs->add_option("--damping", o->damping, "local damping alpha (default 0.7)");
+  add_loading_options(*ucs, o->loading, loading_velocity | loading_damping | loading_record_every);
   ucs->add_option("--max-strain-percent", o->max_strain_percent,
                   "stop at this platen travel, in % of the height (default 2)");
   ucs->add_option("--thickness-mm", o->thickness_mm,
                   "out-of-plane thickness (default: the materials' calibration, else 50 mm)");
-  ucs->add_option("--record-every", o->record_every,
-                  fmt::format("steps between recorded points, as lab's (default {})",
-                              lab::LabOptions{}.record_every));
   ucs->add_flag("--json", o->json, "print one JSON document on stdout");
   ucs->add_option("--out", o->out,
                   "write run.json, force_displacement.csv (the lab's records; no timeseries.csv), "

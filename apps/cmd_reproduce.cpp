@@ -118,7 +118,7 @@ void run_reproduce(const ReproduceArgs& a) {
         "reproduce: started by mpirun, but this mixlab was built without MPI (libopenmpi-dev)");
   if (mpi && a.out.empty())
     throw std::invalid_argument("reproduce: under mpirun give --out (every rank needs the folder)");
-  const int rank = mpi ? sweep::launched_rank() : 0;
+  const int rank = sweep::launched_rank();  // 0 without a launcher
   const fs::path out_path = a.out.empty() ? default_out_dir("reproduce") : fs::path(a.out);
   reproduce::PlanOptions plan;
   plan.pixel_mm = a.pixel_mm;

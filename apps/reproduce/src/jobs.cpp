@@ -132,13 +132,6 @@ bool launcher_variable(const char* entry) {
   return false;
 }
 
-// "host/pid" of this process: which rank ran a step under MPI.
-std::string process_name() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  return fmt::format("{}/pid{}", host, ::getpid());
-}
-
 // Starts the job, waits for it, and on exit 0 marks it done. The summary the sweep runner records.
 nlohmann::json run_one(const Job& job, const RunnerOptions& o, const std::vector<std::string>& env,
                        const std::function<void(const std::string&)>& note) {
@@ -172,7 +165,7 @@ nlohmann::json run_one(const Job& job, const RunnerOptions& o, const std::vector
                    out.finished ? "finished" : "FAILED", out.wall_s, out.cpu_s,
                    out.finished ? "" : ": " + out.error));
   return {{"finished", out.finished}, {"skipped", false},   {"exit_code", out.exit_code},
-          {"wall_s", out.wall_s},     {"cpu_s", out.cpu_s}, {"process", process_name()},
+          {"wall_s", out.wall_s},     {"cpu_s", out.cpu_s}, {"process", sweep::process_name()},
           {"error", out.error}};
 }
 
@@ -220,8 +213,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const RunnerOptio
   std::vector<nlohmann::json> configs;
   for (const Job& j : jobs) configs.push_back({{"step", j.id}});
   const sweep::Sweep plan("reproduce", configs);
-  const sweep::RunFunction run = [&](const nlohmann::json& config, const sweep::RunContext& c) {
-    (void)config;
+  const sweep::RunFunction run = [&](const nlohmann::json&, const sweep::RunContext& c) {
     return run_one(jobs.at(c.job_index), o, env, note);
   };
   const fs::path dispatch = o.steps_dir / "dispatch.db";

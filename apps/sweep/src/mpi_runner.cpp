@@ -69,7 +69,7 @@ struct Start {
 
 void worker_loop(const Sweep& sweep, const RunFunction& run, const RunnerOptions& options,
                  const detail::Layout& layout, int rank) {
-  const std::string name = fmt::format("{}/rank{}", detail::process_name(), rank);
+  const std::string name = fmt::format("{}/rank{}", process_name(), rank);
   json report = {{"outcome", nullptr}, {"leaving", false}};
   for (;;) {
     const bool leaving = options.stop && options.stop->load();
@@ -107,7 +107,7 @@ SweepResult coordinate(detail::Session& session, const Sweep& sweep, const RunFu
   std::deque<detail::Outcome> local_results;
   const unsigned local_threads = options.threads == 0 ? 1u : options.threads;
   std::atomic<unsigned> local_running{local_threads};
-  const std::string process = detail::process_name();
+  const std::string process = process_name();
   auto local_worker = [&](unsigned number) {
     const std::string name = fmt::format("{}/rank0/t{}", process, number);
     for (;;) {

@@ -46,7 +46,7 @@ SweepResult run_sweep(const Sweep& sweep, const RunFunction& run, const RunnerOp
   std::deque<detail::Outcome> queue;
   unsigned running = threads;
 
-  const std::string process = detail::process_name();
+  const std::string process = process_name();
   auto worker = [&](unsigned number) {
     const std::string name = fmt::format("{}/t{}", process, number);
     for (;;) {

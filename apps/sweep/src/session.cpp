@@ -86,12 +86,6 @@ std::string utc_now() {
   return fmt::format("{}.{:03d}Z", buf, static_cast<int>(ms.count()));
 }
 
-std::string process_name() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  return fmt::format("{}/pid{}", host, ::getpid());
-}
-
 Outcome execute_one(const Sweep& sweep, const RunFunction& run, std::size_t index,
                     const Layout& layout, const std::string& worker) {
   Outcome o;
@@ -286,3 +280,13 @@ SweepResult Session::finish(bool stopped) {
 }
 
 }  // namespace mixlab::sweep::detail
+
+namespace mixlab::sweep {
+
+std::string process_name() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return fmt::format("{}/pid{}", host, ::getpid());
+}
+
+}  // namespace mixlab::sweep

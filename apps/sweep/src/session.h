@@ -42,9 +42,6 @@ struct Layout {
 Outcome execute_one(const Sweep& sweep, const RunFunction& run, std::size_t index,
                     const Layout& layout, const std::string& worker);
 
-/// "host/pid1234" : a readable name for this process, used in the `worker` column.
-std::string process_name();
-
 /// Current time as "2024-05-01T12:34:56.789Z".
 std::string utc_now();
 

@@ -79,4 +79,8 @@ struct SweepResult {
 /// are stopped and joined first; rows already committed stay valid).
 SweepResult run_sweep(const Sweep& sweep, const RunFunction& run, const RunnerOptions& options);
 
+/// "host/pid1234": a readable name for this process, the start of the database's `worker` column
+/// (a thread or rank is added after it).
+std::string process_name();
+
 }  // namespace mixlab::sweep
